@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(strandlab LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+find_program(CCACHE ccache)
+if(CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE})
+endif()
+
+option(STRANDLAB_OFFLINE "Build the offline side (Embree, OpenVDB, OpenEXR): references, bakes, metrics" ON)
+option(STRANDLAB_TESTS "Build the tests" ON)
+
+# --- runtime dependencies: Vulkan and header-only libraries --------------------------
+find_package(Vulkan REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+find_path(TINYOBJ_INCLUDE_DIR tiny_obj_loader.h REQUIRED)
+find_library(TINYOBJ_LIBRARY tinyobjloader REQUIRED)
+
+# --- offline dependencies ------------------------------------------------------------
+if(STRANDLAB_OFFLINE)
+  find_package(embree 3 REQUIRED)
+  find_package(TBB CONFIG REQUIRED)
+  find_package(OpenEXR 3 CONFIG REQUIRED)
+  list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+  find_package(OpenVDB REQUIRED)
+  find_package(assimp REQUIRED)
+endif()
+
+set(STRANDLAB_BIN_DIR ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+
+add_subdirectory(pipeline)
+add_subdirectory(shaders)
+add_subdirectory(methods)
+
+if(STRANDLAB_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

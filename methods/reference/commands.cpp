@@ -1,0 +1,24 @@
+#include "methods/reference/commands.h"
+
+#include "pipeline/app/commands.h"
+#include "pipeline/app/output.h"
+#include "pipeline/io/offline/exr_io.h"
+#include "pipeline/io/offline/ply_io.h"
+
+namespace strandlab {
+
+void add_offline_commands(CLI::App& app) {
+    // The full binary reads PLY meshes and writes renders as EXR.
+    enable_ply_loading();
+    set_linear_image_writer([](const std::filesystem::path& stem, const Image& img,
+                               const std::map<std::string, std::string>& attrs) {
+        auto file = std::filesystem::path(stem.string() + ".exr");
+        write_exr(file, img, ExrAttributes(attrs.begin(), attrs.end()));
+        return file;
+    });
+    add_reference_command(app);
+    add_merge_command(app);
+    add_compare_command(app);
+}
+
+}  // namespace strandlab

@@ -1,0 +1,9 @@
+// Offline subcommands, registered by add_offline_commands() (methods/reference/commands.cpp).
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace strandlab {
+void add_reference_command(CLI::App& app);  // strandlab reference SCENE --spp N --seed S --out DIR [--kind path|visibility]
+void add_merge_command(CLI::App& app);      // strandlab merge A.exr B.exr ... --out C.exr
+void add_compare_command(CLI::App& app);    // strandlab compare TEST.exr REF.exr [--json F] [--heatmap F.png]
+}  // namespace strandlab

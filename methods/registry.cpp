@@ -1,0 +1,60 @@
+#include <map>
+
+#include "methods/unshadowed.h"
+#include "methods/visibility_method.h"
+#include "pipeline/core/error.h"
+
+namespace strandlab {
+
+namespace {
+std::vector<std::pair<std::string, MethodFactory>>& registry() {
+    // Registration order is the order `strandlab methods` prints: unshadowed first.
+    static std::vector<std::pair<std::string, MethodFactory>> r{
+        {"unshadowed", [] { return std::make_unique<UnshadowedMethod>(); }},
+    };
+    return r;
+}
+}  // namespace
+
+void register_method(const std::string& name, MethodFactory f) {
+    for (auto& [n, factory] : registry())
+        if (n == name) { factory = std::move(f); return; }
+    registry().push_back({name, std::move(f)});
+}
+
+std::vector<std::string> method_names() {
+    std::vector<std::string> out;
+    for (auto& [n, f] : registry()) out.push_back(n);
+    return out;
+}
+
+std::unique_ptr<VisibilityMethod> create_method(const std::string& name) {
+    for (auto& [n, f] : registry())
+        if (n == name) {
+            auto m = f();
+            m->configure(nlohmann::json::object());
+            return m;
+        }
+    std::string known;
+    for (auto& n : method_names()) known += (known.empty() ? "" : ", ") + n;
+    fail("unknown method '{}' (known: {})", name, known);
+}
+
+void VisibilityMethod::configure(const nlohmann::json& overrides) {
+    if (params_.empty())
+        for (auto& p : parameters()) params_[p.name] = p.default_value;
+    for (auto& [key, value] : overrides.items()) {
+        if (!params_.contains(key)) {
+            std::string known;
+            for (auto& p : parameters()) known += (known.empty() ? "" : ", ") + p.name;
+            fail("method '{}' has no parameter '{}' (parameters: {})", name(), key, known.empty() ? "none" : known);
+        }
+        const auto& def = params_[key];
+        bool ok = def.type() == value.type() || (def.is_number() && value.is_number() && !def.is_number_integer()) ||
+                  (def.is_number_integer() && value.is_number_unsigned());
+        if (!ok) fail("method '{}': parameter '{}' must be {} (got {})", name(), key, def.type_name(), value.dump());
+        params_[key] = value;
+    }
+}
+
+}  // namespace strandlab

@@ -1,0 +1,65 @@
+// The interface every visibility back end implements (one file pair per method), and the
+// registry that builds one from its name. A method declares its parameters (with defaults,
+// printed by `strandlab methods` and recorded in every render's JSON), what it prepares
+// offline (and how long that took), the per-frame passes it adds (they write the buffer
+// `light_visibility`: 8-bit transmittance per vertex and light), and its memory.
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/core/assets.h"
+#include "pipeline/stages/pass.h"
+
+namespace strandlab {
+
+struct MethodParam {
+    std::string name;
+    nlohmann::json default_value;  // also fixes the type
+    std::string description;
+};
+
+struct MethodSetup {
+    gpu::Context& gpu;
+    Resources& res;
+    const Scene& scene;
+    const SceneAssets& assets;
+    const FrameSetup& setup;
+};
+
+class VisibilityMethod {
+public:
+    virtual ~VisibilityMethod() = default;
+    virtual std::string name() const = 0;
+    virtual std::string description() const = 0;
+    virtual std::vector<MethodParam> parameters() const = 0;
+    // Whether the method's passes write `light_visibility` (false: every light is visible).
+    virtual bool provides_visibility() const = 0;
+    // Offline preparation and GPU resources; called once before the first frame.
+    virtual void prepare(MethodSetup&) {}
+    // Per-frame passes, recorded after raster and before shade.
+    virtual std::vector<PassPtr> passes(gpu::Context&) { return {}; }
+    // Memory (bytes per buffer it owns), offline seconds, notes; merged into the render JSON.
+    virtual nlohmann::json report() const { return nlohmann::json::object(); }
+
+    // Resolved parameters: defaults overridden by configure().
+    const nlohmann::json& params() const { return params_; }
+    // Validates and applies overrides (name -> value); unknown names and wrong types throw.
+    void configure(const nlohmann::json& overrides);
+
+protected:
+    nlohmann::json params_ = nlohmann::json::object();
+};
+
+using MethodFactory = std::function<std::unique_ptr<VisibilityMethod>()>;
+
+// Registration happens in methods/registry.cpp (runtime methods) and, for methods whose
+// preparation needs the offline side, through register_method() at start-up.
+void register_method(const std::string& name, MethodFactory f);
+std::vector<std::string> method_names();
+std::unique_ptr<VisibilityMethod> create_method(const std::string& name);
+
+}  // namespace strandlab

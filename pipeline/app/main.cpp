@@ -1,0 +1,28 @@
+// strandlab: the CLI. `strandlab-rt` is the same program without the offline side, so it
+// runs on any machine with a Vulkan driver (no Embree, OpenVDB or OpenEXR).
+#include <spdlog/spdlog.h>
+
+#include "pipeline/app/commands.h"
+#include "pipeline/core/error.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{"strandlab: a research testbed for self-shadowing of strand-based hair"};
+    app.require_subcommand(1);
+    app.set_help_all_flag("--help-all", "Print help for every subcommand");
+    bool verbose = false;
+    app.add_flag("-v,--verbose", verbose, "Log debug messages");
+    app.parse_complete_callback([&] { spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info); });
+    strandlab::add_runtime_commands(app);
+#ifdef STRANDLAB_FULL
+    strandlab::add_offline_commands(app);
+#endif
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    } catch (const strandlab::Error& e) {
+        spdlog::error("{}", e.what());
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,134 @@
+#include "pipeline/app/render_command.h"
+
+#include <chrono>
+#include <fstream>
+
+#include <spdlog/spdlog.h>
+
+#include "pipeline/app/commands.h"
+#include "pipeline/app/output.h"
+#include "pipeline/core/assets.h"
+#include "pipeline/core/error.h"
+#include "pipeline/io/image_io.h"
+#include "pipeline/renderer.h"
+
+namespace strandlab {
+
+namespace {
+
+nlohmann::json parse_value(const std::string& v) {
+    try {
+        return nlohmann::json::parse(v);
+    } catch (const nlohmann::json::exception&) {
+        return v;  // a bare string
+    }
+}
+
+struct SplitSets {
+    std::vector<std::string> scene;
+    nlohmann::json method = nlohmann::json::object();
+    RenderOptions options;
+};
+
+SplitSets split_sets(const std::vector<std::string>& sets, const VisibilityMethod& method) {
+    SplitSets out;
+    for (auto& s : sets) {
+        auto eq = s.find('=');
+        if (eq == std::string::npos || eq == 0) fail("--set '{}': expected key=value", s);
+        std::string key = s.substr(0, eq), value = s.substr(eq + 1);
+        if (key.rfind("pipeline.", 0) == 0) {
+            std::string opt = key.substr(9);
+            auto v = parse_value(value);
+            if (!v.is_number_unsigned()) fail("--set {}: expected a non-negative integer", key);
+            if (opt == "alpha_degree") out.options.alpha_degree = v.get<uint32_t>();
+            else if (opt == "atlas_tiles") out.options.atlas_tiles = v.get<uint32_t>();
+            else fail("--set {}: unknown pipeline option (known: pipeline.alpha_degree, pipeline.atlas_tiles)", key);
+            continue;
+        }
+        std::string pkey = key.rfind("method.", 0) == 0 ? key.substr(7) : key;
+        bool is_param = key.rfind("method.", 0) == 0;
+        for (auto& p : method.parameters()) is_param |= p.name == pkey;
+        if (is_param) out.method[pkey] = parse_value(value);
+        else out.scene.push_back(s);
+    }
+    return out;
+}
+
+}  // namespace
+
+nlohmann::json run_render(const RenderRequest& req) {
+    auto method = create_method(req.method);
+    SplitSets sets = split_sets(req.sets, *method);
+    method->configure(sets.method);
+    Scene scene = load_scene(req.scene, sets.scene);
+    sets.options.timed_frames = req.timed_frames;
+    sets.options.warmup_frames = req.warmup_frames;
+
+    auto t0 = std::chrono::steady_clock::now();
+    spdlog::info("loading assets of {}", req.scene.string());
+    SceneAssets assets = load_assets(scene);
+    double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    gpu::Context ctx({req.device, req.validation});
+    spdlog::info("rendering '{}' with {} on {} ({}x{})", scene.name, req.method, ctx.device_name(), scene.resolution.x,
+                 scene.resolution.y);
+    Renderer renderer(ctx, scene, assets, *method, sets.options);
+    RenderResult r = renderer.render();
+    for (size_t i = 0; i < r.image.data.size(); ++i)
+        if (!std::isfinite(r.image.data[i]))
+            fail("render of '{}' with {} produced a non-finite pixel value (pixel {}): a bug, please report it",
+                 req.scene.string(), req.method, i / 3);
+    if (ctx.validation && ctx.validation_messages > 0)
+        fail("the Vulkan validation layer reported {} messages", int(ctx.validation_messages));
+
+    std::filesystem::create_directories(req.out_dir);
+    auto stem = req.out_dir / req.method;
+    nlohmann::json j;
+    j["method"] = req.method;
+    j["description"] = method->description();
+    j["parameters"] = method->params();
+    j["pipeline"] = {{"alpha_degree", sets.options.alpha_degree},
+                     {"atlas_pixels", renderer.setup().atlas_pixels},
+                     {"timed_frames", sets.options.timed_frames},
+                     {"warmup_frames", sets.options.warmup_frames}};
+    j["scene"] = {{"file", req.scene.string()}, {"name", scene.name}, {"resolution", {scene.resolution.x, scene.resolution.y}}};
+    j["scene_json"] = scene.json;
+    j["device"] = ctx.device_name();
+    j["passes"] = nlohmann::json::array();
+    for (auto& p : r.passes) j["passes"].push_back({{"name", p.name}, {"ms", p.ms}});
+    j["frame_ms"] = r.frame_ms;
+    j["memory"] = r.memory;
+    uint64_t total = 0;
+    for (auto& [k, v] : r.memory) total += v;
+    j["memory_total_bytes"] = total;
+    j["segments"] = r.segments;
+    j["asset_load_s"] = load_s;
+    j["method_report"] = method->report();
+
+    std::map<std::string, std::string> attrs{{"method", req.method}, {"device", ctx.device_name()}, {"scene", scene.name}};
+    auto linear = write_linear_image(stem, r.image, attrs);
+    write_png(stem.string() + ".png", r.image);
+    j["image"] = linear.filename().string();
+    std::ofstream(stem.string() + ".json") << j.dump(2) << "\n";
+    spdlog::info("{}: frame {:.2f} ms on {}, {} segments -> {}", req.method, r.frame_ms, ctx.device_name(), r.segments,
+                 linear.string());
+    return j;
+}
+
+void add_render_command(CLI::App& app) {
+    auto req = std::make_shared<RenderRequest>();
+    auto* cmd = app.add_subcommand("render", "Render a scene with one visibility method: DIR/METHOD.{exr,png,json}");
+    cmd->add_option("scene", req->scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--method", req->method, "Visibility method (see `strandlab methods`)")->capture_default_str();
+    cmd->add_option("--out", req->out_dir, "Output folder")->required();
+    cmd->add_option("--device", req->device, "Vulkan device name (substring; default lavapipe)");
+    cmd->add_option("--set", req->sets,
+                    "key=value: a method parameter (or method.KEY), pipeline.alpha_degree / pipeline.atlas_tiles, "
+                    "or a scene key path (camera.fov_y_deg=20, resolution=256,256)");
+    cmd->add_option("--frames-timed", req->timed_frames, "Frames timed (median reported)")->capture_default_str()->check(CLI::Range(1, 1000));
+    cmd->add_option("--warmup", req->warmup_frames, "Warm-up frames before timing")->capture_default_str()->check(CLI::Range(0, 1000));
+    cmd->add_flag("--validation", req->validation, "Enable the Vulkan validation layer (fails on any message)");
+    cmd->callback([req] { run_render(*req); });
+}
+
+}  // namespace strandlab

@@ -1,0 +1,26 @@
+// `strandlab render`: one scene, one method, images + JSON report. Also used by the main
+// job and the experiment runner.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace strandlab {
+
+struct RenderRequest {
+    std::filesystem::path scene;
+    std::string method = "unshadowed";
+    std::filesystem::path out_dir;
+    std::string device;
+    std::vector<std::string> sets;  // key=value: method parameters, pipeline.* options, else scene keys
+    int timed_frames = 5;
+    int warmup_frames = 1;
+    bool validation = false;
+};
+
+// Renders and writes DIR/METHOD.{exr|pfm,png,json}; returns the JSON report.
+nlohmann::json run_render(const RenderRequest& req);
+
+}  // namespace strandlab

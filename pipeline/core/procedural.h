@@ -1,0 +1,29 @@
+// Procedural assets, so the default scene needs no external file. Deterministic from a seed.
+#pragma once
+#include "pipeline/core/groom.h"
+#include "pipeline/core/mesh.h"
+#include "pipeline/core/scene.h"
+
+namespace strandlab {
+
+// The procedural head, in head space (metres, origin at the head's centre, +Y up, the face
+// towards +Z): an ellipsoidal skull with these radii on a neck.
+struct HeadShape {
+    glm::vec3 radii{0.078f, 0.1f, 0.092f};
+    float neck_radius = 0.05f;
+    float neck_length = 0.12f;
+};
+
+Mesh make_procedural_head(const HeadShape& shape = {}, int rings = 48, int sectors = 64);
+
+// Strands rooted on the scalp of the procedural head (head space). Styles: straight, wavy,
+// curly, fur (short, dense, stiff). Strands come out in random order. Throws on an unknown
+// style or impossible counts.
+Groom make_procedural_groom(const ProceduralGroom& p, const HeadShape& shape = {});
+
+// Follower strands interpolated around guide strands (TressFX): per guide, `per_guide`
+// followers whose offset from the guide grows from a small value at the root to `radius`
+// at the tip. The guides are kept as strands too.
+Groom make_followers(const Groom& guides, const Followers& f);
+
+}  // namespace strandlab

@@ -1,0 +1,149 @@
+// The scene file (see SCENE.md): one JSON description of a shot for every tool.
+// Parsing is strict: unknown keys, wrong types and impossible values are errors that
+// name the scene file and the key path (e.g. "hero.json: grooms[0].material.beta_m: ...").
+#pragma once
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/core/math.h"
+
+namespace strandlab {
+
+// A value that may be animated over frames with keyframes [[frame, value], ...]
+// (linear interpolation, held constant outside the keys).
+template <typename T>
+struct Animated {
+    std::vector<std::pair<float, T>> keys;  // sorted by frame, at least one key
+    Animated() = default;
+    Animated(T v) { keys.push_back({0.f, v}); }
+    T at(float frame) const;
+    bool animated() const { return keys.size() > 1; }
+};
+
+struct Camera {
+    Animated<glm::vec3> position{glm::vec3(0, 1.65f, 0.75f)};
+    Animated<glm::vec3> target{glm::vec3(0, 1.62f, 0)};
+    glm::vec3 up{0, 1, 0};
+    float fov_y_deg = 30.f;
+    float near = 0.01f;
+    float far = 50.f;
+};
+
+enum class LightType { Directional, Point, Spot, Environment };
+
+struct Light {
+    LightType type = LightType::Directional;
+    Animated<glm::vec3> direction{glm::vec3(0, -1, 0)};  // directional, spot: direction light travels
+    Animated<glm::vec3> position{glm::vec3(0)};           // point, spot
+    glm::vec3 color{1.f};
+    float intensity = 1.f;
+    float angle_deg = 30.f;  // spot: full cone angle
+    bool shadows = true;     // false: casts no shadows (talk's rule: transmission path off)
+};
+
+struct Transform {
+    glm::vec3 translate{0.f};
+    glm::vec3 rotate_deg{0.f};  // XYZ Euler, applied X then Y then Z
+    float scale = 1.f;
+    glm::mat4 matrix() const;
+};
+
+struct MeshDesc {
+    std::string name;
+    std::string procedural;               // "head" or empty
+    std::filesystem::path file;           // resolved against the scene's folder
+    Transform transform;
+    glm::vec3 albedo{0.55f, 0.42f, 0.36f};
+};
+
+struct HairMaterial {
+    float melanin = 0.5f;           // eumelanin concentration (Chiang 2016, section 4.3)
+    float melanin_redness = 0.f;    // pheomelanin share in [0,1]
+    std::optional<glm::vec3> sigma_a;  // absorption per unit radius, overrides melanin
+    float beta_m = 0.3f;            // longitudinal roughness [0,1]
+    float beta_n = 0.3f;            // azimuthal roughness [0,1]
+    float alpha_deg = 2.f;          // cuticle tilt
+    float eta = 1.55f;
+    float radius = 4e-5f;           // fibre radius in scene units
+    glm::vec3 lobe_scale{1.f};      // artist scalars for R, TT, TRT
+};
+
+struct ProceduralGroom {
+    std::string style = "straight";  // straight, wavy, curly, fur
+    uint32_t strands = 4096;
+    uint32_t segments = 16;
+    float length = 0.2f;
+    uint64_t seed = 1;
+};
+
+struct Followers {
+    uint32_t per_guide = 0;   // 0: no followers
+    float radius = 0.004f;    // scene units
+    uint64_t seed = 1;
+};
+
+struct GroomDesc {
+    std::string name;
+    std::string attach_to;                     // mesh name, or empty
+    std::optional<ProceduralGroom> procedural;
+    std::filesystem::path file;                // .hair, .tfx, .data
+    float scale = 1.f;                         // applied to file grooms before transform
+    Transform transform;                       // applied after scale
+    Followers followers;
+    HairMaterial material;
+};
+
+struct Scene {
+    std::filesystem::path path;    // the scene file, for messages and relative paths
+    std::string name;
+    std::string units = "meters";
+    glm::ivec2 resolution{1920, 1080};
+    uint32_t frames = 1;
+    Camera camera;
+    std::vector<MeshDesc> meshes;
+    std::vector<GroomDesc> grooms;
+    std::vector<Light> lights;
+    std::vector<std::string> effects;
+    nlohmann::json json;           // the document after overrides (recorded in outputs)
+
+    bool has_effect(const std::string& e) const;
+};
+
+// Effects a scene may list (DESIGN.md); anything else is an error.
+const std::vector<std::string>& known_effects();
+
+// Reads and validates a scene. `overrides` are "key.path=value" strings (--set), applied
+// to the JSON before validation; values parse as JSON, else as a comma list of numbers,
+// else as a string. Throws strandlab::Error naming the file and key on any problem.
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
+// Same, from a JSON document already in memory (tests); `where` names it in messages.
+Scene parse_scene(const nlohmann::json& doc, const std::filesystem::path& where,
+                  const std::vector<std::string>& overrides = {});
+
+// Applies one "a.b[2].c=value" override to a JSON document.
+void apply_override(nlohmann::json& doc, const std::string& assignment, const std::string& where);
+
+// Camera matrices at a frame, for the scene's aspect ratio (Vulkan clip space, y down, z in [0,1]).
+struct CameraMatrices {
+    glm::mat4 view, proj, view_proj;
+    glm::vec3 eye;
+};
+CameraMatrices camera_matrices(const Scene& s, float frame);
+
+// A light evaluated at a frame (direction normalized, pointing FROM the light).
+struct LightAt {
+    LightType type;
+    glm::vec3 direction, position, radiance;  // radiance = color * intensity
+    float cos_half_angle;
+    bool shadows;
+};
+LightAt light_at(const Light& l, float frame);
+
+}  // namespace strandlab

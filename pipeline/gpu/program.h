@@ -1,0 +1,57 @@
+// A compute program from the build's SPIR-V. Its descriptor layout is read from the
+// SPIR-V (every binding of set 0 is a storage buffer), so it is never written twice;
+// buffers are bound with push descriptors, so a dispatch is one call.
+#pragma once
+#include <initializer_list>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "pipeline/gpu/buffer.h"
+
+namespace strandlab::gpu {
+
+constexpr uint32_t kPushConstantBytes = 128;  // the minimum every device supports
+
+struct Program {
+    std::string name;
+    VkShaderModule module = VK_NULL_HANDLE;
+    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    uint32_t bindings = 0;
+    uint32_t local_size[3] = {1, 1, 1};
+};
+
+// Folder holding the .spv files: $STRANDLAB_SHADERS, else <executable dir>/shaders, else the build's.
+std::string shader_dir();
+
+// Loads <shader_dir>/<name>.spv. `spec` sets specialization constants 0..n-1 (uint32).
+Program create_program(Context& ctx, const std::string& name, const std::vector<uint32_t>& spec = {});
+void destroy_program(Context& ctx, Program& p);
+
+// Bindings (in binding order) and push constants, then vkCmdDispatch(groups).
+void dispatch_bytes(Context& ctx, VkCommandBuffer cmd, const Program& p, std::initializer_list<const Buffer*> buffers,
+                    const void* push, size_t push_bytes, uint32_t gx, uint32_t gy = 1, uint32_t gz = 1);
+inline void dispatch(Context& ctx, VkCommandBuffer cmd, const Program& p, std::initializer_list<const Buffer*> buffers,
+                     uint32_t gx, uint32_t gy = 1, uint32_t gz = 1) {
+    dispatch_bytes(ctx, cmd, p, buffers, nullptr, 0, gx, gy, gz);
+}
+
+template <typename P>
+void dispatch_push(Context& ctx, VkCommandBuffer cmd, const Program& p, std::initializer_list<const Buffer*> buffers,
+                   const P& push, uint32_t gx, uint32_t gy = 1, uint32_t gz = 1) {
+    static_assert(sizeof(P) <= kPushConstantBytes && !std::is_pointer_v<P>);
+    dispatch_bytes(ctx, cmd, p, buffers, &push, sizeof(P), gx, gy, gz);
+}
+
+inline uint32_t groups_for(uint64_t items, uint32_t group) { return uint32_t((items + group - 1) / group); }
+
+// SPIR-V reflection (exposed for tests): binding numbers of set 0 and the local size.
+struct SpirvInfo {
+    std::vector<uint32_t> bindings;
+    uint32_t local_size[3] = {1, 1, 1};
+};
+SpirvInfo reflect_spirv(const std::vector<uint32_t>& words, const std::string& where);
+
+}  // namespace strandlab::gpu

@@ -1,0 +1,42 @@
+#include "pipeline/gpu/timer.h"
+
+#include "pipeline/core/error.h"
+
+namespace strandlab::gpu {
+
+Timer::Timer(Context& ctx, uint32_t max_passes) : ctx_(ctx), max_(max_passes) {
+    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qi.queryCount = 2 * max_;
+    VK_CHECK(vkCreateQueryPool(ctx.device, &qi, nullptr, &pool_));
+}
+
+Timer::~Timer() { vkDestroyQueryPool(ctx_.device, pool_, nullptr); }
+
+void Timer::reset(VkCommandBuffer cmd) {
+    vkCmdResetQueryPool(cmd, pool_, 0, 2 * max_);
+    names_.clear();
+}
+
+void Timer::begin(VkCommandBuffer cmd, const std::string& name) {
+    if (names_.size() >= max_) fail("more than {} timed passes in one frame", max_);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, pool_, uint32_t(2 * names_.size()));
+    names_.push_back(name);
+}
+
+void Timer::end(VkCommandBuffer cmd) {
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, pool_, uint32_t(2 * names_.size() - 1));
+}
+
+std::vector<PassTime> Timer::results() {
+    std::vector<PassTime> out;
+    if (names_.empty()) return out;
+    std::vector<uint64_t> ts(2 * names_.size());
+    VK_CHECK(vkGetQueryPoolResults(ctx_.device, pool_, 0, uint32_t(ts.size()), ts.size() * 8, ts.data(), 8,
+                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    for (size_t i = 0; i < names_.size(); ++i)
+        out.push_back({names_[i], double(ts[2 * i + 1] - ts[2 * i]) * ctx_.timestamp_period_ns * 1e-6});
+    return out;
+}
+
+}  // namespace strandlab::gpu

@@ -1,0 +1,39 @@
+// The scene-driven pass graph: the frame's passes in order, with barriers derived from
+// the buffers each pass declares, and timestamps around every pass.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "pipeline/core/scene.h"
+#include "pipeline/gpu/timer.h"
+#include "pipeline/stages/pass.h"
+
+namespace strandlab {
+
+class VisibilityMethod;
+
+class PassGraph {
+public:
+    void add(PassPtr p) { passes_.push_back(std::move(p)); }
+    std::vector<std::string> pass_names() const;
+    const std::vector<PassPtr>& passes() const { return passes_; }
+    // Records every pass: a barrier before a pass that touches a buffer written (or
+    // writes one read) since the last barrier, and a timestamp pair around it.
+    void record(PassContext& pc, gpu::Timer& timer);
+    // Barriers the last record() inserted (for tests of the derivation).
+    int barriers() const { return barriers_; }
+
+private:
+    std::vector<PassPtr> passes_;
+    int barriers_ = 0;
+};
+
+struct GraphOptions {
+    uint32_t alpha_degree = 2;  // 2 (quadratic, shipped) or 5
+};
+
+// The passes the scene's effects and the method need, and nothing else. Throws for an
+// effect this build does not implement yet.
+PassGraph build_frame_graph(gpu::Context& ctx, const Scene& scene, VisibilityMethod& method, const GraphOptions& opt);
+
+}  // namespace strandlab

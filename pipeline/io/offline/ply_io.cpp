@@ -1,0 +1,223 @@
+// PLY meshes (binary or ASCII, as Blender and trimesh write them) through assimp. All
+// meshes of the file are merged; only triangles are kept (points and lines that assimp
+// also reports as faces carry no surface).
+#include "pipeline/io/offline/ply_io.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cctype>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+
+#include "pipeline/core/error.h"
+#include "pipeline/io/groom_io.h"
+
+namespace strandlab {
+
+namespace {
+
+// assimp 5.2's PLY reader does not check the body against the header: a truncated file
+// reads padding as data or trips an assertion in post-processing. So the body is walked
+// here first (header counts against the bytes or tokens actually present).
+struct PlyProperty {
+    int size = 0;       // scalar size, or the list's item size
+    int count_size = 0; // > 0 for a list: the size of its count
+};
+struct PlyElement {
+    std::string name;
+    uint64_t count = 0;
+    std::vector<PlyProperty> properties;
+};
+
+int ply_type_size(const std::string& t) {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+}
+
+void check_ply_body(const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::istringstream header(bytes);
+    std::string line, format;
+    std::vector<PlyElement> elements;
+    size_t body = std::string::npos;
+    if (!std::getline(header, line) || line.rfind("ply", 0) != 0) fail_file(file, "cannot read PLY: no 'ply' signature");
+    while (std::getline(header, line)) {
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        std::istringstream words(line);
+        std::string key;
+        words >> key;
+        if (key == "format") {
+            words >> format;
+        } else if (key == "element") {
+            PlyElement e;
+            if (!(words >> e.name >> e.count)) fail_file(file, "cannot read PLY: bad line '{}'", line);
+            elements.push_back(e);
+        } else if (key == "property") {
+            if (elements.empty()) fail_file(file, "cannot read PLY: property before any element");
+            std::string type;
+            words >> type;
+            PlyProperty p;
+            if (type == "list") {
+                std::string count_type, item_type;
+                words >> count_type >> item_type;
+                p.count_size = ply_type_size(count_type);
+                p.size = ply_type_size(item_type);
+                if (!p.count_size || !p.size) fail_file(file, "cannot read PLY: bad line '{}'", line);
+            } else if (!(p.size = ply_type_size(type))) {
+                fail_file(file, "cannot read PLY: unknown property type '{}'", type);
+            }
+            elements.back().properties.push_back(p);
+        } else if (key == "end_header") {
+            body = size_t(header.tellg());
+            break;
+        }
+    }
+    if (body == std::string::npos) fail_file(file, "cannot read PLY: the header has no end_header");
+    const bool ascii = format == "ascii";
+    const bool big = format == "binary_big_endian";
+    if (!ascii && !big && format != "binary_little_endian")
+        fail_file(file, "cannot read PLY: unknown format '{}'", format);
+
+    size_t pos = body;
+    const auto truncated = [&](const PlyElement& e, uint64_t i) {
+        fail_file(file, "file is truncated: element '{}' declares {} entries, entry {} is incomplete", e.name, e.count, i);
+    };
+    // Next ASCII token, or empty at the end of the file.
+    const auto token = [&]() {
+        while (pos < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[pos]))) ++pos;
+        const size_t start = pos;
+        while (pos < bytes.size() && !std::isspace(static_cast<unsigned char>(bytes[pos]))) ++pos;
+        return std::string_view(bytes).substr(start, pos - start);
+    };
+    for (const PlyElement& e : elements) {
+        bool fixed = true;
+        uint64_t row = 0;
+        for (const PlyProperty& p : e.properties) {
+            fixed = fixed && p.count_size == 0;
+            row += uint64_t(p.size);
+        }
+        if (!ascii && fixed) {  // fast path: all scalars
+            if (row && e.count > (bytes.size() - pos) / row) truncated(e, (bytes.size() - pos) / row);
+            pos += e.count * row;
+            continue;
+        }
+        for (uint64_t i = 0; i < e.count; ++i)
+            for (const PlyProperty& p : e.properties) {
+                uint64_t items = 1;
+                if (ascii) {
+                    if (p.count_size) {
+                        const std::string_view t = token();
+                        if (t.empty()) truncated(e, i);
+                        auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), items);
+                        if (ec != std::errc() || end != t.data() + t.size())
+                            fail_file(file, "cannot read PLY: list size '{}' in element '{}' is not a count", t, e.name);
+                    }
+                    for (uint64_t k = 0; k < items; ++k)
+                        if (token().empty()) truncated(e, i);
+                    continue;
+                }
+                if (p.count_size) {
+                    if (bytes.size() - pos < size_t(p.count_size)) truncated(e, i);
+                    uint8_t raw[8] = {};
+                    std::memcpy(raw, bytes.data() + pos, size_t(p.count_size));
+                    if (big) std::reverse(raw, raw + p.count_size);
+                    items = 0;
+                    for (int b = p.count_size - 1; b >= 0; --b) items = (items << 8) | raw[b];
+                    pos += size_t(p.count_size);
+                }
+                if (items > (bytes.size() - pos) / uint64_t(p.size)) truncated(e, i);
+                pos += items * uint64_t(p.size);
+            }
+    }
+}
+
+}  // namespace
+
+Mesh load_ply(const std::filesystem::path& path) {
+    const std::string file = path.string();
+    {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(path, ec)) fail_file(file, "cannot open: no such file");
+    }
+    check_ply_body(file);
+    Assimp::Importer importer;
+    const auto check = [&](const aiScene* scene) {
+        if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || scene->mNumMeshes == 0) {
+            std::string why = importer.GetErrorString();
+            if (why.empty()) why = "no mesh in the file";
+            fail_file(file, "cannot read PLY: {}", why);
+        }
+    };
+    // Non-finite data is checked before post-processing: joining identical vertices
+    // silently merges NaN vertices into others.
+    const aiScene* raw = importer.ReadFile(file, 0);
+    check(raw);
+    for (unsigned i = 0; i < raw->mNumMeshes; ++i) {
+        const aiMesh* in = raw->mMeshes[i];
+        for (unsigned v = 0; v < in->mNumVertices; ++v) {
+            if (!finite(glm::vec3(in->mVertices[v].x, in->mVertices[v].y, in->mVertices[v].z)))
+                fail_file(file, "vertex {} is not finite (NaN or Inf)", v);
+            if (in->HasNormals() && !finite(glm::vec3(in->mNormals[v].x, in->mNormals[v].y, in->mNormals[v].z)))
+                fail_file(file, "normal of vertex {} is not finite (NaN or Inf)", v);
+        }
+        // Out-of-range corners would make the post-processing read out of bounds.
+        for (unsigned f = 0; f < in->mNumFaces; ++f)
+            for (unsigned c = 0; c < in->mFaces[f].mNumIndices; ++c)
+                if (in->mFaces[f].mIndices[c] >= in->mNumVertices)
+                    fail_file(file, "face {} references vertex {}, but there are {} vertices", f,
+                              in->mFaces[f].mIndices[c], in->mNumVertices);
+    }
+    const aiScene* scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+    check(scene);
+    Mesh m;
+    m.name = path.stem().string();
+    m.source = file;
+    m.format = "ply";
+    bool all_normals = true;
+    for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+        const aiMesh* in = scene->mMeshes[i];
+        const uint32_t base = static_cast<uint32_t>(m.positions.size());
+        all_normals = all_normals && in->HasNormals();
+        for (unsigned v = 0; v < in->mNumVertices; ++v) {
+            m.positions.emplace_back(in->mVertices[v].x, in->mVertices[v].y, in->mVertices[v].z);
+            if (in->HasNormals()) m.normals.emplace_back(in->mNormals[v].x, in->mNormals[v].y, in->mNormals[v].z);
+        }
+        for (unsigned f = 0; f < in->mNumFaces; ++f) {
+            const aiFace& face = in->mFaces[f];
+            if (face.mNumIndices != 3) continue;
+            for (unsigned c = 0; c < 3; ++c) {
+                if (face.mIndices[c] >= in->mNumVertices)
+                    fail_file(file, "face {} references vertex {}, but there are {} vertices", f, face.mIndices[c],
+                              in->mNumVertices);
+                m.indices.push_back(base + face.mIndices[c]);
+            }
+        }
+    }
+    std::vector<glm::vec3> file_normals;
+    if (all_normals) file_normals = std::move(m.normals);
+    m.normals.clear();
+    m.validate(file);
+    m.compute_normals();
+    // File normals where they are usable; zero-length ones keep the computed normal.
+    for (size_t v = 0; v < file_normals.size(); ++v) {
+        if (!finite(file_normals[v])) fail_file(file, "normal of vertex {} is not finite (NaN or Inf)", v);
+        const float len = glm::length(file_normals[v]);
+        if (len > 1e-12f) m.normals[v] = file_normals[v] / len;
+    }
+    m.validate(file);
+    return m;
+}
+
+void enable_ply_loading() { register_ply_loader(&load_ply); }
+
+}  // namespace strandlab

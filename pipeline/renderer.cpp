@@ -1,0 +1,230 @@
+#include "pipeline/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <spdlog/spdlog.h>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/hair_material.h"
+
+namespace strandlab {
+
+using namespace shader;
+
+std::vector<glm::vec3> environment_directions() {
+    std::vector<glm::vec3> d;
+    const float golden = float(M_PI) * (3.f - std::sqrt(5.f));
+    for (uint32_t i = 0; i < ENV_DIRECTIONS; ++i) {
+        float y = 1.f - 2.f * (i + 0.5f) / ENV_DIRECTIONS, r = std::sqrt(1.f - y * y), a = golden * i;
+        d.push_back({r * std::cos(a), y, r * std::sin(a)});
+    }
+    return d;
+}
+
+std::vector<LightGpu> frame_lights(const Scene& scene, float frame, glm::vec3* environment) {
+    std::vector<LightGpu> out;
+    if (environment) *environment = glm::vec3(0.f);
+    for (auto& l : scene.lights) {
+        LightAt a = light_at(l, frame);
+        if (l.type == LightType::Environment) {
+            if (environment) *environment += a.radiance;
+            for (auto& d : environment_directions())
+                // Light travels along -d; each direction carries its share of the sphere.
+                out.push_back({glm::vec4(-d, float(LIGHT_DIRECTIONAL | 256u)), glm::vec4(0.f),
+                               glm::vec4(a.radiance * float(4.0 * M_PI / ENV_DIRECTIONS), a.shadows ? 1.f : 0.f)});
+            continue;
+        }
+        uint32_t type = l.type == LightType::Directional ? LIGHT_DIRECTIONAL
+                        : l.type == LightType::Point     ? LIGHT_POINT
+                                                         : LIGHT_SPOT;
+        out.push_back({glm::vec4(a.direction, float(type)), glm::vec4(a.position, a.cos_half_angle),
+                       glm::vec4(a.radiance, a.shadows ? 1.f : 0.f)});
+    }
+    if (out.size() > MAX_LIGHTS)
+        fail_file(scene.path.string(), "{} lights (an environment counts {}) exceed the pipeline's {}", out.size(),
+                  ENV_DIRECTIONS, MAX_LIGHTS);
+    return out;
+}
+
+Renderer::Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& assets, VisibilityMethod& method,
+                   const RenderOptions& opt)
+    : ctx_(ctx), scene_(scene), assets_(assets), method_(method), opt_(opt) {
+    res_ = std::make_unique<Resources>(ctx);
+    timer_ = std::make_unique<gpu::Timer>(ctx);
+    setup_.resolution = glm::uvec2(scene.resolution);
+    uint32_t tiles_x = (setup_.resolution.x + ATLAS_TILE - 1) / ATLAS_TILE;
+    uint32_t tiles_y = (setup_.resolution.y + ATLAS_TILE - 1) / ATLAS_TILE;
+    uint32_t tiles = opt.atlas_tiles ? opt.atlas_tiles : tiles_x * tiles_y + tiles_x + tiles_y + 1;
+    setup_.atlas_pixels = tiles * ATLAS_TILE * ATLAS_TILE;
+
+    uint32_t lights = uint32_t(frame_lights(scene, opt.frame).size());
+    setup_.light_count = lights;
+    setup_.visibility_stride = (lights + 3) / 4;
+    upload_static();
+
+    MethodSetup ms{ctx, *res_, scene, assets, setup_};
+    method_.prepare(ms);
+    if (!res_->has("light_visibility")) res_->create("light_visibility", 16);
+    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree});
+    setup_.resolution = glm::uvec2(scene.resolution);
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::upload_static() {
+    // Hair: every groom is a model; vertices of all models in one buffer.
+    std::vector<glm::vec4> pos;
+    std::vector<uint32_t> flags;
+    for (size_t g = 0; g < assets_.grooms.size(); ++g) {
+        const Groom& gr = assets_.grooms[g];
+        ModelInfo mi;
+        mi.first_vertex = uint32_t(pos.size());
+        mi.vertex_count = uint32_t(gr.vertex_count());
+        mi.segment_count = uint32_t(gr.segment_count());
+        if (mi.vertex_count > SEGMENT_MASK + 1)
+            fail_file(scene_.path.string(), "groom '{}' has {} vertices; the payload's 22-bit segment index allows {}",
+                      gr.name, mi.vertex_count, SEGMENT_MASK + 1);
+        float radius = scene_.grooms[g].material.radius;
+        for (size_t s = 0; s < gr.strand_count(); ++s)
+            for (uint32_t v = gr.strand_offsets[s]; v < gr.strand_offsets[s + 1]; ++v) {
+                float r = gr.thickness.empty() ? radius : gr.thickness[v];
+                pos.push_back(glm::vec4(gr.positions[v], r));
+                uint32_t f = 0;
+                if (v + 1 < gr.strand_offsets[s + 1]) f |= VERTEX_HAS_NEXT;
+                if (v > gr.strand_offsets[s]) f |= VERTEX_HAS_PREV;
+                flags.push_back(f);
+            }
+        groom_models_.push_back(mi);
+    }
+    setup_.models = groom_models_;
+    size_t nv = std::max<size_t>(pos.size(), 1);
+    gpu::upload(ctx_, res_->create("positions", nv * 16), pos);
+    gpu::upload(ctx_, res_->create("vertex_flags", nv * 4), flags);
+    res_->create("clip_vertices", nv * 16);
+    res_->create("shaded", nv * 16);
+
+    // Meshes: one triangle list.
+    std::vector<glm::vec4> mp, mn, alb;
+    std::vector<uint32_t> idx;
+    for (size_t m = 0; m < assets_.meshes.size(); ++m) {
+        const Mesh& me = assets_.meshes[m];
+        uint32_t base = uint32_t(mp.size());
+        for (size_t v = 0; v < me.positions.size(); ++v) {
+            mp.push_back(glm::vec4(me.positions[v], 1.f));
+            mn.push_back(glm::vec4(me.normals[v], 0.f));
+        }
+        for (uint32_t i : me.indices) idx.push_back(base + i);
+        for (size_t t = 0; t < me.triangle_count(); ++t) alb.push_back(glm::vec4(scene_.meshes[m].albedo, 1.f));
+    }
+    setup_.triangle_count = uint32_t(idx.size() / 3);
+    gpu::upload(ctx_, res_->create("mesh_positions", std::max<size_t>(mp.size(), 1) * 16), mp);
+    gpu::upload(ctx_, res_->create("mesh_normals", std::max<size_t>(mn.size(), 1) * 16), mn);
+    gpu::upload(ctx_, res_->create("mesh_albedo", std::max<size_t>(alb.size(), 1) * 16), alb);
+    gpu::upload(ctx_, res_->create("mesh_indices", std::max<size_t>(idx.size(), 1) * 4), idx);
+
+    size_t pixels = size_t(setup_.resolution.x) * setup_.resolution.y;
+    res_->create("mesh_vis", pixels * 8);
+    res_->create("mesh_color", pixels * 16);
+    res_->create("mesh_depth", pixels * 4);
+    res_->create("out_color", pixels * 16);
+    res_->create("atlas", size_t(setup_.atlas_pixels) * 4 * (ATLAS_LAYERS + 1));
+    res_->create("frame", sizeof(FrameGpu));
+    res_->create("models", std::max<size_t>(setup_.models.size(), 1) * sizeof(ModelGpu));
+}
+
+void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
+    CameraMatrices cam = camera_matrices(scene_, frame);
+    FrameGpu f{};
+    f.view_proj = cam.view_proj;
+    f.view = cam.view;
+    f.inv_view_proj = glm::inverse(cam.view_proj);
+    float focal = float(setup_.resolution.y) / (2.f * std::tan(glm::radians(scene_.camera.fov_y_deg) * 0.5f));
+    f.eye_focal = glm::vec4(cam.eye, focal);
+    f.screen = glm::uvec4(setup_.resolution, setup_.atlas_pixels / (ATLAS_TILE * ATLAS_TILE),
+                          uint32_t(setup_.models.size()));
+    glm::vec3 env(0.f);
+    auto lights = frame_lights(scene_, frame, &env);
+    uint32_t n = uint32_t(lights.size());
+    std::copy(lights.begin(), lights.end(), f.light);
+    f.environment = glm::vec4(env, 0.f);
+    f.lights = glm::uvec4(n, setup_.triangle_count, 0, 0);
+
+    // Models far to near (composition order), each with the depth range of its bounds for
+    // the 10-bit renormalized depth.
+    std::vector<std::pair<float, uint32_t>> order;
+    for (uint32_t g = 0; g < assets_.grooms.size(); ++g)
+        order.push_back({glm::length(assets_.grooms[g].bounds().center() - cam.eye), g});
+    std::sort(order.begin(), order.end(), [](auto& a, auto& b) { return a.first > b.first; });
+    models_.assign(order.size(), ModelGpu{});
+    model_groom_.clear();
+    std::vector<ModelInfo> infos;
+    for (uint32_t slot = 0; slot < order.size(); ++slot) {
+        uint32_t g = order[slot].second;
+        const ModelInfo& mi = groom_models_[g];
+        Bounds b = assets_.grooms[g].bounds();
+        float zmin = 1e30f, zmax = -1e30f;
+        for (int c = 0; c < 8; ++c) {
+            glm::vec3 p((c & 1) ? b.hi.x : b.lo.x, (c & 2) ? b.hi.y : b.lo.y, (c & 4) ? b.hi.z : b.lo.z);
+            float z = -(cam.view * glm::vec4(p, 1.f)).z;
+            zmin = std::min(zmin, z);
+            zmax = std::max(zmax, z);
+        }
+        zmin = std::max(zmin, scene_.camera.near);
+        zmax = std::max(zmax, zmin * 1.0001f + 1e-6f);
+        const HairMaterial& mat = scene_.grooms[g].material;
+        ModelGpu& m = models_[slot];
+        m.vertices = glm::uvec4(mi.first_vertex, mi.vertex_count, setup_.visibility_stride, g);
+        m.depth_range = glm::vec4(zmin, zmax, 0.f, 0.f);
+        m.material0 = glm::vec4(mat.radius, mat.beta_m, mat.beta_n, glm::radians(mat.alpha_deg));
+        m.material1 = glm::vec4(hair_absorption(mat), mat.eta);
+        m.lobe_scale = glm::vec4(mat.lobe_scale, 0.f);
+        m.screen_bounds = glm::ivec4(INT32_MAX, INT32_MAX, -INT32_MAX, -INT32_MAX);
+        infos.push_back(mi);
+        model_groom_.push_back(g);
+    }
+    setup_.models = infos;  // in slot (composition) order
+    vkCmdUpdateBuffer(cmd, res_->get("frame").buffer, 0, sizeof(FrameGpu), &f);
+    if (!models_.empty())
+        vkCmdUpdateBuffer(cmd, res_->get("models").buffer, 0, models_.size() * sizeof(ModelGpu), models_.data());
+    gpu::compute_barrier(cmd);
+}
+
+std::vector<gpu::PassTime> Renderer::run_frame(float frame) {
+    VkCommandBuffer cmd = gpu::begin_commands(ctx_);
+    timer_->reset(cmd);
+    update_frame(cmd, frame);
+    PassContext pc{ctx_, cmd, *res_, setup_};
+    graph_.record(pc, *timer_);
+    gpu::end_submit_wait(ctx_, cmd);
+    return timer_->results();
+}
+
+Image Renderer::read_image() {
+    auto px = gpu::download<glm::vec4>(ctx_, res_->get("out_color"));
+    Image img(int(setup_.resolution.x), int(setup_.resolution.y), 3);
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c) img.data[i * 3 + c] = px[i][c];
+    return img;
+}
+
+RenderResult Renderer::render() {
+    RenderResult r;
+    for (int i = 0; i < opt_.warmup_frames; ++i) run_frame(opt_.frame);
+    std::vector<std::vector<gpu::PassTime>> runs;
+    for (int i = 0; i < std::max(opt_.timed_frames, 1); ++i) runs.push_back(run_frame(opt_.frame));
+    for (size_t p = 0; p < runs[0].size(); ++p) {
+        std::vector<double> ms;
+        for (auto& run : runs) ms.push_back(run[p].ms);
+        std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+        r.passes.push_back({runs[0][p].name, ms[ms.size() / 2]});
+        r.frame_ms += ms[ms.size() / 2];
+    }
+    r.image = read_image();
+    for (auto& [name, bytes] : res_->sizes()) r.memory[name] = bytes;
+    for (auto& m : setup_.models) r.segments += m.segment_count;
+    r.pass_names = graph_.pass_names();
+    return r;
+}
+
+}  // namespace strandlab

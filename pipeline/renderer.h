@@ -1,0 +1,80 @@
+// Renders frames of a scene with one visibility method through the pass graph, on one
+// Vulkan device; reports per-pass GPU times (median over timed frames), memory per
+// buffer and segments drawn.
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "methods/visibility_method.h"
+#include "pipeline/core/image.h"
+#include "pipeline/graph.h"
+#include "shared/gpu_types.h"
+
+namespace strandlab {
+
+struct RenderOptions {
+    uint32_t alpha_degree = 2;   // coverage-to-alpha fit: 2 (shipped) or 5
+    uint32_t atlas_tiles = 0;    // atlas capacity in tiles; 0 = enough for the whole screen
+    int warmup_frames = 1;
+    int timed_frames = 5;        // median over these
+    float frame = 0.f;           // scene time (frame number) rendered
+};
+
+struct RenderResult {
+    Image image;                              // linear RGB
+    std::vector<gpu::PassTime> passes;        // median per pass, in graph order
+    double frame_ms = 0;                      // sum of the pass medians
+    std::map<std::string, uint64_t> memory;   // bytes per GPU buffer
+    uint64_t segments = 0;                    // segments submitted to the rasterizer
+    std::vector<std::string> pass_names;
+};
+
+class Renderer {
+public:
+    Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& assets, VisibilityMethod& method,
+             const RenderOptions& opt);
+    ~Renderer();
+    // Warm-up frames, then timed frames; the image of the last one.
+    RenderResult render();
+    // One frame at scene time `frame` (no readback).
+    std::vector<gpu::PassTime> run_frame(float frame);
+    Image read_image();
+
+    Resources& resources() { return *res_; }
+    const FrameSetup& setup() const { return setup_; }
+    const PassGraph& graph() const { return graph_; }
+    const std::vector<shader::ModelGpu>& models() const { return models_; }
+
+private:
+    void upload_static();
+    void update_frame(VkCommandBuffer cmd, float frame);
+
+    gpu::Context& ctx_;
+    const Scene& scene_;
+    const SceneAssets& assets_;
+    VisibilityMethod& method_;
+    RenderOptions opt_;
+    std::unique_ptr<Resources> res_;
+    std::unique_ptr<gpu::Timer> timer_;
+    FrameSetup setup_;
+    PassGraph graph_;
+    std::vector<shader::ModelGpu> models_;  // CPU copy of the per-frame model table
+    std::vector<uint32_t> model_groom_;     // groom index of each model slot (far to near)
+    std::vector<ModelInfo> groom_models_;   // vertex ranges in groom order
+};
+
+// The lights as the shading passes see them (frame.light[]): scene lights in order, a
+// uniform environment expanded in place into ENV_DIRECTIONS directional lights (type flag
+// 256). `environment` receives the environment radiance (background, mesh ambient).
+std::vector<shader::LightGpu> frame_lights(const Scene& scene, float frame, glm::vec3* environment = nullptr);
+
+// The uniform environment as ENV_DIRECTIONS directions (a Fibonacci sphere), each carrying
+// radiance * 4 pi / ENV_DIRECTIONS: how the per-vertex shading integrates it. The
+// exact-visibility reference traces the same directions.
+std::vector<glm::vec3> environment_directions();
+
+}  // namespace strandlab

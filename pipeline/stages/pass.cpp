@@ -1,0 +1,29 @@
+#include "pipeline/stages/pass.h"
+
+#include "pipeline/core/error.h"
+
+namespace strandlab {
+
+Resources::~Resources() {
+    for (auto& [name, b] : buffers_) gpu::destroy_buffer(ctx_, b);
+}
+
+gpu::Buffer& Resources::create(const std::string& name, VkDeviceSize bytes) {
+    auto it = buffers_.find(name);
+    if (it != buffers_.end()) gpu::destroy_buffer(ctx_, it->second);
+    return buffers_[name] = gpu::create_buffer(ctx_, bytes, name);
+}
+
+gpu::Buffer& Resources::get(const std::string& name) {
+    auto it = buffers_.find(name);
+    if (it == buffers_.end()) fail("internal: buffer '{}' was never created", name);
+    return it->second;
+}
+
+std::map<std::string, VkDeviceSize> Resources::sizes() const {
+    std::map<std::string, VkDeviceSize> out;
+    for (auto& [name, b] : buffers_) out[name] = b.size;
+    return out;
+}
+
+}  // namespace strandlab

@@ -1,0 +1,65 @@
+// Structs and constants shared by C++ (pipeline/stages) and GLSL (shaders/), defined once.
+#ifndef STRANDLAB_GPU_TYPES_H
+#define STRANDLAB_GPU_TYPES_H
+#include "shared/prelude.h"
+
+SL_NAMESPACE_BEGIN
+
+SL_CONST uint MAX_LIGHTS = 16;          // scene lights plus the environment's directions
+SL_CONST uint ENV_DIRECTIONS = 8;       // a uniform environment is shaded as this many directional lights
+SL_CONST uint ATLAS_TILE = 32;          // visibility atlas tile side, pixels
+SL_CONST uint ATLAS_LAYERS = 3;         // depth-ordered payload layers
+SL_CONST uint SEGMENT_BITS = 22;        // payload: 22-bit segment index | 10-bit depth
+SL_CONST uint SEGMENT_MASK = 0x3FFFFFu;
+SL_CONST uint DEPTH_BITS = 10;
+SL_CONST uint PAYLOAD_EMPTY = 0xFFFFFFFFu;
+SL_CONST uint SUBPIXEL_BITS = 4;        // screen positions are fixed point, 1/16 pixel
+SL_CONST uint COVERAGE_SCALE = 4096;    // additive coverage is stored as fixed point
+SL_CONST int GUARD_BAND = 16384 * 16;   // |fixed-point screen coordinate| is clamped to this
+
+// Per-vertex flags (buffer `vertex_flags`).
+SL_CONST uint VERTEX_HAS_NEXT = 1u;     // the segment (v, v+1) exists
+SL_CONST uint VERTEX_HAS_PREV = 2u;
+
+// Light types in LightGpu.direction_type.w.
+SL_CONST uint LIGHT_DIRECTIONAL = 0;
+SL_CONST uint LIGHT_POINT = 1;
+SL_CONST uint LIGHT_SPOT = 2;
+
+struct LightGpu {
+    vec4 direction_type;    // xyz: direction the light travels (directional, spot); w: type
+    vec4 position_cos;      // xyz: position (point, spot); w: cos of the spot's half angle
+    vec4 radiance_shadows;  // xyz: radiance (irradiance for directional); w: 1 = casts shadows
+};
+
+struct FrameGpu {
+    mat4 view_proj;
+    mat4 view;
+    mat4 inv_view_proj;
+    vec4 eye_focal;         // xyz: camera position; w: focal length in pixels
+    uvec4 screen;           // x, y: resolution; z: atlas capacity in tiles; w: model count
+    uvec4 lights;           // x: light count; y: mesh triangle count
+    vec4 environment;       // xyz: uniform environment radiance (background)
+    LightGpu light[MAX_LIGHTS];
+};
+
+// One hair model (groom) in the frame.
+struct ModelGpu {
+    uvec4 vertices;         // x: first vertex (global), y: vertex count, z: light visibility stride (uints per vertex)
+    uvec4 tile_rect;        // x0, y0, nx, ny in tiles of the model's (possibly downscaled) space
+    uvec4 atlas;            // x: first atlas tile, y: downscale shift, z: 1 if the model is drawn
+    vec4 depth_range;       // x: nearest, y: farthest linear view depth of the model's bounds
+    vec4 material0;         // x: fibre radius, y: beta_m, z: beta_n, w: cuticle tilt (radians)
+    vec4 material1;         // xyz: sigma_a (per unit radius), w: eta
+    vec4 lobe_scale;        // R, TT, TRT
+    ivec4 screen_bounds;    // pixel bounds of its vertices: min x, min y, max x, max y (written by transform)
+};
+
+// Cached transformed vertex (buffer `clip_vertices`): fixed-point screen position, 16-bit
+// depth renormalized to the model's depth range, projected radius.
+struct ClipVertex {
+    ivec4 data;             // x, y: screen position << SUBPIXEL_BITS; z: depth16 | valid << 16; w: floatBits(radius px)
+};
+
+SL_NAMESPACE_END
+#endif

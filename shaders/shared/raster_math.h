@@ -1,0 +1,83 @@
+// The per-pixel rule of the software rasterizer, shared by the GPU rasterizer
+// (stages/raster.comp.glsl) and the plain CPU rasterizer the tests hold it against.
+// Which pixels a segment touches and the depth it writes are decided in integer
+// arithmetic (fixed-point positions), so the two agree exactly; coverage is float.
+//
+// A segment is a trapezoid: the band of half width r around [a, b]. A pixel belongs to the
+// segment when the projection of its centre falls in [a, b) (half open, so joints are not
+// counted twice) and its distance d to the line is below r + 1/2 (conservative along the
+// normal; decided in integers). Coverage is the 1D overlap of the pixel [-1/2, 1/2] with the band [d - r, d + r].
+#ifndef STRANDLAB_RASTER_MATH_H
+#define STRANDLAB_RASTER_MATH_H
+#include "shared/gpu_types.h"
+
+#ifdef __cplusplus
+#include <cmath>
+#include <cstdlib>
+#define SL_FN inline
+#define precise
+SL_NAMESPACE_BEGIN
+using std::abs; using std::sqrt; using glm::clamp; using glm::min; using glm::max;
+#else
+#define SL_FN
+#endif
+
+struct PixelSample {
+    bool hit;
+    uint depth16;    // interpolated 16-bit renormalized depth
+    float coverage;  // fraction of the pixel covered, [0, 1]
+    float t;         // position along the segment, [0, 1) (shading interpolation)
+};
+
+// floor(sqrt(n)) exactly, for n >= 0 (the float estimate is corrected in integers).
+SL_FN int64_t isqrt64(int64_t n) {
+    int64_t s = int64_t(sqrt(float(n)));
+    while (s > 0 && s * s > n) s -= 1;
+    while ((s + 1) * (s + 1) <= n) s += 1;
+    return s;
+}
+
+// a, b: fixed-point endpoints; da, db: their 16-bit depths; r: half width in 1/256 pixel;
+// len: isqrt64(|b - a|^2) (precomputed per segment); (px, py): the pixel.
+SL_FN PixelSample segment_pixel(ivec2 a, ivec2 b, uint da, uint db, int r, int64_t len, int px, int py) {
+    PixelSample s;
+    s.hit = false;
+    s.depth16 = 0u;
+    s.coverage = 0.0f;
+    s.t = 0.0f;
+    const int one = 1 << SUBPIXEL_BITS;
+    int64_t ex = int64_t(b.x - a.x), ey = int64_t(b.y - a.y);
+    int64_t qx = int64_t(px * one + one / 2 - a.x), qy = int64_t(py * one + one / 2 - a.y);
+    int64_t l2 = ex * ex + ey * ey;
+    if (l2 == 0) return s;  // zero-length segment: no area
+    int64_t tn = qx * ex + qy * ey;
+    if (tn < 0 || tn >= l2) return s;
+    int64_t cr = abs(qx * ey - qy * ex);
+    // d < r + 1/2 pixel, in integers: d = cr / (len * one) pixels, r in 1/256 pixel.
+    if (int64_t(256 / one) * cr >= int64_t(r + 128) * len) return s;
+    precise float d = float(cr) / (float(len) * float(one));
+    precise float w = float(r) * (1.0f / 256.0f);
+    precise float cov = min(0.5f, d + w) - max(-0.5f, d - w);
+    s.coverage = clamp(cov, 0.0f, 1.0f);
+    s.hit = true;
+    s.t = float(tn) / float(l2);
+    s.depth16 = uint(int64_t(da) + (int64_t(db) - int64_t(da)) * tn / l2);
+    return s;
+}
+
+SL_FN uint make_payload(uint depth16, uint segment) {
+    return ((depth16 >> (16u - DEPTH_BITS)) << SEGMENT_BITS) | (segment & SEGMENT_MASK);
+}
+
+// Linear view depth of a 16-bit renormalized depth (for the test against the mesh depth).
+SL_FN float depth16_to_view(uint depth16, vec4 depth_range) {
+    precise float f = float(depth16) * (1.0f / 65535.0f);
+    precise float z = depth_range.x + (depth_range.y - depth_range.x) * f;
+    return z;
+}
+
+#ifdef __cplusplus
+SL_NAMESPACE_END
+#undef precise
+#endif
+#endif

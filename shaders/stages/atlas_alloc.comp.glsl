@@ -1,0 +1,45 @@
+#version 460
+// atlas_alloc: each drawn model takes the tiles that cover its real screen bounds from the
+// visibility atlas. When they do not all fit, every model's space is downscaled by 2 until
+// they do (the talk: the atlas size bounds the rasterization cost).
+#extension GL_GOOGLE_include_directive : require
+#include "shared/common.glsl"
+layout(local_size_x = 1) in;
+
+layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
+layout(std430, binding = 1) buffer Models { ModelGpu models[]; };
+
+const uint MAX_SHIFT = 4;
+
+uvec4 rect_for(ModelGpu m, uint shift) {
+    ivec4 b = m.screen_bounds;
+    // Pad by the widest strand's footprint; clip to the screen.
+    ivec2 lo = max(b.xy - 2, ivec2(0));
+    ivec2 hi = min(b.zw + 2, ivec2(frame.screen.xy) - 1);
+    if (hi.x < lo.x || hi.y < lo.y) return uvec4(0);
+    uint tile = ATLAS_TILE << shift;
+    uvec2 t0 = uvec2(lo) / tile, t1 = uvec2(hi) / tile;
+    return uvec4(t0, t1 - t0 + 1u);
+}
+
+void main() {
+    uint count = frame.screen.w, capacity = frame.screen.z;
+    uint shift = 0;
+    for (; shift <= MAX_SHIFT; ++shift) {
+        uint need = 0;
+        for (uint i = 0; i < count; ++i) {
+            uvec4 r = rect_for(models[i], shift);
+            need += r.z * r.w;
+        }
+        if (need <= capacity) break;
+    }
+    shift = min(shift, MAX_SHIFT);
+    uint next = 0;
+    for (uint i = 0; i < count; ++i) {
+        uvec4 r = rect_for(models[i], shift);
+        bool fits = next + r.z * r.w <= capacity && r.z * r.w > 0u;
+        models[i].tile_rect = fits ? r : uvec4(0);
+        models[i].atlas = uvec4(next, shift, fits ? 1u : 0u, 0u);
+        if (fits) next += r.z * r.w;
+    }
+}

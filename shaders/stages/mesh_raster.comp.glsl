@@ -1,0 +1,42 @@
+#version 460
+// mesh_raster: the head and body meshes into a 64-bit visibility buffer
+// (linear view depth bits << 32 | triangle), one thread per triangle.
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_shader_atomic_int64 : require
+#include "shared/common.glsl"
+layout(local_size_x = 64) in;
+
+layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
+layout(std430, binding = 1) readonly buffer Vertices { vec4 mesh_positions[]; };
+layout(std430, binding = 2) readonly buffer Indices { uint mesh_indices[]; };
+layout(std430, binding = 3) buffer Vis { uint64_t mesh_vis[]; };
+
+void main() {
+    uint t = gl_GlobalInvocationID.x;
+    if (t >= frame.lights.y) return;
+    vec3 sp[3];
+    float inv_z[3];
+    for (int k = 0; k < 3; ++k) {
+        vec3 p = mesh_positions[mesh_indices[3 * t + k]].xyz;
+        vec4 c = frame.view_proj * vec4(p, 1.0);
+        float z = view_depth(frame.view, p);
+        if (c.w <= 1e-6 || z <= 0.0) return;  // no near-plane clipping: meshes stay in front of the camera
+        sp[k] = vec3((c.xy / c.w * 0.5 + 0.5) * vec2(frame.screen.xy), 0.0);
+        inv_z[k] = 1.0 / z;
+    }
+    float area = (sp[1].x - sp[0].x) * (sp[2].y - sp[0].y) - (sp[1].y - sp[0].y) * (sp[2].x - sp[0].x);
+    if (abs(area) < 1e-12) return;
+    ivec2 lo = ivec2(max(floor(min(sp[0].xy, min(sp[1].xy, sp[2].xy))), vec2(0.0)));
+    ivec2 hi = ivec2(min(ceil(max(sp[0].xy, max(sp[1].xy, sp[2].xy))), vec2(frame.screen.xy) - 1.0));
+    for (int y = lo.y; y <= hi.y; ++y)
+        for (int x = lo.x; x <= hi.x; ++x) {
+            vec2 q = vec2(x, y) + 0.5;
+            float w0 = ((sp[2].x - sp[1].x) * (q.y - sp[1].y) - (sp[2].y - sp[1].y) * (q.x - sp[1].x)) / area;
+            float w1 = ((sp[0].x - sp[2].x) * (q.y - sp[2].y) - (sp[0].y - sp[2].y) * (q.x - sp[2].x)) / area;
+            float w2 = 1.0 - w0 - w1;
+            if (w0 < 0.0 || w1 < 0.0 || w2 < 0.0) continue;
+            float z = 1.0 / (w0 * inv_z[0] + w1 * inv_z[1] + w2 * inv_z[2]);  // perspective-correct
+            uint64_t key = (uint64_t(floatBitsToUint(z)) << 32) | uint64_t(t);
+            atomicMin(mesh_vis[y * frame.screen.x + x], key);
+        }
+}

@@ -1,0 +1,54 @@
+#version 460
+// mesh_shade: resolves the mesh visibility buffer into radiance (Lambert) and the
+// full-resolution linear depth the hair rasterizer tests against. Background pixels show
+// the environment radiance (as rays escaping the path-traced reference do).
+#extension GL_GOOGLE_include_directive : require
+#include "shared/common.glsl"
+#include "shared/lights.glsl"
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
+layout(std430, binding = 1) readonly buffer Vertices { vec4 mesh_positions[]; };
+layout(std430, binding = 2) readonly buffer Normals { vec4 mesh_normals[]; };  // xyz normal, w unused
+layout(std430, binding = 3) readonly buffer Albedo { vec4 mesh_albedo[]; };    // per triangle
+layout(std430, binding = 4) readonly buffer Indices { uint mesh_indices[]; };
+layout(std430, binding = 5) readonly buffer Vis { uvec2 mesh_vis[]; };         // lo: triangle, hi: depth bits
+layout(std430, binding = 6) writeonly buffer Color { vec4 mesh_color[]; };
+layout(std430, binding = 7) writeonly buffer Depth { float mesh_depth[]; };
+
+void main() {
+    uvec2 pix = gl_GlobalInvocationID.xy;
+    if (any(greaterThanEqual(pix, frame.screen.xy))) return;
+    uint i = pix.y * frame.screen.x + pix.x;
+    uvec2 vis = mesh_vis[i];
+    if (vis.y == 0xFFFFFFFFu) {
+        mesh_color[i] = vec4(frame.environment.xyz, 0.0);
+        mesh_depth[i] = 3.0e38;
+        return;
+    }
+    uint t = vis.x;
+    vec3 p0 = mesh_positions[mesh_indices[3 * t]].xyz, p1 = mesh_positions[mesh_indices[3 * t + 1]].xyz,
+         p2 = mesh_positions[mesh_indices[3 * t + 2]].xyz;
+    // The camera ray through the pixel centre, intersected with the triangle's plane.
+    vec2 ndc = (vec2(pix) + 0.5) / vec2(frame.screen.xy) * 2.0 - 1.0;
+    vec4 far_h = frame.inv_view_proj * vec4(ndc, 1.0, 1.0);
+    vec3 dir = normalize(far_h.xyz / far_h.w - frame.eye_focal.xyz);
+    vec3 e1 = p1 - p0, e2 = p2 - p0, pv = cross(dir, e2);
+    float det = dot(e1, pv);
+    vec3 tv = frame.eye_focal.xyz - p0, qv = cross(tv, e1);
+    float b1 = clamp(dot(tv, pv) / det, 0.0, 1.0), b2 = clamp(dot(dir, qv) / det, 0.0, 1.0 - b1);
+    vec3 pos = p0 + b1 * e1 + b2 * e2;
+    vec3 n = normalize((1.0 - b1 - b2) * mesh_normals[mesh_indices[3 * t]].xyz +
+                       b1 * mesh_normals[mesh_indices[3 * t + 1]].xyz + b2 * mesh_normals[mesh_indices[3 * t + 2]].xyz);
+    if (dot(n, dir) > 0.0) n = -n;  // two-sided
+    vec3 albedo = mesh_albedo[t].xyz;
+    // Uniform environment: the cosine-weighted integral over the hemisphere is pi L.
+    vec3 radiance = albedo * frame.environment.xyz;
+    for (uint l = 0; l < frame.lights.x; ++l) {
+        LightSample ls = sample_light(frame.light[l], pos);
+        if (ls.is_environment) continue;  // already integrated analytically above
+        radiance += albedo / PI * ls.irradiance * max(dot(n, ls.wi), 0.0);
+    }
+    mesh_color[i] = vec4(radiance, 1.0);
+    mesh_depth[i] = uintBitsToFloat(vis.y);
+}

@@ -1,0 +1,46 @@
+#version 460
+// shade: per-vertex Marschner shading of every light (strand-space shading, the talk).
+// Light visibility comes from the selected back end as 8-bit transmittance per vertex and
+// light (USE_VISIBILITY = 1) or is 1 (unshadowed). Lights that cast no shadows follow the
+// talk's rule: their transmission lobes (TT, TRT) are switched off.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/common.glsl"
+#include "shared/lights.glsl"
+#include "shared/marschner.glsl"
+layout(local_size_x = 128) in;
+layout(constant_id = 0) const uint USE_VISIBILITY = 0;
+
+layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
+layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
+layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
+layout(std430, binding = 3) readonly buffer Flags { uint vertex_flags[]; };
+layout(std430, binding = 4) readonly buffer Visibility { uint light_visibility[]; };  // 4 x unorm8 per uint
+layout(std430, binding = 5) writeonly buffer Shaded { vec4 shaded[]; };
+layout(push_constant) uniform Push { uint model; } pc;
+
+void main() {
+    ModelGpu m = models[pc.model];
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= m.vertices.y) return;
+    uint v = m.vertices.x + i;
+    uint f = vertex_flags[v];
+    vec3 p = positions[v].xyz;
+    vec3 next = (f & VERTEX_HAS_NEXT) != 0u ? positions[v + 1].xyz : p;
+    vec3 prev = (f & VERTEX_HAS_PREV) != 0u ? positions[v - 1].xyz : p;
+    vec3 d = next - prev;
+    vec3 t = dot(d, d) > 1e-24 ? normalize(d) : vec3(0.0, 1.0, 0.0);  // repeated vertices: any tangent
+    vec3 wo = normalize(frame.eye_focal.xyz - p);
+    HairShadingParams hp = hair_params(m.material0, m.material1, m.lobe_scale);
+    vec3 radiance = vec3(0.0);
+    for (uint l = 0; l < frame.lights.x; ++l) {
+        LightSample ls = sample_light(frame.light[l], p);
+        if (all(equal(ls.irradiance, vec3(0.0)))) continue;
+        HairShadingParams lp = hp;
+        if (!ls.shadows) lp.lobe_scale.yz = vec2(0.0);
+        float vis = 1.0;
+        if (USE_VISIBILITY == 1u && ls.shadows) vis = unpackUnorm4x8(light_visibility[v * m.vertices.z + l / 4u])[l % 4u];
+        float cos_i = sqrt(max(1.0 - sq(dot(ls.wi, t)), 0.0));
+        radiance += hair_shading(lp, t, wo, ls.wi) * ls.irradiance * cos_i * vis;
+    }
+    shaded[v] = vec4(radiance, 1.0);
+}

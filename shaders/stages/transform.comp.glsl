@@ -1,0 +1,47 @@
+#version 460
+// transform: clip-space cache per vertex (reused by raster, shade, compose, motion) and
+// the model's screen bounds (one atomic per subgroup).
+#extension GL_GOOGLE_include_directive : require
+#include "shared/common.glsl"
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#include "shared/raster_math.h"
+layout(local_size_x = 256) in;
+
+layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
+layout(std430, binding = 1) buffer Models { ModelGpu models[]; };
+layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };  // xyz, radius
+layout(std430, binding = 3) writeonly buffer Clip { ClipVertex clip[]; };
+layout(push_constant) uniform Push { uint model; } pc;
+
+void main() {
+    ModelGpu m = models[pc.model];
+    uint i = gl_GlobalInvocationID.x;
+    bool in_range = i < m.vertices.y;
+    ivec2 pix = ivec2(0);
+    bool visible = false;
+    if (in_range) {
+        uint v = m.vertices.x + i;
+        vec4 p = positions[v];
+        vec4 c = frame.view_proj * vec4(p.xyz, 1.0);
+        float z = view_depth(frame.view, p.xyz);
+        int valid = (c.w > 1e-6 && z > 0.0) ? 1 : 0;
+        vec2 ndc = valid == 1 ? c.xy / c.w : vec2(0.0);
+        vec2 screen = (ndc * 0.5 + 0.5) * vec2(frame.screen.xy);
+        vec2 fx = clamp(screen * float(1 << SUBPIXEL_BITS), vec2(-GUARD_BAND), vec2(GUARD_BAND));
+        float zr = clamp((z - m.depth_range.x) / max(m.depth_range.y - m.depth_range.x, 1e-20), 0.0, 1.0);
+        uint d16 = uint(zr * 65535.0 + 0.5);
+        float radius_px = valid == 1 ? p.w * frame.eye_focal.w / z : 0.0;
+        clip[v].data = ivec4(int(floor(fx.x)), int(floor(fx.y)), int(d16 | (uint(valid) << 16)), floatBitsToInt(radius_px));
+        pix = ivec2(floor(screen));
+        visible = valid == 1;
+    }
+    // Screen bounds of the valid vertices; lanes without one vote neutral values.
+    ivec2 lo = subgroupMin(visible ? pix : ivec2(0x7fffffff));
+    ivec2 hi = subgroupMax(visible ? pix : ivec2(-0x7fffffff));
+    if (subgroupElect() && lo.x <= hi.x) {
+        atomicMin(models[pc.model].screen_bounds.x, lo.x);
+        atomicMin(models[pc.model].screen_bounds.y, lo.y);
+        atomicMax(models[pc.model].screen_bounds.z, hi.x);
+        atomicMax(models[pc.model].screen_bounds.w, hi.y);
+    }
+}
