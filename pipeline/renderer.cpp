@@ -180,6 +180,9 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
         m.material1 = glm::vec4(hair_absorption(mat), mat.eta);
         m.lobe_scale = glm::vec4(mat.lobe_scale, 0.f);
         m.screen_bounds = glm::ivec4(INT32_MAX, INT32_MAX, -INT32_MAX, -INT32_MAX);
+        m.shadow = glm::vec4(fibre_transmittance(mat), 0.f, 0.f, 0.f);
+        m.bounds_lo = glm::vec4(b.lo, 0.f);
+        m.bounds_hi = glm::vec4(b.hi, 0.f);
         infos.push_back(mi);
         model_groom_.push_back(g);
     }

@@ -1,6 +1,8 @@
 // Hair absorption from the scene's material, shared by the real-time shading and the
 // references so both see the same fibre.
 #pragma once
+#include <cmath>
+
 #include "pipeline/core/scene.h"
 
 namespace strandlab {
@@ -14,5 +16,17 @@ glm::vec3 absorption_from_concentrations(float eumelanin, float pheomelanin);
 // Principled Hair BSDF does (concentration = -ln(1 - melanin)), so a strandlab scene and
 // its Blender export describe the same fibre.
 glm::vec3 hair_absorption(const HairMaterial& m);
+
+}  // namespace strandlab
+
+namespace strandlab {
+
+// How fibre crossings turn into transmittance, defined once for every method and the
+// exact-visibility reference: a shadow ray that crosses n fibres keeps t^n of the light,
+// where t = fibre_transmittance(material) is the fraction of light that passes straight
+// through one fibre (two refractions and the absorption along the chord, averaged over
+// the offset h, luminance-weighted). A mesh blocks the ray completely.
+float fibre_transmittance(const HairMaterial& m);
+inline float transmittance_from_crossings(float crossings, float t_fibre) { return std::pow(t_fibre, crossings); }
 
 }  // namespace strandlab

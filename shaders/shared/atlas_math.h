@@ -6,6 +6,7 @@
 #include <cstring>
 #define SL_FN2 inline
 SL_NAMESPACE_BEGIN
+using glm::min;
 inline float intBitsToFloat(int i) { float f; std::memcpy(&f, &i, 4); return f; }
 #else
 #define SL_FN2

@@ -13,3 +13,9 @@ float sq(float x) { return x * x; }
 float view_depth(mat4 view, vec3 p) { return -(view * vec4(p, 1.0)).z; }
 
 #endif
+
+#ifndef STRANDLAB_TRANSMITTANCE
+#define STRANDLAB_TRANSMITTANCE
+// n fibre crossings keep t^n of the light (pipeline/core/hair_material.h).
+float crossings_to_transmittance(float n, float t_fibre) { return pow(t_fibre, max(n, 0.0)); }
+#endif

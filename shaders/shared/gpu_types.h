@@ -53,6 +53,9 @@ struct ModelGpu {
     vec4 material1;         // xyz: sigma_a (per unit radius), w: eta
     vec4 lobe_scale;        // R, TT, TRT
     ivec4 screen_bounds;    // pixel bounds of its vertices: min x, min y, max x, max y (written by transform)
+    vec4 shadow;            // x: fibre transmittance t (n crossings keep t^n, pipeline/core/hair_material.h)
+    vec4 bounds_lo;         // xyz: world-space bounds of the groom (volumes, deep opacity maps)
+    vec4 bounds_hi;
 };
 
 // Cached transformed vertex (buffer `clip_vertices`): fixed-point screen position, 16-bit

@@ -1,25 +1,85 @@
-// End-to-end frame tests on lavapipe (validation on): the first complete frame.
-#include <gtest/gtest.h>
+// The first complete frame on lavapipe (validation on): finite, plausible, and the
+// background is exactly the environment.
+#include <cmath>
 
-#include "methods/visibility_method.h"
-#include "pipeline/core/assets.h"
-#include "pipeline/renderer.h"
+#include "frame_fixture.h"
+#include "pipeline/core/error.h"
+#include "shared/atlas_math.h"
 
 using namespace strandlab;
+using strandlab::test::FrameRun;
+using strandlab::test::scene_path;
 
-TEST(Frame, SmallSceneDebug) {
-    Scene scene = load_scene(std::string(STRANDLAB_SOURCE_DIR) + "/experiments/scenes/small.json");
+TEST(Frame, SmallSceneIsFiniteAndPlausible) {
+    FrameRun run(scene_path("small.json"), {"resolution=128,128"});
+    Image img = run.renderer->read_image();
+    ASSERT_EQ(img.width, 128);
+    auto mesh_color = run.get<glm::vec4>("mesh_color");
+    auto models = run.get<shader::ModelGpu>("models");
+    auto atlas = run.get<uint32_t>("atlas");
+    uint32_t ap = run.renderer->setup().atlas_pixels;
+    glm::vec3 env(0.4f, 0.45f, 0.5f);
+    int background = 0, hair = 0, head = 0;
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+        glm::vec3 c(img.data[i * 3], img.data[i * 3 + 1], img.data[i * 3 + 2]);
+        ASSERT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z)) << "pixel " << i;
+        ASSERT_GE(glm::min(c.x, glm::min(c.y, c.z)), 0.f);
+        if (mesh_color[i].w > 0.5f) ++head;
+    }
+    // Hair pixels: covered in the atlas. Background pixels: no mesh, no hair -> exactly env.
+    const auto& m = models[0];
+    ASSERT_EQ(m.atlas.z, 1u);
+    for (uint32_t y = 0; y < 128; ++y)
+        for (uint32_t x = 0; x < 128; ++x) {
+            size_t i = size_t(y) * 128 + x;
+            glm::uvec2 t(x / shader::ATLAS_TILE, y / shader::ATLAS_TILE);
+            bool in_rect = t.x >= m.tile_rect.x && t.y >= m.tile_rect.y && t.x < m.tile_rect.x + m.tile_rect.z &&
+                           t.y < m.tile_rect.y + m.tile_rect.w;
+            bool covered = in_rect && atlas[3 * ap + shader::atlas_index(m.tile_rect, m.atlas.x, {x, y})] > 0;
+            if (covered) ++hair;
+            if (!covered && mesh_color[i].w < 0.5f) {
+                ++background;
+                EXPECT_EQ(img.data[i * 3], env.x);
+                EXPECT_EQ(img.data[i * 3 + 2], env.z);
+            }
+        }
+    EXPECT_GT(hair, 500);
+    EXPECT_GT(head, 500);
+    EXPECT_GT(background, 2000);
+}
+
+TEST(Frame, StaticSceneRunsOnlyTheFramePasses) {
+    FrameRun run(scene_path("small.json"), {"resolution=64,64"});
+    std::vector<std::string> expected{"clear", "transform", "mesh_raster", "mesh_shade", "atlas_alloc", "raster",
+                                      "shade", "compose"};
+    EXPECT_EQ(run.renderer->graph().pass_names(), expected);
+    auto times = run.renderer->run_frame(0);
+    ASSERT_EQ(times.size(), expected.size());
+    for (size_t i = 0; i < times.size(); ++i) {
+        EXPECT_EQ(times[i].name, expected[i]);
+        EXPECT_GE(times[i].ms, 0.0);
+    }
+    // The graph derived barriers between dependent passes (not one per pass pair blindly).
+    EXPECT_GT(run.renderer->graph().barriers(), 2);
+    EXPECT_LT(run.renderer->graph().barriers(), int(expected.size()));
+}
+
+TEST(Frame, UnimplementedEffectIsRefused) {
+    Scene scene = load_scene(scene_path("small.json"), {"effects=[\"simulation\"]"});
     SceneAssets assets = load_assets(scene);
     gpu::Context ctx({"", true});
     auto method = create_method("unshadowed");
-    Renderer r(ctx, scene, assets, *method, RenderOptions{});
-    r.run_frame(0);
-    auto frame = gpu::download<shader::FrameGpu>(ctx, r.resources().get("frame"));
-    printf("screen %u %u %u %u lights %u tris %u\n", frame[0].screen.x, frame[0].screen.y, frame[0].screen.z, frame[0].screen.w, frame[0].lights.x, frame[0].lights.y);
-    auto mc = gpu::download<glm::vec4>(ctx, r.resources().get("mesh_color"));
-    printf("mesh color %f %f %f %f\n", mc[0].x, mc[0].y, mc[0].z, mc[0].w);
-    auto models = gpu::download<shader::ModelGpu>(ctx, r.resources().get("models"));
-    printf("bounds %d %d %d %d rect %u %u %u %u atlas %u %u %u\n", models[0].screen_bounds.x, models[0].screen_bounds.y, models[0].screen_bounds.z, models[0].screen_bounds.w,
-        models[0].tile_rect.x, models[0].tile_rect.y, models[0].tile_rect.z, models[0].tile_rect.w, models[0].atlas.x, models[0].atlas.y, models[0].atlas.z);
-    EXPECT_EQ(ctx.validation_messages, 0);
+    try {
+        Renderer r(ctx, scene, assets, *method, {});
+        FAIL() << "expected an error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("simulation"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("small.json"), std::string::npos);
+    }
+}
+
+TEST(Frame, UnknownMethodAndParameterAreErrors) {
+    EXPECT_THROW(create_method("no-such-method"), Error);
+    auto m = create_method("unshadowed");
+    EXPECT_THROW(m->configure({{"steps", 3}}), Error);
 }

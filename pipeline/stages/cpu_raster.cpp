@@ -1,0 +1,62 @@
+#include "pipeline/stages/cpu_raster.h"
+
+#include <algorithm>
+
+#include "shared/atlas_math.h"
+#include "shared/raster_math.h"
+
+namespace strandlab {
+
+using namespace shader;
+
+CpuAtlas cpu_raster(const CpuRasterInput& in) {
+    CpuAtlas out;
+    out.pixels = in.atlas_pixels;
+    out.layers.assign(size_t(ATLAS_LAYERS) * in.atlas_pixels, PAYLOAD_EMPTY);
+    out.coverage.assign(in.atlas_pixels, 0);
+    const auto& clip = *in.clip;
+    for (const ModelGpu& m : *in.models) {
+        if (m.atlas.z == 0) continue;
+        uint32_t shift = m.atlas.y;
+        glm::ivec2 rect_lo(m.tile_rect.x * ATLAS_TILE, m.tile_rect.y * ATLAS_TILE);
+        glm::ivec2 rect_hi(int((m.tile_rect.x + m.tile_rect.z) * ATLAS_TILE) - 1,
+                           int((m.tile_rect.y + m.tile_rect.w) * ATLAS_TILE) - 1);
+        for (uint32_t seg = 0; seg < m.vertices.y; ++seg) {
+            uint32_t v = m.vertices.x + seg;
+            if (!((*in.vertex_flags)[v] & VERTEX_HAS_NEXT)) continue;
+            glm::ivec4 c0 = clip[v].data, c1 = clip[v + 1].data;
+            if (!((c0.z >> 16) & 1) || !((c1.z >> 16) & 1)) continue;
+            glm::ivec2 a(c0.x >> shift, c0.y >> shift), b(c1.x >> shift, c1.y >> shift);
+            int r = segment_half_width(c0.w, c1.w, shift);
+            uint32_t da = uint32_t(c0.z) & 0xFFFFu, db = uint32_t(c1.z) & 0xFFFFu;
+            int64_t len = isqrt64(int64_t(b.x - a.x) * (b.x - a.x) + int64_t(b.y - a.y) * (b.y - a.y));
+            // Every pixel of the model's rectangle near the segment: a plain double loop.
+            const int one = 1 << SUBPIXEL_BITS;
+            int pad = (r >> (8 - SUBPIXEL_BITS)) + one;
+            glm::ivec2 lo = glm::max(glm::ivec2((std::min(a.x, b.x) - pad) >> SUBPIXEL_BITS,
+                                                (std::min(a.y, b.y) - pad) >> SUBPIXEL_BITS), rect_lo);
+            glm::ivec2 hi = glm::min(glm::ivec2((std::max(a.x, b.x) + pad) >> SUBPIXEL_BITS,
+                                                (std::max(a.y, b.y) + pad) >> SUBPIXEL_BITS), rect_hi);
+            for (int y = lo.y; y <= hi.y; ++y)
+                for (int x = lo.x; x <= hi.x; ++x) {
+                    PixelSample s = segment_pixel(a, b, da, db, r, len, x, y);
+                    if (!s.hit) continue;
+                    int fx = x << shift, fy = y << shift;
+                    if (depth16_to_view(s.depth16, m.depth_range) >= (*in.mesh_depth)[size_t(fy) * in.resolution.x + fx])
+                        continue;
+                    uint32_t p = atlas_index(m.tile_rect, m.atlas.x, glm::uvec2(x, y));
+                    out.coverage[p] += uint32_t(s.coverage * float(COVERAGE_SCALE) + 0.5f);
+                    // Keep the three smallest payloads, sorted.
+                    uint32_t payload = make_payload(s.depth16, seg);
+                    uint32_t* l = &out.layers[p];
+                    for (uint32_t k = 0; k < ATLAS_LAYERS; ++k) {
+                        uint32_t& slot = l[size_t(k) * in.atlas_pixels];
+                        if (payload < slot) std::swap(payload, slot);
+                    }
+                }
+        }
+    }
+    return out;
+}
+
+}  // namespace strandlab
