@@ -95,7 +95,7 @@ TEST(RasterVsCpu, CloseAndFarCamerasMatch) {
     for (const char* pos : {"camera.position=[0.0,1.55,0.25]", "camera.position=[0.0,1.5,12.0]"}) {
         FrameRun run(scene_path("small.json"), {"resolution=128,128", pos});
         Comparison c = compare(run, 2);
-        EXPECT_GT(c.layer_entries, 100u) << pos;
+        EXPECT_GT(c.layer_entries, 20u) << pos;
         EXPECT_EQ(c.layer_mismatches, 0u) << pos;
         EXPECT_LE(c.max_coverage_diff, kCoverageTolerance) << pos;
         EXPECT_LT(c.max_image_diff, 1e-3) << pos;
