@@ -1,6 +1,9 @@
 #include <map>
 
+#include "methods/deep_opacity.h"
+#include "methods/baked_sh.h"
 #include "methods/unshadowed.h"
+#include "methods/volume_raymarch.h"
 #include "methods/visibility_method.h"
 #include "pipeline/core/error.h"
 
@@ -11,6 +14,9 @@ std::vector<std::pair<std::string, MethodFactory>>& registry() {
     // Registration order is the order `strandlab methods` prints: unshadowed first.
     static std::vector<std::pair<std::string, MethodFactory>> r{
         {"unshadowed", [] { return std::make_unique<UnshadowedMethod>(); }},
+        {"baked-sh", [] { return std::make_unique<BakedShMethod>(); }},
+        {"volume-raymarch", [] { return std::make_unique<VolumeRaymarchMethod>(); }},
+        {"deep-opacity", [] { return std::make_unique<DeepOpacityMethod>(); }},
     };
     return r;
 }

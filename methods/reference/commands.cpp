@@ -1,5 +1,8 @@
 #include "methods/reference/commands.h"
+#include "methods/reference/export_command.h"
 
+#include "methods/reference/exact_visibility_method.h"
+#include "methods/density_volume.h"
 #include "pipeline/app/commands.h"
 #include "pipeline/app/output.h"
 #include "pipeline/io/offline/exr_io.h"
@@ -10,15 +13,19 @@ namespace strandlab {
 void add_offline_commands(CLI::App& app) {
     // The full binary reads PLY meshes and writes renders as EXR.
     enable_ply_loading();
+    density_vdb_writer() = write_vdb;  // `--set dump_vdb=FILE` of the volume methods
     set_linear_image_writer([](const std::filesystem::path& stem, const Image& img,
                                const std::map<std::string, std::string>& attrs) {
         auto file = std::filesystem::path(stem.string() + ".exr");
         write_exr(file, img, ExrAttributes(attrs.begin(), attrs.end()));
         return file;
     });
+    register_method("exact-visibility", [] { return std::make_unique<ExactVisibilityMethod>(); });
     add_reference_command(app);
     add_merge_command(app);
     add_compare_command(app);
+    add_bake_command(app);
+    add_export_command(app);
 }
 
 }  // namespace strandlab

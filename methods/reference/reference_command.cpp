@@ -1,5 +1,6 @@
 // `strandlab reference`: renders a path-traced reference batch (EXR + PNG preview + JSON
-// record), or with --benchmark compares the path tracer's ray throughput against raw
+// record), or with --kind visibility the exact-visibility reference (the pipeline's frame
+// with exactly traced light visibility, same files), or with --benchmark compares the path tracer's ray throughput against raw
 // Embree queries on the same scene in the same run.
 #include <time.h>
 
@@ -20,6 +21,7 @@
 
 #include "methods/reference/commands.h"
 #include "methods/reference/embree_scene.h"
+#include "methods/reference/exact_visibility_method.h"
 #include "methods/reference/path_tracer.h"
 #include "methods/reference/sampling.h"
 #include "pipeline/core/assets.h"
@@ -27,6 +29,7 @@
 #include "pipeline/core/scene.h"
 #include "pipeline/io/image_io.h"
 #include "pipeline/io/offline/exr_io.h"
+#include "pipeline/renderer.h"
 
 namespace strandlab {
 
@@ -45,6 +48,7 @@ struct ReferenceArgs {
     float frame = 0.f;
     uint32_t threads = 0;
     bool benchmark = false;
+    std::string device;  // visibility: Vulkan device of the pipeline's frame
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -63,7 +67,16 @@ struct Timing {
     double wall_s = 0, cpu_s = 0;
 };
 
-void write_reference(const ReferenceArgs& a, const Scene& scene, const Image& img, const PathTracerStats& st) {
+// What a reference's kind adds to the common record (EXR attributes and JSON).
+struct ReferenceRecord {
+    double time_s = 0.0, build_s = 0.0;
+    uint64_t rays = 0;
+    double rays_per_s = 0.0;
+    ExrAttributes attrs;
+    nlohmann::json json = nlohmann::json::object();
+};
+
+void write_reference(const ReferenceArgs& a, const Scene& scene, const Image& img, const ReferenceRecord& rec) {
     std::error_code ec;
     std::filesystem::create_directories(a.out, ec);
     if (ec) fail_file(a.out.string(), "cannot create the output folder: {}", ec.message());
@@ -71,13 +84,11 @@ void write_reference(const ReferenceArgs& a, const Scene& scene, const Image& im
     ExrAttributes attrs{{"kind", a.kind},
                         {"scene", scene.name},
                         {"scene_hash", hash},
-                        {"spp", std::to_string(a.spp)},
-                        {"seed", std::to_string(a.seed)},
-                        {"max_depth", std::to_string(a.max_depth)},
                         {"frame", fmt::format("{}", a.frame)},
-                        {"time_s", fmt::format("{}", st.time_s)},
-                        {"rays", std::to_string(st.rays())},
-                        {"rays_per_s", fmt::format("{}", st.rays_per_s())}};
+                        {"time_s", fmt::format("{}", rec.time_s)},
+                        {"rays", std::to_string(rec.rays)},
+                        {"rays_per_s", fmt::format("{}", rec.rays_per_s)}};
+    for (auto& [k, v] : rec.attrs) attrs[k] = v;
     write_exr(a.out / "reference.exr", img, attrs, /*half=*/false);
     write_png(a.out / "reference.png", img);
 
@@ -87,23 +98,79 @@ void write_reference(const ReferenceArgs& a, const Scene& scene, const Image& im
     j["scene_file"] = scene.path.string();
     j["scene_hash"] = hash;
     j["resolution"] = {img.width, img.height};
-    j["spp"] = a.spp;
-    j["seed"] = a.seed;
-    j["max_depth"] = a.max_depth;
     j["frame"] = a.frame;
     j["threads"] = a.threads ? int(a.threads) : tbb::this_task_arena::max_concurrency();
-    j["time_s"] = st.time_s;
-    j["build_s"] = st.build_s;
-    j["rays"] = st.rays();
-    j["camera_rays"] = st.camera_rays;
-    j["bounce_rays"] = st.bounce_rays;
-    j["shadow_rays"] = st.shadow_rays;
-    j["rays_per_s"] = st.rays_per_s();
+    j["time_s"] = rec.time_s;
+    j["build_s"] = rec.build_s;
+    j["rays"] = rec.rays;
+    j["rays_per_s"] = rec.rays_per_s;
+    for (auto& [k, v] : rec.json.items()) j[k] = v;
     j["scene_json"] = scene.json;
     const auto json_path = a.out / "reference.json";
     std::ofstream f(json_path);
     f << j.dump(2) << "\n";
     if (!f) fail_file(json_path.string(), "cannot write");
+}
+
+ReferenceRecord path_record(const ReferenceArgs& a, const PathTracerStats& st) {
+    ReferenceRecord r;
+    r.time_s = st.time_s, r.build_s = st.build_s, r.rays = st.rays(), r.rays_per_s = st.rays_per_s();
+    r.attrs = {{"spp", std::to_string(a.spp)},
+               {"seed", std::to_string(a.seed)},
+               {"max_depth", std::to_string(a.max_depth)}};
+    r.json = {{"spp", a.spp},
+              {"seed", a.seed},
+              {"max_depth", a.max_depth},
+              {"camera_rays", st.camera_rays},
+              {"bounce_rays", st.bounce_rays},
+              {"shadow_rays", st.shadow_rays}};
+    return r;
+}
+
+// The exact-visibility reference: the pipeline's own frame (one, spp 1) with every light's
+// visibility traced exactly (exact_visibility_method.h). time_s and rays are the trace's.
+void run_visibility_reference(const ReferenceArgs& a, const Scene& scene, const SceneAssets& assets) {
+    VisibilityOptions vo;
+    vo.frame = a.frame, vo.threads = a.threads, vo.progress = true;
+    VisibilityStats st;
+    VisibilityTable table = compute_exact_visibility(scene, assets, vo, &st);
+    ExactVisibilityMethod method;
+    method.configure({{"threads", a.threads}});
+    method.set_frame(a.frame);
+    method.set_table(std::move(table), st);
+
+    gpu::Context ctx({a.device, false});
+    RenderOptions ro;
+    ro.frame = a.frame, ro.warmup_frames = 0, ro.timed_frames = 1;
+    Renderer renderer(ctx, scene, assets, method, ro);
+    std::vector<gpu::PassTime> passes = renderer.run_frame(a.frame);
+    Image img = renderer.read_image();
+    for (size_t i = 0; i < img.data.size(); ++i)
+        if (!std::isfinite(img.data[i]))
+            fail("reference --kind visibility of '{}' produced a non-finite pixel value (pixel {}): a bug, please "
+                 "report it", a.scene.string(), i / 3);
+
+    ReferenceRecord r;
+    r.time_s = st.time_s, r.build_s = st.build_s, r.rays = st.rays, r.rays_per_s = st.rays_per_s();
+    r.attrs = {{"spp", "1"}, {"device", ctx.device_name()}};
+    double frame_ms = 0;
+    nlohmann::json pj = nlohmann::json::array();
+    for (auto& p : passes) {
+        pj.push_back({{"name", p.name}, {"ms", p.ms}});
+        frame_ms += p.ms;
+    }
+    r.json = {{"spp", 1},
+              {"device", ctx.device_name()},
+              {"queries", st.queries},
+              {"crossings", st.crossings},
+              {"vertices", method.report()["vertices"]},
+              {"lights", renderer.setup().light_count},
+              {"passes", pj},
+              {"frame_ms", frame_ms},
+              {"method_report", method.report()}};
+    write_reference(a, scene, img, r);
+    spdlog::info("reference {} (visibility): {} rays in {:.2f} s ({:.3f} Mrays/s) -> {}", scene.name, st.rays,
+                 st.time_s, st.rays_per_s() * 1e-6, (a.out / "reference.exr").string());
 }
 
 // Times a batch of independent queries over `threads` threads.
@@ -223,8 +290,6 @@ void run_benchmark(const ReferenceArgs& a, const Scene& scene, const SceneAssets
 }
 
 void run_reference(const ReferenceArgs& a) {
-    if (a.kind == "visibility")
-        fail("reference --kind visibility: the exact-visibility reference is not part of this build yet");
     if (a.max_depth < kMinReferenceDepth)
         fail("reference --max-depth {}: a reference needs at least {} bounces (multiple scattering)", a.max_depth,
              kMinReferenceDepth);
@@ -238,13 +303,17 @@ void run_reference(const ReferenceArgs& a) {
         run_benchmark(a, scene, assets);
         return;
     }
+    if (a.kind == "visibility") {
+        run_visibility_reference(a, scene, assets);
+        return;
+    }
 
     PathTracerOptions opt;
     opt.spp = a.spp, opt.seed = a.seed, opt.max_depth = a.max_depth, opt.frame = a.frame, opt.threads = a.threads;
     opt.progress = true;
     PathTracerStats st;
     Image img = render_path_traced(scene, assets, opt, &st);
-    write_reference(a, scene, img, st);
+    write_reference(a, scene, img, path_record(a, st));
     spdlog::info("reference {}: {} spp in {:.2f} s ({:.3f} Mrays/s) -> {}", scene.name, a.spp, st.time_s,
                  st.rays_per_s() * 1e-6, (a.out / "reference.exr").string());
 }
@@ -253,7 +322,7 @@ void run_reference(const ReferenceArgs& a) {
 
 void add_reference_command(CLI::App& app) {
     auto args = std::make_shared<ReferenceArgs>();
-    CLI::App* cmd = app.add_subcommand("reference", "Render a path-traced reference batch (EXR, PNG preview, JSON)");
+    CLI::App* cmd = app.add_subcommand("reference", "Render a reference: a path-traced batch, or --kind visibility (EXR, PNG preview, JSON)");
     cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
     cmd->add_option("--spp", args->spp, "Samples per pixel (default 64; --benchmark: 4)");
     cmd->add_option("--seed", args->seed, "Seed; batches with different seeds merge exactly")->capture_default_str();
@@ -267,6 +336,7 @@ void add_reference_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--frame", args->frame, "Frame of an animated scene")->capture_default_str();
     cmd->add_option("--threads", args->threads, "Threads (0: all)")->capture_default_str();
+    cmd->add_option("--device", args->device, "--kind visibility: Vulkan device for the frame (default lavapipe)");
     cmd->add_flag("--benchmark", args->benchmark,
                   "Print the path tracer's rays/s against raw Embree queries on the same scene; writes nothing");
     cmd->callback([args, cmd] {

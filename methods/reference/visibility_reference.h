@@ -44,13 +44,16 @@ struct VisibilityTable {
 
 // Fibre crossings and mesh blocking of one shadow ray from `origin` towards `light`
 // (directional: along -direction to infinity; point, spot: up to the light's position).
+// Mesh hits closer than `mesh_clearance` (scene units) are ignored: a vertex on its fibre's
+// axis is within the fibre's radius of the surface it grows from (a root on the scalp), and
+// light from behind that surface still meets the rest of the closed mesh further along.
 struct ShadowRayResult {
     std::vector<uint32_t> crossings_per_groom;  // indexed by groom
     bool blocked = false;                        // a mesh lies between origin and light
     uint32_t queries = 0;
 };
 ShadowRayResult trace_shadow_ray(const EmbreeScene& es, size_t groom_count, const glm::vec3& origin,
-                                 const shader::LightGpu& light, SkipStrand skip = {});
+                                 const shader::LightGpu& light, SkipStrand skip = {}, float mesh_clearance = 0.f);
 
 // The transmittance of that ray under the crossing rule, with one fibre transmittance per groom.
 float shadow_transmittance(const ShadowRayResult& r, const std::vector<float>& fibre_t);

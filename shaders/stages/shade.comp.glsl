@@ -6,7 +6,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
 #include "shared/lights.glsl"
-#include "shared/marschner.glsl"
+#include "shared/marschner.h"
 layout(local_size_x = 128) in;
 layout(constant_id = 0) const uint USE_VISIBILITY = 0;
 

@@ -1,0 +1,216 @@
+#include "methods/bake/baked_sh_bake.h"
+
+#include <algorithm>
+#include <atomic>
+#include <iterator>
+#include <limits>
+#include <memory>
+#include <chrono>
+#include <cmath>
+
+#include <glm/gtc/packing.hpp>
+#include <spdlog/spdlog.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "methods/reference/sampling.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/progress.h"
+
+namespace strandlab {
+
+namespace {
+
+// The query's context: EmbreeScene's (own-strand skip, run by the curves' geometry
+// filter) plus the crossing counter. Embree runs the context filter after the geometry
+// filter on every hit that survived it (Embree 3 API, rtcInitIntersectContext), so a
+// hair hit is counted and rejected and the ray goes on; a mesh hit is accepted and ends it.
+struct CountContext {
+    EmbreeScene::FilterContext base;  // first member: Embree passes &base.rtc
+    float entries[1024];              // distances of fibre entries (capped; rays cross far fewer)
+    uint32_t count = 0;
+};
+
+void count_filter(const RTCFilterFunctionNArguments* args) {
+    auto* ctx = reinterpret_cast<CountContext*>(args->context);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] == 0) continue;
+        // Only curve geometries carry user data (their segment -> strand table, embree_scene.h).
+        if (args->geometryUserPtr == nullptr) continue;  // mesh: accept
+        args->valid[i] = 0;
+        // Embree's round-curve normal points out of the tube: entering hits face the ray.
+        float dn = RTCHitN_Ng_x(args->hit, args->N, i) * RTCRayN_dir_x(args->ray, args->N, i) +
+                   RTCHitN_Ng_y(args->hit, args->N, i) * RTCRayN_dir_y(args->ray, args->N, i) +
+                   RTCHitN_Ng_z(args->hit, args->N, i) * RTCRayN_dir_z(args->ray, args->N, i);
+        if (dn < 0.f && ctx->count < std::size(ctx->entries)) ctx->entries[ctx->count++] = RTCRayN_tfar(args->ray, args->N, i);
+    }
+}
+
+// Grooms with at least one segment become Embree geometries 0.. in scene order (embree_scene.h).
+std::vector<uint32_t> groom_geom_ids(const SceneAssets& assets) {
+    std::vector<uint32_t> ids;
+    uint32_t next = 0;
+    for (auto& g : assets.grooms) ids.push_back(g.segment_count() > 0 ? next++ : kNoId);
+    return ids;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const glm::vec3& d, float tnear,
+                             SkipStrand skip) {
+    CountContext ctx;
+    EmbreeScene::init_context(ctx.base, skip);
+    ctx.base.rtc.filter = count_filter;
+    RTCRayHit rh;
+    rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
+    rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+    rh.ray.tnear = tnear;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.time = 0.f;
+    rh.ray.mask = 0xffffffffu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene.handle(), &ctx.base.rtc, &rh);
+    RayCrossings c;
+    c.mesh = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    // Hair hits were found in traversal order, not distance order: keep those before the mesh.
+    for (uint32_t k = 0; k < ctx.count; ++k) c.hair += ctx.entries[k] < rh.ray.tfar ? 1u : 0u;
+    return c;
+}
+
+float ray_value(const RayCrossings& c, const BakedShSettings& s) {
+    if (c.miss()) return -s.miss_bias;
+    return float(c.hair) + (c.mesh ? s.mesh_crossings : 0.f);
+}
+
+glm::vec3 stratified_direction(uint32_t i, uint32_t n, uint64_t vertex, uint64_t seed) {
+    const float phase = Rng(vertex, 0xffffffffull, seed).uniform();
+    const float jitter = Rng(vertex, i, seed).uniform();
+    const float z = 1.f - 2.f * (float(i) + jitter) / float(n);
+    const float r = std::sqrt(std::max(0.f, 1.f - z * z));
+    const double spiral = double(i) * 0.6180339887498949 + double(phase);  // golden-ratio turns
+    const float phi = float(2.0 * M_PI * (spiral - std::floor(spiral)));
+    return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+void sh_accumulate(uint32_t order, const glm::vec3& d, float f, float weight, float* c) {
+    float y[kBakedShMaxOrder * kBakedShMaxOrder];
+    sh_basis(order, d, y);
+    for (uint32_t k = 0; k < order * order; ++k) c[k] += weight * f * y[k];
+}
+
+BakedSh bake_baked_sh(const Scene& scene, const SceneAssets& assets, const BakedShSettings& s, BakeStats* stats,
+                      uint32_t threads, bool progress) {
+    if (s.order < 1 || s.order > kBakedShMaxOrder) fail("baked-sh bake: order {} (supported: 1 to {})", s.order, kBakedShMaxOrder);
+    if (s.rays == 0) fail("baked-sh bake: rays must be at least 1");
+    auto t0 = std::chrono::steady_clock::now();
+    BakeStats st;
+    BakedSh b;
+    b.order = s.order;
+    b.rays = s.rays;
+    b.miss_bias = s.miss_bias;
+    b.mesh_crossings = s.mesh_crossings;
+    b.seed = s.seed;
+    b.scene_hash = baked_sh_scene_hash(scene);
+    b.geometry_hash = baked_sh_geometry_hash(scene, assets);
+    for (auto& g : assets.grooms) b.groom_vertices.push_back(uint32_t(g.vertex_count()));
+    const uint32_t K = b.coefficient_count();
+    const uint64_t total = b.vertex_count();
+    b.coeffs.assign(total * K, 0);
+
+    tbb::task_arena arena(threads ? int(threads) : tbb::task_arena::automatic);
+    std::unique_ptr<EmbreeScene> embree;
+    arena.execute([&] { embree = std::make_unique<EmbreeScene>(scene, assets); });
+    st.build_s = seconds_since(t0);
+    const std::vector<uint32_t> geom_ids = groom_geom_ids(assets);
+
+    auto t1 = std::chrono::steady_clock::now();
+    Progress bar("baked-sh bake", total * s.rays, progress);
+    std::atomic<uint64_t> misses{0}, meshes{0}, crossings{0};
+    const float weight = float(4.0 * M_PI / s.rays);
+    uint64_t first = 0;
+    for (size_t gi = 0; gi < assets.grooms.size(); ++gi) {
+        const Groom& g = assets.grooms[gi];
+        const float radius = scene.grooms[gi].material.radius;
+        arena.execute([&] {
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, g.strand_count(), 16), [&](const tbb::blocked_range<size_t>& r) {
+                enable_ftz_daz();
+                uint64_t miss = 0, mesh = 0, cross = 0, rays = 0;
+                for (size_t strand = r.begin(); strand < r.end(); ++strand) {
+                    const SkipStrand skip{geom_ids[gi], uint32_t(strand)};
+                    for (uint32_t v = g.strand_offsets[strand]; v < g.strand_offsets[strand + 1]; ++v) {
+                        const uint64_t global = first + v;
+                        // Start half a fibre radius out so root vertices on the scalp do not
+                        // hit the triangle they sit on; the own strand is skipped anyway.
+                        const float tnear = 0.5f * (g.thickness.empty() ? radius : g.thickness[v]);
+                        float c[kBakedShMaxOrder * kBakedShMaxOrder] = {};
+                        for (uint32_t i = 0; i < s.rays; ++i) {
+                            const glm::vec3 d = stratified_direction(i, s.rays, global, s.seed);
+                            const RayCrossings rc = count_crossings(*embree, g.positions[v], d, tnear, skip);
+                            miss += rc.miss();
+                            mesh += rc.mesh;
+                            cross += rc.hair;
+                            sh_accumulate(s.order, d, ray_value(rc, s), weight, c);
+                        }
+                        for (uint32_t k = 0; k < K; ++k) b.coeffs[global * K + k] = glm::packHalf1x16(c[k]);
+                    }
+                    rays += uint64_t(g.strand_size(strand)) * s.rays;
+                }
+                misses += miss, meshes += mesh, crossings += cross;
+                bar.advance(rays);
+            });
+        });
+        first += g.vertex_count();
+    }
+    bar.finish();
+    st.trace_s = seconds_since(t1);
+    st.rays = total * s.rays;
+    st.miss_rays = misses, st.mesh_rays = meshes, st.crossings = crossings;
+    b.bake_s = seconds_since(t0);
+    if (stats) *stats = st;
+    return b;
+}
+
+BakedSh bake_baked_sh_prefix(const Scene& scene, const SceneAssets& assets, const BakedShSettings& s,
+                             const std::vector<uint32_t>& kept, BakeStats* stats, uint32_t threads) {
+    if (kept.size() != assets.grooms.size())
+        fail("baked-sh prefix bake: {} strand counts for {} grooms", kept.size(), assets.grooms.size());
+    SceneAssets prefix;
+    prefix.meshes = assets.meshes;
+    for (size_t gi = 0; gi < assets.grooms.size(); ++gi) {
+        const Groom& g = assets.grooms[gi];
+        if (kept[gi] < 1 || kept[gi] > g.strand_count())
+            fail("baked-sh prefix bake: groom '{}' keeps {} of {} strands", g.name, kept[gi], g.strand_count());
+        Groom p = g;
+        const uint32_t nv = g.strand_offsets[kept[gi]];
+        p.positions.resize(nv);
+        p.strand_offsets.resize(kept[gi] + 1);
+        // The LOD pass widens the kept strands by sqrt(total / kept) to keep the coverage.
+        const float widen = std::sqrt(float(g.strand_count()) / float(kept[gi]));
+        if (p.thickness.empty()) p.thickness.assign(nv, scene.grooms[gi].material.radius);
+        p.thickness.resize(nv);
+        for (float& t : p.thickness) t *= widen;
+        prefix.grooms.push_back(std::move(p));
+    }
+    return bake_baked_sh(scene, prefix, s, stats, threads, false);
+}
+
+void install_baked_sh_baker() {
+    set_baked_sh_baker([](const Scene& scene, const SceneAssets& assets, const BakedShSettings& s) {
+        BakeStats st;
+        BakedSh b = bake_baked_sh(scene, assets, s, &st);
+        spdlog::info("baked-sh: baked {} vertices x {} rays in {:.2f} s ({:.2f} M rays/s, build {:.2f} s)",
+                     b.vertex_count(), s.rays, b.bake_s, st.rays_per_s() * 1e-6, st.build_s);
+        return b;
+    });
+}
+
+}  // namespace strandlab

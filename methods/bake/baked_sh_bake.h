@@ -1,0 +1,58 @@
+// The offline half of baked-sh: Embree traces `rays` stratified directions from every hair
+// vertex against all strands (its own strand skipped) and the meshes, counts fibre
+// crossings along the whole ray, and projects n(direction) onto real SH (methods/baked_sh.h).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "methods/baked_sh.h"
+#include "methods/reference/embree_scene.h"
+
+namespace strandlab {
+
+struct BakeStats {
+    uint64_t rays = 0, miss_rays = 0, mesh_rays = 0, crossings = 0;
+    double build_s = 0, trace_s = 0;
+    double rays_per_s() const { return trace_s > 0 ? double(rays) / trace_s : 0.0; }
+};
+
+// What one ray sees: fibre crossings before the first mesh hit, and whether it hit a mesh.
+struct RayCrossings {
+    uint32_t hair = 0;
+    bool mesh = false;
+    bool miss() const { return hair == 0 && !mesh; }
+};
+
+// Counts the fibres a ray crosses (entries into fibre tubes, so a tube reported at its
+// front and back surface counts once) in (tnear, inf) before the first mesh hit, skipping
+// `skip` (the strand the ray leaves).
+RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const glm::vec3& d, float tnear,
+                             SkipStrand skip);
+
+// The value projected for one ray: crossings (+ mesh_crossings on a mesh hit), or
+// -miss_bias for a ray that hits nothing.
+float ray_value(const RayCrossings& c, const BakedShSettings& s);
+
+// Direction `i` of `n` for a vertex: n equal-area bands in z (direction i uniform in band
+// i: jittered z, golden-ratio spiral in phi with a per-vertex random phase), i.e. a
+// stratified Fibonacci sphere; each band has area 4 pi / n, the (unbiased) MC weight.
+glm::vec3 stratified_direction(uint32_t i, uint32_t n, uint64_t vertex, uint64_t seed);
+
+// SH projection of samples f(d_i) with weight 4 pi / count: c_k += w f Y_k(d).
+void sh_accumulate(uint32_t order, const glm::vec3& d, float f, float weight, float* c);
+
+// Bakes every vertex of every groom (global vertex order: grooms in scene order), with
+// `threads` TBB threads (0 = all) and a progress bar when `progress` is set.
+BakedSh bake_baked_sh(const Scene& scene, const SceneAssets& assets, const BakedShSettings& s,
+                      BakeStats* stats = nullptr, uint32_t threads = 0, bool progress = true);
+
+// LOD experiment: the bake of the prefix of the first kept[g] strands of each groom alone,
+// their radius scaled by sqrt(total / kept) as the LOD pass does. Its vertices are the
+// first vertices of the full bake, so the two can be compared vertex by vertex.
+BakedSh bake_baked_sh_prefix(const Scene& scene, const SceneAssets& assets, const BakedShSettings& s,
+                             const std::vector<uint32_t>& kept, BakeStats* stats = nullptr, uint32_t threads = 0);
+
+// Installs bake_baked_sh as the in-process baker of the runtime method (full binary, tests).
+void install_baked_sh_baker();
+
+}  // namespace strandlab

@@ -1,0 +1,58 @@
+// baked-sh: the shipped method (the talk, "baked ray traced visibility"). Offline, Embree
+// traces `rays` stratified directions from every hair vertex against all strands and the
+// head mesh and counts fibre crossings n along each ray (a mesh hit counts
+// `mesh_crossings`, a miss counts -miss_bias); n(direction) is projected onto clamped
+// low-order real SH and stored per vertex (methods/baked_sh_file.h). Per frame, the pass
+// `baked_sh_visibility` evaluates n in every light's direction and writes t^max(n,0).
+//
+// The directions are world (= rest) space: under animation the bake would have to be
+// rotated with the groom's rest frame; the scenes of this issue are static. The bake is of
+// the unreduced groom: with LOD the kept strands still see the removed ones (see
+// bake_baked_sh_prefix in methods/bake/baked_sh_bake.h to measure that).
+#pragma once
+#include <functional>
+
+#include "methods/baked_sh_file.h"
+#include "methods/visibility_method.h"
+
+namespace strandlab {
+
+// The bake's settings, validated from the method's parameters.
+struct BakedShSettings {
+    uint32_t rays = 64;
+    uint32_t order = 2;
+    float miss_bias = 0.5f;
+    float mesh_crossings = 8.f;
+    uint64_t seed = 1;
+};
+BakedShSettings baked_sh_settings(const nlohmann::json& params);
+
+// Set by the offline side (methods/bake/baked_sh_bake.cpp) in the full binary and the
+// offline tests: bakes in-process when no `file` is given. Unset in strandlab-rt.
+using BakedShBaker = std::function<BakedSh(const Scene&, const SceneAssets&, const BakedShSettings&)>;
+void set_baked_sh_baker(BakedShBaker baker);
+bool has_baked_sh_baker();
+
+class BakedShMethod : public VisibilityMethod {
+public:
+    std::string name() const override { return "baked-sh"; }
+    std::string description() const override {
+        return "shipped: offline Embree bake of fibre crossings per vertex as clamped low-order SH, miss rays biased";
+    }
+    std::vector<MethodParam> parameters() const override;
+    bool provides_visibility() const override { return true; }
+    void prepare(MethodSetup& setup) override;
+    std::vector<PassPtr> passes(gpu::Context& ctx) override;
+    nlohmann::json report() const override;
+
+    // The data the GPU uses (after prepare): for tests and experiments.
+    const BakedSh& baked() const { return baked_; }
+
+private:
+    BakedSh baked_;
+    std::string source_;     // file name or "in-process bake"
+    double offline_s_ = 0;   // this run: bake or load time
+    uint64_t sh_bytes_ = 0, visibility_bytes_ = 0;
+};
+
+}  // namespace strandlab

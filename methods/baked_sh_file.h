@@ -1,0 +1,70 @@
+// The baked-sh data and its file: per vertex, the real spherical-harmonic coefficients of
+// the number of fibre crossings seen in each direction (the talk's "average number of
+// scattering events"), with miss rays stored as -miss_bias. Written by the offline bake
+// (methods/bake/baked_sh_bake.h), read by the runtime (methods/baked_sh.h).
+//
+// File layout (little-endian), version 1:
+//   char[8]  magic "SLBAKSH\0"
+//   u32      version, order (1..3), coefficient count (order^2), rays per vertex
+//   f32      miss_bias, mesh_crossings
+//   u64      seed, vertex count
+//   f64      bake seconds (wall clock, informative)
+//   char[16] scene hash (FNV-1a 64 of the scene JSON, hex; informative: camera, lights
+//            and resolution do not change the bake)
+//   u64      geometry hash (FNV-1a 64 of every groom vertex and radius and every mesh
+//            position: what the bake depends on; must match the scene being rendered)
+//   u32      groom count, then that many groom vertex counts (scene order)
+//   u16      coefficients as IEEE half floats, vertex after vertex (count x vertices)
+// Memory: 2 bytes per coefficient, so 8 B per vertex at order 2 and 18 B at order 3.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pipeline/core/assets.h"
+#include "pipeline/core/math.h"
+#include "pipeline/core/scene.h"
+
+namespace strandlab {
+
+constexpr uint32_t kBakedShVersion = 1;
+constexpr uint32_t kBakedShMaxOrder = 3;
+
+struct BakedSh {
+    uint32_t order = 2;
+    uint32_t rays = 0;
+    float miss_bias = 0.f;
+    float mesh_crossings = 0.f;
+    uint64_t seed = 0;
+    double bake_s = 0.0;
+    std::string scene_hash;   // 16 hex digits
+    uint64_t geometry_hash = 0;
+    std::vector<uint32_t> groom_vertices;  // per groom, scene order
+    std::vector<uint16_t> coeffs;          // half floats, coefficient_count() per vertex
+
+    uint32_t coefficient_count() const { return order * order; }
+    uint64_t vertex_count() const;
+    uint64_t bytes_per_vertex() const { return 2ull * coefficient_count(); }
+};
+
+// Real SH basis Y_k(d) for k < order^2 (d unit), in the usual order
+// (l,m) = (0,0), (1,-1), (1,0), (1,1), (2,-2), (2,-1), (2,0), (2,1), (2,2).
+// The GPU pass evaluates the same polynomials (shaders/methods/baked_sh_visibility.comp.glsl).
+void sh_basis(uint32_t order, const glm::vec3& d, float* y);
+// Clamped reconstruction: max(0, sum c_k Y_k(d)) (negative ringing lobes are cut).
+float sh_eval_clamped(uint32_t order, const float* c, const glm::vec3& d);
+
+// FNV-1a 64 of scene.json.dump(), as 16 hex digits (the references use the same hash).
+std::string baked_sh_scene_hash(const Scene& scene);
+// FNV-1a 64 over every groom vertex position and radius and every mesh position.
+uint64_t baked_sh_geometry_hash(const Scene& scene, const SceneAssets& assets);
+
+void write_baked_sh(const std::filesystem::path& file, const BakedSh& b);
+// Validates the header and every count against the file size; errors name the file.
+BakedSh read_baked_sh(const std::filesystem::path& file);
+// Checks the data fits the scene (groom count, vertex counts, geometry hash); errors name
+// `where` (the file). A different scene hash alone is only logged.
+void check_baked_sh(const BakedSh& b, const Scene& scene, const SceneAssets& assets, const std::string& where);
+
+}  // namespace strandlab

@@ -1,0 +1,137 @@
+#include "methods/density_volume.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/core/error.h"
+
+namespace strandlab {
+
+using shader::DensityGridGpu;
+
+DensityGridGpu density_grid_layout(const Bounds& bounds, uint32_t resolution, uint32_t first_voxel) {
+    if (resolution < 2 || resolution > shader::DENSITY_MAX_RESOLUTION)
+        fail("density volume: resolution {} is outside 2..{} (voxels along the groom's longest axis; {}^3 floats "
+             "= {} MiB)",
+             resolution, shader::DENSITY_MAX_RESOLUTION, shader::DENSITY_MAX_RESOLUTION,
+             uint64_t(shader::DENSITY_MAX_RESOLUTION) * shader::DENSITY_MAX_RESOLUTION * shader::DENSITY_MAX_RESOLUTION * 4 >> 20);
+    glm::vec3 lo = bounds.empty() ? glm::vec3(0.f) : bounds.lo, hi = bounds.empty() ? glm::vec3(0.f) : bounds.hi;
+    glm::vec3 extent = hi - lo;
+    float longest = std::max({extent.x, extent.y, extent.z});
+    // One voxel of padding on each side: the longest axis spans resolution - 2 voxels of hair.
+    float voxel = resolution > 2 && longest > 0.f ? longest / float(resolution - 2) : std::max(longest, 1e-3f);
+    DensityGridGpu g{};
+    glm::uvec3 dims;
+    for (int a = 0; a < 3; ++a)
+        dims[a] = std::min(resolution, uint32_t(std::ceil(extent[a] / voxel - 1e-4f)) + 2u);
+    dims = glm::max(dims, glm::uvec3(2));
+    // Centred on the bounds, so the padding is (nearly) even on both sides of every axis.
+    glm::vec3 origin = 0.5f * (lo + hi) - 0.5f * glm::vec3(dims) * voxel;
+    g.origin_voxel = glm::vec4(origin, voxel);
+    g.dims_offset = glm::uvec4(dims, first_voxel);
+    return g;
+}
+
+DensityVdbWriter& density_vdb_writer() {
+    static DensityVdbWriter w;
+    return w;
+}
+
+void DensityVolume::prepare(MethodSetup& s, uint32_t resolution) {
+    grids_.clear();
+    groom_names_.clear();
+    voxels_ = 0;
+    for (auto& groom : s.assets.grooms) {
+        // Same bounds as the renderer's ModelGpu bounds_lo/hi.
+        DensityGridGpu g = density_grid_layout(groom.bounds(), resolution, uint32_t(voxels_));
+        voxels_ += uint64_t(g.dims_offset.x) * g.dims_offset.y * g.dims_offset.z;
+        grids_.push_back(g);
+        groom_names_.push_back(groom.name);
+    }
+    uint64_t limit = s.gpu.props.limits.maxStorageBufferRange;
+    if (voxels_ * 4 > limit)
+        fail("density volume: {} grids of {} voxels in all need {} MiB, more than the device's largest storage "
+             "buffer ({} MiB); lower the resolution",
+             grids_.size(), voxels_, (voxels_ * 4) >> 20, limit >> 20);
+    s.res.create("density", std::max<uint64_t>(voxels_, 1) * 4);
+    auto& gb = s.res.create("density_grids", std::max<size_t>(grids_.size(), 1) * sizeof(DensityGridGpu));
+    if (!grids_.empty()) gpu::upload(s.gpu, gb, grids_);
+}
+
+namespace {
+class DensityPass : public Pass {
+public:
+    DensityPass(gpu::Context& ctx, std::vector<DensityGridGpu> grids)
+        : ctx_(ctx),
+          grids_(std::move(grids)),
+          splat_(gpu::create_program(ctx, "density_splat")),
+          resolve_(gpu::create_program(ctx, "density_resolve")) {}
+    ~DensityPass() override {
+        gpu::destroy_program(ctx_, splat_);
+        gpu::destroy_program(ctx_, resolve_);
+    }
+    std::string name() const override { return "density"; }
+    std::vector<std::string> inputs() const override { return {"models", "positions", "vertex_flags", "density_grids"}; }
+    std::vector<std::string> outputs() const override { return {"density"}; }
+    void record(PassContext& pc) override {
+        auto& r = pc.res;
+        auto& density = r.get("density");
+        vkCmdFillBuffer(pc.cmd, density.buffer, 0, VK_WHOLE_SIZE, 0u);
+        gpu::compute_barrier(pc.cmd);
+        for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
+            gpu::dispatch_push(ctx_, pc.cmd, splat_,
+                               {&r.get("models"), &r.get("positions"), &r.get("vertex_flags"), &r.get("density_grids"),
+                                &density},
+                               m, gpu::groups_for(pc.setup.models[m].vertex_count, splat_.local_size[0]));
+        gpu::compute_barrier(pc.cmd);
+        for (uint32_t g = 0; g < grids_.size(); ++g) {
+            uint64_t n = uint64_t(grids_[g].dims_offset.x) * grids_[g].dims_offset.y * grids_[g].dims_offset.z;
+            uint32_t groups = std::min<uint32_t>(gpu::groups_for(n, resolve_.local_size[0]), 4096);
+            gpu::dispatch_push(ctx_, pc.cmd, resolve_, {&r.get("density_grids"), &density}, g, groups);
+        }
+    }
+
+private:
+    gpu::Context& ctx_;
+    std::vector<DensityGridGpu> grids_;
+    gpu::Program splat_, resolve_;
+};
+}  // namespace
+
+PassPtr DensityVolume::make_pass(gpu::Context& ctx) const { return std::make_unique<DensityPass>(ctx, grids_); }
+
+nlohmann::json DensityVolume::report() const {
+    nlohmann::json grids = nlohmann::json::array();
+    for (size_t g = 0; g < grids_.size(); ++g)
+        grids.push_back({{"groom", groom_names_[g]},
+                         {"dims", {grids_[g].dims_offset.x, grids_[g].dims_offset.y, grids_[g].dims_offset.z}},
+                         {"voxel_size", grids_[g].origin_voxel.w},
+                         {"bytes", uint64_t(grids_[g].dims_offset.x) * grids_[g].dims_offset.y * grids_[g].dims_offset.z * 4}});
+    return {{"grids", grids},
+            {"bytes", bytes()},
+            {"notes", "one grid per groom from the current strand positions (fixed-point atomic splat, resolved to "
+                      "float); hair only: meshes (the head) do not enter the volume"}};
+}
+
+std::vector<VoxelGrid> DensityVolume::download(gpu::Context& ctx, Resources& res) const {
+    auto all = gpu::download<float>(ctx, res.get("density"));
+    std::vector<VoxelGrid> out;
+    for (size_t g = 0; g < grids_.size(); ++g) {
+        VoxelGrid v;
+        v.name = g == 0 ? "density" : "density_" + groom_names_[g];
+        v.origin = glm::vec3(grids_[g].origin_voxel);
+        v.voxel_size = grids_[g].origin_voxel.w;
+        v.dims = glm::uvec3(grids_[g].dims_offset);
+        size_t first = grids_[g].dims_offset.w, n = size_t(v.dims.x) * v.dims.y * v.dims.z;
+        v.values.assign(all.begin() + first, all.begin() + first + n);
+        out.push_back(std::move(v));
+    }
+    return out;
+}
+
+void DensityVolume::write_vdb(gpu::Context& ctx, Resources& res, const std::filesystem::path& file) const {
+    if (!density_vdb_writer()) fail("{}: {}", file.string(), kVdbNeedsFullBinary);
+    density_vdb_writer()(file, download(ctx, res));
+}
+
+}  // namespace strandlab

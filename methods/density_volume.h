@@ -1,0 +1,61 @@
+// The hair density volume: a per-frame pass `density` that voxelizes the CURRENT strand
+// positions of every groom into its own grid, for the volume ray-march, the probes and the
+// hair shadows on skin. Layout and units: shaders/methods/density_grid.h (integrating the
+// density along a ray gives the expected number of fibre crossings). Hair only: meshes
+// (the head) do not enter the volume.
+//
+// Grid of a groom: its world bounds (the ModelGpu bounds_lo/hi) padded by one voxel on
+// each side; the longest axis gets `resolution` voxels, the others proportionally (cubic
+// voxels). One grid per groom (each at its own resolution), concatenated in `density`.
+#pragma once
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "methods/visibility_method.h"
+#include "pipeline/io/offline/vdb_io.h"  // the plain VoxelGrid struct only: no OpenVDB here
+#include "shaders/methods/density_grid.h"
+
+namespace strandlab {
+
+// The grid of one groom's bounds at `resolution` (2..DENSITY_MAX_RESOLUTION, else throws).
+shader::DensityGridGpu density_grid_layout(const Bounds& bounds, uint32_t resolution, uint32_t first_voxel);
+
+// Writes the volume's grids to an OpenVDB file; set by the offline side (the full
+// `strandlab` binary), empty in `strandlab-rt`.
+using DensityVdbWriter = std::function<void(const std::filesystem::path&, const std::vector<VoxelGrid>&)>;
+DensityVdbWriter& density_vdb_writer();
+
+class DensityVolume {
+public:
+    // Lays out one grid per groom and creates the buffers `density` (float per voxel) and
+    // `density_grids` (DensityGridGpu per groom). Throws for a resolution outside
+    // 2..256 or a volume larger than the device's largest storage buffer.
+    void prepare(MethodSetup& s, uint32_t resolution);
+    // The per-frame pass `density`: clear, splat every segment, resolve to float.
+    PassPtr make_pass(gpu::Context& ctx) const;
+
+    const std::vector<shader::DensityGridGpu>& grids() const { return grids_; }
+    uint64_t voxels() const { return voxels_; }
+    uint64_t bytes() const { return voxels_ * 4 + grids_.size() * sizeof(shader::DensityGridGpu); }
+    nlohmann::json report() const;
+
+    // The grids after a frame (downloads `density`), named "density" for the first groom
+    // and "density_<groom name>" for the others.
+    std::vector<VoxelGrid> download(gpu::Context& ctx, Resources& res) const;
+    // Downloads and writes the grids with density_vdb_writer(); throws if none is set.
+    void write_vdb(gpu::Context& ctx, Resources& res, const std::filesystem::path& file) const;
+
+private:
+    std::vector<shader::DensityGridGpu> grids_;
+    std::vector<std::string> groom_names_;
+    uint64_t voxels_ = 0;
+};
+
+// The message strandlab-rt gives when a VDB file is asked for.
+inline const char* kVdbNeedsFullBinary = "VDB output needs the full strandlab binary (this is strandlab-rt)";
+
+}  // namespace strandlab

@@ -1,0 +1,49 @@
+// exact-visibility: the exact-visibility reference as a visibility method. prepare() traces
+// every (vertex, light) shadow ray through all strands and meshes with Embree
+// (visibility_reference.h) and uploads the table as `light_visibility`; no per-frame pass
+// runs. Against it, a method's error is only its visibility approximation (DESIGN.md,
+// "References"). Its cost is offline (report(): offline_s, rays/s) plus the table's memory.
+//
+// The table is quantized to 1/255 like every method's (the shade pass reads unorm8), so
+// the "exact" reference is exact to 8 bits.
+//
+// Offline side (Embree): registered by add_offline_commands, so it exists in `strandlab`
+// only, not in `strandlab-rt`.
+#pragma once
+#include <optional>
+
+#include "methods/reference/visibility_reference.h"
+#include "methods/visibility_method.h"
+
+namespace strandlab {
+
+class ExactVisibilityMethod : public VisibilityMethod {
+public:
+    std::string name() const override { return "exact-visibility"; }
+    std::string description() const override {
+        return "exact reference: every vertex traces every light through all strands and meshes (Embree), "
+               "t^crossings, 0 behind a mesh";
+    }
+    std::vector<MethodParam> parameters() const override;
+    bool provides_visibility() const override { return true; }
+    void prepare(MethodSetup& ms) override;
+    nlohmann::json report() const override;
+
+    // Scene time whose lights the table is traced for (the renderer's RenderOptions::frame).
+    void set_frame(float frame) { frame_ = frame; }
+    void set_progress(bool on) { progress_ = on; }
+    // A table computed beforehand (with its stats): prepare() uploads it instead of tracing.
+    void set_table(VisibilityTable table, const VisibilityStats& stats);
+    const VisibilityStats& stats() const { return stats_; }
+
+private:
+    float frame_ = 0.f;
+    bool progress_ = false;
+    std::optional<VisibilityTable> table_;
+    VisibilityStats stats_;
+    double offline_s_ = 0.0;
+    uint64_t memory_bytes_ = 0;
+    uint32_t vertices_ = 0, lights_ = 0;
+};
+
+}  // namespace strandlab

@@ -1,0 +1,93 @@
+#include "methods/volume_raymarch.h"
+
+#include <cmath>
+
+#include "pipeline/core/error.h"
+
+namespace strandlab {
+
+std::vector<MethodParam> VolumeRaymarchMethod::parameters() const {
+    return {{"grid_resolution", 128, "voxels along each groom's longest axis (2..256; 256^3 floats = 64 MiB)"},
+            {"steps", 32, "samples per grid crossed, evenly spaced from start_offset to the grid exit (or the light)"},
+            {"start_offset", 1.0, "voxels skipped from the vertex before sampling (limits self-occlusion)"},
+            {"dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)"}};
+}
+
+void VolumeRaymarchMethod::prepare(MethodSetup& s) {
+    int64_t res = params_["grid_resolution"].get<int64_t>(), steps = params_["steps"].get<int64_t>();
+    double offset = params_["start_offset"].get<double>();
+    if (res < 2 || res > int64_t(shader::DENSITY_MAX_RESOLUTION))
+        fail("method 'volume-raymarch': grid_resolution {} is outside 2..{} (256^3 floats = 64 MiB)", res,
+             shader::DENSITY_MAX_RESOLUTION);
+    if (steps < 1 || steps > 1024) fail("method 'volume-raymarch': steps {} is outside 1..1024", steps);
+    if (!(offset >= 0.0) || !std::isfinite(offset))
+        fail("method 'volume-raymarch': start_offset {} must be a finite number of voxels >= 0", offset);
+    std::string vdb = params_["dump_vdb"].get<std::string>();
+    if (!vdb.empty() && !density_vdb_writer()) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
+
+    volume_.prepare(s, uint32_t(res));
+    uint64_t vertices = 0;
+    for (auto& m : s.setup.models) vertices += m.vertex_count;
+    visibility_bytes_ = std::max<uint64_t>(vertices * s.setup.visibility_stride * 4, 4);
+    s.res.create("light_visibility", visibility_bytes_);
+    ctx_ = &s.gpu;
+    res_ = &s.res;
+}
+
+namespace {
+class RaymarchPass : public Pass {
+public:
+    RaymarchPass(gpu::Context& ctx, uint32_t steps, float start_offset)
+        : ctx_(ctx), offset_(start_offset), prog_(gpu::create_program(ctx, "volume_raymarch_lights", {steps})) {}
+    ~RaymarchPass() override { gpu::destroy_program(ctx_, prog_); }
+    std::string name() const override { return "volume_raymarch"; }
+    std::vector<std::string> inputs() const override {
+        return {"frame", "models", "positions", "density_grids", "density"};
+    }
+    std::vector<std::string> outputs() const override { return {"light_visibility"}; }
+    void record(PassContext& pc) override {
+        auto& r = pc.res;
+        for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
+            struct { uint32_t model; float start_offset; } push{m, offset_};
+            gpu::dispatch_push(ctx_, pc.cmd, prog_,
+                               {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("density_grids"),
+                                &r.get("density"), &r.get("light_visibility")},
+                               push, gpu::groups_for(pc.setup.models[m].vertex_count, prog_.local_size[0]));
+        }
+    }
+
+private:
+    gpu::Context& ctx_;
+    float offset_;
+    gpu::Program prog_;
+};
+}  // namespace
+
+std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
+    std::vector<PassPtr> p;
+    p.push_back(volume_.make_pass(ctx));
+    p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
+                                               params_["start_offset"].get<float>()));
+    return p;
+}
+
+nlohmann::json VolumeRaymarchMethod::report() const {
+    std::string vdb = params_["dump_vdb"].get<std::string>();
+    if (!vdb.empty() && vdb_written_ != vdb && ctx_ && res_) {
+        volume_.write_vdb(*ctx_, *res_, vdb);
+        vdb_written_ = vdb;
+    }
+    nlohmann::json j;
+    j["offline_s"] = 0.0;
+    j["memory_bytes"] = {{"density", volume_.voxels() * 4},
+                         {"density_grids", volume_.grids().size() * sizeof(shader::DensityGridGpu)},
+                         {"light_visibility", visibility_bytes_}};
+    j["volume"] = volume_.report();
+    j["per_frame"] = {"density (clear, splat, resolve)", "volume_raymarch"};
+    j["notes"] = "hair only: the head mesh does not enter the volume and casts no shadow; each groom's grid "
+                 "the ray crosses contributes t_groom^tau; step = (grid exit or light - start) / steps, no jitter";
+    if (!vdb_written_.empty()) j["vdb_file"] = vdb_written_;
+    return j;
+}
+
+}  // namespace strandlab

@@ -1,0 +1,45 @@
+// volume-raymarch: every frame, voxelize the hair into a density volume (the `density`
+// pass, methods/density_volume.h) and march it from each vertex towards each shadow-casting
+// light (the `volume_raymarch` pass): transmittance = t^tau, tau the optical depth (expected
+// fibre crossings). The talk: "estimate global scattering at runtime by raymarching the hair
+// density volume". Hair only: the head mesh does not enter the volume, so it casts no
+// shadow here.
+//
+// Parameters:
+//   grid_resolution int  128  voxels along each groom's longest axis (2..256)
+//   steps         int    32   samples per grid crossed; step = (exit - start) / steps, the
+//                             exit being where the ray leaves the grid or reaches a point/spot light
+//   start_offset  float  1.0  voxels skipped from the vertex (its own deposit otherwise self-occludes)
+//   dump_vdb      string ""   write the density grids of the last frame to this OpenVDB file
+//                             (full `strandlab` binary only)
+#pragma once
+#include "methods/density_volume.h"
+#include "methods/visibility_method.h"
+
+namespace strandlab {
+
+class VolumeRaymarchMethod : public VisibilityMethod {
+public:
+    std::string name() const override { return "volume-raymarch"; }
+    std::string description() const override {
+        return "ray-march a per-frame hair density volume towards each light (hair only, no mesh shadows)";
+    }
+    std::vector<MethodParam> parameters() const override;
+    bool provides_visibility() const override { return true; }
+    void prepare(MethodSetup& s) override;
+    std::vector<PassPtr> passes(gpu::Context& ctx) override;
+    // Also writes dump_vdb (once, from the last rendered frame) when it is set: the report
+    // is taken after the frames, while the renderer's buffers are alive.
+    nlohmann::json report() const override;
+
+    const DensityVolume& volume() const { return volume_; }
+
+private:
+    DensityVolume volume_;
+    gpu::Context* ctx_ = nullptr;
+    Resources* res_ = nullptr;
+    uint64_t visibility_bytes_ = 0;
+    mutable std::string vdb_written_;
+};
+
+}  // namespace strandlab

@@ -1,0 +1,30 @@
+// OpenVDB volumes (offline side): dense float grids written as sparse FloatGrids (zero is
+// the background) with their voxel size and world transform, for inspection in Blender or
+// Houdini. Only vdb_io.cpp includes OpenVDB (it compiles slowly); this header is plain.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace strandlab {
+
+// Voxel (i, j, k) is values[i + dims.x * (j + dims.y * k)]; its centre is at
+// origin + (ijk + 0.5) * voxel_size (origin: the corner of voxel (0,0,0)).
+struct VoxelGrid {
+    std::string name;
+    glm::vec3 origin{0.f};
+    float voxel_size = 1.f;
+    glm::uvec3 dims{0};
+    std::vector<float> values;
+};
+
+// One FloatGrid per entry, named after it. Throws strandlab::Error naming the file on
+// failure (bad grid, unwritable file).
+void write_vdb(const std::filesystem::path& file, const std::vector<VoxelGrid>& grids);
+// Reads back every FloatGrid as a dense VoxelGrid (the dims stored by write_vdb, else the
+// active voxels' bounding box). Throws strandlab::Error naming the file.
+std::vector<VoxelGrid> read_vdb(const std::filesystem::path& file);
+
+}  // namespace strandlab

@@ -1,0 +1,25 @@
+// The density volume shared by C++ (methods/density_volume.h) and GLSL: one grid per
+// groom, concatenated in the buffer `density` (one float per voxel after the `density`
+// pass), described by `density_grids` (one DensityGridGpu per groom, in groom order).
+// Voxel (i, j, k) of grid g is density[offset + i + nx * (j + ny * k)]; its centre is at
+// origin + (ijk + 0.5) * voxel. The value is fibre projected area per unit volume (1 /
+// scene unit), so integrating it along a ray gives the expected number of fibre crossings.
+#ifndef STRANDLAB_DENSITY_GRID_H
+#define STRANDLAB_DENSITY_GRID_H
+#include "shared/prelude.h"
+
+SL_NAMESPACE_BEGIN
+
+SL_CONST uint DENSITY_MAX_RESOLUTION = 256;  // voxels along the longest axis (256^3 floats = 64 MiB)
+// The splat accumulates crossings per voxel length (2 r l / voxel^2, dimensionless) as
+// 32-bit fixed point with this scale: 3.8e-6 resolution, wraps above 16384 per voxel
+// (fibres filling a voxel give about 1.3 voxel / r, i.e. a few hundred at most).
+SL_CONST float DENSITY_FIXED_SCALE = 262144.0;
+
+struct DensityGridGpu {
+    vec4 origin_voxel;   // xyz: world position of the corner of voxel (0,0,0); w: voxel size
+    uvec4 dims_offset;   // xyz: voxels per axis; w: first voxel of the grid in `density`
+};
+
+SL_NAMESPACE_END
+#endif

@@ -1,0 +1,41 @@
+// Reading the density volume (shaders/methods/density_grid.h) from GLSL: trilinear samples
+// and the interval of a ray over which they can be non-zero. Include after declaring
+//   layout(std430, binding = N) readonly buffer Density { float density[]; };
+#ifndef STRANDLAB_DENSITY_SAMPLE_GLSL
+#define STRANDLAB_DENSITY_SAMPLE_GLSL
+#include "methods/density_grid.h"
+
+float density_voxel(DensityGridGpu g, ivec3 c) {
+    if (any(lessThan(c, ivec3(0))) || any(greaterThanEqual(c, ivec3(g.dims_offset.xyz)))) return 0.0;
+    uvec3 u = uvec3(c);
+    return density[g.dims_offset.w + u.x + g.dims_offset.x * (u.y + g.dims_offset.y * u.z)];
+}
+
+// Trilinear between voxel centres; zero beyond the outermost centres' neighbours.
+float density_sample(DensityGridGpu g, vec3 p) {
+    vec3 u = (p - g.origin_voxel.xyz) / g.origin_voxel.w - 0.5;
+    vec3 b = floor(u);
+    vec3 f = u - b;
+    ivec3 c = ivec3(b);
+    float c00 = mix(density_voxel(g, c), density_voxel(g, c + ivec3(1, 0, 0)), f.x);
+    float c10 = mix(density_voxel(g, c + ivec3(0, 1, 0)), density_voxel(g, c + ivec3(1, 1, 0)), f.x);
+    float c01 = mix(density_voxel(g, c + ivec3(0, 0, 1)), density_voxel(g, c + ivec3(1, 0, 1)), f.x);
+    float c11 = mix(density_voxel(g, c + ivec3(0, 1, 1)), density_voxel(g, c + ivec3(1, 1, 1)), f.x);
+    return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
+}
+
+// [t0, t1] of the ray o + t d (t >= 0) inside the box where samples can be non-zero: the
+// grid's box grown by half a voxel, so a march across it integrates every voxel's full
+// trilinear footprint. Empty when t1 <= t0.
+vec2 density_ray_interval(DensityGridGpu g, vec3 o, vec3 d) {
+    float h = 0.5 * g.origin_voxel.w;
+    vec3 lo = g.origin_voxel.xyz - h, hi = g.origin_voxel.xyz + vec3(g.dims_offset.xyz) * g.origin_voxel.w + h;
+    // Axis-parallel rays: a tiny component instead of 0 keeps 0 * inf (NaN) out of the slabs.
+    vec3 inv = 1.0 / mix(d, vec3(1e-30), lessThan(abs(d), vec3(1e-30)));
+    vec3 ta = (lo - o) * inv, tb = (hi - o) * inv;
+    vec3 tmin = min(ta, tb), tmax = max(ta, tb);
+    float t0 = max(max(tmin.x, tmin.y), max(tmin.z, 0.0));
+    float t1 = min(min(tmax.x, tmax.y), tmax.z);
+    return vec2(t0, t1);
+}
+#endif

@@ -1,0 +1,60 @@
+#version 460
+// volume_raymarch: per vertex and shadow-casting light, march the density volume towards
+// the light (the talk: "estimate global scattering at runtime by raymarching the hair
+// density volume"). Every groom's grid the ray crosses contributes its optical depth tau
+// (expected fibre crossings) with its own fibre transmittance: T = prod t_g^tau_g.
+// Each grid is marched in STEPS equal steps from start_offset voxels off the vertex to
+// where the ray leaves the grid (or reaches a point or spot light); samples at step
+// midpoints (no jitter); a march stops early once its result rounds to 0 in 8 bits. Output: light_visibility, 4 x unorm8 per uint.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/common.glsl"
+#include "shared/lights.glsl"
+#include "methods/density_grid.h"
+layout(local_size_x = 64) in;
+layout(constant_id = 0) const uint STEPS = 32;
+
+layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
+layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
+layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
+layout(std430, binding = 3) readonly buffer Grids { DensityGridGpu grids[]; };
+layout(std430, binding = 4) readonly buffer Density { float density[]; };
+layout(std430, binding = 5) writeonly buffer Visibility { uint light_visibility[]; };
+#include "methods/density_sample.glsl"
+layout(push_constant) uniform Push { uint model; float start_offset; } pc;
+
+float transmittance_towards(vec3 p, vec3 wi, float light_distance) {
+    float T = 1.0;
+    for (uint s = 0u; s < frame.screen.w; ++s) {
+        DensityGridGpu g = grids[models[s].vertices.w];
+        vec2 t = density_ray_interval(g, p, wi);
+        float t0 = max(t.x, pc.start_offset * g.origin_voxel.w), t1 = min(t.y, light_distance);
+        if (!(t1 > t0)) continue;
+        float dt = (t1 - t0) / float(STEPS), sum = 0.0, t_fibre = models[s].shadow.x;
+        // Stop once the result would round to 0 in 8 bits (dense hair: most rays end early).
+        float sum_cut = t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * dt) : 1e30;
+        for (uint k = 0u; k < STEPS && sum <= sum_cut; ++k)
+            sum += density_sample(g, p + wi * (t0 + (float(k) + 0.5) * dt));
+        T *= crossings_to_transmittance(sum * dt, t_fibre);
+        if (T < 0.5 / 255.0) return 0.0;
+    }
+    return T;
+}
+
+void main() {
+    ModelGpu m = models[pc.model];
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= m.vertices.y) return;
+    uint v = m.vertices.x + i;
+    vec3 p = positions[v].xyz;
+    uint stride = m.vertices.z;
+    for (uint l0 = 0u; l0 < frame.lights.x; l0 += 4u) {
+        vec4 vis = vec4(1.0);
+        for (uint j = 0u; j < 4u && l0 + j < frame.lights.x; ++j) {
+            LightSample ls = sample_light(frame.light[l0 + j], p);
+            // A non-finite vertex gives NaN, which would pack to an undefined byte: keep it lit.
+            if (ls.shadows) vis[j] = transmittance_towards(p, ls.wi, ls.distance);
+            if (!(vis[j] >= 0.0)) vis[j] = 1.0;
+        }
+        light_visibility[v * stride + l0 / 4u] = packUnorm4x8(clamp(vis, 0.0, 1.0));
+    }
+}
