@@ -1,5 +1,6 @@
 #include "pipeline/graph.h"
 
+#include <functional>
 #include <set>
 
 #include "methods/visibility_method.h"
@@ -35,17 +36,43 @@ void PassGraph::record(PassContext& pc, gpu::Timer& timer) {
     }
 }
 
-PassGraph build_frame_graph(gpu::Context& ctx, const Scene& scene, VisibilityMethod& method, const GraphOptions& opt) {
-    // Effects of the production pipeline that later stages add (simulation, skinning, LOD,
-    // culling, motion vectors, skin shadows) are refused until they exist, rather than
-    // silently ignored.
-    for (auto& e : scene.effects)
-        fail_file(scene.path.string(), "effect '{}' is not implemented in this build of the pass graph", e);
+std::vector<std::string> PassGraph::effect_names() const {
+    std::vector<std::string> out;
+    for (auto& e : effects_) out.push_back(e->name());
+    return out;
+}
+
+std::vector<std::unique_ptr<Effect>> create_scene_effects(const Scene& scene) {
+    // The scene's effects and, first, the effects they require (each once). An effect
+    // without an implementation is refused rather than silently ignored.
+    std::vector<std::unique_ptr<Effect>> out;
+    std::set<std::string> added;
+    std::function<void(const std::string&, const std::string&)> add = [&](const std::string& name,
+                                                                         const std::string& why) {
+        if (added.count(name)) return;
+        auto e = create_effect(name);
+        if (!e) fail_file(scene.path.string(), "effect '{}'{} is not implemented in this build", name, why);
+        added.insert(name);
+        for (auto& r : e->requires_effects()) add(r, fmt::format(" (required by '{}')", name));
+        out.push_back(std::move(e));
+    };
+    for (auto& e : scene.effects) add(e, "");
+    return out;
+}
+
+PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& method, const GraphOptions& opt,
+                            std::vector<std::unique_ptr<Effect>> effects) {
     if (opt.alpha_degree != 2 && opt.alpha_degree != 5)
         fail("alpha_degree must be 2 (quadratic) or 5 (quintic), got {}", opt.alpha_degree);
     PassGraph g;
+    auto slot = [&](PassSlot s) {
+        for (auto& e : effects)
+            for (auto& p : e->passes(ctx, s)) g.add(std::move(p));
+    };
     g.add(make_clear_pass());
+    slot(PassSlot::BeforeTransform);
     g.add(make_transform_pass(ctx));
+    slot(PassSlot::AfterTransform);
     g.add(make_mesh_raster_pass(ctx));
     g.add(make_mesh_shade_pass(ctx));
     g.add(make_atlas_alloc_pass(ctx));
@@ -53,6 +80,8 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene& scene, VisibilityMet
     for (auto& p : method.passes(ctx)) g.add(std::move(p));
     g.add(make_shade_pass(ctx, method.provides_visibility()));
     g.add(make_compose_pass(ctx, opt.alpha_degree));
+    slot(PassSlot::AfterCompose);
+    g.effects() = std::move(effects);
     return g;
 }
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "pipeline/core/scene.h"
+#include "pipeline/effect.h"
 #include "pipeline/gpu/timer.h"
 #include "pipeline/stages/pass.h"
 
@@ -22,9 +23,14 @@ public:
     void record(PassContext& pc, gpu::Timer& timer);
     // Barriers the last record() inserted (for tests of the derivation).
     int barriers() const { return barriers_; }
+    // The effects whose passes the graph holds (the scene's, plus what they require).
+    std::vector<std::unique_ptr<Effect>>& effects() { return effects_; }
+    const std::vector<std::unique_ptr<Effect>>& effects() const { return effects_; }
+    std::vector<std::string> effect_names() const;
 
 private:
     std::vector<PassPtr> passes_;
+    std::vector<std::unique_ptr<Effect>> effects_;
     int barriers_ = 0;
 };
 
@@ -33,7 +39,10 @@ struct GraphOptions {
 };
 
 // The passes the scene's effects and the method need, and nothing else. Throws for an
-// effect this build does not implement yet.
-PassGraph build_frame_graph(gpu::Context& ctx, const Scene& scene, VisibilityMethod& method, const GraphOptions& opt);
+// effect this build does not implement. Effects are created and prepared by the renderer
+// (prepare_effects) before the passes are built.
+std::vector<std::unique_ptr<Effect>> create_scene_effects(const Scene& scene);
+PassGraph build_frame_graph(gpu::Context& ctx, const Scene& scene, VisibilityMethod& method, const GraphOptions& opt,
+                            std::vector<std::unique_ptr<Effect>> effects);
 
 }  // namespace strandlab

@@ -63,10 +63,13 @@ Renderer::Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& ass
     setup_.visibility_stride = (lights + 3) / 4;
     upload_static();
 
+    auto effects = create_scene_effects(scene);
+    EffectSetup es{ctx, *res_, scene, assets, setup_};
+    for (auto& e : effects) e->prepare(es);
     MethodSetup ms{ctx, *res_, scene, assets, setup_};
     method_.prepare(ms);
     if (!res_->has("light_visibility")) res_->create("light_visibility", 16);
-    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree});
+    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree}, std::move(effects));
     setup_.resolution = glm::uvec2(scene.resolution);
 }
 
@@ -187,6 +190,8 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
         model_groom_.push_back(g);
     }
     setup_.models = infos;  // in slot (composition) order
+    FrameUpdate fu{frame, scene_, assets_, f, models_, model_groom_, setup_, effect_report_};
+    for (auto& e : graph_.effects()) e->update_frame(fu);
     vkCmdUpdateBuffer(cmd, res_->get("frame").buffer, 0, sizeof(FrameGpu), &f);
     if (!models_.empty())
         vkCmdUpdateBuffer(cmd, res_->get("models").buffer, 0, models_.size() * sizeof(ModelGpu), models_.data());

@@ -47,6 +47,7 @@ public:
     Resources& resources() { return *res_; }
     const FrameSetup& setup() const { return setup_; }
     const PassGraph& graph() const { return graph_; }
+    PassGraph& graph() { return graph_; }
     const std::vector<shader::ModelGpu>& models() const { return models_; }
 
 private:
@@ -65,6 +66,11 @@ private:
     std::vector<shader::ModelGpu> models_;  // CPU copy of the per-frame model table
     std::vector<uint32_t> model_groom_;     // groom index of each model slot (far to near)
     std::vector<ModelInfo> groom_models_;   // vertex ranges in groom order
+    nlohmann::json effect_report_ = nlohmann::json::object();
+
+public:
+    // What the effects reported about the last frame (e.g. LOD segment counts).
+    const nlohmann::json& effect_report() const { return effect_report_; }
 };
 
 // The lights as the shading passes see them (frame.light[]): scene lights in order, a

@@ -58,6 +58,11 @@ void run_bake(const BakeArgs& a) {
                  scene.name, vertices, settings.rays, settings.order, settings.miss_bias, settings.mesh_crossings);
     BakeStats st;
     BakedSh b = bake_baked_sh(scene, assets, settings, &st, a.threads);
+    if (a.out.has_parent_path()) {
+        std::error_code ec;
+        std::filesystem::create_directories(a.out.parent_path(), ec);
+        if (ec) fail_file(a.out.parent_path().string(), "cannot create the output folder: {}", ec.message());
+    }
     write_baked_sh(a.out, b);
     const uint64_t bytes = std::filesystem::file_size(a.out);
     spdlog::info("{}: {} vertices in {:.2f} s (build {:.2f} s, trace {:.2f} s, {:.3f} M rays/s), {:.1f}% miss rays, "

@@ -28,6 +28,7 @@ namespace {
 // hair hit is counted and rejected and the ray goes on; a mesh hit is accepted and ends it.
 struct CountContext {
     EmbreeScene::FilterContext base;  // first member: Embree passes &base.rtc
+    float mesh_clearance = 0.f;       // mesh hits closer than this are ignored (see count_crossings)
     float entries[1024];              // distances of fibre entries (capped; rays cross far fewer)
     uint32_t count = 0;
 };
@@ -37,7 +38,10 @@ void count_filter(const RTCFilterFunctionNArguments* args) {
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] == 0) continue;
         // Only curve geometries carry user data (their segment -> strand table, embree_scene.h).
-        if (args->geometryUserPtr == nullptr) continue;  // mesh: accept
+        if (args->geometryUserPtr == nullptr) {  // mesh: accept (ends the ray) unless too close
+            if (RTCRayN_tfar(args->ray, args->N, i) <= ctx->mesh_clearance) args->valid[i] = 0;
+            continue;
+        }
         args->valid[i] = 0;
         // Embree's round-curve normal points out of the tube: entering hits face the ray.
         float dn = RTCHitN_Ng_x(args->hit, args->N, i) * RTCRayN_dir_x(args->ray, args->N, i) +
@@ -61,15 +65,25 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const glm::vec3& d, float tnear,
+void enable_crossing_counts(EmbreeScene& scene) {
+    RTCScene s = scene.handle();
+    if (rtcGetSceneFlags(s) & RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION) return;
+    rtcSetSceneFlags(s, RTCSceneFlags(rtcGetSceneFlags(s) | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
+    rtcCommitScene(s);
+}
+
+RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const glm::vec3& d, float mesh_clearance,
                              SkipStrand skip) {
+    if (!(rtcGetSceneFlags(scene.handle()) & RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION))
+        fail("count_crossings: call enable_crossing_counts() on the Embree scene first");
     CountContext ctx;
     EmbreeScene::init_context(ctx.base, skip);
     ctx.base.rtc.filter = count_filter;
+    ctx.mesh_clearance = mesh_clearance;  // t is in scene units: d is a unit vector
     RTCRayHit rh;
     rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
     rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
-    rh.ray.tnear = tnear;
+    rh.ray.tnear = 0.f;
     rh.ray.tfar = std::numeric_limits<float>::infinity();
     rh.ray.time = 0.f;
     rh.ray.mask = 0xffffffffu;
@@ -128,7 +142,10 @@ BakedSh bake_baked_sh(const Scene& scene, const SceneAssets& assets, const Baked
 
     tbb::task_arena arena(threads ? int(threads) : tbb::task_arena::automatic);
     std::unique_ptr<EmbreeScene> embree;
-    arena.execute([&] { embree = std::make_unique<EmbreeScene>(scene, assets); });
+    arena.execute([&] {
+        embree = std::make_unique<EmbreeScene>(scene, assets);
+        enable_crossing_counts(*embree);
+    });
     st.build_s = seconds_since(t0);
     const std::vector<uint32_t> geom_ids = groom_geom_ids(assets);
 
@@ -148,13 +165,13 @@ BakedSh bake_baked_sh(const Scene& scene, const SceneAssets& assets, const Baked
                     const SkipStrand skip{geom_ids[gi], uint32_t(strand)};
                     for (uint32_t v = g.strand_offsets[strand]; v < g.strand_offsets[strand + 1]; ++v) {
                         const uint64_t global = first + v;
-                        // Start half a fibre radius out so root vertices on the scalp do not
-                        // hit the triangle they sit on; the own strand is skipped anyway.
-                        const float tnear = 0.5f * (g.thickness.empty() ? radius : g.thickness[v]);
+                        // A root sits within its fibre's radius of the scalp: ignore mesh hits
+                        // that close (as the exact-visibility reference does).
+                        const float clearance = g.thickness.empty() ? radius : g.thickness[v];
                         float c[kBakedShMaxOrder * kBakedShMaxOrder] = {};
                         for (uint32_t i = 0; i < s.rays; ++i) {
                             const glm::vec3 d = stratified_direction(i, s.rays, global, s.seed);
-                            const RayCrossings rc = count_crossings(*embree, g.positions[v], d, tnear, skip);
+                            const RayCrossings rc = count_crossings(*embree, g.positions[v], d, clearance, skip);
                             miss += rc.miss();
                             mesh += rc.mesh;
                             cross += rc.hair;

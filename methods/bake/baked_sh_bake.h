@@ -23,10 +23,16 @@ struct RayCrossings {
     bool miss() const { return hair == 0 && !mesh; }
 };
 
+// The context filter that counts crossings needs RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION
+// (Debian's Embree asserts it); EmbreeScene does not set it, so this sets it and commits
+// the scene again (a second BVH build).
+void enable_crossing_counts(EmbreeScene& scene);
+
 // Counts the fibres a ray crosses (entries into fibre tubes, so a tube reported at its
-// front and back surface counts once) in (tnear, inf) before the first mesh hit, skipping
-// `skip` (the strand the ray leaves).
-RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const glm::vec3& d, float tnear,
+// front and back surface counts once) before the first mesh hit, skipping `skip` (the
+// strand the ray leaves) and mesh hits closer than `mesh_clearance` (scene units: a root
+// vertex lies within its fibre's radius of the scalp it grows from). `d` is a unit vector.
+RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const glm::vec3& d, float mesh_clearance,
                              SkipStrand skip);
 
 // The value projected for one ray: crossings (+ mesh_crossings on a mesh hit), or

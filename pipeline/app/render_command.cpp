@@ -104,6 +104,7 @@ nlohmann::json run_render(const RenderRequest& req) {
     j["segments"] = r.segments;
     j["asset_load_s"] = load_s;
     j["method_report"] = method->report();
+    j["effects"] = {{"ran", renderer.graph().effect_names()}, {"report", renderer.effect_report()}};
 
     std::map<std::string, std::string> attrs{{"method", req.method}, {"device", ctx.device_name()}, {"scene", scene.name}};
     auto linear = write_linear_image(stem, r.image, attrs);

@@ -30,7 +30,7 @@ void main() {
         DomProj s = dom_project(L, mix(q0.xyz, q1.xyz, (float(i) + 0.5) / float(samples)));
         int t = dom_texel(s.tex, n);
         if (!s.valid || t < 0) continue;
-        float start = uintBitsToFloat(dom_depth[base + uint(t)]);
+        float start = dom_depth_value(dom_depth[base + uint(t)]);
         float k = floor(max(s.depth - start, 0.0) / L.scale.w);
         uint layer = uint(min(k, float(layers - 1u)));
         atomicAdd(dom_layers[(base + uint(t)) * layers + layer], add);

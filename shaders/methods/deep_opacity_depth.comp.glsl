@@ -1,7 +1,7 @@
 #version 460
 // deep-opacity, dom_depth: the nearest hair depth per texel of every map (the start of its
-// opacity layers), from the same segment samples the accumulation takes; atomicMin on the
-// bits of non-negative floats orders them as the floats. One lane per segment, maps in y.
+// opacity layers), from the same segment samples the accumulation takes; atomicMin on
+// order-preserving keys of the depths. One lane per segment, maps in y.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
 #include "methods/deep_opacity_common.glsl"
@@ -25,6 +25,6 @@ void main() {
         DomProj s = dom_project(L, mix(p0, p1, (float(i) + 0.5) / float(samples)));
         int t = dom_texel(s.tex, n);
         if (!s.valid || t < 0) continue;
-        atomicMin(dom_depth[base + uint(t)], floatBitsToUint(max(s.depth, 0.0)));
+        atomicMin(dom_depth[base + uint(t)], dom_depth_key(s.depth));
     }
 }

@@ -20,8 +20,9 @@ layout(std430, binding = 6) writeonly buffer Visibility { uint light_visibility[
 
 // Cumulative crossings in front of depth `depth` in one texel.
 float texel_crossings(uint texel, float depth, float spacing) {
-    float start = uintBitsToFloat(dom_depth[texel]);
-    if (isinf(start)) return 0.0;  // no hair in this texel
+    uint key = dom_depth[texel];
+    if (key == DOM_EMPTY_DEPTH) return 0.0;  // no hair in this texel
+    float start = dom_depth_value(key);
     uint layers = pc.dims.y;
     float x = max(depth - start, 0.0) / spacing;
     float k = floor(x);
@@ -48,8 +49,8 @@ float light_transmittance(uint map, vec3 p, float t_fibre) {
         t = clamp(t, ivec2(0), ivec2(int(n) - 1));  // clamp to the edge: the map covers the groom
         uint texel = base + uint(t.y) * n + uint(t.x);
         crossings += wk * texel_crossings(texel, q.depth, L.scale.w);
-        float mesh = uintBitsToFloat(dom_mesh_depth[texel]);
-        lit += wk * (q.depth <= mesh + bias ? 1.0 : 0.0);
+        uint mesh = dom_mesh_depth[texel];
+        lit += wk * (mesh == DOM_EMPTY_DEPTH || q.depth <= dom_depth_value(mesh) + bias ? 1.0 : 0.0);
     }
     return clamp(lit * crossings_to_transmittance(crossings, t_fibre), 0.0, 1.0);
 }

@@ -2,7 +2,7 @@
 // deep-opacity, dom_depth: the meshes (the head) into a depth map per light, one lane per
 // triangle, maps in y; hair behind it gets no light. Depth is linear along the light axis
 // (perspective-correct interpolation for point and spot lights); a mesh in front of the
-// groom's bounds is clamped to depth 0, where it still occludes everything behind it.
+// groom's bounds has a negative depth, which the order-preserving keys keep.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
 #include "methods/deep_opacity_common.glsl"
@@ -41,6 +41,6 @@ void main() {
             if (w0 < 0.0 || w1 < 0.0 || w2 < 0.0) continue;
             float z = w0 * zk[0] + w1 * zk[1] + w2 * zk[2];
             if (persp) z = 1.0 / max(z, 1e-12);
-            atomicMin(dom_mesh_depth[base + uint(y) * pc.dims.x + uint(x)], floatBitsToUint(max(z, 0.0)));
+            atomicMin(dom_mesh_depth[base + uint(y) * pc.dims.x + uint(x)], dom_depth_key(z));
         }
 }

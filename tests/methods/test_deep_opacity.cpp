@@ -129,40 +129,49 @@ TEST(DeepOpacity, StrandShadowsTheStrandBelow) {
     for (size_t i = n + 2; i < 2 * n - 2; ++i) EXPECT_LT(vis[i], vis[2 * n + i - n]) << "vertex " << i;
 }
 
-TEST(DeepOpacity, TwoLayersMatchTheAnalyticCrossings) {
-    // Two slabs of parallel strands 1 mm apart (radius 0.4 mm), 5 cm apart, lit from above:
-    // a vertical ray through the top slab crosses 2r/spacing = 0.8 fibres on average.
-    const float r = 4e-4f, spacing = 1e-3f;
+TEST(DeepOpacity, LayersMatchTheAnalyticCrossings) {
+    // Two slabs of parallel strands 1 mm apart (radius 0.4 mm) at y = 5 cm and y = 0, lit
+    // from above, and thin probe strands (radius 20 um, 1 cm apart) between them at 3 cm:
+    // a vertical ray through the top slab crosses 2r/spacing = 0.8 fibres on average, so
+    // the probes should see t^0.8, whatever lies below them.
+    const float r = 4e-4f, spacing = 1e-3f, probe_r = 2e-5f;
     Scene scene = slab_scene(r, false);
     std::vector<std::vector<glm::vec3>> strands;
-    for (int layer = 0; layer < 2; ++layer)
-        for (int i = 0; i <= 100; ++i) strands.push_back(strand_x(layer == 0 ? 0.05f : 0.f, spacing * i, 8));
+    for (int i = 0; i <= 100; ++i) strands.push_back(strand_x(0.05f, spacing * i, 8));
+    for (int i = 0; i <= 100; ++i) strands.push_back(strand_x(0.f, spacing * i, 8));
+    for (int i = 1; i < 10; ++i) strands.push_back(strand_x(0.03f, 0.01f * i, 8));
     SceneAssets assets;
     assets.grooms.push_back(make_groom(strands));
+    Groom& g = assets.grooms[0];
+    g.thickness.assign(g.vertex_count(), r);
+    std::fill(g.thickness.begin() + 2 * 101 * 9, g.thickness.end(), probe_r);
     float t = fibre_transmittance(scene.grooms[0].material);
     float expected = std::pow(t, 2.f * r / spacing);
     ASSERT_LT(expected, 0.9f);
 
+    // Interior vertices of a range of strands (the map's edge texels see the slabs' edges).
+    auto interior = [](const std::vector<float>& vis, size_t s0, size_t s1) {
+        std::vector<float> out;
+        for (size_t s = s0; s < s1; ++s)
+            for (size_t k = 2; k <= 6; ++k) out.push_back(vis[s * 9 + k]);
+        return mean(out, 0, out.size());
+    };
     std::vector<float> error;
     for (int layers : {1, 4, 16}) {
         auto method = deep_opacity({{"map_size", 48}, {"layers", layers}, {"layer_spacing", 0.1}});
         auto vis = visibility(scene, assets, *method);
-        // Interior vertices only: the map's edge texels see the slab's edge.
-        std::vector<float> top, bottom;
-        for (size_t s = 0; s < 2 * 101; ++s) {
-            if (s % 101 < 10 || s % 101 > 90) continue;
-            for (size_t k = 2; k <= 6; ++k) (s < 101 ? top : bottom).push_back(vis[s * 9 + k]);
-        }
-        EXPECT_GT(mean(top, 0, top.size()), 0.95f) << layers << " layers";
-        float b = mean(bottom, 0, bottom.size());
-        error.push_back(std::abs(b - expected));
-        EXPECT_LT(b, 0.98f * mean(top, 0, top.size())) << layers << " layers";
+        float top = interior(vis, 10, 91), bottom = interior(vis, 111, 192), probe = interior(vis, 202, 211);
+        EXPECT_GT(top, 0.95f) << layers << " layers";
+        EXPECT_LE(bottom, probe + 0.01f) << layers << " layers";
+        error.push_back(std::abs(probe - expected));
+        printf("%d layers: top %.3f probe %.3f bottom %.3f (analytic probe %.3f)\n", layers, top, probe, bottom, expected);
     }
-    // With 1 or 4 layers of 10% the bottom slab lies beyond the last layer, which also
-    // holds its own crossings; 16 layers resolve it.
+    // With 1 or 4 layers of 10% of the depth the probes lie in the open-ended last layer,
+    // which also holds the bottom slab (t^1.6); 16 layers separate them.
     EXPECT_LE(error[1], error[0] + 0.01f);
     EXPECT_LE(error[2], error[1] + 0.01f);
-    EXPECT_LT(error[2], 0.06f) << "expected " << expected;
+    EXPECT_GT(error[0], 0.1f);
+    EXPECT_LT(error[2], 0.05f) << "expected " << expected;
 }
 
 TEST(DeepOpacity, HeadMeshBlocksTheLight) {
@@ -193,23 +202,32 @@ TEST(DeepOpacity, SmallSceneIsFiniteAndDarkerThanUnshadowed) {
     opt.warmup_frames = 0;
     opt.timed_frames = 1;
     auto unshadowed = create_method("unshadowed");
-    Image base = Renderer(context(), scene, assets, *unshadowed, opt).render().image;
+    Renderer r0(context(), scene, assets, *unshadowed, opt);
+    Image base = r0.render().image;
+    auto base_shaded = gpu::download<glm::vec4>(context(), r0.resources().get("shaded"));
     auto method = deep_opacity({{"map_size", 256}});
     Renderer r(context(), scene, assets, *method, opt);
     RenderResult res = r.render();
+    auto shaded = gpu::download<glm::vec4>(context(), r.resources().get("shaded"));
     EXPECT_EQ(context().validation_messages, 0);
     ASSERT_EQ(res.image.data.size(), base.data.size());
-    double sum = 0, sum_base = 0;
     size_t darker = 0;
     for (size_t i = 0; i < base.data.size(); ++i) {
         ASSERT_TRUE(std::isfinite(res.image.data[i]));
         EXPECT_LE(res.image.data[i], base.data[i] + 1e-4f) << "value " << i;
         darker += res.image.data[i] < base.data[i] - 1e-3f;
-        sum += res.image.data[i];
-        sum_base += base.data[i];
     }
-    EXPECT_LT(sum, 0.9 * sum_base);
-    EXPECT_GT(darker, base.data.size() / 20);
+    EXPECT_GT(darker, 100u);
+    // On the hair itself (per-vertex radiance): clearly darker.
+    double sum = 0, sum_base = 0;
+    for (size_t v = 0; v < shaded.size(); ++v)
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_TRUE(std::isfinite(shaded[v][c]));
+            EXPECT_LE(shaded[v][c], base_shaded[v][c] * 1.0001f + 1e-6f);
+            sum += shaded[v][c];
+            sum_base += base_shaded[v][c];
+        }
+    EXPECT_LT(sum, 0.8 * sum_base);
     EXPECT_NE(std::find(res.pass_names.begin(), res.pass_names.end(), "dom_accumulate"), res.pass_names.end());
 
     // The unshadowed point light (index 1) keeps 1; the directional light does not.

@@ -1,27 +1,371 @@
+// The exact-visibility reference: fibre crossings and mesh blocking of every (vertex,
+// light) shadow ray, the table's layout (global vertex order, frame_lights() order, the
+// environment's directions), its 8-bit packing, and the pipeline frame rendered with it.
 #include <gtest/gtest.h>
-#include <cstdio>
+
+#include <cmath>
+
+#include "methods/reference/exact_visibility_method.h"
 #include "methods/reference/visibility_reference.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/hair_material.h"
 #include "pipeline/renderer.h"
-using namespace strandlab;
-TEST(VisDiag, Small) {
-    Scene scene = load_scene(std::string(STRANDLAB_SOURCE_DIR) + "/experiments/scenes/small.json");
-    SceneAssets assets = load_assets(scene);
-    EmbreeScene es(scene, assets);
-    auto lights = frame_lights(scene, 0);
+
+namespace strandlab {
+namespace {
+
+constexpr float kQuantum = 1.f / 255.f;
+
+// Straight strands from a to b, `segments` segments each, uniform radius r.
+struct StrandSpec {
+    glm::vec3 a, b;
+};
+void add_groom(Scene& scene, SceneAssets& assets, const std::vector<StrandSpec>& strands, float r, int segments,
+               float melanin = 0.5f) {
+    GroomDesc desc;
+    desc.name = "g" + std::to_string(scene.grooms.size());
+    desc.material.radius = r;
+    desc.material.melanin = melanin;
+    scene.grooms.push_back(desc);
+    Groom g;
+    g.name = desc.name;
+    g.strand_offsets.push_back(0);
+    for (const StrandSpec& s : strands) {
+        for (int i = 0; i <= segments; ++i) g.positions.push_back(glm::mix(s.a, s.b, float(i) / segments));
+        g.strand_offsets.push_back(uint32_t(g.positions.size()));
+    }
+    assets.grooms.push_back(std::move(g));
+}
+
+// A square of side `size` centred at c, perpendicular to n.
+void add_quad(Scene& scene, SceneAssets& assets, glm::vec3 c, glm::vec3 n, float size) {
+    scene.meshes.push_back(MeshDesc{"quad" + std::to_string(scene.meshes.size())});
+    glm::vec3 u = glm::normalize(glm::cross(n, std::abs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
+    glm::vec3 v = glm::cross(n, u);
+    float h = 0.5f * size;
+    Mesh m;
+    m.name = scene.meshes.back().name;
+    m.positions = {c - h * u - h * v, c + h * u - h * v, c + h * u + h * v, c - h * u + h * v};
+    m.normals.assign(4, n);
+    m.indices = {0, 1, 2, 0, 2, 3};
+    assets.meshes.push_back(m);
+}
+
+Light directional(glm::vec3 travels) {
+    Light l;
+    l.type = LightType::Directional;
+    l.direction = travels;
+    return l;
+}
+
+Light point(glm::vec3 at) {
+    Light l;
+    l.type = LightType::Point;
+    l.position = at;
+    return l;
+}
+
+// Lower strand along x at y = 0 with vertices every 0.25 in [-1, 1]; upper strand at y = 0.1
+// over x in [-0.4, 0.4]: lower vertices at |x| <= 0.25 lie under it, |x| >= 0.5 do not.
+void two_strands(Scene& scene, SceneAssets& assets) {
+    add_groom(scene, assets, {{{-1, 0, 0}, {1, 0, 0}}, {{-0.4f, 0.1f, 0}, {0.4f, 0.1f, 0}}}, 0.01f, 8);
+}
+
+TEST(VisibilityReference, StrandUnderAnotherKeepsOneFibreTransmittance) {
+    Scene scene;
+    SceneAssets assets;
+    two_strands(scene, assets);
+    scene.lights.push_back(directional({0, -1, 0}));  // light from above
+    VisibilityStats st;
+    VisibilityTable t = compute_exact_visibility(scene, assets, {}, &st);
+    const float tf = fibre_transmittance(scene.grooms[0].material);
+    ASSERT_GT(tf, 0.05f);
+    ASSERT_LT(tf, 0.95f);
+    ASSERT_EQ(t.vertex_count, 9u + 9u);
+    ASSERT_EQ(t.light_count, 1u);
     const Groom& g = assets.grooms[0];
-    for (int l : {0, 2, 3, 4,5,6,7,8,9}) {
-        std::vector<double> sum(17, 0), blocked(17, 0), cnt(17, 0);
-        for (size_t s = 0; s < g.strand_count(); ++s)
-            for (uint32_t v = g.strand_offsets[s]; v < g.strand_offsets[s + 1]; ++v) {
-                int k = v - g.strand_offsets[s];
-                auto r = trace_shadow_ray(es, 1, g.positions[v], lights[l], {0, uint32_t(s)}, 4e-5f);
-                glm::vec3 c = assets.meshes[0].bounds().center();
-                glm::vec3 n = glm::normalize(g.positions[v] - c);
-                if (glm::dot(n, -glm::vec3(lights[l].direction_type)) < 0.5f) continue;
-                blocked[k] += r.blocked; cnt[k] += 1; sum[k] += shadow_transmittance(r, {0.5f});
-            }
-        printf("light %d dir %.2f %.2f %.2f:", l, lights[l].direction_type.x, lights[l].direction_type.y, lights[l].direction_type.z);
-        for (int k = 0; k < 17; ++k) printf(" %.2f/%.2f", blocked[k] / cnt[k], sum[k] / cnt[k]);
-        printf("\n");
+    for (uint32_t v = 0; v < 9; ++v) {
+        float x = g.positions[v].x;
+        float expect = std::abs(x) < 0.4f ? tf : 1.f;
+        EXPECT_NEAR(t.at(v, 0), expect, kQuantum) << "lower vertex at x " << x;
+    }
+    for (uint32_t v = 9; v < 18; ++v) EXPECT_EQ(t.at(v, 0), 1.f) << "upper vertex " << v;  // own strand skipped
+    EXPECT_EQ(st.rays, 18u);
+    EXPECT_EQ(st.crossings, 3u);  // x = -0.25, 0, 0.25
+    EXPECT_GT(st.rays_per_s(), 0.0);
+}
+
+TEST(VisibilityReference, CrossingsMultiplyWithTheCrossedGroomsMaterial) {
+    // A vertex under a light-haired and a dark-haired strand (two grooms): t_light * t_dark;
+    // under two strands of the dark groom: t_dark^2.
+    Scene scene;
+    SceneAssets assets;
+    add_groom(scene, assets, {{{-1, 0, 0}, {1, 0, 0}}}, 0.01f, 8);  // receiver: x every 0.25
+    add_groom(scene, assets, {{{-0.6f, 0.1f, 0}, {0.1f, 0.1f, 0}}}, 0.01f, 2, 0.1f);  // light, over x < 0.1
+    add_groom(scene, assets, {{{-0.1f, 0.2f, 0}, {0.6f, 0.2f, 0}}, {{0.15f, 0.3f, 0}, {0.6f, 0.3f, 0}}}, 0.01f, 2,
+              0.9f);  // dark: one strand over x > -0.1, a second over x > 0.15
+    scene.lights.push_back(directional({0, -1, 0}));
+    VisibilityTable t = compute_exact_visibility(scene, assets, {});
+    const float tl = fibre_transmittance(scene.grooms[1].material), td = fibre_transmittance(scene.grooms[2].material);
+    ASSERT_GT(tl, td + 0.05f);
+    EXPECT_NEAR(t.at(2, 0), tl, kQuantum);       // x = -0.5
+    EXPECT_NEAR(t.at(4, 0), tl * td, kQuantum);  // x = 0
+    EXPECT_NEAR(t.at(5, 0), td * td, kQuantum);  // x = 0.25
+    EXPECT_NEAR(t.at(7, 0), 1.f, kQuantum);      // x = 0.75
+}
+
+TEST(VisibilityReference, MeshBetweenVertexAndLightBlocks) {
+    Scene scene;
+    SceneAssets assets;
+    two_strands(scene, assets);
+    add_quad(scene, assets, {0, 0.5f, 0}, {0, 1, 0}, 4.f);  // a plane above both strands
+    scene.lights.push_back(directional({0, -1, 0}));
+    scene.lights.push_back(point({0.75f, 0.3f, 0}));  // below the plane: the plane is beyond it
+    VisibilityTable t = compute_exact_visibility(scene, assets, {});
+    for (uint32_t v = 0; v < t.vertex_count; ++v) EXPECT_EQ(t.at(v, 0), 0.f) << "vertex " << v;
+    // Lower vertex at x = 0.75 sees the point light straight above it, clear of the upper strand.
+    EXPECT_NEAR(t.at(7, 1), 1.f, kQuantum);
+}
+
+TEST(VisibilityReference, PointLightTracesOnlyUpToTheLight) {
+    // A point light between the strands: the upper strand lies beyond it and casts nothing.
+    Scene scene;
+    SceneAssets assets;
+    two_strands(scene, assets);
+    scene.lights.push_back(point({0, 0.05f, 0}));
+    scene.lights.push_back(point({0, 1.f, 0}));  // above both: the upper strand is in between
+    VisibilityTable t = compute_exact_visibility(scene, assets, {});
+    const float tf = fibre_transmittance(scene.grooms[0].material);
+    EXPECT_EQ(t.at(4, 0), 1.f);               // x = 0, under the light
+    EXPECT_NEAR(t.at(4, 1), tf, kQuantum);
+}
+
+TEST(VisibilityReference, LightFromWhereNothingIsGivesOne) {
+    Scene scene;
+    SceneAssets assets;
+    two_strands(scene, assets);
+    add_quad(scene, assets, {0, -0.5f, 0}, {0, 1, 0}, 4.f);  // a floor below
+    scene.lights.push_back(directional({0, 0, -1}));  // from +z, where nothing is
+    VisibilityTable t = compute_exact_visibility(scene, assets, {});
+    for (float v : t.transmittance) EXPECT_EQ(v, 1.f);
+}
+
+TEST(VisibilityReference, OwnStrandDoesNotShadowItself) {
+    // A vertical strand lit from straight above: every vertex's ray runs along its own fibre.
+    Scene scene;
+    SceneAssets assets;
+    add_groom(scene, assets, {{{0, 0, 0}, {0, 1, 0}}}, 0.01f, 10);
+    scene.lights.push_back(directional({0, -1, 0}));
+    VisibilityTable t = compute_exact_visibility(scene, assets, {});
+    for (float v : t.transmittance) EXPECT_EQ(v, 1.f);
+}
+
+TEST(VisibilityReference, EnvironmentIsItsEightDirections) {
+    // One small occluder per environment direction in turn: exactly that column goes dark,
+    // so column i traces environment_directions()[i].
+    const std::vector<glm::vec3> dirs = environment_directions();
+    ASSERT_EQ(dirs.size(), size_t(shader::ENV_DIRECTIONS));
+    ASSERT_EQ(shader::ENV_DIRECTIONS, 8u);
+    for (size_t i = 0; i < dirs.size(); ++i) {
+        Scene scene;
+        SceneAssets assets;
+        add_groom(scene, assets, {{{0, 0, 0}, {0.01f, 0, 0}}}, 0.001f, 1);
+        add_quad(scene, assets, 0.5f * dirs[i], dirs[i], 0.1f);
+        Light env;
+        env.type = LightType::Environment;
+        scene.lights.push_back(env);
+        scene.lights.push_back(directional({0, -1, 0}));  // after the environment
+        std::vector<shader::LightGpu> lights = frame_lights(scene, 0.f);
+        ASSERT_EQ(lights.size(), 9u);
+        VisibilityTable t = compute_exact_visibility(scene, assets, {});
+        ASSERT_EQ(t.light_count, 9u);
+        ASSERT_EQ(t.transmittance.size(), size_t(t.vertex_count) * 9);
+        for (uint32_t v = 0; v < t.vertex_count; ++v)
+            for (uint32_t l = 0; l < 8; ++l) EXPECT_EQ(t.at(v, l), l == i ? 0.f : 1.f) << "dir " << i << " light " << l;
+        // The scene's directional light comes after the environment's eight; no direction
+        // is within the occluder's 6 degrees of straight up.
+        EXPECT_EQ(t.at(0, 8), 1.f);
     }
 }
+
+TEST(VisibilityReference, TableCoversEveryVertexAndLightInGroomOrder) {
+    // Two grooms and three lights, one of them casting no shadows (not traced: 1).
+    Scene scene;
+    SceneAssets assets;
+    add_groom(scene, assets, {{{-1, 0, 0}, {1, 0, 0}}}, 0.01f, 8);                          // 9 vertices
+    add_groom(scene, assets, {{{-0.4f, 0.1f, 0}, {0.4f, 0.1f, 0}}, {{2, 0, 0}, {3, 0, 0}}}, 0.01f, 4);  // 10
+    scene.lights.push_back(directional({0, -1, 0}));
+    Light off = directional({0, -1, 0});
+    off.shadows = false;
+    scene.lights.push_back(off);
+    scene.lights.push_back(directional({0, 1, 0}));  // from below
+    VisibilityStats st;
+    VisibilityTable t = compute_exact_visibility(scene, assets, {}, &st);
+    ASSERT_EQ(t.vertex_count, 19u);
+    ASSERT_EQ(t.light_count, 3u);
+    EXPECT_EQ(t.transmittance.size(), 19u * 3u);
+    EXPECT_EQ(st.rays, 19u * 2u);
+    const float tf = fibre_transmittance(scene.grooms[0].material);
+    EXPECT_NEAR(t.at(4, 0), tf, kQuantum);  // groom 0, x = 0: under groom 1's first strand
+    EXPECT_EQ(t.at(4, 1), 1.f);             // shadows: false
+    EXPECT_EQ(t.at(4, 2), 1.f);
+    EXPECT_EQ(t.at(9 + 2, 0), 1.f);         // groom 1, strand 0, x = 0: nothing above
+    EXPECT_NEAR(t.at(9 + 2, 2), tf, kQuantum);  // lit from below through groom 0
+    EXPECT_EQ(t.at(9 + 5 + 2, 2), 1.f);     // groom 1, strand 1: nothing below
+}
+
+TEST(VisibilityReference, PacksAsUnorm8x4WithOpaquePadding) {
+    VisibilityTable t;
+    t.vertex_count = 2;
+    t.light_count = 5;
+    t.transmittance = {0.f, 1.f, 0.5f, 0.2f, 0.999f, 1.f, 1.f, 1.f, 1.f, 0.f};
+    std::vector<uint32_t> p = pack_visibility(t, 2);
+    ASSERT_EQ(p.size(), 4u);
+    EXPECT_EQ(p[0], 0x33'80'FF'00u);  // bytes l0..l3 from low to high: 0, 255, 128, 51
+    EXPECT_EQ(p[1], 0xFF'FF'FF'FFu);  // 0.999 rounds to 255, padding 255
+    EXPECT_EQ(p[2], 0xFF'FF'FF'FFu);
+    EXPECT_EQ(p[3], 0xFF'FF'FF'00u);
+    EXPECT_THROW(pack_visibility(t, 1), Error);
+}
+
+// Mean over pixels where `mask` is set.
+double masked_mean(const Image& img, const std::vector<bool>& mask) {
+    double sum = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        if (mask[i]) {
+            for (int c = 0; c < 3; ++c) sum += img.data[i * 3 + c];
+            ++n;
+        }
+    return n ? sum / (3.0 * double(n)) : 0.0;
+}
+
+// One frame; `shaded_mean` receives the mean per-vertex shaded radiance.
+Image render_once(gpu::Context& ctx, const Scene& scene, const SceneAssets& assets, VisibilityMethod& method,
+                  double* shaded_mean = nullptr) {
+    Renderer r(ctx, scene, assets, method, RenderOptions{});
+    r.run_frame(0.f);
+    if (shaded_mean) {
+        auto shaded = gpu::download<glm::vec4>(ctx, r.resources().get("shaded"));
+        double sum = 0;
+        for (auto& c : shaded) sum += c.x + c.y + c.z;
+        *shaded_mean = sum / double(3 * std::max<size_t>(shaded.size(), 1));
+    }
+    return r.read_image();
+}
+
+TEST(ExactVisibilityMethod, SmallSceneIsFiniteAndDarkerOverHair) {
+    const std::string file = std::string(STRANDLAB_SOURCE_DIR) + "/experiments/scenes/small.json";
+    Scene scene = load_scene(file, {"resolution=128,128"});
+    SceneAssets assets = load_assets(scene);
+    Scene bare = load_scene(file, {"resolution=128,128", "grooms=[]"});
+    SceneAssets bare_assets = load_assets(bare);
+    gpu::Context ctx({"", true});
+    auto unshadowed = create_method("unshadowed");
+    ExactVisibilityMethod exact;
+    double su = 0, se = 0;
+    Image u = render_once(ctx, scene, assets, *unshadowed, &su);
+    Image e = render_once(ctx, scene, assets, exact, &se);
+    Image b = render_once(ctx, bare, bare_assets, *unshadowed);
+    EXPECT_EQ(ctx.validation_messages, 0);
+    ASSERT_EQ(e.data.size(), u.data.size());
+    for (float x : e.data) ASSERT_TRUE(std::isfinite(x));
+    // Hair pixels: where the groom changes the unshadowed image.
+    std::vector<bool> hair(u.pixel_count(), false);
+    size_t n = 0;
+    for (size_t i = 0; i < u.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(u.data[i * 3 + c] - b.data[i * 3 + c]) > 1e-3f) hair[i] = true;
+    for (bool h : hair) n += h;
+    ASSERT_GT(n, 500u);
+    const double mu = masked_mean(u, hair), me = masked_mean(e, hair);
+    // The visible hair faces the key light, so the image darkens by little (1.6%); the
+    // shaded vertices (40% of them behind the head from the key light) by much more.
+    EXPECT_LT(me, 0.99 * mu) << "exact " << me << " unshadowed " << mu;
+    EXPECT_LT(se, 0.8 * su) << "mean shaded radiance: exact " << se << " unshadowed " << su;
+    EXPECT_GT(me, 0.0);
+    // Shadowing only removes light: no pixel gets brighter.
+    for (size_t i = 0; i < e.data.size(); ++i) EXPECT_LE(e.data[i], u.data[i] + 1e-4f) << "value " << i;
+    const nlohmann::json rep = exact.report();
+    EXPECT_EQ(rep["vertices"], assets.grooms[0].vertex_count());
+    EXPECT_EQ(rep["lights"], 10);  // directional, point, the environment's 8
+    EXPECT_EQ(rep["memory_bytes"], assets.grooms[0].vertex_count() * 3 * 4);
+    EXPECT_GT(rep["rays_per_s"].get<double>(), 0.0);
+}
+
+// One strand in front of the camera, one light, no mesh: its own strand is skipped, so
+// every entry is 1 and the frame must equal the unshadowed one.
+void single_strand(Scene& scene, SceneAssets& assets) {
+    scene.resolution = {64, 64};
+    scene.camera.position = glm::vec3(0, 0, 1);
+    scene.camera.target = glm::vec3(0);
+    add_groom(scene, assets, {{{-0.1f, -0.1f, 0}, {0.1f, 0.12f, 0.02f}}}, 0.002f, 12);
+    scene.lights.push_back(directional({-0.3f, -0.5f, -0.8f}));
+}
+
+TEST(ExactVisibilityMethod, AllVisibleEqualsUnshadowed) {
+    Scene scene;
+    SceneAssets assets;
+    single_strand(scene, assets);
+    VisibilityTable t = compute_exact_visibility(scene, assets, {});
+    for (float v : t.transmittance) ASSERT_EQ(v, 1.f);
+    gpu::Context ctx({"", true});
+    auto unshadowed = create_method("unshadowed");
+    ExactVisibilityMethod exact;
+    Image u = render_once(ctx, scene, assets, *unshadowed);
+    Image e = render_once(ctx, scene, assets, exact);
+    EXPECT_EQ(ctx.validation_messages, 0);
+    double lit = 0;
+    for (size_t i = 0; i < u.data.size(); ++i) {
+        EXPECT_NEAR(e.data[i], u.data[i], 1e-6f) << "value " << i;
+        lit = std::max(lit, double(u.data[i]));
+    }
+    EXPECT_GT(lit, 0.0);  // the strand is on screen and lit
+}
+
+TEST(ExactVisibilityMethod, TableIsIndexedByGlobalVertexNotModelSlot) {
+    // Groom 0 near, groom 1 far: the renderer's slots run far to near, so slot order is
+    // the reverse of groom order, and the table must still land on groom order.
+    Scene scene;
+    SceneAssets assets;
+    single_strand(scene, assets);                                                       // groom 0, z ~ 0
+    add_groom(scene, assets, {{{-0.1f, 0.1f, -0.5f}, {0.1f, -0.1f, -0.5f}}}, 0.002f, 7);  // groom 1, farther
+    const uint32_t n0 = uint32_t(assets.grooms[0].vertex_count()), n1 = uint32_t(assets.grooms[1].vertex_count());
+    VisibilityTable t;
+    t.vertex_count = n0 + n1;
+    t.light_count = 1;
+    t.transmittance.assign(n0, 0.f);       // groom 0 fully shadowed
+    t.transmittance.resize(n0 + n1, 1.f);  // groom 1 fully lit
+    gpu::Context ctx({"", true});
+    ExactVisibilityMethod exact;
+    exact.set_table(t, {});
+    Renderer r(ctx, scene, assets, exact, RenderOptions{});
+    r.run_frame(0.f);
+    ASSERT_EQ(r.models().size(), 2u);
+    ASSERT_EQ(r.models()[0].vertices.w, 1u);  // slot 0 (farthest) is groom 1: slots are reversed
+    auto shaded = gpu::download<glm::vec4>(ctx, r.resources().get("shaded"));
+    for (uint32_t v = 0; v < n0; ++v) EXPECT_EQ(glm::vec3(shaded[v]), glm::vec3(0.f)) << "groom 0 vertex " << v;
+    float lit = 0;
+    for (uint32_t v = n0; v < n0 + n1; ++v) lit = std::max(lit, shaded[v].x + shaded[v].y + shaded[v].z);
+    EXPECT_GT(lit, 0.f);
+    EXPECT_EQ(ctx.validation_messages, 0);
+}
+
+TEST(ExactVisibilityMethod, RejectsATableOfAnotherScene) {
+    Scene scene;
+    SceneAssets assets;
+    single_strand(scene, assets);
+    VisibilityTable t = compute_exact_visibility(scene, assets, {});
+    t.vertex_count -= 1;
+    t.transmittance.resize(size_t(t.vertex_count) * t.light_count);
+    gpu::Context ctx({"", true});
+    ExactVisibilityMethod exact;
+    exact.set_table(t, {});
+    EXPECT_THROW(Renderer(ctx, scene, assets, exact, RenderOptions{}), Error);
+    ExactVisibilityMethod bad;
+    bad.configure({{"threads", -1}});
+    EXPECT_THROW(Renderer(ctx, scene, assets, bad, RenderOptions{}), Error);
+}
+
+}  // namespace
+}  // namespace strandlab

@@ -1,0 +1,65 @@
+// An effect a scene can ask for (`effects` in the scene file: simulation, wind, skinning,
+// lod, occlusion-culling, hat-culling, motion-vectors, skin-shadows). Each effect is one
+// implementation of this interface, registered by name; the pass graph contains the passes
+// of the effects the scene lists and nothing else ("simulate only the effects a scene calls
+// for"). An effect may also act on the CPU side of a frame (LOD counts, animation).
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/core/assets.h"
+#include "pipeline/stages/pass.h"
+#include "shared/gpu_types.h"
+
+namespace strandlab {
+
+// Where an effect's passes go in the frame.
+enum class PassSlot {
+    BeforeTransform,  // simulate, skin: produce the world-space `positions`
+    AfterTransform,   // cull, sort: after clip-space positions, before the atlas allocation
+    AfterCompose,     // motion vectors
+};
+
+struct EffectSetup {
+    gpu::Context& gpu;
+    Resources& res;
+    const Scene& scene;
+    const SceneAssets& assets;
+    FrameSetup& setup;
+};
+
+// The CPU side of one frame: the model table about to be uploaded (slot order, far to near)
+// and the frame constants; an effect may change them (e.g. LOD: vertex counts, radii).
+struct FrameUpdate {
+    float frame;
+    const Scene& scene;
+    const SceneAssets& assets;
+    shader::FrameGpu& frame_gpu;
+    std::vector<shader::ModelGpu>& models;
+    std::vector<uint32_t>& model_groom;  // groom index of each slot
+    FrameSetup& setup;
+    nlohmann::json& report;               // merged into the render JSON under "effects"
+};
+
+class Effect {
+public:
+    virtual ~Effect() = default;
+    virtual std::string name() const = 0;
+    // Effects this one needs (e.g. wind needs simulation); the graph adds them too.
+    virtual std::vector<std::string> requires_effects() const { return {}; }
+    virtual void prepare(EffectSetup&) {}
+    virtual void update_frame(FrameUpdate&) {}
+    virtual std::vector<PassPtr> passes(gpu::Context&, PassSlot) { return {}; }
+};
+
+using EffectFactory = std::function<std::unique_ptr<Effect>()>;
+void register_effect(const std::string& name, EffectFactory f);
+// nullptr if no implementation of that effect is registered.
+std::unique_ptr<Effect> create_effect(const std::string& name);
+std::vector<std::string> registered_effects();
+
+}  // namespace strandlab

@@ -1,0 +1,357 @@
+// volume-raymarch and the shared density volume on lavapipe (validation on): the density
+// is normalised to fibre projected area per volume, optical depth counts fibre crossings,
+// the march writes bounded visibility that darkens the image, converges with steps, and
+// bad parameters give clear errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "methods/density_volume.h"
+#include "methods/volume_raymarch.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/hair_material.h"
+#include "pipeline/io/offline/vdb_io.h"
+#include "pipeline/renderer.h"
+
+using namespace strandlab;
+
+namespace {
+
+std::string scene_path(const std::string& name) { return std::string(STRANDLAB_SOURCE_DIR) + "/experiments/scenes/" + name; }
+
+gpu::Context& context() {
+    static gpu::Context ctx({"", true});
+    return ctx;
+}
+
+// One frame of a scene with a method; buffers stay readable until destruction.
+struct MethodRun {
+    std::unique_ptr<VisibilityMethod> method;
+    std::unique_ptr<Renderer> renderer;
+    MethodRun(const Scene& scene, const SceneAssets& assets, const std::string& name, const nlohmann::json& params = {}) {
+        method = create_method(name);
+        method->configure(params.is_null() ? nlohmann::json::object() : params);
+        renderer = std::make_unique<Renderer>(context(), scene, assets, *method, RenderOptions{});
+        renderer->run_frame(0);
+    }
+    ~MethodRun() { EXPECT_EQ(context().validation_messages, 0) << "Vulkan validation messages were reported"; }
+    template <typename T>
+    std::vector<T> get(const std::string& buffer) { return gpu::download<T>(context(), renderer->resources().get(buffer)); }
+    const DensityVolume& volume() const { return static_cast<VolumeRaymarchMethod&>(*method).volume(); }
+};
+
+float visibility(const std::vector<uint32_t>& vis, uint32_t stride, uint32_t v, uint32_t l) {
+    return float((vis[size_t(v) * stride + l / 4] >> (8 * (l % 4))) & 255u) / 255.f;
+}
+
+// CPU twin of density_sample.glsl (trilinear between voxel centres, zero outside).
+float sample(const VoxelGrid& g, glm::vec3 p) {
+    glm::vec3 u = (p - g.origin) / g.voxel_size - 0.5f, b = glm::floor(u), f = u - b;
+    float s = 0;
+    for (int k = 0; k < 8; ++k) {
+        glm::ivec3 c = glm::ivec3(b) + glm::ivec3(k & 1, (k >> 1) & 1, k >> 2);
+        if (glm::any(glm::lessThan(c, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(c, glm::ivec3(g.dims))))
+            continue;
+        glm::vec3 w = glm::mix(1.f - f, f, glm::vec3(k & 1, (k >> 1) & 1, k >> 2));
+        s += w.x * w.y * w.z * g.values[c.x + size_t(g.dims.x) * (c.y + size_t(g.dims.y) * c.z)];
+    }
+    return s;
+}
+
+// Optical depth along a whole line through the grid (midpoint rule, fine steps).
+float optical_depth(const VoxelGrid& g, glm::vec3 from, glm::vec3 to, int steps = 4096) {
+    glm::vec3 d = to - from;
+    float dt = glm::length(d) / steps, tau = 0;
+    for (int i = 0; i < steps; ++i) tau += sample(g, from + d * ((i + 0.5f) / steps)) * dt;
+    return tau;
+}
+
+// A scene of hand-made strands: small.json's material and head, with `lights`.
+struct Custom {
+    Scene scene;
+    SceneAssets assets;
+    explicit Custom(std::vector<Light> lights = {}) {
+        scene = load_scene(scene_path("small.json"), {"resolution=64,64"});
+        assets = load_assets(scene);
+        assets.grooms[0] = Groom{};
+        assets.grooms[0].name = "hair";
+        if (!lights.empty()) scene.lights = lights;
+    }
+    void strand(glm::vec3 a, glm::vec3 b, int segments, float radius) {
+        Groom& g = assets.grooms[0];
+        std::vector<glm::vec3> pts;
+        for (int i = 0; i <= segments; ++i) pts.push_back(glm::mix(a, b, float(i) / segments));
+        g.add_strand(pts);
+        g.thickness.resize(g.positions.size(), radius);
+    }
+};
+
+Light directional(glm::vec3 dir, bool shadows = true) {
+    Light l;
+    l.type = LightType::Directional;
+    l.direction = Animated<glm::vec3>(dir);
+    l.shadows = shadows;
+    return l;
+}
+
+Light point(glm::vec3 pos) {
+    Light l;
+    l.type = LightType::Point;
+    l.position = Animated<glm::vec3>(pos);
+    return l;
+}
+
+}  // namespace
+
+TEST(DensityVolume, LayoutGivesTheLongestAxisTheResolutionAndCubicVoxels) {
+    Bounds b;
+    b.add(glm::vec3(0, 0, 0));
+    b.add(glm::vec3(0.2f, 0.1f, 0.05f));
+    auto g = density_grid_layout(b, 64, 7);
+    EXPECT_EQ(g.dims_offset.x, 64u);
+    EXPECT_EQ(g.dims_offset.w, 7u);
+    float v = g.origin_voxel.w;
+    EXPECT_NEAR(v, 0.2f / 62.f, 1e-7f);
+    // Every axis covers the bounds with at least one voxel of padding on each side.
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_LE(g.origin_voxel[a], b.lo[a] - 0.999f * v);
+        EXPECT_GE(g.origin_voxel[a] + g.dims_offset[a] * v, b.hi[a] + 0.999f * v);
+        EXPECT_LE(g.dims_offset[a] * v, b.extent()[a] + 3.f * v);
+    }
+    EXPECT_THROW(density_grid_layout(b, 257, 0), Error);
+    EXPECT_THROW(density_grid_layout(b, 1, 0), Error);
+}
+
+TEST(DensityVolume, IntegralEqualsTotalProjectedFibreArea) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64"});
+    SceneAssets assets = load_assets(scene);
+    MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 96}, {"steps", 4}});
+    auto grids = run.volume().download(context(), run.renderer->resources());
+    ASSERT_EQ(grids.size(), 1u);
+    const VoxelGrid& g = grids[0];
+    EXPECT_EQ(std::max({g.dims.x, g.dims.y, g.dims.z}), 96u);
+    double sum = 0;
+    for (float v : g.values) {
+        ASSERT_TRUE(std::isfinite(v) && v >= 0.f);
+        sum += double(v) * g.voxel_size * g.voxel_size * g.voxel_size;
+    }
+    const Groom& gr = assets.grooms[0];
+    double area = 0;
+    float r = scene.grooms[0].material.radius;
+    for (size_t s = 0; s < gr.strand_count(); ++s)
+        for (uint32_t v = gr.strand_offsets[s]; v + 1 < gr.strand_offsets[s + 1]; ++v)
+            area += 2.0 * r * glm::length(gr.positions[v + 1] - gr.positions[v]);
+    EXPECT_NEAR(sum / area, 1.0, 0.02) << "volume integral " << sum << " vs projected area " << area;
+}
+
+TEST(DensityVolume, OneStrandGivesAboutOneCrossingAndDensityScalesLinearly) {
+    // A fibre one voxel wide along x: a perpendicular ray through its axis crosses it once.
+    const int res = 34;
+    const float len = 0.2f, voxel = len / (res - 2), radius = 0.6f * voxel;
+    glm::vec3 a(-0.1f, 1.5f, 0.3f), b(0.1f, 1.5f, 0.3f);
+    float tau1 = 0;
+    for (int copies : {1, 3}) {
+        Custom c;
+        for (int i = 0; i < copies; ++i) c.strand(a, b, 20, radius);
+        MethodRun run(c.scene, c.assets, "volume-raymarch", {{"grid_resolution", res}, {"steps", 4}});
+        auto g = run.volume().download(context(), run.renderer->resources())[0];
+        EXPECT_EQ(g.dims.x, uint32_t(res));
+        glm::vec3 mid = 0.5f * (a + b);
+        float tau = optical_depth(g, mid - glm::vec3(0, 0.05f, 0), mid + glm::vec3(0, 0.05f, 0));
+        float tau_z = optical_depth(g, mid - glm::vec3(0, 0, 0.05f), mid + glm::vec3(0, 0, 0.05f));
+        if (copies == 1) {
+            tau1 = tau;
+            EXPECT_GT(tau, 0.5f);
+            EXPECT_LT(tau, 2.0f);
+            EXPECT_GT(tau_z, 0.5f);
+            EXPECT_LT(tau_z, 2.0f);
+            // A parallel ray beside the fibre (3 voxels off) sees nothing.
+            EXPECT_LT(optical_depth(g, mid + glm::vec3(0, -0.05f, 3 * voxel), mid + glm::vec3(0, 0.05f, 3 * voxel)),
+                      1e-4f);
+        } else {
+            EXPECT_NEAR(tau / tau1, 3.0, 0.01);
+        }
+    }
+}
+
+namespace {
+// Horizontal layers of parallel fibres over a thin probe strand, lit from straight above.
+struct Slab : Custom {
+    static constexpr float spacing = 1e-3f, radius = 1e-4f;  // 2r/s = 0.2 crossings per layer
+    uint32_t probe_first = 0, probe_count = 0;
+    Slab(int layers, std::vector<Light> lights) : Custom(std::move(lights)) {
+        for (int j = 0; j < layers; ++j)
+            for (int k = 0; k <= 100; ++k) {
+                float z = -0.05f + k * spacing, y = 1.6f - j * 0.004f;
+                strand({-0.05f, y, z}, {0.05f, y, z}, 10, radius);
+            }
+        probe_first = uint32_t(assets.grooms[0].positions.size());
+        strand({-0.02f, 1.55f, 0.0005f}, {0.02f, 1.55f, 0.0005f}, 8, 1e-7f);
+        probe_count = 9;
+    }
+    double expected(int layers) const { return layers * 2.0 * radius / spacing; }
+};
+}  // namespace
+
+TEST(VolumeRaymarch, OpticalDepthThroughASlabCountsItsFibres) {
+    double tau[2];
+    for (int i = 0; i < 2; ++i) {
+        int layers = 4 * (i + 1);
+        Slab s(layers, {directional({0, -1, 0}), directional({0, -1, 0}, false), point({0, 1.56f, 0}),
+                        point({0, 1.7f, 0})});
+        float t = fibre_transmittance(s.scene.grooms[0].material);
+        ASSERT_GT(t, 0.05f);
+        ASSERT_LT(t, 0.95f);
+        MethodRun run(s.scene, s.assets, "volume-raymarch", {{"grid_resolution", 64}, {"steps", 64}});
+        auto vis = run.get<uint32_t>("light_visibility");
+        uint32_t stride = run.renderer->setup().visibility_stride;
+        ASSERT_EQ(stride, 1u);
+        double mean_tau = 0;
+        for (uint32_t v = s.probe_first; v < s.probe_first + s.probe_count; ++v) {
+            float above = visibility(vis, stride, v, 0);
+            EXPECT_EQ(visibility(vis, stride, v, 1), 1.f) << "a light without shadows is fully visible";
+            // A point light between the probe and the slab: the march ends at the light.
+            EXPECT_GT(visibility(vis, stride, v, 2), 0.98f);
+            // A point light above the slab sees (nearly) the same fibres as the directional one.
+            EXPECT_NEAR(visibility(vis, stride, v, 3), above, 0.03f);
+            mean_tau += std::log(above) / std::log(t) / s.probe_count;
+        }
+        EXPECT_NEAR(mean_tau, s.expected(layers), 0.12 * s.expected(layers)) << layers << " layers";
+        tau[i] = mean_tau;
+    }
+    EXPECT_NEAR(tau[1] / tau[0], 2.0, 0.15) << "twice the layers, twice the optical depth";
+}
+
+TEST(VolumeRaymarch, SmallSceneIsBoundedAndDarkerThanUnshadowed) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=128,128"});
+    SceneAssets assets = load_assets(scene);
+    Image lit, shadowed;
+    std::vector<glm::vec4> shaded_lit, shaded;
+    {
+        MethodRun run(scene, assets, "unshadowed");
+        lit = run.renderer->read_image();
+        shaded_lit = run.get<glm::vec4>("shaded");
+    }
+    MethodRun run(scene, assets, "volume-raymarch");
+    shadowed = run.renderer->read_image();
+    shaded = run.get<glm::vec4>("shaded");
+    auto vis = run.get<uint32_t>("light_visibility");
+    auto lights = frame_lights(scene, 0);
+    uint32_t stride = run.renderer->setup().visibility_stride, nv = uint32_t(assets.grooms[0].vertex_count());
+    ASSERT_GE(vis.size(), size_t(nv) * stride);
+    double mean = 0;
+    int shadowed_lights = 0;
+    for (uint32_t l = 0; l < lights.size(); ++l) {
+        bool casts = lights[l].radiance_shadows.w > 0.5f;
+        shadowed_lights += casts;
+        for (uint32_t v = 0; v < nv; ++v) {
+            float x = visibility(vis, stride, v, l);
+            if (!casts) ASSERT_EQ(x, 1.f) << "light " << l << " casts no shadows";
+            else mean += x;
+        }
+    }
+    mean /= double(nv) * shadowed_lights;
+    EXPECT_LT(mean, 0.97) << "some light is blocked inside the groom";
+    EXPECT_GT(mean, 0.2) << "not black everywhere";
+    double sum_lit = 0, sum_shadowed = 0;
+    for (uint32_t v = 0; v < nv; ++v)
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_TRUE(std::isfinite(shaded[v][c]));
+            ASSERT_LE(shaded[v][c], shaded_lit[v][c] * 1.0001f + 1e-7f) << "vertex " << v;
+            sum_lit += shaded_lit[v][c];
+            sum_shadowed += shaded[v][c];
+        }
+    EXPECT_LT(sum_shadowed, 0.97 * sum_lit);
+    int darker = 0;
+    for (size_t i = 0; i < lit.data.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(shadowed.data[i]));
+        ASSERT_LE(shadowed.data[i], lit.data[i] + 1e-5f) << "value " << i;
+        darker += shadowed.data[i] < lit.data[i] - 1e-3f;
+    }
+    EXPECT_GT(darker, 300) << "hair pixels are darker";
+}
+
+TEST(VolumeRaymarch, MoreStepsConverge) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=512"});
+    SceneAssets assets = load_assets(scene);
+    std::map<int, std::vector<uint32_t>> vis;
+    for (int steps : {8, 16, 64, 128}) {
+        MethodRun run(scene, assets, "volume-raymarch", {{"steps", steps}});
+        vis[steps] = run.get<uint32_t>("light_visibility");
+    }
+    auto diff = [&](int a, int b) {
+        double d = 0;
+        for (size_t i = 0; i < vis[a].size(); ++i)
+            for (int k = 0; k < 4; ++k)
+                d += std::abs(int((vis[a][i] >> (8 * k)) & 255u) - int((vis[b][i] >> (8 * k)) & 255u));
+        return d / vis[a].size();
+    };
+    double coarse = diff(8, 16), fine = diff(64, 128);
+    EXPECT_GT(coarse, 0.0);
+    EXPECT_LT(fine, 0.5 * coarse) << "8 vs 16 steps: " << coarse << ", 64 vs 128: " << fine;
+}
+
+TEST(VolumeRaymarch, StartOffsetReducesSelfOcclusion) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=512"});
+    SceneAssets assets = load_assets(scene);
+    double mean[2];
+    int i = 0;
+    for (double offset : {0.0, 2.0}) {
+        MethodRun run(scene, assets, "volume-raymarch", {{"start_offset", offset}});
+        auto vis = run.get<uint32_t>("light_visibility");
+        double s = 0;
+        for (uint32_t x : vis) s += (x & 255u) / 255.0;  // light 0: the shadowed directional light
+        mean[i++] = s / vis.size();
+    }
+    EXPECT_GT(mean[1], mean[0] + 1e-3);
+}
+
+TEST(VolumeRaymarch, BadParametersGiveClearErrors) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=32,32", "grooms[0].procedural.strands=64"});
+    SceneAssets assets = load_assets(scene);
+    auto expect_error = [&](const nlohmann::json& params, const std::string& words) {
+        auto m = create_method("volume-raymarch");
+        m->configure(params);
+        try {
+            Renderer r(context(), scene, assets, *m, {});
+            FAIL() << "expected an error for " << params.dump();
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+        }
+    };
+    expect_error({{"grid_resolution", 257}}, "grid_resolution 257 is outside 2..256");
+    expect_error({{"steps", 0}}, "steps 0");
+    expect_error({{"start_offset", -1.0}}, "start_offset");
+    // Without the offline side (strandlab-rt) there is no VDB writer.
+    auto saved = density_vdb_writer();
+    density_vdb_writer() = nullptr;
+    expect_error({{"dump_vdb", "/tmp/x.vdb"}}, "VDB output needs the full strandlab binary");
+    density_vdb_writer() = saved;
+    auto m = create_method("volume-raymarch");
+    EXPECT_THROW(m->configure({{"grid_resolution", "high"}}), Error);
+    auto report = m->report().dump();
+    EXPECT_NE(report.find("head mesh does not enter the volume"), std::string::npos);
+}
+
+TEST(VolumeRaymarch, DumpVdbWritesTheFramesDensity) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=32,32", "grooms[0].procedural.strands=256"});
+    SceneAssets assets = load_assets(scene);
+    auto file = std::filesystem::temp_directory_path() / "strandlab_test_density.vdb";
+    std::filesystem::remove(file);
+    auto saved = density_vdb_writer();
+    density_vdb_writer() = write_vdb;
+    MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 40}, {"dump_vdb", file.string()}});
+    auto expected = run.volume().download(context(), run.renderer->resources());
+    auto report = run.method->report();
+    density_vdb_writer() = saved;
+    EXPECT_EQ(report["vdb_file"], file.string());
+    auto back = read_vdb(file);
+    ASSERT_EQ(back.size(), 1u);
+    EXPECT_EQ(back[0].name, "density");
+    EXPECT_EQ(back[0].dims, expected[0].dims);
+    EXPECT_NEAR(back[0].voxel_size, expected[0].voxel_size, 1e-7f);
+    EXPECT_NEAR(glm::length(back[0].origin - expected[0].origin), 0.f, 1e-6f);
+    EXPECT_EQ(back[0].values, expected[0].values);
+    std::filesystem::remove(file);
+}
