@@ -245,6 +245,10 @@ def add_mesh(scene, folder, m):
         me.normals_split_custom_set_from_vertices(vn.tolist())
     me.materials.append(diffuse_material(f"{m['name']}_diffuse", m["albedo"]))
     obj = bpy.data.objects.new(m["name"], me)
+    # Cycles offsets shadow rays of smooth meshes along the interpolated normal (default
+    # 0.1) to hide the shadow terminator; our path tracer does not.
+    obj.cycles.shadow_terminator_geometry_offset = 0.0
+    obj.cycles.shadow_terminator_offset = 0.0
     scene.collection.objects.link(obj)
     return obj
 

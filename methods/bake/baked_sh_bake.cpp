@@ -29,7 +29,11 @@ namespace {
 struct CountContext {
     EmbreeScene::FilterContext base;  // first member: Embree passes &base.rtc
     float mesh_clearance = 0.f;       // mesh hits closer than this are ignored (see count_crossings)
-    float entries[1024];              // distances of fibre entries (capped; rays cross far fewer)
+    struct Entry {
+        uint32_t geom, prim, strand;
+        float t;
+    };
+    Entry entries[512];  // fibre entries (capped: a ray through a dense groom crosses far fewer)
     uint32_t count = 0;
 };
 
@@ -47,7 +51,12 @@ void count_filter(const RTCFilterFunctionNArguments* args) {
         float dn = RTCHitN_Ng_x(args->hit, args->N, i) * RTCRayN_dir_x(args->ray, args->N, i) +
                    RTCHitN_Ng_y(args->hit, args->N, i) * RTCRayN_dir_y(args->ray, args->N, i) +
                    RTCHitN_Ng_z(args->hit, args->N, i) * RTCRayN_dir_z(args->ray, args->N, i);
-        if (dn < 0.f && ctx->count < std::size(ctx->entries)) ctx->entries[ctx->count++] = RTCRayN_tfar(args->ray, args->N, i);
+        if (dn < 0.f && ctx->count < std::size(ctx->entries)) {
+            const uint32_t prim = RTCHitN_primID(args->hit, args->N, i);
+            ctx->entries[ctx->count++] = {RTCHitN_geomID(args->hit, args->N, i), prim,
+                                          static_cast<const uint32_t*>(args->geometryUserPtr)[prim],
+                                          RTCRayN_tfar(args->ray, args->N, i)};
+        }
     }
 }
 
@@ -95,8 +104,18 @@ RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const
     rtcIntersect1(scene.handle(), &ctx.base.rtc, &rh);
     RayCrossings c;
     c.mesh = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-    // Hair hits were found in traversal order, not distance order: keep those before the mesh.
-    for (uint32_t k = 0; k < ctx.count; ++k) c.hair += ctx.entries[k] < rh.ray.tfar ? 1u : 0u;
+    // Hair hits come in traversal order, not distance order: keep those before the mesh.
+    // A ray entering a fibre at a joint enters both segments' tubes: as the exact-visibility
+    // reference does, entries on consecutive segments of one strand are one crossing
+    // (EmbreeScene adds a strand's segments in order, so their primIDs are consecutive).
+    auto* e = ctx.entries;
+    uint32_t n = 0;
+    for (uint32_t k = 0; k < ctx.count; ++k)
+        if (e[k].t < rh.ray.tfar) e[n++] = e[k];
+    std::sort(e, e + n, [](const auto& a, const auto& b) { return a.geom != b.geom ? a.geom < b.geom : a.prim < b.prim; });
+    for (uint32_t k = 0; k < n; ++k)
+        c.hair += (k > 0 && e[k].geom == e[k - 1].geom && e[k].strand == e[k - 1].strand &&
+                      e[k].prim - e[k - 1].prim <= 1) ? 0u : 1u;
     return c;
 }
 
@@ -106,6 +125,9 @@ float ray_value(const RayCrossings& c, const BakedShSettings& s) {
 }
 
 glm::vec3 stratified_direction(uint32_t i, uint32_t n, uint64_t vertex, uint64_t seed) {
+    // Antithetic pairs: band n-1-i mirrors band i, and so does its direction, so odd
+    // functions (the L1 band) of a constant sum to zero exactly.
+    if (i >= n - n / 2) return -stratified_direction(n - 1 - i, n, vertex, seed);
     const float phase = Rng(vertex, 0xffffffffull, seed).uniform();
     const float jitter = Rng(vertex, i, seed).uniform();
     const float z = 1.f - 2.f * (float(i) + jitter) / float(n);

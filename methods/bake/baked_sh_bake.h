@@ -42,6 +42,7 @@ float ray_value(const RayCrossings& c, const BakedShSettings& s);
 // Direction `i` of `n` for a vertex: n equal-area bands in z (direction i uniform in band
 // i: jittered z, golden-ratio spiral in phi with a per-vertex random phase), i.e. a
 // stratified Fibonacci sphere; each band has area 4 pi / n, the (unbiased) MC weight.
+// Direction n-1-i is the opposite of direction i (antithetic: less noise in L1).
 glm::vec3 stratified_direction(uint32_t i, uint32_t n, uint64_t vertex, uint64_t seed);
 
 // SH projection of samples f(d_i) with weight 4 pi / count: c_k += w f Y_k(d).

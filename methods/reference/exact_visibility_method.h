@@ -38,7 +38,7 @@ public:
 
 private:
     float frame_ = 0.f;
-    bool progress_ = false;
+    bool progress_ = true;
     std::optional<VisibilityTable> table_;
     VisibilityStats stats_;
     double offline_s_ = 0.0;

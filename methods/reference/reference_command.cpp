@@ -290,10 +290,13 @@ void run_benchmark(const ReferenceArgs& a, const Scene& scene, const SceneAssets
 }
 
 void run_reference(const ReferenceArgs& a) {
-    if (a.max_depth < kMinReferenceDepth)
+    const bool visibility = a.kind == "visibility";
+    if (visibility && a.benchmark)
+        fail("reference --benchmark measures the path tracer; --kind visibility records its rays/s in reference.json");
+    if (!visibility && a.max_depth < kMinReferenceDepth)
         fail("reference --max-depth {}: a reference needs at least {} bounces (multiple scattering)", a.max_depth,
              kMinReferenceDepth);
-    if (a.spp == 0) fail("reference --spp 0: need at least one sample per pixel");
+    if (!visibility && a.spp == 0) fail("reference --spp 0: need at least one sample per pixel");
     if (!a.benchmark && a.out.empty()) fail("reference: --out DIR is required (unless --benchmark)");
     const Scene scene = load_scene(a.scene, a.overrides);
     if (a.frame < 0.f || a.frame > float(scene.frames - 1))
@@ -303,7 +306,7 @@ void run_reference(const ReferenceArgs& a) {
         run_benchmark(a, scene, assets);
         return;
     }
-    if (a.kind == "visibility") {
+    if (visibility) {
         run_visibility_reference(a, scene, assets);
         return;
     }
@@ -327,7 +330,9 @@ void add_reference_command(CLI::App& app) {
     cmd->add_option("--spp", args->spp, "Samples per pixel (default 64; --benchmark: 4)");
     cmd->add_option("--seed", args->seed, "Seed; batches with different seeds merge exactly")->capture_default_str();
     cmd->add_option("--out", args->out, "Output folder: reference.exr, reference.png, reference.json");
-    cmd->add_option("--kind", args->kind, "Reference kind")
+    cmd->add_option("--kind", args->kind,
+                    "path: path-traced; visibility: the pipeline's frame with exactly traced light visibility "
+                    "(one frame, spp 1)")
         ->check(CLI::IsMember({"path", "visibility"}))
         ->capture_default_str();
     cmd->add_option("--set", args->overrides, "Scene override key.path=value (repeat --set for each)")

@@ -282,8 +282,51 @@ std::filesystem::path resolve(const Node& n, const std::filesystem::path& base) 
     return p.is_absolute() ? p : (base / p).lexically_normal();
 }
 
+MeshAnimation parse_mesh_animation(const Node& n) {
+    n.keys({"pivot", "rotate_deg", "blend"});
+    MeshAnimation a;
+    if (n.has("pivot")) a.pivot = n["pivot"].vec3();
+    if (n.has("rotate_deg")) a.rotate_deg = n["rotate_deg"].animated<glm::vec3>([](const Node& v) { return v.vec3(); });
+    if (n.has("blend")) {
+        Node b = n["blend"];
+        if (!b.j.is_array() || b.j.size() != 2) b.error(fmt::format("must be [y_low, y_high] (got {})", b.j.dump()));
+        a.blend = {b[size_t(0)].number(), b[size_t(1)].number()};
+        if (a.blend.x > a.blend.y) b.error("y_low must not exceed y_high");
+    }
+    return a;
+}
+
+SimulationParams parse_simulation(const Node& n, const std::filesystem::path& base) {
+    n.keys({"substeps", "damping", "air_drag", "gravity", "frame_rate", "collision_margin", "sdf_resolution",
+            "density_resolution", "sdf_file"});
+    SimulationParams p;
+    if (n.has("substeps")) p.substeps = uint32_t(n["substeps"].integer(1, 64));
+    if (n.has("damping")) p.damping = n["damping"].number_in(0.f, 1.f, false, false);
+    if (n.has("air_drag")) p.air_drag = n["air_drag"].number_in(0.f, 1000.f, false, false);
+    if (n.has("gravity")) p.gravity = n["gravity"].vec3();
+    if (n.has("frame_rate")) p.frame_rate = n["frame_rate"].number_in(1.f, 1000.f, false, false);
+    if (n.has("collision_margin")) p.collision_margin = n["collision_margin"].number_in(0.f, 0.1f, false, false);
+    if (n.has("sdf_resolution")) p.sdf_resolution = uint32_t(n["sdf_resolution"].integer(8, 256));
+    if (n.has("density_resolution")) {
+        p.density_resolution = uint32_t(n["density_resolution"].integer(0, 256));
+        if (p.density_resolution == 1) n["density_resolution"].error("must be 0 (no grid) or in [2, 256]");
+    }
+    if (n.has("sdf_file")) p.sdf_file = resolve(n["sdf_file"], base);
+    return p;
+}
+
+Wind parse_wind(const Node& n) {
+    n.keys({"direction", "strength", "turbulence", "frequency"});
+    Wind w;
+    if (n.has("direction")) w.direction = n["direction"].animated<glm::vec3>([](const Node& v) { return v.direction(); });
+    if (n.has("strength")) w.strength = n["strength"].animated<float>([](const Node& v) { return v.non_negative(); });
+    if (n.has("turbulence")) w.turbulence = n["turbulence"].number_in(0.f, 10.f, false, false);
+    if (n.has("frequency")) w.frequency = n["frequency"].number_in(0.f, 1000.f, false, false);
+    return w;
+}
+
 MeshDesc parse_mesh(const Node& n, size_t i, const std::filesystem::path& base) {
-    n.keys({"name", "procedural", "file", "transform", "material"});
+    n.keys({"name", "procedural", "file", "transform", "material", "animation"});
     MeshDesc m;
     m.name = n.has("name") ? n["name"].string() : fmt::format("mesh{}", i);
     if (m.name.empty()) n["name"].error("must not be empty");
@@ -295,6 +338,7 @@ MeshDesc parse_mesh(const Node& n, size_t i, const std::filesystem::path& base) 
         m.file = resolve(n["file"], base);
     }
     if (n.has("transform")) m.transform = parse_transform(n["transform"]);
+    if (n.has("animation")) m.animation = parse_mesh_animation(n["animation"]);
     if (n.has("material")) {
         Node mat = n["material"];
         mat.keys({"albedo"});
@@ -421,7 +465,8 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
     s.json = doc;
     const std::filesystem::path base = where.has_parent_path() ? where.parent_path() : std::filesystem::path(".");
     Node root{doc, "", file};
-    root.keys({"name", "units", "resolution", "frames", "camera", "meshes", "grooms", "lights", "effects"});
+    root.keys({"name", "units", "resolution", "frames", "camera", "meshes", "grooms", "lights", "effects", "simulation",
+               "wind"});
 
     s.name = root.has("name") ? root["name"].string() : where.stem().string();
     if (root.has("units")) {
@@ -482,6 +527,21 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
             s.effects.push_back(e);
         }
     }
+    // Parameters of an effect the scene does not list would be ignored silently: refuse them.
+    if (root.has("simulation")) {
+        if (!s.has_effect("simulation") && !s.has_effect("wind"))
+            root["simulation"].error("is given but the effects list has neither 'simulation' nor 'wind'");
+        s.simulation = parse_simulation(root["simulation"], base);
+    }
+    if (root.has("wind")) {
+        if (!s.has_effect("wind")) root["wind"].error("is given but the effects list has no 'wind'");
+        s.wind = parse_wind(root["wind"]);
+    } else if (s.has_effect("wind")) {
+        root.error("the 'wind' effect needs a \"wind\" object (direction, strength, turbulence)");
+    }
+    for (size_t i = 0; i < s.meshes.size(); ++i)
+        if (s.meshes[i].animation && !s.has_effect("skinning"))
+            root["meshes"][i]["animation"].error("animates the mesh, but without the 'skinning' effect the hair would not follow: add it");
     return s;
 }
 

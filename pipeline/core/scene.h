@@ -54,8 +54,19 @@ struct Transform {
     glm::mat4 matrix() const;
 };
 
+// Head animation of a mesh (SCENE.md, `meshes[].animation`; needs the `skinning` effect):
+// a rigid joint rotation about `pivot` (the head joint: what the simulation sees) plus a
+// skinned neck bend: a vertex's weight on the joint rises from 0 at height blend.x to 1 at
+// blend.y (rest-pose world y), so the neck bends and the skull turns rigidly.
+struct MeshAnimation {
+    glm::vec3 pivot{0.f};
+    Animated<glm::vec3> rotate_deg{glm::vec3(0.f)};  // XYZ Euler, like Transform
+    glm::vec2 blend{0.f, 0.f};                       // weight 0 below blend.x, 1 above blend.y
+};
+
 struct MeshDesc {
     std::string name;
+    std::optional<MeshAnimation> animation;
     std::string procedural;               // "head" or empty
     std::filesystem::path file;           // resolved against the scene's folder
     Transform transform;
@@ -99,6 +110,27 @@ struct GroomDesc {
     HairMaterial material;
 };
 
+// `simulation` (SCENE.md): parameters of the DFTL hair simulation (Mueller et al. 2012).
+struct SimulationParams {
+    uint32_t substeps = 4;          // solver steps per frame
+    float damping = 0.9f;           // s_damping of the DFTL velocity correction, [0, 1]
+    float air_drag = 1.0f;          // velocity decay per second (1/s)
+    glm::vec3 gravity{0.f, -9.81f, 0.f};
+    float frame_rate = 24.f;        // frames per second (time step = 1 / frame_rate)
+    float collision_margin = 0.002f;  // particles are kept this far outside the head SDF (m)
+    uint32_t sdf_resolution = 64;   // voxels along the longest axis of the SDF grid
+    uint32_t density_resolution = 64;  // voxel density grid output (0: none)
+    std::filesystem::path sdf_file;  // a baked dense SDF (`strandlab bake-sdf`); empty: build at load
+};
+
+// `wind` (SCENE.md; needs the `wind` effect): an acceleration field on the hair.
+struct Wind {
+    Animated<glm::vec3> direction{glm::vec3(1.f, 0.f, 0.f)};
+    Animated<float> strength{1.f};  // acceleration, m/s^2
+    float turbulence = 0.3f;        // relative strength of the gusts (smooth noise), >= 0
+    float frequency = 4.f;          // spatial frequency of the gusts (1/m)
+};
+
 struct Scene {
     std::filesystem::path path;    // the scene file, for messages and relative paths
     std::string name;
@@ -110,6 +142,8 @@ struct Scene {
     std::vector<GroomDesc> grooms;
     std::vector<Light> lights;
     std::vector<std::string> effects;
+    SimulationParams simulation;
+    std::optional<Wind> wind;
     nlohmann::json json;           // the document after overrides (recorded in outputs)
 
     bool has_effect(const std::string& e) const;

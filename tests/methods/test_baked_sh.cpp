@@ -54,10 +54,13 @@ std::vector<glm::vec3> test_directions(int n) {
 }
 
 TEST(BakedShProjection, ConstantReconstructsTheConstant) {
-    for (uint32_t order : {1u, 2u, 3u}) {
+    // Orders 1 and 2 exactly (antithetic directions cancel L1), order 3 up to MC noise.
+    for (uint32_t order : {1u, 2u}) {
         auto c = project(order, 64, [](const glm::vec3&) { return 2.5f; });
-        for (auto& d : test_directions(50)) EXPECT_NEAR(sh_eval_clamped(order, c.data(), d), 2.5f, 2e-2f) << order;
+        for (auto& d : test_directions(50)) EXPECT_NEAR(sh_eval_clamped(order, c.data(), d), 2.5f, 1e-5f) << order;
     }
+    auto c = project(3, 4096, [](const glm::vec3&) { return 2.5f; });
+    for (auto& d : test_directions(50)) EXPECT_NEAR(sh_eval_clamped(3, c.data(), d), 2.5f, 1e-2f);
 }
 
 TEST(BakedShProjection, LinearFunctionReconstructsWithOrder2) {
@@ -78,6 +81,7 @@ TEST(BakedShProjection, DirectionsAreStratifiedOnTheSphere) {
         EXPECT_GE(d.z, 1.f - 2.f * (i + 1) / n - 1e-6f);
     }
     EXPECT_NE(stratified_direction(3, n, 11, 1), stratified_direction(3, n, 12, 1));  // per-vertex phase
+    EXPECT_EQ(stratified_direction(n - 1 - 3, n, 11, 1), -stratified_direction(3, n, 11, 1));  // antithetic
 }
 
 TEST(BakedShProjection, RingingIsClampedToNoCrossings) {
@@ -183,8 +187,10 @@ TEST(BakedShBake, VertexUnderAStrandSeesMoreCrossingsTowardsIt) {
     build_strands(scene, assets, {{{-0.05f, 0, 0}, {0.05f, 0, 0}}, {{-0.05f, 0.003f, 0}, {0.05f, 0.003f, 0}}}, r);
     BakedShSettings s;
     s.rays = 512;
-    s.miss_bias = 0.5f;
-    BakedSh b = bake_baked_sh(scene, assets, s, nullptr, 0, false);
+    s.miss_bias = 0.f;  // with a bias most of the small covered band is clamped away
+    BakeStats st;
+    BakedSh b = bake_baked_sh(scene, assets, s, &st, 0, false);
+    ASSERT_GT(st.crossings, 0u);
     ASSERT_EQ(b.vertex_count(), 18u);
     ASSERT_EQ(b.coeffs.size(), 18u * 4);
     const uint32_t mid = 4;  // middle vertex of strand 0

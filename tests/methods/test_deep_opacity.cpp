@@ -30,7 +30,8 @@ std::unique_ptr<VisibilityMethod> deep_opacity(const nlohmann::json& params) {
 
 // A scene with one groom and one light from straight above (and a placeholder mesh entry
 // whose geometry the test replaces), whose assets the tests write by hand.
-Scene slab_scene(float radius, bool with_mesh) {
+Scene slab_scene(float radius, bool with_mesh,
+                 const nlohmann::json& light = {{"type", "directional"}, {"direction", {0, -1, 0}}, {"intensity", 1.0}}) {
     nlohmann::json doc = {
         {"name", "slab"},
         {"resolution", {32, 32}},
@@ -40,7 +41,7 @@ Scene slab_scene(float radius, bool with_mesh) {
          {{{"name", "hair"},
            {"procedural", {{"style", "straight"}, {"strands", 4}, {"segments", 2}}},
            {"material", {{"radius", radius}}}}}},
-        {"lights", {{{"type", "directional"}, {"direction", {0, -1, 0}}, {"intensity", 1.0}}}},
+        {"lights", nlohmann::json::array({light})},
         {"effects", nlohmann::json::array()}};
     if (with_mesh) doc["meshes"].push_back({{"name", "plate"}, {"procedural", "head"}});
     return parse_scene(doc, "slab.json");
@@ -110,23 +111,32 @@ TEST(DeepOpacity, MemoryFormula) {
 }
 
 TEST(DeepOpacity, StrandShadowsTheStrandBelow) {
-    Scene scene = slab_scene(2e-4f, false);
-    SceneAssets assets;
-    // Strand 0 above strand 1; strand 2 at the same height as 1 but off to the side.
-    assets.grooms.push_back(make_groom({strand_x(0.02f, 0.0f), strand_x(0.0f, 0.0f), strand_x(0.0f, 0.05f)}));
-    auto method = deep_opacity({{"map_size", 64}});
-    auto vis = visibility(scene, assets, *method);
-    const size_t n = 17;
-    float top = mean(vis, 0, n), below = mean(vis, n, 2 * n), side = mean(vis, 2 * n, 3 * n);
-    for (float v : vis) {
-        EXPECT_TRUE(std::isfinite(v));
-        EXPECT_GE(v, 0.f);
-        EXPECT_LE(v, 1.f);
+    // Directional (orthographic map), point and spot lights (perspective maps) above.
+    const nlohmann::json lights[] = {
+        {{"type", "directional"}, {"direction", {0, -1, 0}}},
+        {{"type", "point"}, {"position", {0.05, 0.4, 0.0}}},
+        {{"type", "spot"}, {"position", {0.05, 0.4, 0.0}}, {"direction", {0, -1, 0}}, {"angle_deg", 60}}};
+    for (auto& light : lights) {
+        SCOPED_TRACE(light.dump());
+        Scene scene = slab_scene(2e-4f, false, light);
+        SceneAssets assets;
+        // Strand 0 above strand 1; strand 2 at the same height as 1 but off to the side.
+        assets.grooms.push_back(make_groom({strand_x(0.02f, 0.0f), strand_x(0.0f, 0.0f), strand_x(0.0f, 0.05f)}));
+        auto method = deep_opacity({{"map_size", 64}});
+        auto vis = visibility(scene, assets, *method);
+        const size_t n = 17;
+        float top = mean(vis, 0, n), below = mean(vis, n, 2 * n), side = mean(vis, 2 * n, 3 * n);
+        for (float v : vis) {
+            EXPECT_TRUE(std::isfinite(v));
+            EXPECT_GE(v, 0.f);
+            EXPECT_LE(v, 1.f);
+        }
+        EXPECT_GT(top, 0.97f);
+        EXPECT_GT(side, 0.97f);
+        EXPECT_LT(below, side - 0.05f);
+        // Interior vertices one by one (a point light's rays spread: the ends may miss).
+        for (size_t i = n + 4; i < 2 * n - 4; ++i) EXPECT_LT(vis[i], vis[i + n]) << "vertex " << i;
     }
-    EXPECT_GT(top, 0.97f);
-    EXPECT_GT(side, 0.97f);
-    EXPECT_LT(below, side - 0.05f);
-    for (size_t i = n + 2; i < 2 * n - 2; ++i) EXPECT_LT(vis[i], vis[2 * n + i - n]) << "vertex " << i;
 }
 
 TEST(DeepOpacity, LayersMatchTheAnalyticCrossings) {

@@ -273,7 +273,7 @@ TEST(VolumeRaymarch, SmallSceneIsBoundedAndDarkerThanUnshadowed) {
 }
 
 TEST(VolumeRaymarch, MoreStepsConverge) {
-    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=512"});
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=256"});
     SceneAssets assets = load_assets(scene);
     std::map<int, std::vector<uint32_t>> vis;
     for (int steps : {8, 16, 64, 128}) {
@@ -293,7 +293,7 @@ TEST(VolumeRaymarch, MoreStepsConverge) {
 }
 
 TEST(VolumeRaymarch, StartOffsetReducesSelfOcclusion) {
-    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=512"});
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=256"});
     SceneAssets assets = load_assets(scene);
     double mean[2];
     int i = 0;

@@ -4,11 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 #include "methods/reference/exact_visibility_method.h"
 #include "methods/reference/visibility_reference.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/hair_material.h"
+#include "pipeline/io/offline/exr_io.h"
 #include "pipeline/renderer.h"
 
 namespace strandlab {
@@ -112,6 +116,24 @@ TEST(VisibilityReference, CrossingsMultiplyWithTheCrossedGroomsMaterial) {
     EXPECT_NEAR(t.at(4, 0), tl * td, kQuantum);  // x = 0
     EXPECT_NEAR(t.at(5, 0), td * td, kQuantum);  // x = 0.25
     EXPECT_NEAR(t.at(7, 0), 1.f, kQuantum);      // x = 0.75
+}
+
+TEST(VisibilityReference, StrandCurlingBackOverTheVertexCountsTwice) {
+    // Over the vertex at the origin, one strand passes at y = 0.1, turns, and passes again
+    // at y = 0.2: two crossings of one strand (t^2); a vertex under the turn only sees one.
+    Scene scene;
+    SceneAssets assets;
+    add_groom(scene, assets, {{{0, 0, 0}, {0.45f, 0, 0}}}, 0.01f, 1);
+    Groom& g = assets.grooms[0];
+    g.add_strand({{-0.5f, 0.1f, 0}, {-0.2f, 0.1f, 0}, {0.1f, 0.1f, 0}, {0.3f, 0.1f, 0}, {0.5f, 0.15f, 0},
+                  {0.3f, 0.2f, 0}, {0.1f, 0.2f, 0}, {-0.2f, 0.2f, 0}, {-0.5f, 0.2f, 0}});
+    scene.lights.push_back(directional({0, -1, 0}));
+    VisibilityStats st;
+    VisibilityTable t = compute_exact_visibility(scene, assets, {}, &st);
+    const float tf = fibre_transmittance(scene.grooms[0].material);
+    EXPECT_NEAR(t.at(0, 0), tf * tf, kQuantum);
+    EXPECT_NEAR(t.at(1, 0), 1.f, kQuantum);  // x = 0.45: under the turn's tip, which rises over x > 0.46
+    EXPECT_EQ(st.crossings, 2u);
 }
 
 TEST(VisibilityReference, MeshBetweenVertexAndLightBlocks) {
@@ -263,6 +285,7 @@ TEST(ExactVisibilityMethod, SmallSceneIsFiniteAndDarkerOverHair) {
     gpu::Context ctx({"", true});
     auto unshadowed = create_method("unshadowed");
     ExactVisibilityMethod exact;
+    exact.set_progress(false);
     double su = 0, se = 0;
     Image u = render_once(ctx, scene, assets, *unshadowed, &su);
     Image e = render_once(ctx, scene, assets, exact, &se);
@@ -365,6 +388,38 @@ TEST(ExactVisibilityMethod, RejectsATableOfAnotherScene) {
     ExactVisibilityMethod bad;
     bad.configure({{"threads", -1}});
     EXPECT_THROW(Renderer(ctx, scene, assets, bad, RenderOptions{}), Error);
+}
+
+TEST(ReferenceCommand, VisibilityKindWritesTheReferenceFiles) {
+    const auto out = std::filesystem::temp_directory_path() / "strandlab_test_visibility_reference";
+    std::filesystem::remove_all(out);
+    const std::string cmd = std::string(STRANDLAB_BIN_DIR) + "/strandlab reference " + STRANDLAB_SOURCE_DIR +
+                            "/experiments/scenes/small.json --kind visibility --set resolution=64,64 --out " +
+                            out.string() + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    ExrAttributes attrs;
+    Image img = read_exr(out / "reference.exr", &attrs);
+    EXPECT_EQ(img.width, 64);
+    for (float x : img.data) ASSERT_TRUE(std::isfinite(x));
+    EXPECT_EQ(attrs["kind"], "visibility");
+    EXPECT_EQ(attrs["scene"], "small");
+    EXPECT_EQ(attrs["spp"], "1");
+    // One ray per vertex and shadow-casting light (small.json: its point light casts none).
+    const Scene scene = load_scene(std::string(STRANDLAB_SOURCE_DIR) + "/experiments/scenes/small.json");
+    const size_t vertices = load_assets(scene).grooms.at(0).vertex_count();
+    size_t shadow_lights = 0;
+    for (auto& l : frame_lights(scene, 0.f)) shadow_lights += l.radiance_shadows.w != 0.f;
+    EXPECT_EQ(attrs["rays"], std::to_string(vertices * shadow_lights));
+    EXPECT_EQ(attrs["scene_hash"].size(), 16u);
+    EXPECT_GT(std::stod(attrs["rays_per_s"]), 0.0);
+    EXPECT_GT(std::stod(attrs["time_s"]), 0.0);
+    EXPECT_TRUE(std::filesystem::exists(out / "reference.png"));
+    std::ifstream f(out / "reference.json");
+    nlohmann::json j = nlohmann::json::parse(f);
+    EXPECT_EQ(j["kind"], "visibility");
+    EXPECT_EQ(j["scene_hash"], attrs["scene_hash"]);
+    EXPECT_EQ(j["method_report"]["vertices"], vertices);
+    std::filesystem::remove_all(out);
 }
 
 }  // namespace
