@@ -7,6 +7,7 @@ if(STRANDLAB_OFFLINE)
   target_link_libraries(strandlab_offline PUBLIC strandlab_app strandlab_io_offline embree TBB::tbb
     PRIVATE OpenEXR::OpenEXR)
   target_include_directories(strandlab_offline PRIVATE ${STB_INCLUDE_DIR})
+  target_compile_definitions(strandlab_offline PRIVATE STRANDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   add_executable(strandlab ${PROJECT_SOURCE_DIR}/pipeline/app/main.cpp)
   target_compile_definitions(strandlab PRIVATE STRANDLAB_FULL=1)

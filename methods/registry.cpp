@@ -2,6 +2,7 @@
 
 #include "methods/deep_opacity.h"
 #include "methods/baked_sh.h"
+#include "methods/probes.h"
 #include "methods/unshadowed.h"
 #include "methods/volume_raymarch.h"
 #include "methods/visibility_method.h"
@@ -17,6 +18,7 @@ std::vector<std::pair<std::string, MethodFactory>>& registry() {
         {"baked-sh", [] { return std::make_unique<BakedShMethod>(); }},
         {"volume-raymarch", [] { return std::make_unique<VolumeRaymarchMethod>(); }},
         {"deep-opacity", [] { return std::make_unique<DeepOpacityMethod>(); }},
+        {"probes", [] { return std::make_unique<ProbesMethod>(); }},
     };
     return r;
 }

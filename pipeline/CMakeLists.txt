@@ -17,7 +17,7 @@ file(GLOB GPU_SRC CONFIGURE_DEPENDS gpu/*.cpp)
 add_library(strandlab_gpu STATIC ${GPU_SRC})
 target_link_libraries(strandlab_gpu PUBLIC strandlab_core Vulkan::Vulkan)
 
-file(GLOB RUNTIME_SRC CONFIGURE_DEPENDS stages/*.cpp *.cpp ${PROJECT_SOURCE_DIR}/methods/*.cpp)
+file(GLOB RUNTIME_SRC CONFIGURE_DEPENDS stages/*.cpp effects/*.cpp *.cpp ${PROJECT_SOURCE_DIR}/methods/*.cpp)
 add_library(strandlab_runtime STATIC ${RUNTIME_SRC})
 target_link_libraries(strandlab_runtime PUBLIC strandlab_io strandlab_gpu)
 add_dependencies(strandlab_runtime strandlab_shaders)

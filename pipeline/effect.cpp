@@ -2,11 +2,28 @@
 
 #include <map>
 
+#include "pipeline/effects/culling.h"
+#include "pipeline/effects/lod.h"
+#include "pipeline/effects/motion_vectors.h"
+#include "pipeline/effects/simulation.h"
+#include "pipeline/effects/skin_shadows.h"
+#include "pipeline/effects/skinning.h"
+#include "pipeline/effects/wind.h"
+
 namespace strandlab {
 
 // Built-in effects: one line per implementation (explicit, so static linking keeps them).
 static std::map<std::string, EffectFactory>& effect_registry() {
     static std::map<std::string, EffectFactory> r{
+        {"lod", [] { return std::make_unique<LodEffect>(); }},
+        {"culling", [] { return std::make_unique<CullingEffect>(); }},
+        {"occlusion-culling", [] { return std::make_unique<OcclusionCullingEffect>(); }},
+        {"hat-culling", [] { return std::make_unique<HatCullingEffect>(); }},
+        {"simulation", [] { return std::make_unique<SimulationEffect>(); }},
+        {"wind", [] { return std::make_unique<WindEffect>(); }},
+        {"skinning", [] { return std::make_unique<SkinningEffect>(); }},
+        {"motion-vectors", [] { return std::make_unique<MotionVectorsEffect>(); }},
+        {"skin-shadows", [] { return std::make_unique<SkinShadowsEffect>(); }},
     };
     return r;
 }

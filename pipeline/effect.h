@@ -20,6 +20,8 @@ namespace strandlab {
 // Where an effect's passes go in the frame.
 enum class PassSlot {
     BeforeTransform,  // simulate, skin: produce the world-space `positions`
+    BeforeMeshShade,  // skin shadows: after mesh_raster (reads mesh_vis), before mesh_shade
+                      // (which multiplies in what these passes write)
     AfterTransform,   // cull, sort: after clip-space positions, before the atlas allocation
     AfterCompose,     // motion vectors
 };
@@ -51,6 +53,9 @@ public:
     virtual std::string name() const = 0;
     // Effects this one needs (e.g. wind needs simulation); the graph adds them too.
     virtual std::vector<std::string> requires_effects() const { return {}; }
+    // Effects whose passes (and frame updates) must come before this one's when both are
+    // present (e.g. skinning after simulation); the graph orders them, whatever the scene's order.
+    virtual std::vector<std::string> runs_after() const { return {}; }
     virtual void prepare(EffectSetup&) {}
     virtual void update_frame(FrameUpdate&) {}
     virtual std::vector<PassPtr> passes(gpu::Context&, PassSlot) { return {}; }

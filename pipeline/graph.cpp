@@ -1,5 +1,6 @@
 #include "pipeline/graph.h"
 
+#include <algorithm>
 #include <functional>
 #include <set>
 
@@ -57,6 +58,19 @@ std::vector<std::unique_ptr<Effect>> create_scene_effects(const Scene& scene) {
         out.push_back(std::move(e));
     };
     for (auto& e : scene.effects) add(e, "");
+    // Stable order that honours runs_after(): move each effect behind those it follows.
+    for (bool moved = true; moved;) {
+        moved = false;
+        for (size_t i = 0; i < out.size() && !moved; ++i)
+            for (auto& after : out[i]->runs_after())
+                for (size_t j = i + 1; j < out.size() && !moved; ++j)
+                    if (out[j]->name() == after) {
+                        auto e = std::move(out[i]);
+                        out.erase(out.begin() + long(i));
+                        out.insert(out.begin() + long(j), std::move(e));
+                        moved = true;
+                    }
+    }
     return out;
 }
 
@@ -72,12 +86,45 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
     g.add(make_clear_pass());
     slot(PassSlot::BeforeTransform);
     g.add(make_transform_pass(ctx));
-    slot(PassSlot::AfterTransform);
+    // The meshes before the AfterTransform slot: occlusion culling tests against their depth.
     g.add(make_mesh_raster_pass(ctx));
-    g.add(make_mesh_shade_pass(ctx));
+    auto collect = [&](PassSlot s) {
+        std::vector<PassPtr> v;
+        for (auto& e : effects)
+            for (auto& p : e->passes(ctx, s)) v.push_back(std::move(p));
+        return v;
+    };
+    auto add_all = [&](std::vector<PassPtr>& v) {
+        for (auto& p : v)
+            if (p) g.add(std::move(p));
+    };
+    std::vector<PassPtr> before_shade = collect(PassSlot::BeforeMeshShade), after_transform = collect(PassSlot::AfterTransform),
+                         method_passes = method.passes(ctx);
+    // A BeforeMeshShade pass (skin shadows) may read a buffer that no pass so far wrote and
+    // that a later pass builds for its own use (the density volume of the volume-raymarch or
+    // probes method, or of the simulation): that pass moves ahead, so the frame builds it once.
+    std::set<std::string> written;
+    for (auto& p : g.passes())
+        for (auto& o : p->outputs()) written.insert(o);
+    for (auto& p : before_shade)
+        for (auto& in : p->inputs())
+            for (auto* later : {&after_transform, &method_passes})
+                for (auto& q : *later)
+                    if (q && !written.count(in)) {
+                        auto outs = q->outputs();
+                        if (std::find(outs.begin(), outs.end(), in) == outs.end()) continue;
+                        for (auto& o : outs) written.insert(o);
+                        g.add(std::move(q));
+                    }
+    add_all(before_shade);
+    bool skin_shadows = std::any_of(effects.begin(), effects.end(), [](auto& e) { return e->name() == "skin-shadows"; });
+    g.add(make_mesh_shade_pass(ctx, skin_shadows));
+    add_all(after_transform);
     g.add(make_atlas_alloc_pass(ctx));
-    g.add(make_raster_pass(ctx));
-    for (auto& p : method.passes(ctx)) g.add(std::move(p));
+    // With a culling effect the rasterizer draws the cull pass's (sorted) visible list.
+    bool culled = std::any_of(effects.begin(), effects.end(), [](auto& e) { return e->name() == "culling"; });
+    g.add(make_raster_pass(ctx, culled));
+    add_all(method_passes);
     g.add(make_shade_pass(ctx, method.provides_visibility()));
     g.add(make_compose_pass(ctx, opt.alpha_degree));
     slot(PassSlot::AfterCompose);

@@ -96,6 +96,7 @@ void Renderer::upload_static() {
                 uint32_t f = 0;
                 if (v + 1 < gr.strand_offsets[s + 1]) f |= VERTEX_HAS_NEXT;
                 if (v > gr.strand_offsets[s]) f |= VERTEX_HAS_PREV;
+                if ((v - gr.strand_offsets[s]) & 1u) f |= VERTEX_ODD;
                 flags.push_back(f);
             }
         groom_models_.push_back(mi);
@@ -186,6 +187,8 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
         m.shadow = glm::vec4(fibre_transmittance(mat), 0.f, 0.f, 0.f);
         m.bounds_lo = glm::vec4(b.lo, 0.f);
         m.bounds_hi = glm::vec4(b.hi, 0.f);
+        m.lod = glm::vec4(1.f, 0.f, 0.f, 0.f);   // full strand count, radius as authored
+        m.draw = glm::uvec4(1u, 0u, 0u, 0u);     // every vertex
         infos.push_back(mi);
         model_groom_.push_back(g);
     }
@@ -216,11 +219,13 @@ Image Renderer::read_image() {
     return img;
 }
 
-RenderResult Renderer::render() {
+RenderResult Renderer::render() { return render_at(opt_.frame); }
+
+RenderResult Renderer::render_at(float frame) {
     RenderResult r;
-    for (int i = 0; i < opt_.warmup_frames; ++i) run_frame(opt_.frame);
+    for (int i = 0; i < opt_.warmup_frames; ++i) run_frame(frame);
     std::vector<std::vector<gpu::PassTime>> runs;
-    for (int i = 0; i < std::max(opt_.timed_frames, 1); ++i) runs.push_back(run_frame(opt_.frame));
+    for (int i = 0; i < std::max(opt_.timed_frames, 1); ++i) runs.push_back(run_frame(frame));
     for (size_t p = 0; p < runs[0].size(); ++p) {
         std::vector<double> ms;
         for (auto& run : runs) ms.push_back(run[p].ms);

@@ -40,6 +40,8 @@ public:
     ~Renderer();
     // Warm-up frames, then timed frames; the image of the last one.
     RenderResult render();
+    // The same at scene time `frame` (frame sequences: `render --frames`).
+    RenderResult render_at(float frame);
     // One frame at scene time `frame` (no readback).
     std::vector<gpu::PassTime> run_frame(float frame);
     Image read_image();

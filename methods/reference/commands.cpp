@@ -1,5 +1,7 @@
 #include "methods/reference/commands.h"
+#include "methods/reference/experiment.h"
 #include "methods/reference/export_command.h"
+#include "methods/bake/sdf_bake.h"
 
 #include "methods/reference/exact_visibility_method.h"
 #include "methods/density_volume.h"
@@ -25,7 +27,9 @@ void add_offline_commands(CLI::App& app) {
     add_merge_command(app);
     add_compare_command(app);
     add_bake_command(app);
+    add_sdf_bake_command(app);  // `bake-sdf`; also makes OpenVDB the simulation's SDF builder
     add_export_command(app);
+    add_experiment_command(app);
 }
 
 }  // namespace strandlab

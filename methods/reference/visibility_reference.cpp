@@ -24,32 +24,42 @@ namespace {
 constexpr uint32_t kMaxQueriesPerRay = 1u << 20;
 
 struct FibreHit {
-    uint32_t groom, prim, strand;
+    uint32_t groom, strand, prim;
+    float t;        // distance along the ray (scene units)
+    float chord;    // length of the ray's passage through this segment's tube: 2r / sin(angle)
+    bool entering;  // the ray enters the tube here (geometric normal against the ray)
 };
 
-// Hits on one fibre belong to one crossing: the entry and exit of a tube, and a crossing
-// through a joint that touches two consecutive segments (primIDs of a strand are
-// consecutive, EmbreeScene adds segments strand after strand). Distinct crossings are the
-// runs of consecutive segments of one strand; a strand that curls back across the ray
-// further along counts again.
-void count_crossings(std::vector<FibreHit>& hits, std::vector<uint32_t>& per_groom) {
-    std::sort(hits.begin(), hits.end(), [](const FibreHit& a, const FibreHit& b) {
-        return a.groom != b.groom ? a.groom < b.groom : a.prim < b.prim;
-    });
+// A crossing is one passage of the ray through a fibre: one entering hit. Two refinements
+// make that exact on Embree's round curves. A passage through a joint may report an entry
+// on both segments at almost the same t: an entry on the same or an adjacent segment of a
+// strand within the chord of an earlier entry continues that passage. A strand that turns
+// back across the ray enters again further than a chord away: a second crossing. And a ray
+// that starts inside another strand's tube first leaves it: that strand's first hit is an
+// exit and counts as a crossing.
+void count_crossings(const std::vector<FibreHit>& hits, std::vector<uint32_t>& per_groom) {
     for (size_t i = 0; i < hits.size(); ++i) {
         const FibreHit& h = hits[i];
-        bool same = i > 0 && hits[i - 1].groom == h.groom && hits[i - 1].strand == h.strand &&
-                    h.prim - hits[i - 1].prim <= 1;
-        if (!same) ++per_groom[h.groom];
+        bool count = true;
+        for (size_t j = 0; j < i && count; ++j) {
+            const FibreHit& e = hits[j];
+            if (e.groom != h.groom || e.strand != h.strand) continue;
+            if (!h.entering) count = false;  // an exit after other hits of its strand
+            else if (e.entering && std::max(e.prim, h.prim) - std::min(e.prim, h.prim) <= 1 &&
+                     h.t - e.t < std::max(e.chord, h.chord))
+                count = false;
+        }
+        per_groom[h.groom] += count;
     }
 }
 
 }  // namespace
 
-ShadowRayResult trace_shadow_ray(const EmbreeScene& es, size_t groom_count, const glm::vec3& origin,
-                                 const shader::LightGpu& light, SkipStrand skip, float mesh_clearance) {
+ShadowRayResult trace_shadow_ray(const EmbreeScene& es, const Scene& scene, const SceneAssets& assets,
+                                 const glm::vec3& origin, const shader::LightGpu& light, SkipStrand skip,
+                                 float mesh_clearance) {
     ShadowRayResult out;
-    out.crossings_per_groom.assign(groom_count, 0);
+    out.crossings_per_groom.assign(assets.grooms.size(), 0);
     const uint32_t type = uint32_t(light.direction_type.w) & 0xffu;
     glm::vec3 d;
     float tfar;
@@ -77,7 +87,12 @@ ShadowRayResult trace_shadow_ray(const EmbreeScene& es, size_t groom_count, cons
                 break;
             }
         } else {
-            hits.push_back({h.index, h.prim_id, h.strand});
+            const Groom& g = assets.grooms[h.index];
+            const float r = g.thickness.empty() ? scene.grooms[h.index].material.radius
+                                                : std::max(g.thickness[h.prim_id], g.thickness[h.prim_id + 1]);
+            const float sin_a = std::max(glm::length(glm::cross(h.x, d / len)), 1e-3f);
+            // 10% slack: Embree's hits on a tube are exact to far better than that.
+            hits.push_back({h.index, h.strand, h.prim_id, h.t * len, 2.2f * r / sin_a, glm::dot(h.ng, d) < 0.f});
         }
         tnear = std::nextafter(h.t, std::numeric_limits<float>::infinity());
     }
@@ -153,7 +168,7 @@ VisibilityTable compute_exact_visibility(const EmbreeScene& es, const Scene& sce
                 const float radius = gr.thickness.empty() ? scene.grooms[g].material.radius : gr.thickness[local];
                 for (size_t l = 0; l < lights.size(); ++l) {
                     if (lights[l].radiance_shadows.w == 0.f) continue;  // shade ignores it: stays 1
-                    ShadowRayResult s = trace_shadow_ray(es, assets.grooms.size(), gr.positions[local], lights[l], skip,
+                    ShadowRayResult s = trace_shadow_ray(es, scene, assets, gr.positions[local], lights[l], skip,
                                                          radius);
                     q += s.queries;
                     for (uint32_t n : s.crossings_per_groom) c += n;

@@ -47,13 +47,15 @@ struct VisibilityTable {
 // Mesh hits closer than `mesh_clearance` (scene units) are ignored: a vertex on its fibre's
 // axis is within the fibre's radius of the surface it grows from (a root on the scalp), and
 // light from behind that surface still meets the rest of the closed mesh further along.
+// `scene` and `assets` are those `es` was built from (fibre radii for the crossing rule).
 struct ShadowRayResult {
     std::vector<uint32_t> crossings_per_groom;  // indexed by groom
     bool blocked = false;                        // a mesh lies between origin and light
     uint32_t queries = 0;
 };
-ShadowRayResult trace_shadow_ray(const EmbreeScene& es, size_t groom_count, const glm::vec3& origin,
-                                 const shader::LightGpu& light, SkipStrand skip = {}, float mesh_clearance = 0.f);
+ShadowRayResult trace_shadow_ray(const EmbreeScene& es, const Scene& scene, const SceneAssets& assets,
+                                 const glm::vec3& origin, const shader::LightGpu& light, SkipStrand skip = {},
+                                 float mesh_clearance = 0.f);
 
 // The transmittance of that ray under the crossing rule, with one fibre transmittance per groom.
 float shadow_transmittance(const ShadowRayResult& r, const std::vector<float>& fibre_t);

@@ -23,6 +23,10 @@ int main(int argc, char** argv) {
     } catch (const strandlab::Error& e) {
         spdlog::error("{}", e.what());
         return 1;
+    } catch (const std::exception& e) {
+        // Not a user error: still a message and an exit code, never an abort.
+        spdlog::error("internal error: {}", e.what());
+        return 3;
     }
     return 0;
 }

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "pipeline/app/commands.h"
+#include "pipeline/app/frame_outputs.h"
 #include "pipeline/app/output.h"
 #include "pipeline/core/assets.h"
 #include "pipeline/core/error.h"
@@ -73,7 +74,15 @@ nlohmann::json run_render(const RenderRequest& req) {
     spdlog::info("rendering '{}' with {} on {} ({}x{})", scene.name, req.method, ctx.device_name(), scene.resolution.x,
                  scene.resolution.y);
     Renderer renderer(ctx, scene, assets, *method, sets.options);
-    RenderResult r = renderer.render();
+    std::filesystem::create_directories(req.out_dir);
+    const int frames = req.frames > 0 ? req.frames : int(scene.frames);
+    std::map<std::string, std::string> seq_attrs{{"method", req.method}, {"device", ctx.device_name()}, {"scene", scene.name}};
+    RenderResult r;
+    nlohmann::json sequence;
+    if (frames > 1 || req.frames > 0)
+        sequence = render_frames(ctx, renderer, frames, req.out_dir / req.method, seq_attrs, r);
+    else
+        r = renderer.render();
     for (size_t i = 0; i < r.image.data.size(); ++i)
         if (!std::isfinite(r.image.data[i]))
             fail("render of '{}' with {} produced a non-finite pixel value (pixel {}): a bug, please report it",
@@ -110,6 +119,9 @@ nlohmann::json run_render(const RenderRequest& req) {
     auto linear = write_linear_image(stem, r.image, attrs);
     write_png(stem.string() + ".png", r.image);
     j["image"] = linear.filename().string();
+    if (!sequence.is_null()) j.update(sequence);  // "frames" (per-frame pass times) and "temporal"
+    else if (renderer.resources().has("motion"))
+        j["motion"] = write_motion_images(stem.string() + "_motion", capture_frame(ctx, renderer), attrs);
     std::ofstream(stem.string() + ".json") << j.dump(2) << "\n";
     spdlog::info("{}: frame {:.2f} ms on {}, {} segments -> {}", req.method, r.frame_ms, ctx.device_name(), r.segments,
                  linear.string());
@@ -128,6 +140,10 @@ void add_render_command(CLI::App& app) {
                     "or a scene key path (camera.fov_y_deg=20, resolution=256,256)");
     cmd->add_option("--frames-timed", req->timed_frames, "Frames timed (median reported)")->capture_default_str()->check(CLI::Range(1, 1000));
     cmd->add_option("--warmup", req->warmup_frames, "Warm-up frames before timing")->capture_default_str()->check(CLI::Range(0, 1000));
+    cmd->add_option("--frames", req->frames,
+                    "Render frames 0..N-1 of the animation: DIR/METHOD_fNNNN.* per frame, per-frame pass times and "
+                    "temporal stability in the JSON (default: the scene's `frames` when > 1)")
+        ->check(CLI::Range(1, 100000));
     cmd->add_flag("--validation", req->validation, "Enable the Vulkan validation layer (fails on any message)");
     cmd->callback([req] { run_render(*req); });
 }

@@ -27,7 +27,9 @@ glm::mat4 head_joint(const MeshDesc& mesh, float frame) {
     return glm::translate(glm::mat4(1.f), a.pivot) * r * glm::translate(glm::mat4(1.f), -a.pivot);
 }
 
-std::vector<glm::vec3> animate_mesh(const MeshDesc& desc, const Mesh& rest, float frame) {
+std::vector<glm::vec3> animate_mesh(const MeshDesc& desc, const Mesh& rest, float frame,
+                                    std::vector<glm::vec3>* normals) {
+    if (normals) *normals = rest.normals;
     if (!desc.animation) return rest.positions;
     const MeshAnimation& a = *desc.animation;
     glm::quat q = joint_rotation(a, frame), id(1.f, 0.f, 0.f, 0.f);
@@ -37,6 +39,7 @@ std::vector<glm::vec3> animate_mesh(const MeshDesc& desc, const Mesh& rest, floa
         float w = joint_weight(a, p.y);
         glm::quat qw = w >= 1.f ? q : glm::slerp(id, q, w);
         out[i] = a.pivot + qw * (p - a.pivot);
+        if (normals && i < normals->size()) (*normals)[i] = qw * rest.normals[i];
     }
     return out;
 }

@@ -16,7 +16,9 @@ glm::mat4 head_joint(const MeshDesc& mesh, float frame);
 // The mesh's vertex positions at a frame (rest positions if it has no animation): each vertex
 // is moved by the joint rotation scaled by its weight (a slerp from identity), so vertices
 // above blend.y move rigidly and the neck bends smoothly.
-std::vector<glm::vec3> animate_mesh(const MeshDesc& desc, const Mesh& rest, float frame);
+// Normals (if given) turn with their vertex.
+std::vector<glm::vec3> animate_mesh(const MeshDesc& desc, const Mesh& rest, float frame,
+                                    std::vector<glm::vec3>* normals = nullptr);
 
 // The joint weight of a rest-pose vertex at height y.
 float joint_weight(const MeshAnimation& a, float y);

@@ -366,6 +366,32 @@ GroomDesc parse_groom(const Node& n, size_t i, const std::filesystem::path& base
     return g;
 }
 
+LodSettings parse_lod(const Node& n) {
+    n.keys({"max_strands", "min_strands", "tile_budget", "global_cap", "skip_distance"});
+    LodSettings l;
+    if (n.has("max_strands")) l.max_strands = uint32_t(n["max_strands"].integer(1, 1u << 24));
+    if (n.has("min_strands")) l.min_strands = uint32_t(n["min_strands"].integer(0, 1u << 24));
+    if (n.has("tile_budget")) l.tile_budget = n["tile_budget"].positive();
+    if (n.has("global_cap")) l.global_cap = n["global_cap"].integer(1, uint64_t(1) << 40);
+    if (n.has("skip_distance")) l.skip_distance = n["skip_distance"].non_negative();
+    return l;
+}
+
+Hat parse_hat(const Node& n) {
+    n.keys({"center", "half_extents", "rotate_deg", "sphere_offset", "sphere_radius", "worn"});
+    Hat h;
+    if (!n.has("center") || !n.has("half_extents")) n.error("needs \"center\" and \"half_extents\"");
+    h.center = n["center"].animated<glm::vec3>([](const Node& v) { return v.vec3(); });
+    h.half_extents = n["half_extents"].vec3();
+    if (!(h.half_extents.x > 0 && h.half_extents.y > 0 && h.half_extents.z > 0))
+        n["half_extents"].error("components must be > 0");
+    if (n.has("rotate_deg")) h.rotate_deg = n["rotate_deg"].vec3();
+    if (n.has("sphere_offset")) h.sphere_offset = n["sphere_offset"].vec3();
+    if (n.has("sphere_radius")) h.sphere_radius = n["sphere_radius"].non_negative();
+    if (n.has("worn")) h.worn = n["worn"].animated<float>([](const Node& v) { return v.number_in(0.f, 1.f, false, false); });
+    return h;
+}
+
 // Splits "a.b[2].c" into components: keys (strings) and indices.
 struct PathPart {
     std::string key;
@@ -466,7 +492,7 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
     const std::filesystem::path base = where.has_parent_path() ? where.parent_path() : std::filesystem::path(".");
     Node root{doc, "", file};
     root.keys({"name", "units", "resolution", "frames", "camera", "meshes", "grooms", "lights", "effects", "simulation",
-               "wind"});
+               "wind", "motion_vectors", "lod", "hat"});
 
     s.name = root.has("name") ? root["name"].string() : where.stem().string();
     if (root.has("units")) {
@@ -539,6 +565,15 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
     } else if (s.has_effect("wind")) {
         root.error("the 'wind' effect needs a \"wind\" object (direction, strength, turbulence)");
     }
+    if (root.has("motion_vectors")) {
+        Node mv = root["motion_vectors"];
+        if (!s.has_effect("motion-vectors")) mv.error("is given but the effects list has no 'motion-vectors'");
+        mv.keys({"full_precision"});
+        if (mv.has("full_precision")) s.motion_vectors.full_precision = mv["full_precision"].boolean();
+    }
+    if (root.has("lod")) s.lod = parse_lod(root["lod"]);
+    if (root.has("hat")) s.hat = parse_hat(root["hat"]);
+    if (s.has_effect("hat-culling") && !s.hat) root.error("effect 'hat-culling' needs a \"hat\" object");
     for (size_t i = 0; i < s.meshes.size(); ++i)
         if (s.meshes[i].animation && !s.has_effect("skinning"))
             root["meshes"][i]["animation"].error("animates the mesh, but without the 'skinning' effect the hair would not follow: add it");

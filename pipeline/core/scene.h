@@ -131,6 +131,32 @@ struct Wind {
     float frequency = 4.f;          // spatial frequency of the gusts (1/m)
 };
 
+// `motion_vectors` (SCENE.md; needs the `motion-vectors` effect).
+struct MotionVectorParams {
+    bool full_precision = false;  // false: the talk's 2 x 16-bit cache; true: 2 x float32
+};
+
+// Level of detail (effect `lod`; the talk, "LOD"): quality cap, screen budget, global cap.
+struct LodSettings {
+    uint32_t max_strands = 65536;     // quality setting: strands a model keeps at most
+    uint32_t min_strands = 1000;      // models with at most this many strands are never reduced
+    float tile_budget = 2000.f;       // segments per 64x64-pixel tile of the model's screen area
+    uint64_t global_cap = 2000000;    // segments over all models, reduced proportionally
+    float skip_distance = 0.f;        // farther models draw every other vertex; 0: never
+};
+
+// The hat of effect `hat-culling`: an exclusion box (culls hair inside it) minus a
+// preserving sphere (keeps hair right under the hat), in world space. `worn` > 0.5 puts it
+// on; `center` (and `worn`) animate so the hat goes on and off over frames.
+struct Hat {
+    Animated<glm::vec3> center{glm::vec3(0.f)};
+    glm::vec3 half_extents{0.1f};
+    glm::vec3 rotate_deg{0.f};            // box orientation, XYZ Euler like transforms
+    glm::vec3 sphere_offset{0.f};         // sphere centre relative to the box centre (world axes)
+    float sphere_radius = 0.f;
+    Animated<float> worn{1.f};
+};
+
 struct Scene {
     std::filesystem::path path;    // the scene file, for messages and relative paths
     std::string name;
@@ -144,6 +170,9 @@ struct Scene {
     std::vector<std::string> effects;
     SimulationParams simulation;
     std::optional<Wind> wind;
+    MotionVectorParams motion_vectors;
+    LodSettings lod;               // key `lod` (optional)
+    std::optional<Hat> hat;        // key `hat` (optional; needed by hat-culling)
     nlohmann::json json;           // the document after overrides (recorded in outputs)
 
     bool has_effect(const std::string& e) const;

@@ -10,14 +10,14 @@ public:
     ~ComposePass() override { gpu::destroy_program(ctx_, prog_); }
     std::string name() const override { return "compose"; }
     std::vector<std::string> inputs() const override {
-        return {"frame", "models", "clip_vertices", "shaded", "atlas", "mesh_color"};
+        return {"frame", "models", "clip_vertices", "shaded", "atlas", "mesh_color", "vertex_flags"};
     }
     std::vector<std::string> outputs() const override { return {"out_color"}; }
     void record(PassContext& pc) override {
         auto& r = pc.res;
         gpu::dispatch_push(ctx_, pc.cmd, prog_,
                       {&r.get("frame"), &r.get("models"), &r.get("clip_vertices"), &r.get("shaded"), &r.get("atlas"),
-                       &r.get("mesh_color"), &r.get("out_color")},
+                       &r.get("mesh_color"), &r.get("out_color"), &r.get("vertex_flags")},
                       pc.setup.atlas_pixels, gpu::groups_for(pc.setup.resolution.x, 8),
                       gpu::groups_for(pc.setup.resolution.y, 8));
     }

@@ -16,6 +16,7 @@ struct CpuComposeInput {
     const std::vector<glm::vec4>* shaded;
     const std::vector<glm::vec4>* mesh_color;
     const CpuAtlas* atlas;
+    const std::vector<uint32_t>* vertex_flags;  // segment ends under the LOD vertex stride
 };
 
 Image cpu_compose(const CpuComposeInput& in);

@@ -21,10 +21,13 @@ CpuAtlas cpu_raster(const CpuRasterInput& in) {
         glm::ivec2 rect_lo(m.tile_rect.x * ATLAS_TILE, m.tile_rect.y * ATLAS_TILE);
         glm::ivec2 rect_hi(int((m.tile_rect.x + m.tile_rect.z) * ATLAS_TILE) - 1,
                            int((m.tile_rect.y + m.tile_rect.w) * ATLAS_TILE) - 1);
+        // Pixels beyond the screen are never composed: the rectangle stops at its edge.
+        rect_hi = glm::min(rect_hi, glm::ivec2((int(in.resolution.x) - 1) >> shift, (int(in.resolution.y) - 1) >> shift));
         for (uint32_t seg = 0; seg < m.vertices.y; ++seg) {
-            uint32_t v = m.vertices.x + seg;
-            if (!((*in.vertex_flags)[v] & VERTEX_HAS_NEXT)) continue;
-            glm::ivec4 c0 = clip[v].data, c1 = clip[v + 1].data;
+            uint32_t v = m.vertices.x + seg, stride = std::max(m.draw.x, 1u), f0 = (*in.vertex_flags)[v];
+            uint32_t span = segment_span(stride, f0, (stride > 1 && (f0 & VERTEX_HAS_NEXT)) ? (*in.vertex_flags)[v + 1] : 0u);
+            if (span == 0) continue;
+            glm::ivec4 c0 = clip[v].data, c1 = clip[v + span].data;
             if (!((c0.z >> 16) & 1) || !((c1.z >> 16) & 1)) continue;
             glm::ivec2 a(c0.x >> shift, c0.y >> shift), b(c1.x >> shift, c1.y >> shift);
             int r = segment_half_width(c0.w, c1.w, shift);

@@ -10,9 +10,13 @@ namespace strandlab {
 PassPtr make_clear_pass();                                   // resets the atlas and the mesh visibility buffer
 PassPtr make_transform_pass(gpu::Context& ctx);              // clip-space cache + model screen bounds
 PassPtr make_mesh_raster_pass(gpu::Context& ctx);            // meshes into the 64-bit visibility buffer
-PassPtr make_mesh_shade_pass(gpu::Context& ctx);             // mesh radiance and depth
+// Mesh radiance and depth; with skin_shadows, times the per-pixel hair shadows, AO (and SO)
+// of the skin-shadows effect (buffer `skin_shadow`, pipeline/effects/skin_shadows.h).
+PassPtr make_mesh_shade_pass(gpu::Context& ctx, bool skin_shadows = false);
 PassPtr make_atlas_alloc_pass(gpu::Context& ctx);            // atlas tiles per model (downscaled on overflow)
-PassPtr make_raster_pass(gpu::Context& ctx);                 // segments into the visibility atlas
+// Segments into the visibility atlas: all of each model's, or (from_list) the visible ones
+// the cull pass listed, Morton-sorted per workgroup.
+PassPtr make_raster_pass(gpu::Context& ctx, bool from_list = false);
 PassPtr make_shade_pass(gpu::Context& ctx, bool use_visibility);  // per-vertex Marschner
 PassPtr make_compose_pass(gpu::Context& ctx, uint32_t alpha_degree);  // hair over meshes
 

@@ -55,6 +55,41 @@ SL_FN3 vec4 compose_pixel(uint n, vec4 cov, vec3 rad0, vec3 rad1, vec3 rad2, flo
     return vec4(color, alpha);
 }
 
+// Stochastic sampling of a downscaled model (the talk: "to avoid visible pixelization on
+// downscaling we stochastically sample our atlas on final composition", Poisson disk).
+// Each screen pixel reads the atlas pixel under its centre moved by one of a fixed set of
+// Poisson-disk offsets (minimum distance 4/16, radius 10/16 of a downscaled pixel), chosen
+// by a hash of the pixel, so block edges dissolve into noise. Integer arithmetic: the GPU
+// and CPU compositors pick the same atlas pixel.
+SL_CONST uint POISSON_COUNT = 16;
+SL_CONST int POISSON_X[16] = {-1, -5, 6, 5, 2, -3, -8, 2, 10, -9, -7, 7, 1, -4, -3, 2};
+SL_CONST int POISSON_Y[16] = {5, 3, -1, 6, 2, -6, -3, -5, 0, 2, 7, -7, -9, -1, 9, 9};
+
+SL_FN3 uint pixel_hash(uint x, uint y) {  // a 32-bit integer mix (lowbias32)
+    uint h = x * 0x9E3779B1u ^ (y + 0x7F4A7C15u) * 0x85EBCA77u;
+    h ^= h >> 16;
+    h *= 0x7FEB352Du;
+    h ^= h >> 15;
+    h *= 0x846CA68Bu;
+    h ^= h >> 16;
+    return h;
+}
+
+// The model-space pixel that screen pixel `pix` samples, for downscale `shift`; `hi`: the
+// largest model-space pixel allowed (the model's rectangle). shift 0 reads the pixel itself.
+SL_FN3 uvec2 overflow_sample(uvec2 pix, uint shift, uvec2 lo, uvec2 hi) {
+    uvec2 plain = uvec2(pix.x >> shift, pix.y >> shift);
+    if (shift == 0u) return plain;
+    uint k = pixel_hash(pix.x, pix.y) % POISSON_COUNT;
+    // Pixel centre in 1/16 of a model-space pixel, plus the offset.
+    int qx = int(((pix.x << 4) + 8u) >> shift) + POISSON_X[k];
+    int qy = int(((pix.y << 4) + 8u) >> shift) + POISSON_Y[k];
+    if (qx < 0 || qy < 0) return plain;
+    uvec2 q = uvec2(uint(qx) >> 4, uint(qy) >> 4);
+    if (q.x < lo.x || q.y < lo.y || q.x > hi.x || q.y > hi.y) return plain;
+    return q;
+}
+
 #ifdef __cplusplus
 SL_NAMESPACE_END
 #endif

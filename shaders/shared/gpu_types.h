@@ -20,6 +20,15 @@ SL_CONST int GUARD_BAND = 16384 * 16;   // |fixed-point screen coordinate| is cl
 // Per-vertex flags (buffer `vertex_flags`).
 SL_CONST uint VERTEX_HAS_NEXT = 1u;     // the segment (v, v+1) exists
 SL_CONST uint VERTEX_HAS_PREV = 2u;
+SL_CONST uint VERTEX_ODD = 4u;          // odd index inside its strand (every-other-vertex LOD skips it)
+
+// Culling and sorting (stages/cull.comp.glsl, sort_*.comp.glsl).
+SL_CONST uint OCCLUSION_BLOCK = 16;     // the occlusion depth is the mesh depth downscaled 16x (max per block)
+SL_CONST uint SORT_BUCKET = 32;         // screen bucket side of the counting sort, pixels (never downscaled)
+SL_CONST uint CULL_FRUSTUM = 1u;        // FrameGpu.cull.x flags
+SL_CONST uint CULL_OCCLUSION = 2u;
+SL_CONST uint CULL_HAT = 4u;            // the hat is worn this frame
+SL_CONST uint MAX_ATLAS_SHIFT = 4;      // atlas_alloc downscales a model's space at most 16x
 
 // Light types in LightGpu.direction_type.w.
 SL_CONST uint LIGHT_DIRECTIONAL = 0;
@@ -41,6 +50,9 @@ struct FrameGpu {
     uvec4 lights;           // x: light count; y: mesh triangle count
     vec4 environment;       // xyz: uniform environment radiance (background)
     LightGpu light[MAX_LIGHTS];
+    mat4 hat_box;           // world -> hat box space, where the exclusion box is [-1, 1]^3
+    vec4 hat_sphere;        // xyz: centre of the preserving sphere (world), w: radius
+    uvec4 cull;             // x: CULL_* flags, y: sort buckets per row, z: sort buckets per model
 };
 
 // One hair model (groom) in the frame.
@@ -56,6 +68,15 @@ struct ModelGpu {
     vec4 shadow;            // x: fibre transmittance t (n crossings keep t^n, pipeline/core/hair_material.h)
     vec4 bounds_lo;         // xyz: world-space bounds of the groom (volumes, deep opacity maps)
     vec4 bounds_hi;
+    vec4 lod;               // x: strand radius scale sqrt(total/kept) (LOD; 0 reads as 1)
+    uvec4 draw;             // x: vertex stride, 1 or 2 = every other vertex (LOD; 0 reads as 1)
+};
+
+// Per model state of the cull pass (buffer `cull_state`, after one uvec4 of globals:
+// x: atlas downscale bound, y: debug count of visibility-bit atomics).
+struct CullModelGpu {
+    uvec4 args;             // xyz: indirect dispatch of the rasterizer (64 lanes), w: visible segments
+    ivec4 bounds;           // pixel bounds of the visible segments' vertices (min x, min y, max x, max y)
 };
 
 // Cached transformed vertex (buffer `clip_vertices`): fixed-point screen position, 16-bit

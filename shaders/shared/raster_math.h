@@ -65,6 +65,16 @@ SL_FN PixelSample segment_pixel(ivec2 a, ivec2 b, uint da, uint db, int r, int64
     return s;
 }
 
+// Vertices from a segment's first vertex to its last (0: no segment starts there). With
+// vertex stride 2 (LOD, far models) segments join even vertices of a strand, v..v+2; a
+// strand with an odd number of segments ends with a single one.
+SL_FN uint segment_span(uint stride, uint flags0, uint flags1) {
+    if ((flags0 & VERTEX_HAS_NEXT) == 0u) return 0u;
+    if (stride < 2u) return 1u;
+    if ((flags0 & VERTEX_ODD) != 0u) return 0u;
+    return (flags1 & VERTEX_HAS_NEXT) != 0u ? 2u : 1u;
+}
+
 SL_FN uint make_payload(uint depth16, uint segment) {
     return ((depth16 >> (16u - DEPTH_BITS)) << SEGMENT_BITS) | (segment & SEGMENT_MASK);
 }

@@ -4,23 +4,15 @@
 // they do (the talk: the atlas size bounds the rasterization cost).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/atlas_alloc.glsl"
 layout(local_size_x = 1) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) buffer Models { ModelGpu models[]; };
 
-const uint MAX_SHIFT = 4;
+const uint MAX_SHIFT = MAX_ATLAS_SHIFT;
 
-uvec4 rect_for(ModelGpu m, uint shift) {
-    ivec4 b = m.screen_bounds;
-    // Pad by the widest strand's footprint; clip to the screen.
-    ivec2 lo = max(b.xy - 2, ivec2(0));
-    ivec2 hi = min(b.zw + 2, ivec2(frame.screen.xy) - 1);
-    if (hi.x < lo.x || hi.y < lo.y) return uvec4(0);
-    uint tile = ATLAS_TILE << shift;
-    uvec2 t0 = uvec2(lo) / tile, t1 = uvec2(hi) / tile;
-    return uvec4(t0, t1 - t0 + 1u);
-}
+uvec4 rect_for(ModelGpu m, uint shift) { return atlas_rect_for(m.screen_bounds, frame.screen.xy, shift); }
 
 void main() {
     uint count = frame.screen.w, capacity = frame.screen.z;

@@ -2,6 +2,10 @@
 // mesh_shade: resolves the mesh visibility buffer into radiance (Lambert) and the
 // full-resolution linear depth the hair rasterizer tests against. Background pixels show
 // the environment radiance (as rays escaping the path-traced reference do).
+// SKIN_SHADOWS (the skin-shadows effect, pipeline/effects/skin_shadows.h): the hair's
+// shadow factor per pixel and shadow-casting light and its ambient occlusion (on the
+// environment term of shadow-casting environments) from `skin_shadow`. Off, this is the
+// original shading exactly.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
 #include "shared/lights.glsl"
@@ -15,6 +19,10 @@ layout(std430, binding = 4) readonly buffer Indices { uint mesh_indices[]; };
 layout(std430, binding = 5) readonly buffer Vis { uvec2 mesh_vis[]; };         // lo: triangle, hi: depth bits
 layout(std430, binding = 6) writeonly buffer Color { vec4 mesh_color[]; };
 layout(std430, binding = 7) writeonly buffer Depth { float mesh_depth[]; };
+// Per pixel (stride + 1) uints, stride = (lights + 3) / 4: the lights' factors as 4 x unorm8,
+// then packUnorm2x16(ambient occlusion, specular occlusion).
+layout(std430, binding = 8) readonly buffer SkinShadow { uint skin_shadow[]; };
+layout(constant_id = 0) const bool SKIN_SHADOWS = false;
 
 void main() {
     uvec2 pix = gl_GlobalInvocationID.xy;
@@ -44,10 +52,28 @@ void main() {
     vec3 albedo = mesh_albedo[t].xyz;
     // Uniform environment: the cosine-weighted integral over the hemisphere is pi L.
     vec3 radiance = albedo * frame.environment.xyz;
+    uint stride = (frame.lights.x + 3u) / 4u, base = i * (stride + 1u);
+    if (SKIN_SHADOWS) {
+        // Ambient occlusion scales the share of shadow-casting environments (each of the
+        // ENV_DIRECTIONS lights of one carries its radiance * 4 pi / ENV_DIRECTIONS). The
+        // surface is Lambertian, without a view-dependent term: specular occlusion is not applied.
+        float ao = unpackUnorm2x16(skin_shadow[base + stride]).x;
+        vec3 env_shadowed = vec3(0.0);
+        for (uint l = 0; l < frame.lights.x; ++l) {
+            uint type = uint(frame.light[l].direction_type.w);
+            if ((type & LIGHT_ENV_FLAG) != 0u && frame.light[l].radiance_shadows.w > 0.5)
+                env_shadowed += frame.light[l].radiance_shadows.xyz / (4.0 * PI);
+        }
+        radiance = albedo * max(frame.environment.xyz - (1.0 - ao) * env_shadowed, vec3(0.0));
+    }
     for (uint l = 0; l < frame.lights.x; ++l) {
         LightSample ls = sample_light(frame.light[l], pos);
         if (ls.is_environment) continue;  // already integrated analytically above
-        radiance += albedo / PI * ls.irradiance * max(dot(n, ls.wi), 0.0);
+        if (SKIN_SHADOWS && ls.shadows)
+            radiance += albedo / PI * ls.irradiance * max(dot(n, ls.wi), 0.0) *
+                        unpackUnorm4x8(skin_shadow[base + l / 4u])[l % 4u];
+        else
+            radiance += albedo / PI * ls.irradiance * max(dot(n, ls.wi), 0.0);
     }
     mesh_color[i] = vec4(radiance, 1.0);
     mesh_depth[i] = uintBitsToFloat(vis.y);

@@ -24,6 +24,8 @@ void main() {
     if (i >= m.vertices.y) return;
     uint v = m.vertices.x + i;
     uint f = vertex_flags[v];
+    // LOD every-other-vertex: odd vertices inside a strand are not drawn, so not shaded.
+    if (m.draw.x > 1u && (f & VERTEX_ODD) != 0u && (f & VERTEX_HAS_NEXT) != 0u) return;
     vec3 p = positions[v].xyz;
     vec3 next = (f & VERTEX_HAS_NEXT) != 0u ? positions[v + 1].xyz : p;
     vec3 prev = (f & VERTEX_HAS_PREV) != 0u ? positions[v - 1].xyz : p;

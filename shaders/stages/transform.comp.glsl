@@ -30,7 +30,9 @@ void main() {
         vec2 fx = clamp(screen * float(1 << SUBPIXEL_BITS), vec2(-GUARD_BAND), vec2(GUARD_BAND));
         float zr = clamp((z - m.depth_range.x) / max(m.depth_range.y - m.depth_range.x, 1e-20), 0.0, 1.0);
         uint d16 = uint(zr * 65535.0 + 0.5);
-        float radius_px = valid == 1 ? p.w * frame.eye_focal.w / z : 0.0;
+        // LOD: a model drawn with fewer strands draws them thicker, sqrt(total / kept).
+        float radius_scale = m.lod.x > 0.0 ? m.lod.x : 1.0;
+        float radius_px = valid == 1 ? p.w * radius_scale * frame.eye_focal.w / z : 0.0;
         clip[v].data = ivec4(int(floor(fx.x)), int(floor(fx.y)), int(d16 | (uint(valid) << 16)), floatBitsToInt(radius_px));
         pix = ivec2(floor(screen));
         visible = valid == 1;

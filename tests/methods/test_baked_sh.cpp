@@ -169,7 +169,7 @@ TEST(BakedShBake, CrossingsAgreeWithTheExactVisibilityReference) {
             glm::vec3 d = sample_uniform_sphere(rng.uniform2());
             RayCrossings c = count_crossings(es, g.positions[v], d, 4e-5f, {0, s});
             shader::LightGpu light{glm::vec4(-d, float(shader::LIGHT_DIRECTIONAL)), glm::vec4(0.f), glm::vec4(1.f)};
-            ShadowRayResult ref = trace_shadow_ray(es, 1, g.positions[v], light, {0, s}, 4e-5f);
+            ShadowRayResult ref = trace_shadow_ray(es, scene, assets, g.positions[v], light, {0, s}, 4e-5f);
             ++total;
             with_hair += ref.crossings_per_groom[0] > 0;
             agree += c.mesh == ref.blocked && (ref.blocked || c.hair == ref.crossings_per_groom[0]);

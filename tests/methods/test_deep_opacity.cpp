@@ -200,8 +200,11 @@ TEST(DeepOpacity, HeadMeshBlocksTheLight) {
     for (size_t s = 0; s < 2; ++s)
         for (size_t k = 0; k <= 16; ++k) {
             float x = 0.1f * float(k) / 16.f, v = vis[s * 17 + k];
-            if (x < 0.04f) EXPECT_EQ(v, 0.f) << "strand " << s << " x " << x;
-            if (x > 0.06f) EXPECT_GT(v, 0.95f) << "strand " << s << " x " << x;
+            if (x < 0.04f) {
+                EXPECT_EQ(v, 0.f) << "strand " << s << " x " << x;
+            } else if (x > 0.06f) {
+                EXPECT_GT(v, 0.95f) << "strand " << s << " x " << x;
+            }
         }
 }
 

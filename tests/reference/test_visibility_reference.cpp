@@ -120,7 +120,8 @@ TEST(VisibilityReference, CrossingsMultiplyWithTheCrossedGroomsMaterial) {
 
 TEST(VisibilityReference, StrandCurlingBackOverTheVertexCountsTwice) {
     // Over the vertex at the origin, one strand passes at y = 0.1, turns, and passes again
-    // at y = 0.2: two crossings of one strand (t^2); a vertex under the turn only sees one.
+    // at y = 0.2: two crossings of one strand (t^2). Near the turn (x = 0.45) the two passes
+    // are consecutive segments 0.025 apart, more than a diameter: still two crossings.
     Scene scene;
     SceneAssets assets;
     add_groom(scene, assets, {{{0, 0, 0}, {0.45f, 0, 0}}}, 0.01f, 1);
@@ -132,8 +133,40 @@ TEST(VisibilityReference, StrandCurlingBackOverTheVertexCountsTwice) {
     VisibilityTable t = compute_exact_visibility(scene, assets, {}, &st);
     const float tf = fibre_transmittance(scene.grooms[0].material);
     EXPECT_NEAR(t.at(0, 0), tf * tf, kQuantum);
-    EXPECT_NEAR(t.at(1, 0), 1.f, kQuantum);  // x = 0.45: under the turn's tip, which rises over x > 0.46
-    EXPECT_EQ(st.crossings, 2u);
+    EXPECT_NEAR(t.at(1, 0), tf * tf, kQuantum);
+    EXPECT_EQ(st.crossings, 4u);
+}
+
+TEST(VisibilityReference, ObliqueRaysThroughJointsCrossOnce) {
+    // A straight strand of many short segments (joints every 0.05) above a vertex; shadow
+    // rays in many directions: one crossing exactly when the ray passes within r of the
+    // axis, none otherwise, however close to a joint it passes.
+    Scene scene;
+    SceneAssets assets;
+    const float r = 0.01f;
+    add_groom(scene, assets, {{{0, -0.1f, 0}, {0, -0.1f, 0.001f}}, {{-1, 0, 0}, {1, 0, 0}}}, r, 40);
+    EmbreeScene es(scene, assets);
+    enable_ftz_daz();
+    const glm::vec3 o(0, -0.1f, 0);
+    int hits = 0, tested = 0;
+    for (int i = 0; i < 2000; ++i) {
+        // Directions towards the strand's plane y = 0 at x in [-0.8, 0.8], z near the axis.
+        float x = -0.8f + 1.6f * float(i) / 2000.f, z = r * 2.f * (float((i * 7919) % 2000) / 2000.f - 0.5f) * 3.f;
+        glm::vec3 dir = glm::normalize(glm::vec3(x, 0.1f, z) - o);
+        // Distance of the ray from the axis (the x axis) where it meets it: the ray's
+        // (y, z) moves along a line in the y-z plane; its distance from the origin of that plane.
+        glm::vec2 p0(o.y, o.z), v(dir.y, dir.z);
+        float dist = std::abs(p0.x * v.y - p0.y * v.x) / glm::length(v);
+        if (std::abs(dist - r) < 1e-4f) continue;  // grazing the tube's silhouette
+        shader::LightGpu light{glm::vec4(-dir, float(shader::LIGHT_DIRECTIONAL)), glm::vec4(0), glm::vec4(1)};
+        ShadowRayResult res = trace_shadow_ray(es, scene, assets, o, light, {0, 0});
+        ASSERT_FALSE(res.blocked);
+        EXPECT_EQ(res.crossings_per_groom[0], dist < r ? 1u : 0u) << "x " << x << " z " << z << " dist " << dist;
+        hits += dist < r;
+        ++tested;
+    }
+    EXPECT_GT(hits, 500);
+    EXPECT_GT(tested - hits, 300);
 }
 
 TEST(VisibilityReference, MeshBetweenVertexAndLightBlocks) {

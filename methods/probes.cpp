@@ -1,0 +1,269 @@
+#include "methods/probes.h"
+
+#include <cmath>
+
+#include "pipeline/core/error.h"
+
+namespace strandlab {
+
+using namespace shader;
+
+uint32_t probes_basis_from_name(const std::string& name) {
+    if (name == "sh2") return PROBES_SH2;
+    if (name == "sh3") return PROBES_SH3;
+    if (name == "sg") return PROBES_SG;
+    fail("method 'probes': basis '{}' is not one of sh2, sh3, sg", name);
+}
+
+std::array<float, 81> probes_sg_gram_inverse(float sharpness) {
+    // Gram matrix of {1, G_1..G_8}: integral of G_k G_l = 4 pi e^(-2 lambda) sinh(r) / r with
+    // r = lambda |mu_k + mu_l| (the product of two SGs is an SG); of 1 G_k: the SG integral.
+    constexpr int n = 9;
+    double g[n][2 * n] = {};
+    double lambda = sharpness;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            double v;
+            if (i == 0 || j == 0) {
+                v = probes_basis_integral(PROBES_SG, sharpness, uint32_t(i == 0 ? j : i));
+                if (i == 0 && j == 0) v = 4.0 * M_PI;
+            } else {
+                glm::dvec3 s = glm::dvec3(probes_fibonacci(i - 1, PROBES_SG_LOBES)) +
+                               glm::dvec3(probes_fibonacci(j - 1, PROBES_SG_LOBES));
+                double r = lambda * glm::length(s);
+                double shr = r < 1e-8 ? 1.0 : std::sinh(r) / r;
+                v = 4.0 * M_PI * std::exp(-2.0 * lambda) * shr;
+            }
+            g[i][j] = v;
+            g[i][n + j] = i == j ? 1.0 : 0.0;
+        }
+    // Gauss-Jordan with partial pivoting (the matrix is symmetric positive definite).
+    for (int c = 0; c < n; ++c) {
+        int p = c;
+        for (int r = c + 1; r < n; ++r)
+            if (std::abs(g[r][c]) > std::abs(g[p][c])) p = r;
+        for (int k = 0; k < 2 * n; ++k) std::swap(g[c][k], g[p][k]);
+        double d = g[c][c];
+        if (!(std::abs(d) > 1e-300)) fail("method 'probes': the sg basis is singular at sharpness {}", sharpness);
+        for (int k = 0; k < 2 * n; ++k) g[c][k] /= d;
+        for (int r = 0; r < n; ++r)
+            if (r != c) {
+                double f = g[r][c];
+                for (int k = 0; k < 2 * n; ++k) g[r][k] -= f * g[c][k];
+            }
+    }
+    std::array<float, 81> out{};
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) out[i * n + j] = float(g[i][n + j]);
+    return out;
+}
+
+std::vector<float> probes_project(uint32_t basis, float sharpness, const std::vector<glm::vec3>& dirs,
+                                  const std::vector<float>& values) {
+    if (dirs.empty() || dirs.size() != values.size())
+        fail("probes_project: {} directions for {} values", dirs.size(), values.size());
+    float S[9] = {}, Q[9] = {}, b[9], M = 0.f;
+    for (size_t j = 0; j < dirs.size(); ++j) {
+        probes_basis_eval(basis, sharpness, dirs[j], b);
+        for (uint32_t k = 0; k < PROBES_MAX_COEFFS; ++k) {
+            S[k] += b[k] * values[j];
+            Q[k] += b[k];
+        }
+        M += values[j];
+    }
+    probes_projection(basis, sharpness, S, Q, M, uint32_t(dirs.size()), b);
+    uint32_t n = probes_coeff_count(basis);
+    std::vector<float> c(b, b + n);
+    if (basis == PROBES_SG) {
+        auto gi = probes_sg_gram_inverse(sharpness);
+        for (uint32_t r = 0; r < n; ++r) {
+            c[r] = 0.f;
+            for (uint32_t k = 0; k < n; ++k) c[r] += gi[r * 9 + k] * b[k];
+        }
+    }
+    return c;
+}
+
+float probes_reconstruct(uint32_t basis, float sharpness, const std::vector<float>& coeffs, glm::vec3 d) {
+    float c[9] = {};
+    for (size_t i = 0; i < coeffs.size() && i < 9; ++i) c[i] = coeffs[i];
+    return probes_evaluate(basis, sharpness, c, d);
+}
+
+ProbeLayout probes_layout(const std::vector<const Groom*>& grooms, const std::vector<uint32_t>& first_vertex,
+                          uint32_t spacing) {
+    ProbeLayout l;
+    for (size_t g = 0; g < grooms.size(); ++g) {
+        const Groom& gr = *grooms[g];
+        uint32_t base = first_vertex[g];
+        for (size_t s = 0; s < gr.strand_count(); ++s) {
+            uint32_t first = gr.strand_offsets[s], count = gr.strand_size(s);
+            for (uint32_t i = 0; i < count; ++i) {
+                if (i % spacing == 0 || i + 1 == count) l.probe_vertex.push_back(base + first + i);
+                // The probe at or before i: that of floor(i / spacing), or the last vertex's own.
+                l.vertex_probe.push_back(uint32_t(l.probe_vertex.size()) - 1);
+            }
+        }
+    }
+    return l;
+}
+
+std::vector<MethodParam> ProbesMethod::parameters() const {
+    return {{"spacing", 4, "a probe every N vertices along each strand (and at its last vertex); vertices between "
+                           "two probes interpolate them (1..64)"},
+            {"rays", 32, "stochastic traces per probe (1..1024): a Fibonacci set turned per probe"},
+            {"basis", "sh2", "sh2 (4 coefficients), sh3 (9) or sg (a constant + 8 spherical Gaussians, 9)"},
+            {"sharpness", 4.0, "lambda of the sg lobes exp(lambda (mu.w - 1)) (0.5..64; sg only)"},
+            {"grid_resolution", 128, "voxels along each groom's longest axis (2..256; 256^3 floats = 64 MiB)"},
+            {"steps", 24, "samples per grid a ray crosses, from start_offset to the grid exit (1..1024)"},
+            {"start_offset", 1.0, "voxels skipped from the probe before sampling (limits self-occlusion)"},
+            {"seed", 1, "seeds the per-probe ray rotations and sample jitter (the same every frame)"}};
+}
+
+void ProbesMethod::prepare(MethodSetup& s) {
+    int64_t spacing = params_["spacing"].get<int64_t>(), rays = params_["rays"].get<int64_t>();
+    int64_t res = params_["grid_resolution"].get<int64_t>(), steps = params_["steps"].get<int64_t>();
+    int64_t seed = params_["seed"].get<int64_t>();
+    double sharpness = params_["sharpness"].get<double>(), offset = params_["start_offset"].get<double>();
+    if (spacing < 1 || spacing > 64) fail("method 'probes': spacing {} is outside 1..64 (vertices per probe)", spacing);
+    if (rays < 1 || rays > 1024) fail("method 'probes': rays {} is outside 1..1024", rays);
+    basis_ = probes_basis_from_name(params_["basis"].get<std::string>());
+    if (!(sharpness >= 0.5 && sharpness <= 64.0))
+        fail("method 'probes': sharpness {} is outside 0.5..64 (sg lobe lambda)", sharpness);
+    if (res < 2 || res > int64_t(DENSITY_MAX_RESOLUTION))
+        fail("method 'probes': grid_resolution {} is outside 2..{} (256^3 floats = 64 MiB)", res,
+             DENSITY_MAX_RESOLUTION);
+    if (steps < 1 || steps > 1024) fail("method 'probes': steps {} is outside 1..1024", steps);
+    if (!(offset >= 0.0) || !std::isfinite(offset))
+        fail("method 'probes': start_offset {} must be a finite number of voxels >= 0", offset);
+    if (seed < 0 || seed > int64_t(UINT32_MAX)) fail("method 'probes': seed {} is outside 0..2^32-1", seed);
+
+    volume_.prepare(s, uint32_t(res));
+    std::vector<const Groom*> grooms;
+    std::vector<uint32_t> first;
+    vertex_count_ = 0;
+    for (size_t g = 0; g < s.assets.grooms.size() && g < s.setup.models.size(); ++g) {
+        grooms.push_back(&s.assets.grooms[g]);
+        first.push_back(s.setup.models[g].first_vertex);
+        vertex_count_ += s.setup.models[g].vertex_count;
+    }
+    ProbeLayout layout = probes_layout(grooms, first, uint32_t(spacing));
+    probe_count_ = uint32_t(layout.probe_vertex.size());
+    uint64_t coeff_bytes = uint64_t(probe_count_) * coeff_count() * 4;
+    uint64_t limit = s.gpu.props.limits.maxStorageBufferRange;
+    if (coeff_bytes > limit)
+        fail("method 'probes': {} probes of {} coefficients need {} MiB, more than the device's largest storage buffer "
+             "({} MiB); raise spacing",
+             probe_count_, coeff_count(), coeff_bytes >> 20, limit >> 20);
+    s.res.create("probe_coeffs", std::max<uint64_t>(coeff_bytes, 4));
+    auto& pv = s.res.create("probe_vertex", std::max<uint64_t>(probe_count_, 1) * 4);
+    auto& vp = s.res.create("vertex_probe", std::max<uint64_t>(vertex_count_, 1) * 4);
+    if (probe_count_) gpu::upload(s.gpu, pv, layout.probe_vertex);
+    if (vertex_count_) gpu::upload(s.gpu, vp, layout.vertex_probe);
+    std::array<float, 81> gi{};
+    if (basis_ == PROBES_SG) gi = probes_sg_gram_inverse(float(sharpness));
+    gpu::upload(s.gpu, s.res.create("probes_gram_inverse", sizeof(gi)), std::vector<float>(gi.begin(), gi.end()));
+    visibility_bytes_ = std::max<uint64_t>(vertex_count_ * s.setup.visibility_stride * 4, 4);
+    s.res.create("light_visibility", visibility_bytes_);
+}
+
+namespace {
+struct TracePush {
+    uint32_t first_probe, probe_count, seed;
+    float sharpness, start_offset;
+};
+
+class TracePass : public Pass {
+public:
+    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, TracePush push)
+        : ctx_(ctx), push_(push), prog_(gpu::create_program(ctx, "probes_trace", {rays, steps, basis})) {}
+    ~TracePass() override { gpu::destroy_program(ctx_, prog_); }
+    std::string name() const override { return "probes_trace"; }
+    std::vector<std::string> inputs() const override {
+        return {"frame", "models", "positions", "density_grids", "density", "probe_vertex", "probes_gram_inverse"};
+    }
+    std::vector<std::string> outputs() const override { return {"probe_coeffs"}; }
+    void record(PassContext& pc) override {
+        auto& r = pc.res;
+        // Chunks within the 65535 work groups every device dispatches along x.
+        const uint32_t chunk = 65535u * prog_.local_size[0];
+        for (uint32_t first = 0; first < push_.probe_count; first += chunk) {
+            TracePush p = push_;
+            p.first_probe = first;
+            p.probe_count = std::min(chunk, push_.probe_count - first);
+            gpu::dispatch_push(ctx_, pc.cmd, prog_,
+                               {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("density_grids"),
+                                &r.get("density"), &r.get("probe_vertex"), &r.get("probes_gram_inverse"),
+                                &r.get("probe_coeffs")},
+                               p, gpu::groups_for(p.probe_count, prog_.local_size[0]));
+        }
+    }
+
+private:
+    gpu::Context& ctx_;
+    TracePush push_;
+    gpu::Program prog_;
+};
+
+class LookupPass : public Pass {
+public:
+    LookupPass(gpu::Context& ctx, uint32_t basis, uint32_t probes, float sharpness)
+        : ctx_(ctx), probes_(probes), sharpness_(sharpness), prog_(gpu::create_program(ctx, "probes_lookup", {basis})) {}
+    ~LookupPass() override { gpu::destroy_program(ctx_, prog_); }
+    std::string name() const override { return "probes_lookup"; }
+    std::vector<std::string> inputs() const override {
+        return {"frame", "models", "positions", "probe_vertex", "vertex_probe", "probe_coeffs"};
+    }
+    std::vector<std::string> outputs() const override { return {"light_visibility"}; }
+    void record(PassContext& pc) override {
+        auto& r = pc.res;
+        for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
+            if (pc.setup.models[m].vertex_count == 0) continue;
+            struct { uint32_t model, probe_total; float sharpness; } push{m, probes_, sharpness_};
+            gpu::dispatch_push(ctx_, pc.cmd, prog_,
+                               {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("probe_vertex"),
+                                &r.get("vertex_probe"), &r.get("probe_coeffs"), &r.get("light_visibility")},
+                               push, gpu::groups_for(pc.setup.models[m].vertex_count, prog_.local_size[0]));
+        }
+    }
+
+private:
+    gpu::Context& ctx_;
+    uint32_t probes_;
+    float sharpness_;
+    gpu::Program prog_;
+};
+}  // namespace
+
+std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
+    float sharpness = params_["sharpness"].get<float>();
+    TracePush push{0, probe_count_, params_["seed"].get<uint32_t>(), sharpness, params_["start_offset"].get<float>()};
+    std::vector<PassPtr> p;
+    p.push_back(volume_.make_pass(ctx));
+    p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
+                                            basis_, push));
+    p.push_back(std::make_unique<LookupPass>(ctx, basis_, probe_count_, sharpness));
+    return p;
+}
+
+nlohmann::json ProbesMethod::report() const {
+    nlohmann::json j;
+    j["offline_s"] = 0.0;
+    j["probes"] = probe_count_;
+    j["coefficients_per_probe"] = coeff_count();
+    j["memory_bytes"] = {{"probe_coeffs", uint64_t(probe_count_) * coeff_count() * 4},
+                         {"probe_vertex", uint64_t(probe_count_) * 4},
+                         {"vertex_probe", vertex_count_ * 4},
+                         {"probes_gram_inverse", 81 * 4},
+                         {"density", volume_.voxels() * 4},
+                         {"density_grids", volume_.grids().size() * sizeof(DensityGridGpu)},
+                         {"light_visibility", visibility_bytes_}};
+    j["volume"] = volume_.report();
+    j["per_frame"] = {"density (clear, splat, resolve)", "probes_trace", "probes_lookup"};
+    j["notes"] = "hair only: the head mesh does not enter the volume and casts no shadow; probes store visibility "
+                 "towards infinity, so point and spot lights use their direction only; rays: a Fibonacci set turned "
+                 "per probe by a seeded random rotation, samples jittered per ray, the same every frame";
+    return j;
+}
+
+}  // namespace strandlab

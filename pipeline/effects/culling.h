@@ -1,0 +1,35 @@
+// Culling effects (the talk, "Culling"). `occlusion-culling` and `hat-culling` each need the
+// internal effect `culling`, which adds frustum culling and the passes: depth_downsample
+// (with occlusion), cull, sort; with it the rasterizer draws the sorted visible list.
+#pragma once
+#include "pipeline/effect.h"
+
+namespace strandlab {
+
+class CullingEffect : public Effect {
+public:
+    std::string name() const override { return "culling"; }
+    void prepare(EffectSetup& es) override;
+    void update_frame(FrameUpdate& fu) override;
+    std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
+
+private:
+    bool occlusion_ = false, hat_ = false;
+};
+
+class OcclusionCullingEffect : public Effect {
+public:
+    std::string name() const override { return "occlusion-culling"; }
+    std::vector<std::string> requires_effects() const override { return {"culling"}; }
+};
+
+class HatCullingEffect : public Effect {
+public:
+    std::string name() const override { return "hat-culling"; }
+    std::vector<std::string> requires_effects() const override { return {"culling"}; }
+};
+
+// World -> hat box space (the box is [-1, 1]^3 there) at a frame.
+glm::mat4 hat_box_matrix(const Hat& h, float frame);
+
+}  // namespace strandlab

@@ -1,0 +1,152 @@
+#include "pipeline/effects/simulation.h"
+
+#include <chrono>
+
+#include "pipeline/core/animation.h"
+#include "pipeline/core/error.h"
+#include "pipeline/effects/model_bounds.h"
+#include "pipeline/effects/wind.h"
+#include "stages/effect_types.h"
+
+namespace strandlab {
+
+void SimulationEffect::prepare(EffectSetup& s) {
+    gpu_ = &s.gpu;
+    res_ = &s.res;
+    scene_ = &s.scene;
+    skinning_ = s.scene.has_effect("skinning");
+    const std::string file = s.scene.path.string();
+    // One collision mesh: the mesh the grooms attach to (grooms attached to none still collide with it).
+    for (size_t g = 0; g < s.scene.grooms.size(); ++g) {
+        const std::string& a = s.scene.grooms[g].attach_to;
+        if (a.empty()) continue;
+        int m = -1;
+        for (size_t i = 0; i < s.scene.meshes.size(); ++i)
+            if (s.scene.meshes[i].name == a) m = int(i);
+        if (collision_mesh_ >= 0 && m != collision_mesh_)
+            fail_file(file, "simulation: grooms attach to meshes '{}' and '{}'; the simulation collides with one head",
+                      s.scene.meshes[size_t(collision_mesh_)].name, a);
+        collision_mesh_ = m;
+    }
+
+    // Head space is the head's rest pose in world coordinates: the assets as loaded.
+    std::vector<glm::uvec2> ranges;
+    std::vector<glm::vec4> rest;
+    for (const Groom& gr : s.assets.grooms) {
+        float longest = 0.f;
+        for (size_t st = 0; st < gr.strand_count(); ++st) {
+            uint32_t first = uint32_t(rest.size());
+            ranges.push_back({first, gr.strand_size(st)});
+            float len = 0.f;
+            for (uint32_t v = gr.strand_offsets[st]; v < gr.strand_offsets[st + 1]; ++v) {
+                float l = v > gr.strand_offsets[st] ? glm::length(gr.positions[v] - gr.positions[v - 1]) : 0.f;
+                len += l;
+                rest.push_back(glm::vec4(gr.positions[v], l));
+            }
+            longest = std::max(longest, len);
+        }
+        reach_.push_back(longest);
+    }
+    strands_ = uint32_t(ranges.size());
+    vertices_ = uint32_t(rest.size());
+    std::vector<glm::vec4> pos(2 * size_t(vertices_)), vel(2 * size_t(vertices_), glm::vec4(0.f));
+    for (size_t v = 0; v < vertices_; ++v) pos[v] = pos[v + vertices_] = glm::vec4(glm::vec3(rest[v]), 0.f);
+    gpu::upload(s.gpu, s.res.create("sim_ranges", std::max<size_t>(ranges.size(), 1) * 8), ranges);
+    gpu::upload(s.gpu, s.res.create("sim_rest", std::max<size_t>(rest.size(), 1) * 16), rest);
+    gpu::upload(s.gpu, s.res.create("sim_pos", std::max<size_t>(pos.size(), 1) * 16), pos);
+    gpu::upload(s.gpu, s.res.create("sim_vel", std::max<size_t>(vel.size(), 1) * 16), vel);
+    s.res.create("sim_params", sizeof(shader::SimParamsGpu));
+
+    const SimulationParams& p = s.scene.simulation;
+    auto t0 = std::chrono::steady_clock::now();
+    if (collision_mesh_ >= 0) {
+        const Mesh& head = s.assets.meshes[size_t(collision_mesh_)];
+        if (!p.sdf_file.empty()) {
+            sdf_ = read_sdf(p.sdf_file);
+        } else {
+            sdf_ = build_sdf(head, sdf_layout(head.bounds(), p.sdf_resolution));
+        }
+    } else {
+        sdf_.dims = glm::uvec3(2);
+        sdf_.values.assign(8, 1.f);
+        sdf_.source = "none";
+    }
+    double sdf_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    gpu::upload(s.gpu, s.res.create("head_sdf", sdf_.values.size() * 4), sdf_.values);
+
+    if (p.density_resolution > 0) {
+        density_ = std::make_unique<DensityVolume>();
+        MethodSetup ms{s.gpu, s.res, s.scene, s.assets, s.setup};
+        density_->prepare(ms, p.density_resolution);
+        density_grids_ = s.res.get("density_grids").buffer;
+    }
+    info_ = {{"strands", strands_},
+             {"vertices", vertices_},
+             {"substeps", p.substeps},
+             {"dt_s", 1.0 / (p.frame_rate * p.substeps)},
+             {"damping", p.damping},
+             {"air_drag", p.air_drag},
+             {"collision", collision_mesh_ >= 0},
+             {"sdf", {{"source", sdf_.source},
+                      {"dims", {sdf_.dims.x, sdf_.dims.y, sdf_.dims.z}},
+                      {"voxel", sdf_.voxel},
+                      {"band", sdf_.band},
+                      {"seconds", sdf_s},
+                      {"bytes", sdf_.values.size() * 4}}},
+             {"state_bytes", uint64_t(vertices_) * 16 * 4}};
+}
+
+std::vector<PassPtr> SimulationEffect::passes(gpu::Context& ctx, PassSlot slot) {
+    std::vector<PassPtr> out;
+    if (slot == PassSlot::BeforeTransform) out.push_back(make_simulate_pass(ctx, strands_, !skinning_));
+    // The density grid after skinning (world space). If the visibility method prepared its
+    // own density volume (it re-created the buffers), its pass provides the grid: not twice.
+    if (slot == PassSlot::AfterTransform && density_ && res_->get("density_grids").buffer == density_grids_)
+        out.push_back(density_->make_pass(ctx));
+    return out;
+}
+
+void SimulationEffect::update_frame(FrameUpdate& f) {
+    const SimulationParams& p = f.scene.simulation;
+    glm::mat4 joint = collision_mesh_ >= 0 ? head_joint(f.scene.meshes[size_t(collision_mesh_)], f.frame) : glm::mat4(1.f);
+    uint32_t commit = 0;
+    if (!started_) {
+        started_ = true;
+        joint_committed_ = joint;
+    } else if (f.frame != last_frame_) {
+        commit = 1;
+        joint_committed_ = joint_last_;
+    }
+    last_frame_ = f.frame;
+    joint_last_ = joint;
+    glm::mat4 inv = glm::inverse(joint);
+    glm::mat3 to_head = glm::mat3(inv);
+
+    shader::SimParamsGpu prm{};
+    prm.frame_change = inv * joint_committed_;
+    prm.gravity_dt = glm::vec4(to_head * p.gravity, 1.f / (p.frame_rate * float(p.substeps)));
+    glm::vec3 wind = to_head * wind_at(f.scene, f.frame);
+    prm.wind = glm::vec4(wind, f.scene.wind ? f.scene.wind->turbulence : 0.f);
+    prm.wind_time = glm::vec4(f.scene.wind ? f.scene.wind->frequency : 0.f, f.frame / p.frame_rate, p.damping, p.air_drag);
+    prm.sdf_origin_voxel = glm::vec4(sdf_.origin, sdf_.voxel);
+    prm.sdf_dims = glm::uvec4(sdf_.dims, collision_mesh_ >= 0 ? 1u : 0u);
+    prm.collision = glm::vec4(p.collision_margin, 0.f, 0.f, 0.f);
+    prm.counts = glm::uvec4(strands_, vertices_, p.substeps, commit);
+    prm.flags = glm::uvec4(skinning_ ? 0u : 1u, 1u, 0u, 0u);
+    gpu::upload(*gpu_, res_->get("sim_params"), &prm, sizeof(prm));
+
+    // The hair may swing anywhere within reach of its roots (half its longest strand is a
+    // generous envelope in practice); the depth range follows.
+    for (size_t slot = 0; slot < f.models.size(); ++slot) {
+        Bounds b = model_bounds(f.models[slot]);
+        float pad = 0.5f * reach_[f.model_groom[slot]];
+        b.lo -= glm::vec3(pad);
+        b.hi += glm::vec3(pad);
+        set_model_bounds(f.models[slot], b, f.frame_gpu.view, f.scene.camera.near);
+    }
+    nlohmann::json info = info_;
+    info["committed"] = commit == 1;
+    f.report["simulation"] = info;
+}
+
+}  // namespace strandlab

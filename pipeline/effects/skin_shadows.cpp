@@ -1,0 +1,136 @@
+#include "pipeline/effects/skin_shadows.h"
+
+#include <cmath>
+
+#include "pipeline/core/error.h"
+
+namespace strandlab {
+
+namespace {
+class SkinShadowsPass : public Pass {
+public:
+    SkinShadowsPass(gpu::Context& ctx, const SkinShadowParams& p)
+        : ctx_(ctx),
+          push_{p.start_offset, p.ao_distance},
+          prog_(gpu::create_program(ctx, "skin_shadows", {p.steps, p.ao_directions, p.ao_steps})) {}
+    ~SkinShadowsPass() override { gpu::destroy_program(ctx_, prog_); }
+    std::string name() const override { return "skin_shadows"; }
+    std::vector<std::string> inputs() const override {
+        return {"frame", "models", "mesh_positions", "mesh_normals", "mesh_indices", "mesh_vis", "density_grids", "density"};
+    }
+    std::vector<std::string> outputs() const override { return {"skin_shadow"}; }
+    void record(PassContext& pc) override {
+        auto& r = pc.res;
+        gpu::dispatch_push(ctx_, pc.cmd, prog_,
+                           {&r.get("frame"), &r.get("models"), &r.get("mesh_positions"), &r.get("mesh_normals"),
+                            &r.get("mesh_indices"), &r.get("mesh_vis"), &r.get("density_grids"), &r.get("density"),
+                            &r.get("skin_shadow")},
+                           push_, gpu::groups_for(pc.setup.resolution.x, 8), gpu::groups_for(pc.setup.resolution.y, 8));
+    }
+
+private:
+    gpu::Context& ctx_;
+    struct { float start_offset, ao_distance; } push_;
+    gpu::Program prog_;
+};
+}  // namespace
+
+void SkinShadowsEffect::prepare(EffectSetup& s) {
+    const std::string file = s.scene.path.string();
+    const SkinShadowParams& p = params_;
+    if (p.steps < 1 || p.steps > 1024) fail_file(file, "skin-shadows: steps {} is outside 1..1024", p.steps);
+    if (p.ao_directions > 64) fail_file(file, "skin-shadows: ao_directions {} is outside 0..64", p.ao_directions);
+    if (p.ao_steps < 1 || p.ao_steps > 256) fail_file(file, "skin-shadows: ao_steps {} is outside 1..256", p.ao_steps);
+    if (!(p.ao_distance > 0.f) || !std::isfinite(p.ao_distance))
+        fail_file(file, "skin-shadows: ao_distance {} must be a finite length > 0 (scene units)", p.ao_distance);
+    if (!(p.start_offset >= 0.f) || !std::isfinite(p.start_offset))
+        fail_file(file, "skin-shadows: start_offset {} must be a finite number of voxels >= 0", p.start_offset);
+    if (p.grid_resolution < 2 || p.grid_resolution > shader::DENSITY_MAX_RESOLUTION)
+        fail_file(file, "skin-shadows: grid_resolution {} is outside 2..{}", p.grid_resolution,
+                  shader::DENSITY_MAX_RESOLUTION);
+    gpu_ = &s.gpu;
+    res_ = &s.res;
+    scene_ = &s.scene;
+    assets_ = &s.assets;
+    setup_ = &s.setup;
+    uint64_t pixels = uint64_t(s.setup.resolution.x) * s.setup.resolution.y;
+    bytes_ = std::max<uint64_t>(pixels, 1) * skin_shadow_words(s.setup.light_count) * 4;
+    s.res.create("skin_shadow", bytes_);
+}
+
+std::vector<PassPtr> SkinShadowsEffect::passes(gpu::Context& ctx, PassSlot slot) {
+    std::vector<PassPtr> out;
+    if (slot != PassSlot::BeforeMeshShade || !res_) return out;
+    // Decided when the graph is built, after the method and every effect prepared: a
+    // `density` buffer then means someone's pass builds it each frame (the method's or the
+    // simulation's), and the graph runs that pass before ours. Otherwise: our own grid.
+    if (!decided_) {
+        decided_ = true;
+        if (!res_->has("density") || !res_->has("density_grids")) {
+            own_ = std::make_unique<DensityVolume>();
+            MethodSetup ms{*gpu_, *res_, *scene_, *assets_, *setup_};
+            own_->prepare(ms, params_.grid_resolution);
+        }
+    }
+    if (own_) out.push_back(own_->make_pass(ctx));
+    out.push_back(std::make_unique<SkinShadowsPass>(ctx, params_));
+    return out;
+}
+
+void SkinShadowsEffect::update_frame(FrameUpdate& f) {
+    nlohmann::json grid;
+    if (own_) {
+        grid = own_->report();
+        grid["source"] = "own (no visibility method or effect builds a density volume)";
+    } else {
+        grid = {{"source", "shared: the density volume the visibility method or simulation builds"}};
+    }
+    f.report["skin-shadows"] = {
+        {"steps", params_.steps},
+        {"ao_directions", params_.ao_directions},
+        {"ao_steps", params_.ao_steps},
+        {"ao_distance", params_.ao_distance},
+        {"start_offset_voxels", params_.start_offset},
+        {"skin_shadow_bytes", bytes_},
+        {"grid", grid},
+        {"notes", "per mesh pixel: light transmittance (shadow-casting lights), AO on the shadow-casting "
+                  "environment's term; SO stored but unused (Lambertian meshes have no view-dependent term); "
+                  "hair only: the head casts no shadow on itself"}};
+}
+
+SkinShadowFactors download_skin_shadows(gpu::Context& ctx, Resources& res, const FrameSetup& setup) {
+    SkinShadowFactors f;
+    f.width = setup.resolution.x;
+    f.height = setup.resolution.y;
+    f.lights = setup.light_count;
+    uint32_t words = skin_shadow_words(f.lights), stride = words - 1;
+    auto raw = gpu::download<uint32_t>(ctx, res.get("skin_shadow"));
+    size_t pixels = size_t(f.width) * f.height;
+    if (raw.size() < pixels * words) fail("internal: skin_shadow holds {} words, {} needed", raw.size(), pixels * words);
+    f.light.resize(pixels * f.lights);
+    f.ao.resize(pixels);
+    f.so.resize(pixels);
+    for (size_t i = 0; i < pixels; ++i) {
+        const uint32_t* w = &raw[i * words];
+        for (uint32_t l = 0; l < f.lights; ++l) f.light[i * f.lights + l] = float((w[l / 4] >> (8 * (l % 4))) & 255u) / 255.f;
+        f.ao[i] = float(w[stride] & 0xFFFFu) / 65535.f;
+        f.so[i] = float(w[stride] >> 16) / 65535.f;
+    }
+    return f;
+}
+
+Image skin_shadow_debug_image(const SkinShadowFactors& f, uint32_t light) {
+    if (light >= f.lights) fail("skin-shadows debug image: light {} of {}", light, f.lights);
+    // Three grey panels side by side: the light's factor, AO, SO.
+    Image img(int(f.width) * 3, int(f.height), 3);
+    for (uint32_t y = 0; y < f.height; ++y)
+        for (uint32_t x = 0; x < f.width; ++x) {
+            size_t i = size_t(y) * f.width + x;
+            float v[3] = {f.light[i * f.lights + light], f.ao[i], f.so[i]};
+            for (int panel = 0; panel < 3; ++panel)
+                for (int c = 0; c < 3; ++c) img.at(int(x + panel * f.width), int(y), c) = v[panel];
+        }
+    return img;
+}
+
+}  // namespace strandlab

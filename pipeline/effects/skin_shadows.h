@@ -1,0 +1,72 @@
+// The `skin-shadows` effect: hair shadows on the meshes (the head), with ambient and
+// specular occlusion, ray-marched through the hair density volume (the talk: "For skin
+// pixels, we use volumetric raymarch shadows ... we can get ambient and specular occlusion
+// with the same method"; DESIGN.md: "Hair shadows on skin use the volume ray-march").
+//
+// Passes (slot BeforeMeshShade, after mesh_raster, before mesh_shade):
+//   density       the shared hair density volume (methods/density_volume.h), only if no one
+//                 else builds it: when the visibility method (volume-raymarch, probes) or the
+//                 simulation effect already created `density`, their pass provides the grid
+//                 (the graph moves it ahead of skin_shadows) and no second grid is built.
+//   skin_shadows  per mesh pixel (surface from `mesh_vis`): transmittance towards each
+//                 shadow-casting light, AO over cosine-distributed directions, SO along the
+//                 view ray's reflection (shaders/stages/skin_shadows.comp.glsl) -> `skin_shadow`.
+// mesh_shade then multiplies each shadow-casting light's term by its factor and the
+// shadow-casting environment's term by the AO. The meshes are Lambertian (no view-dependent
+// term), so SO is computed and stored (download_skin_shadows, skin_shadow_debug_image) but
+// scales nothing. Lights with shadows:false are untouched. The head casts no shadow on itself.
+#pragma once
+#include <memory>
+
+#include "methods/density_volume.h"
+#include "pipeline/core/image.h"
+#include "pipeline/effect.h"
+
+namespace strandlab {
+
+struct SkinShadowParams {
+    uint32_t steps = 32;            // samples per grid crossed towards a light (and for SO), 1..1024
+    uint32_t ao_directions = 8;     // cosine-distributed AO directions, 0 (no AO) .. 64
+    uint32_t ao_steps = 8;          // samples per AO direction, 1..256
+    float ao_distance = 0.05f;      // AO ray length (scene units), > 0
+    float start_offset = 1.0f;      // voxels skipped off the surface (the roots' own deposit), >= 0
+    uint32_t grid_resolution = 128; // own grid (when no one else builds one): voxels along the longest axis
+};
+
+class SkinShadowsEffect : public Effect {
+public:
+    explicit SkinShadowsEffect(SkinShadowParams p = {}) : params_(p) {}
+    std::string name() const override { return "skin-shadows"; }
+    void prepare(EffectSetup& s) override;
+    void update_frame(FrameUpdate& f) override;
+    std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
+
+    // True when the density grid is this effect's own (nobody else built one).
+    bool owns_grid() const { return own_ != nullptr; }
+
+private:
+    SkinShadowParams params_;
+    gpu::Context* gpu_ = nullptr;
+    Resources* res_ = nullptr;
+    const Scene* scene_ = nullptr;
+    const SceneAssets* assets_ = nullptr;
+    const FrameSetup* setup_ = nullptr;
+    bool decided_ = false;
+    std::unique_ptr<DensityVolume> own_;
+    uint64_t bytes_ = 0;
+};
+
+// Bytes of `skin_shadow` per pixel: (stride + 1) uints, stride = (lights + 3) / 4.
+inline uint32_t skin_shadow_words(uint32_t lights) { return (lights + 3) / 4 + 1; }
+
+// The factors of the last frame, per pixel (row-major from the top-left).
+struct SkinShadowFactors {
+    uint32_t width = 0, height = 0, lights = 0;
+    std::vector<float> light;  // [pixel * lights + l]: transmittance (1: unshadowed or not shadow-casting)
+    std::vector<float> ao, so;
+};
+SkinShadowFactors download_skin_shadows(gpu::Context& ctx, Resources& res, const FrameSetup& setup);
+// Debug view, three grey panels side by side (values in [0, 1]): light `light`'s factor | AO | SO.
+Image skin_shadow_debug_image(const SkinShadowFactors& f, uint32_t light);
+
+}  // namespace strandlab

@@ -1,0 +1,103 @@
+// cull: per-segment frustum, occlusion and hat culling, the compacted visible list and the
+// models' real screen bounds (shaders/stages/cull_setup, cull, cull_finalize, depth_downsample).
+#include "pipeline/stages/cull.h"
+
+#include "pipeline/stages/raster.h"
+#include "shared/gpu_types.h"
+
+namespace strandlab {
+
+glm::uvec2 sort_buckets(glm::uvec2 res) {
+    uint32_t bx = (res.x + shader::SORT_BUCKET - 1) / shader::SORT_BUCKET;
+    uint32_t by = (res.y + shader::SORT_BUCKET - 1) / shader::SORT_BUCKET;
+    return {bx, bx * by};
+}
+
+void create_cull_buffers(Resources& res, const FrameSetup& setup) {
+    uint64_t vertices = 0;
+    for (auto& m : setup.models) vertices = std::max<uint64_t>(vertices, m.first_vertex + m.vertex_count);
+    size_t models = std::max<size_t>(setup.models.size(), 1);
+    uint32_t b = shader::OCCLUSION_BLOCK;
+    size_t blocks = size_t((setup.resolution.x + b - 1) / b) * ((setup.resolution.y + b - 1) / b);
+    size_t list = std::max<uint64_t>(vertices, 1) * 4;
+    res.create("cull_state", 16 + models * sizeof(shader::CullModelGpu));
+    // One word per 32 segments, each model starting on a word (cull.comp.glsl).
+    res.create("segment_visible", (vertices / 32 + models + 2) * 4);
+    res.create("cull_list", list);
+    res.create("segment_bucket", list);
+    res.create("raster_list", list);
+    res.create("sort_hist", models * sort_buckets(setup.resolution).y * 4);
+    res.create("sort_cursor", models * sort_buckets(setup.resolution).y * 4);
+    res.create("occ_depth", std::max<size_t>(blocks, 1) * 4);
+}
+
+namespace {
+
+class DepthDownsamplePass : public Pass {
+public:
+    explicit DepthDownsamplePass(gpu::Context& ctx) : ctx_(ctx), prog_(gpu::create_program(ctx, "depth_downsample")) {}
+    ~DepthDownsamplePass() override { gpu::destroy_program(ctx_, prog_); }
+    std::string name() const override { return "depth_downsample"; }
+    std::vector<std::string> inputs() const override { return {"frame", "mesh_depth"}; }
+    std::vector<std::string> outputs() const override { return {"occ_depth"}; }
+    void record(PassContext& pc) override {
+        uint32_t b = shader::OCCLUSION_BLOCK;
+        gpu::dispatch(ctx_, pc.cmd, prog_, {&pc.res.get("frame"), &pc.res.get("mesh_depth"), &pc.res.get("occ_depth")},
+                      gpu::groups_for((pc.setup.resolution.x + b - 1) / b, 8),
+                      gpu::groups_for((pc.setup.resolution.y + b - 1) / b, 8));
+    }
+
+private:
+    gpu::Context& ctx_;
+    gpu::Program prog_;
+};
+
+class CullPass : public Pass {
+public:
+    CullPass(gpu::Context& ctx, const CullOptions& o)
+        : ctx_(ctx), opt_(o), setup_(gpu::create_program(ctx, "cull_setup")),
+          cull_(gpu::create_program(ctx, "cull", {o.occlusion ? 1u : 0u, o.hat ? 1u : 0u, o.count_atomics ? 1u : 0u})),
+          finalize_(gpu::create_program(ctx, "cull_finalize")) {}
+    ~CullPass() override {
+        gpu::destroy_program(ctx_, setup_);
+        gpu::destroy_program(ctx_, cull_);
+        gpu::destroy_program(ctx_, finalize_);
+    }
+    std::string name() const override { return "cull"; }
+    std::vector<std::string> inputs() const override {
+        std::vector<std::string> in{"frame", "models", "clip_vertices", "vertex_flags", "positions"};
+        if (opt_.occlusion) in.push_back("occ_depth");
+        return in;
+    }
+    std::vector<std::string> outputs() const override {
+        return {"cull_state", "segment_visible", "cull_list", "segment_bucket", "sort_hist", "models"};
+    }
+    void record(PassContext& pc) override {
+        auto& r = pc.res;
+        vkCmdFillBuffer(pc.cmd, r.get("segment_visible").buffer, 0, VK_WHOLE_SIZE, 0u);
+        vkCmdFillBuffer(pc.cmd, r.get("sort_hist").buffer, 0, VK_WHOLE_SIZE, 0u);
+        gpu::dispatch(ctx_, pc.cmd, setup_, {&r.get("frame"), &r.get("models"), &r.get("cull_state")}, 1);
+        gpu::compute_barrier(pc.cmd);
+        for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
+            gpu::dispatch_push(ctx_, pc.cmd, cull_,
+                               {&r.get("frame"), &r.get("models"), &r.get("clip_vertices"), &r.get("vertex_flags"),
+                                &r.get("positions"), &r.get("occ_depth"), &r.get("cull_state"), &r.get("segment_visible"),
+                                &r.get("cull_list"), &r.get("segment_bucket"), &r.get("sort_hist")},
+                               m, gpu::groups_for(pc.setup.models[m].vertex_count, cull_.local_size[0]));
+        gpu::compute_barrier(pc.cmd);
+        gpu::dispatch(ctx_, pc.cmd, finalize_, {&r.get("frame"), &r.get("models"), &r.get("cull_state")},
+                      gpu::groups_for(pc.setup.models.size(), 64));
+    }
+
+private:
+    gpu::Context& ctx_;
+    CullOptions opt_;
+    gpu::Program setup_, cull_, finalize_;
+};
+
+}  // namespace
+
+PassPtr make_depth_downsample_pass(gpu::Context& ctx) { return std::make_unique<DepthDownsamplePass>(ctx); }
+PassPtr make_cull_pass(gpu::Context& ctx, const CullOptions& opt) { return std::make_unique<CullPass>(ctx, opt); }
+
+}  // namespace strandlab

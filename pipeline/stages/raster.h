@@ -1,0 +1,25 @@
+// The rasterizer's programs and their recording, shared by the raster pass and the raster
+// benchmark (`strandlab bench raster`), which times variants of it on the same frame.
+#pragma once
+#include "pipeline/stages/pass.h"
+
+namespace strandlab {
+
+struct RasterVariant {
+    bool from_list = false;  // segments from the cull pass's `raster_list` (indirect dispatch)
+    bool morton = false;     // Morton sort inside each workgroup (needs from_list)
+    bool naive = false;      // the 2D loop instead of the flattened one
+    uint32_t capture = 0;    // 1: record each fragment's atomic target, 2: the lanes' order
+};
+
+gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v);
+
+// Every model's dispatch. `capture` is bound at binding 8 (any buffer when not capturing).
+// With a `list` (raster_list: sorted, cull_list: cull order) the dispatch is indirect from
+// `cull_state` (written by the cull pass); without, every segment of each model is drawn.
+void record_raster(PassContext& pc, const gpu::Program& prog, gpu::Buffer* list, gpu::Buffer& capture);
+
+// Offset of model m's VkDispatchIndirectCommand in `cull_state`.
+inline VkDeviceSize cull_args_offset(uint32_t m) { return 16 + VkDeviceSize(m) * 32; }
+
+}  // namespace strandlab

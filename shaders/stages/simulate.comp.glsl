@@ -1,0 +1,128 @@
+#version 460
+// simulate: Mueller et al. 2012, "Fast Simulation of Inextensible Hair and Fur" (DFTL).
+// One invocation per strand; the root is pinned to its rest position in head space.
+// Per substep: predict p = x + dt v + dt^2 a (gravity, wind, air drag); follow the leader
+// p_i <- p_{i-1} + L_i (p_i - p_{i-1}) / |p_i - p_{i-1}|, with the head SDF pushing p_i
+// out (then projected back on the length sphere); correction d_i = p_i(before) - p_i(after);
+// velocity v_i = (p_i - x_i) / dt - s_damping d_{i+1} / dt (the paper's eq. 9).
+#extension GL_GOOGLE_include_directive : require
+#include "shared/common.glsl"
+#include "stages/effect_types.h"
+layout(local_size_x = 64) in;
+
+layout(std430, binding = 0) readonly buffer Params { SimParamsGpu prm; };
+layout(std430, binding = 1) readonly buffer Ranges { uvec2 ranges[]; };    // first vertex, count
+layout(std430, binding = 2) readonly buffer Rest { vec4 rest[]; };         // xyz rest (head space), w: rest length to previous
+layout(std430, binding = 3) readonly buffer Sdf { float sdf[]; };
+layout(std430, binding = 4) buffer SimPos { vec4 sim_pos[]; };             // 2 halves (ping-pong)
+layout(std430, binding = 5) buffer SimVel { vec4 sim_vel[]; };
+layout(std430, binding = 6) buffer Positions { vec4 positions[]; };        // world (xyz), radius (w)
+
+float sdf_at(ivec3 i) {
+    ivec3 d = ivec3(prm.sdf_dims.xyz);
+    i = clamp(i, ivec3(0), d - 1);
+    return sdf[i.x + d.x * (i.y + d.y * i.z)];
+}
+float sdf_sample(vec3 p) {
+    vec3 g = clamp((p - prm.sdf_origin_voxel.xyz) / prm.sdf_origin_voxel.w - 0.5, vec3(0.0), vec3(prm.sdf_dims.xyz) - 1.0);
+    ivec3 i0 = min(ivec3(g), ivec3(prm.sdf_dims.xyz) - 2);
+    vec3 f = g - vec3(i0);
+    float c00 = mix(sdf_at(i0), sdf_at(i0 + ivec3(1, 0, 0)), f.x);
+    float c01 = mix(sdf_at(i0 + ivec3(0, 1, 0)), sdf_at(i0 + ivec3(1, 1, 0)), f.x);
+    float c10 = mix(sdf_at(i0 + ivec3(0, 0, 1)), sdf_at(i0 + ivec3(1, 0, 1)), f.x);
+    float c11 = mix(sdf_at(i0 + ivec3(0, 1, 1)), sdf_at(i0 + ivec3(1, 1, 1)), f.x);
+    return mix(mix(c00, c01, f.y), mix(c10, c11, f.y), f.z);
+}
+vec3 sdf_gradient(vec3 p) {
+    float h = 0.5 * prm.sdf_origin_voxel.w;
+    return vec3(sdf_sample(p + vec3(h, 0, 0)) - sdf_sample(p - vec3(h, 0, 0)),
+                sdf_sample(p + vec3(0, h, 0)) - sdf_sample(p - vec3(0, h, 0)),
+                sdf_sample(p + vec3(0, 0, h)) - sdf_sample(p - vec3(0, 0, h)));
+}
+// Pushes p out to the margin along the SDF gradient (a few Newton steps).
+vec3 collide(vec3 p) {
+    if (prm.sdf_dims.w == 0u) return p;
+    for (int k = 0; k < 3; ++k) {
+        float d = sdf_sample(p);
+        if (d >= prm.collision.x) break;
+        vec3 g = sdf_gradient(p);
+        float gl = length(g);
+        if (gl < 1e-12) break;
+        p += (prm.collision.x - d) * g / gl;
+    }
+    return p;
+}
+vec3 safe_dir(vec3 d) {
+    float l = length(d);
+    return l > 1e-12 ? d / l : vec3(0.0, -1.0, 0.0);
+}
+// Smooth deterministic gusts: sums of sines of position and time (no texture needed).
+vec3 gust(vec3 p, float t) {
+    float f = prm.wind_time.x;
+    return vec3(sin(f * p.y + 1.7 * t) * cos(f * 0.7 * p.z + 0.9 * t),
+                sin(f * p.z + 2.3 * t + 1.0) * cos(f * 0.8 * p.x + 1.1 * t),
+                sin(f * p.x + 1.9 * t + 2.0) * cos(f * 0.9 * p.y + 1.3 * t));
+}
+
+void main() {
+    uint s = gl_GlobalInvocationID.x;
+    if (s >= prm.counts.x) return;
+    uint first = ranges[s].x, n = ranges[s].y;
+    uint nv = prm.counts.y;
+    // State halves: [0, nv) committed at the previous frame, [nv, 2 nv) this frame's result.
+    // A new frame first commits the last result; a repeated frame re-runs from the same
+    // committed state, so warm-up and timing repeats give identical results.
+    uint dst = nv;
+    float dt = prm.gravity_dt.w;
+    float damping = prm.wind_time.z;
+    float drag = exp(-prm.wind_time.w * dt);
+    mat3 rot = mat3(prm.frame_change);
+    for (uint i = 0; i < n; ++i) {
+        if (prm.counts.w == 1u) {
+            sim_pos[first + i] = sim_pos[dst + first + i];
+            sim_vel[first + i] = sim_vel[dst + first + i];
+        }
+        // The head joint's frame change: the hair keeps its world position and velocity
+        // while head space moves under it.
+        vec3 x = sim_pos[first + i].xyz, v = sim_vel[first + i].xyz;
+        if (prm.flags.y == 1u) {
+            x = (prm.frame_change * vec4(x, 1.0)).xyz;
+            v = rot * v;
+        }
+        sim_pos[dst + first + i] = vec4(x, 0.0);
+        sim_vel[dst + first + i] = vec4(v, 0.0);
+    }
+    for (uint step = 0; step < prm.counts.z; ++step) {
+        float t = prm.wind_time.y + float(step) * dt;
+        vec3 root = rest[first].xyz;
+        sim_pos[dst + first] = vec4(root, 0.0);
+        sim_vel[dst + first] = vec4(0.0);
+        vec3 prev_p = root;          // p_{i-1} after the constraint
+        vec3 prev_x = root;          // x_{i-1} before the step
+        for (uint i = 1; i < n; ++i) {
+            uint v = dst + first + i;
+            vec3 x = sim_pos[v].xyz;
+            vec3 vel = sim_vel[v].xyz * drag;
+            vec3 a = prm.gravity_dt.xyz + prm.wind.xyz * (1.0 + prm.wind.w * gust(x, t).x) +
+                     length(prm.wind.xyz) * prm.wind.w * gust(x.zxy, t);
+            vec3 p = x + dt * vel + dt * dt * a;
+            float len = rest[first + i].w;
+            vec3 q = prev_p + len * safe_dir(p - prev_p);
+            q = collide(q);
+            q = prev_p + len * safe_dir(q - prev_p);
+            vec3 d = p - q;
+            // Velocity of vertex i-1 (now that d_i is known); the root keeps zero.
+            if (i > 1) sim_vel[v - 1] = vec4((prev_p - prev_x) / dt - damping * d / dt, 0.0);
+            sim_pos[v - 1] = vec4(prev_p, 0.0);
+            prev_x = x;
+            prev_p = q;
+            if (i == n - 1) {
+                sim_vel[v] = vec4((q - x) / dt, 0.0);
+                sim_pos[v] = vec4(q, 0.0);
+            }
+        }
+        sim_pos[dst + first] = vec4(root, 0.0);
+    }
+    if (prm.flags.x == 1u)
+        for (uint i = 0; i < n; ++i) positions[first + i].xyz = sim_pos[dst + first + i].xyz;
+}

@@ -1,0 +1,105 @@
+#version 460
+// skin_shadows: hair shadows on the meshes from the hair density volume (the talk: "For
+// skin pixels, we use volumetric raymarch shadows ... we can get ambient and specular
+// occlusion with the same method"). Per mesh pixel of the visibility buffer:
+// - per shadow-casting light: transmittance along the ray to the light, prod t_g^tau_g
+//   over the grooms' grids (tau: optical depth = expected fibre crossings), STEPS samples
+//   per grid from start_offset voxels off the surface to the grid exit (or the light);
+// - ambient occlusion: the mean transmittance over AO_DIRECTIONS cosine-distributed
+//   directions about the normal (Malley's method on a Vogel disk, fixed per pixel: no
+//   noise), each marched over [start, ao_distance] in AO_STEPS samples;
+// - specular occlusion: transmittance along the view ray's reflection, to the grid exit.
+// Environment directions (type flag 256) get 1: the AO covers the environment term.
+// Lights facing away from the surface get 1 (their term is zero). Background pixels: all 1.
+// Output per pixel: (stride + 1) uints, stride = (lights + 3) / 4: 4 x unorm8 per 4 lights
+// (as light_visibility), then packUnorm2x16(AO, SO).
+#extension GL_GOOGLE_include_directive : require
+#include "shared/common.glsl"
+#include "shared/lights.glsl"
+#include "methods/density_grid.h"
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(constant_id = 0) const uint STEPS = 32;
+layout(constant_id = 1) const uint AO_DIRECTIONS = 8;
+layout(constant_id = 2) const uint AO_STEPS = 8;
+
+layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
+layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
+layout(std430, binding = 2) readonly buffer Vertices { vec4 mesh_positions[]; };
+layout(std430, binding = 3) readonly buffer Normals { vec4 mesh_normals[]; };
+layout(std430, binding = 4) readonly buffer Indices { uint mesh_indices[]; };
+layout(std430, binding = 5) readonly buffer Vis { uvec2 mesh_vis[]; };  // lo: triangle, hi: depth bits
+layout(std430, binding = 6) readonly buffer Grids { DensityGridGpu grids[]; };
+layout(std430, binding = 7) readonly buffer Density { float density[]; };
+layout(std430, binding = 8) writeonly buffer SkinShadow { uint skin_shadow[]; };
+#include "methods/density_sample.glsl"
+layout(push_constant) uniform Push { float start_offset; float ao_distance; } pc;
+
+// Transmittance along p + t w, t in [start_offset voxels, t_max], through every groom's grid.
+float transmittance(vec3 p, vec3 w, float t_max, uint steps) {
+    float T = 1.0;
+    for (uint s = 0u; s < frame.screen.w; ++s) {
+        DensityGridGpu g = grids[models[s].vertices.w];
+        vec2 t = density_ray_interval(g, p, w);
+        float t0 = max(t.x, pc.start_offset * g.origin_voxel.w), t1 = min(t.y, t_max);
+        if (!(t1 > t0)) continue;
+        float dt = (t1 - t0) / float(steps), sum = 0.0, t_fibre = models[s].shadow.x;
+        // Stop once the result would round to 0 in 8 bits.
+        float sum_cut = t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * dt) : 1e30;
+        for (uint k = 0u; k < steps && sum <= sum_cut; ++k) sum += density_sample(g, p + w * (t0 + (float(k) + 0.5) * dt));
+        T *= crossings_to_transmittance(sum * dt, t_fibre);
+        if (T < 0.5 / 255.0) return 0.0;
+    }
+    return T >= 0.0 ? T : 1.0;  // a non-finite surface point stays lit
+}
+
+void main() {
+    uvec2 pix = gl_GlobalInvocationID.xy;
+    if (any(greaterThanEqual(pix, frame.screen.xy))) return;
+    uint i = pix.y * frame.screen.x + pix.x;
+    uint stride = (frame.lights.x + 3u) / 4u, base = i * (stride + 1u);
+    uvec2 vis = mesh_vis[i];
+    if (vis.y == 0xFFFFFFFFu) {
+        for (uint w = 0u; w < stride; ++w) skin_shadow[base + w] = 0xFFFFFFFFu;
+        skin_shadow[base + stride] = 0xFFFFFFFFu;
+        return;
+    }
+    // The surface point and normal exactly as mesh_shade reconstructs them.
+    uint t = vis.x;
+    vec3 p0 = mesh_positions[mesh_indices[3 * t]].xyz, p1 = mesh_positions[mesh_indices[3 * t + 1]].xyz,
+         p2 = mesh_positions[mesh_indices[3 * t + 2]].xyz;
+    vec2 ndc = (vec2(pix) + 0.5) / vec2(frame.screen.xy) * 2.0 - 1.0;
+    vec4 far_h = frame.inv_view_proj * vec4(ndc, 1.0, 1.0);
+    vec3 dir = normalize(far_h.xyz / far_h.w - frame.eye_focal.xyz);
+    vec3 e1 = p1 - p0, e2 = p2 - p0, pv = cross(dir, e2);
+    float det = dot(e1, pv);
+    vec3 tv = frame.eye_focal.xyz - p0, qv = cross(tv, e1);
+    float b1 = clamp(dot(tv, pv) / det, 0.0, 1.0), b2 = clamp(dot(dir, qv) / det, 0.0, 1.0 - b1);
+    vec3 pos = p0 + b1 * e1 + b2 * e2;
+    vec3 n = normalize((1.0 - b1 - b2) * mesh_normals[mesh_indices[3 * t]].xyz +
+                       b1 * mesh_normals[mesh_indices[3 * t + 1]].xyz + b2 * mesh_normals[mesh_indices[3 * t + 2]].xyz);
+    if (dot(n, dir) > 0.0) n = -n;  // two-sided
+
+    for (uint l0 = 0u; l0 < frame.lights.x; l0 += 4u) {
+        vec4 f = vec4(1.0);
+        for (uint j = 0u; j < 4u && l0 + j < frame.lights.x; ++j) {
+            LightSample ls = sample_light(frame.light[l0 + j], pos);
+            if (ls.shadows && !ls.is_environment && dot(n, ls.wi) > 0.0) f[j] = transmittance(pos, ls.wi, ls.distance, STEPS);
+        }
+        skin_shadow[base + l0 / 4u] = packUnorm4x8(clamp(f, 0.0, 1.0));
+    }
+
+    // Tangent frame from the world up axis: continuous except at n = +-up.
+    vec3 tx = cross(vec3(0.0, 1.0, 0.0), n);
+    tx = dot(tx, tx) > 1e-6 ? normalize(tx) : vec3(1.0, 0.0, 0.0);
+    vec3 ty = cross(n, tx);
+    float ao = 0.0;
+    for (uint k = 0u; k < AO_DIRECTIONS; ++k) {
+        // Uniform on the unit disk (Vogel spiral), lifted to the hemisphere: cosine-distributed.
+        float r = sqrt((float(k) + 0.5) / float(AO_DIRECTIONS)), phi = 2.39996323 * float(k);
+        vec3 w = normalize(r * cos(phi) * tx + r * sin(phi) * ty + sqrt(max(1.0 - r * r, 0.0)) * n);
+        ao += transmittance(pos, w, pc.ao_distance, AO_STEPS);
+    }
+    ao = AO_DIRECTIONS > 0u ? ao / float(AO_DIRECTIONS) : 1.0;
+    float so = transmittance(pos, reflect(dir, n), 1e30, STEPS);
+    skin_shadow[base + stride] = packUnorm2x16(clamp(vec2(ao, so), 0.0, 1.0));
+}

@@ -1,0 +1,374 @@
+// probes on the CPU (its shaders' basis code, shaders/methods/probes_basis.h) and on
+// lavapipe (validation on): projections reproduce constants and hemispheres, reconstructions
+// stay in [0, 1] where SH rings, the probe layout follows the strands, renders are bounded
+// and darker than unshadowed, spacing 4 matches spacing 1 at less cost, more rays means
+// less noise, and bad parameters give clear errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "methods/probes.h"
+#include "pipeline/core/error.h"
+#include "pipeline/renderer.h"
+
+using namespace strandlab;
+using namespace strandlab::shader;
+
+namespace {
+
+std::string scene_path(const std::string& name) { return std::string(STRANDLAB_SOURCE_DIR) + "/experiments/scenes/" + name; }
+
+gpu::Context& context() {
+    static gpu::Context ctx({"", true});
+    return ctx;
+}
+
+struct MethodRun {
+    std::unique_ptr<VisibilityMethod> method;
+    std::unique_ptr<Renderer> renderer;
+    std::vector<gpu::PassTime> times;
+    MethodRun(const Scene& scene, const SceneAssets& assets, const std::string& name, const nlohmann::json& params = {}) {
+        method = create_method(name);
+        method->configure(params.is_null() ? nlohmann::json::object() : params);
+        renderer = std::make_unique<Renderer>(context(), scene, assets, *method, RenderOptions{});
+        times = renderer->run_frame(0);
+    }
+    ~MethodRun() { EXPECT_EQ(context().validation_messages, 0) << "Vulkan validation messages were reported"; }
+    template <typename T>
+    std::vector<T> get(const std::string& buffer) { return gpu::download<T>(context(), renderer->resources().get(buffer)); }
+    double pass_ms(const std::string& pass) const {
+        for (auto& t : times)
+            if (t.name == pass) return t.ms;
+        ADD_FAILURE() << "no pass " << pass;
+        return 0;
+    }
+};
+
+const uint32_t kBases[] = {PROBES_SH2, PROBES_SH3, PROBES_SG};
+const float kSharpness = 4.f;
+
+// The directions of probe `probe`'s rays, as the trace shader makes them.
+std::vector<glm::vec3> probe_rays(uint32_t probe, uint32_t n, uint32_t seed = 1) {
+    std::vector<glm::vec3> d;
+    glm::vec4 q = probes_rotation(probe, seed);
+    for (uint32_t j = 0; j < n; ++j) d.push_back(probes_ray_direction(q, j, n));
+    return d;
+}
+
+std::vector<glm::vec3> fibonacci(uint32_t n) {
+    std::vector<glm::vec3> d;
+    for (uint32_t j = 0; j < n; ++j) d.push_back(probes_fibonacci(j, n));
+    return d;
+}
+
+// Unclamped reconstruction (to show where clamping matters).
+float unclamped(uint32_t basis, const std::vector<float>& c, glm::vec3 d) {
+    float b[9];
+    probes_basis_eval(basis, kSharpness, d, b);
+    float v = 0;
+    for (size_t i = 0; i < c.size(); ++i) v += c[i] * b[i];
+    return v;
+}
+
+template <typename F>
+std::vector<float> values(const std::vector<glm::vec3>& dirs, F f) {
+    std::vector<float> v;
+    for (auto& d : dirs) v.push_back(f(d));
+    return v;
+}
+
+float visibility(const std::vector<uint32_t>& vis, uint32_t stride, uint32_t v, uint32_t l) {
+    return float((vis[size_t(v) * stride + l / 4] >> (8 * (l % 4))) & 255u) / 255.f;
+}
+
+// Mean |difference| of all shadow-casting lights' visibility bytes, in [0, 1].
+double mean_abs_diff(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b, uint32_t stride, uint32_t nv,
+                     const std::vector<LightGpu>& lights) {
+    double d = 0;
+    int n = 0;
+    for (uint32_t l = 0; l < lights.size(); ++l) {
+        if (lights[l].radiance_shadows.w < 0.5f) continue;
+        for (uint32_t v = 0; v < nv; ++v, ++n) d += std::abs(visibility(a, stride, v, l) - visibility(b, stride, v, l));
+    }
+    return d / std::max(n, 1);
+}
+
+}  // namespace
+
+TEST(ProbesBasis, RayDirectionsAreUnitStratifiedAndDifferPerProbe) {
+    auto a = probe_rays(0, 32), b = probe_rays(1, 32), a2 = probe_rays(0, 32);
+    glm::vec3 mean(0.f);
+    for (uint32_t j = 0; j < 32; ++j) {
+        EXPECT_NEAR(glm::length(a[j]), 1.f, 1e-5f);
+        EXPECT_EQ(a[j], a2[j]) << "deterministic";
+        mean += a[j] / 32.f;
+    }
+    // A rotated stratified set stays balanced (a random one of 32 averages |mean| ~ 0.1).
+    EXPECT_LT(glm::length(mean), 0.02f);
+    EXPECT_GT(glm::length(a[0] - b[0]), 1e-3f) << "neighbouring probes use differently turned sets";
+    EXPECT_NE(probe_rays(0, 32, 2)[0], a[0]) << "the seed changes the rotations";
+}
+
+TEST(ProbesBasis, ConstantReconstructsExactlyInEveryBasis) {
+    for (uint32_t basis : kBases)
+        for (float value : {1.f, 0.37f})
+            for (uint32_t probe : {0u, 17u}) {
+                auto dirs = probe_rays(probe, 32);
+                auto c = probes_project(basis, kSharpness, dirs, values(dirs, [&](glm::vec3) { return value; }));
+                ASSERT_EQ(c.size(), probes_coeff_count(basis));
+                for (auto& d : fibonacci(200))
+                    ASSERT_NEAR(unclamped(basis, c, d), value, 2e-4f) << "basis " << basis << " probe " << probe;
+            }
+}
+
+TEST(ProbesBasis, HemisphereStepGivesASmoothApproximationWithTheSameIntegral) {
+    auto step = [](glm::vec3 d) { return d.z > 0.f ? 1.f : 0.f; };
+    auto dense = fibonacci(4000);
+    for (uint32_t basis : kBases)
+        for (uint32_t rays : {32u, 4096u}) {
+            auto dirs = rays == 4096 ? fibonacci(4096) : probe_rays(5, rays);
+            auto c = probes_project(basis, kSharpness, dirs, values(dirs, step));
+            double integral = 0, integral_unclamped = 0, err = 0;
+            float max_jump = 0;
+            for (auto& d : dense) {
+                integral += probes_reconstruct(basis, kSharpness, c, d) * 4.0 * M_PI / dense.size();
+                integral_unclamped += unclamped(basis, c, d) * 4.0 * M_PI / dense.size();
+                err += std::abs(probes_reconstruct(basis, kSharpness, c, d) - step(d)) / dense.size();
+            }
+            // Smooth: across the step's edge the reconstruction changes by little per degree.
+            for (float th = 0.f; th < 180.f; th += 1.f) {
+                auto dir = [](float deg) {
+                    float r = glm::radians(deg);
+                    return glm::vec3(std::sin(r) * 0.6f, std::sin(r) * 0.8f, std::cos(r));
+                };
+                max_jump = std::max(max_jump, std::abs(probes_reconstruct(basis, kSharpness, c, dir(th + 1.f)) -
+                                                      probes_reconstruct(basis, kSharpness, c, dir(th))));
+            }
+            std::string what = "basis " + std::to_string(basis) + ", " + std::to_string(rays) + " rays";
+            EXPECT_NEAR(integral_unclamped, 2.0 * M_PI, 0.02 * 2.0 * M_PI) << what;
+            EXPECT_NEAR(integral, 2.0 * M_PI, 0.05 * 2.0 * M_PI) << what;
+            EXPECT_LT(max_jump, 0.05f) << what;
+            EXPECT_GT(probes_reconstruct(basis, kSharpness, c, {0, 0, 1}), 0.8f) << what;
+            EXPECT_LT(probes_reconstruct(basis, kSharpness, c, {0, 0, -1}), 0.2f) << what;
+            EXPECT_LT(err, 0.2) << what;
+        }
+}
+
+TEST(ProbesBasis, SharpLobeRingsButTheEvaluationStaysInUnitRange) {
+    // A narrow visible cone (and its complement, a narrow occluder): low orders ring
+    // beyond [0, 1]; the evaluation the lookup uses clamps.
+    auto dirs = fibonacci(4096);
+    auto dense = fibonacci(3000);
+    for (uint32_t basis : kBases)
+        for (bool hole : {false, true}) {
+            auto f = [&](glm::vec3 d) { return (d.z > 0.95f) != hole ? 1.f : 0.f; };
+            auto c = probes_project(basis, kSharpness, dirs, values(dirs, f));
+            float lo = 1e9f, hi = -1e9f, clo = 1e9f, chi = -1e9f;
+            for (auto& d : dense) {
+                float u = unclamped(basis, c, d), v = probes_reconstruct(basis, kSharpness, c, d);
+                lo = std::min(lo, u);
+                hi = std::max(hi, u);
+                clo = std::min(clo, v);
+                chi = std::max(chi, v);
+                ASSERT_TRUE(std::isfinite(v));
+            }
+            if (basis != PROBES_SG) {  // SH rings: below 0 around a lit cone, above 1 around a hole
+                if (!hole) EXPECT_LT(lo, -0.005f) << "the hard case must be hard (basis " << basis << ")";
+                else EXPECT_GT(hi, 1.005f) << "the hard case must be hard (basis " << basis << ")";
+            }
+            EXPECT_GE(clo, 0.f);
+            EXPECT_LE(chi, 1.f);
+        }
+    // Non-finite coefficients do not escape as out-of-range values either (NaN aside).
+    std::vector<float> big(9, 1e30f);
+    float v = probes_reconstruct(PROBES_SH3, kSharpness, big, glm::normalize(glm::vec3(1, 2, 3)));
+    EXPECT_TRUE(v >= 0.f && v <= 1.f);
+}
+
+TEST(ProbesBasis, SgGramInverseInvertsTheNumericalGram) {
+    auto gi = probes_sg_gram_inverse(kSharpness);
+    auto dirs = fibonacci(20000);
+    double g[9][9] = {};
+    for (auto& d : dirs) {
+        float b[9];
+        probes_basis_eval(PROBES_SG, kSharpness, d, b);
+        for (int i = 0; i < 9; ++i)
+            for (int j = 0; j < 9; ++j) g[i][j] += b[i] * b[j] * 4.0 * M_PI / dirs.size();
+    }
+    for (int i = 0; i < 9; ++i)
+        for (int j = 0; j < 9; ++j) {
+            double p = 0;
+            for (int k = 0; k < 9; ++k) p += gi[i * 9 + k] * g[k][j];
+            EXPECT_NEAR(p, i == j ? 1.0 : 0.0, 2e-3) << i << "," << j;
+        }
+}
+
+TEST(ProbesLayout, AProbeEveryNVerticesAndAtEachStrandEnd) {
+    Groom g;
+    std::vector<glm::vec3> pts(17, glm::vec3(0.f)), one(1, glm::vec3(0.f)), four(4, glm::vec3(0.f));
+    g.add_strand(pts);
+    g.add_strand(one);
+    g.add_strand(four);
+    auto l = probes_layout({&g}, {100}, 5);
+    std::vector<uint32_t> want = {100, 105, 110, 115, 116, 117, 118, 121};
+    EXPECT_EQ(l.probe_vertex, want);
+    ASSERT_EQ(l.vertex_probe.size(), 22u);
+    EXPECT_EQ(l.vertex_probe[0], 0u);
+    EXPECT_EQ(l.vertex_probe[4], 0u);
+    EXPECT_EQ(l.vertex_probe[5], 1u);
+    EXPECT_EQ(l.vertex_probe[15], 3u);
+    EXPECT_EQ(l.vertex_probe[16], 4u);  // the strand's last vertex is its own probe
+    EXPECT_EQ(l.vertex_probe[17], 5u);  // a one-vertex strand
+    EXPECT_EQ(l.vertex_probe[18], 6u);
+    EXPECT_EQ(l.vertex_probe[20], 6u);
+    EXPECT_EQ(l.vertex_probe[21], 7u);
+    auto all = probes_layout({&g}, {0}, 1);
+    EXPECT_EQ(all.probe_vertex.size(), 22u);
+    for (uint32_t v = 0; v < 22; ++v) EXPECT_EQ(all.vertex_probe[v], v);
+    EXPECT_EQ(probes_layout({&g}, {0}, 4).probe_vertex.size(), 5u + 1u + 2u);
+}
+
+TEST(Probes, SmallSceneIsBoundedAndDarkerThanUnshadowed) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=128,128"});
+    SceneAssets assets = load_assets(scene);
+    Image lit;
+    std::vector<glm::vec4> shaded_lit;
+    {
+        MethodRun run(scene, assets, "unshadowed");
+        lit = run.renderer->read_image();
+        shaded_lit = run.get<glm::vec4>("shaded");
+    }
+    MethodRun run(scene, assets, "probes");
+    Image img = run.renderer->read_image();
+    auto shaded = run.get<glm::vec4>("shaded");
+    auto vis = run.get<uint32_t>("light_visibility");
+    auto lights = frame_lights(scene, 0);
+    uint32_t stride = run.renderer->setup().visibility_stride, nv = uint32_t(assets.grooms[0].vertex_count());
+    auto& m = static_cast<ProbesMethod&>(*run.method);
+    EXPECT_EQ(m.probe_count(), 2048u * 5u) << "17 vertices per strand: probes at 0, 4, 8, 12, 16";
+    auto report = m.report();
+    EXPECT_EQ(report["memory_bytes"]["probe_coeffs"], 2048u * 5u * 4u * 4u);
+    EXPECT_EQ(report["probes"], 2048u * 5u);
+    auto coeffs = run.get<float>("probe_coeffs");
+    for (float c : coeffs) ASSERT_TRUE(std::isfinite(c));
+    double mean = 0;
+    int casting = 0;
+    for (uint32_t l = 0; l < lights.size(); ++l) {
+        bool casts = lights[l].radiance_shadows.w > 0.5f;
+        casting += casts;
+        for (uint32_t v = 0; v < nv; ++v)
+            if (!casts) ASSERT_EQ(visibility(vis, stride, v, l), 1.f) << "light " << l << " casts no shadows";
+            else mean += visibility(vis, stride, v, l);
+    }
+    mean /= double(nv) * casting;
+    EXPECT_LT(mean, 0.95) << "some light is blocked inside the groom";
+    EXPECT_GT(mean, 0.2) << "not black everywhere";
+    double sum_lit = 0, sum = 0;
+    for (uint32_t v = 0; v < nv; ++v)
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_TRUE(std::isfinite(shaded[v][c]));
+            ASSERT_LE(shaded[v][c], shaded_lit[v][c] * 1.0001f + 1e-7f) << "vertex " << v;
+            sum_lit += shaded_lit[v][c];
+            sum += shaded[v][c];
+        }
+    EXPECT_LT(sum, 0.95 * sum_lit);
+    int darker = 0;
+    for (size_t i = 0; i < lit.data.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(img.data[i]));
+        ASSERT_LE(img.data[i], lit.data[i] + 1e-5f) << "value " << i;
+        darker += img.data[i] < lit.data[i] - 1e-3f;
+    }
+    EXPECT_GT(darker, 300) << "hair pixels are darker";
+}
+
+TEST(Probes, EveryBasisDarkensTheHairAlike) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=512"});
+    SceneAssets assets = load_assets(scene);
+    auto lights = frame_lights(scene, 0);
+    std::vector<uint32_t> sh2;
+    uint32_t stride = 0, nv = uint32_t(assets.grooms[0].vertex_count());
+    for (std::string basis : {"sh2", "sh3", "sg"}) {
+        MethodRun run(scene, assets, "probes", {{"basis", basis}});
+        auto vis = run.get<uint32_t>("light_visibility");
+        stride = run.renderer->setup().visibility_stride;
+        EXPECT_EQ(static_cast<ProbesMethod&>(*run.method).coeff_count(), basis == "sh2" ? 4u : 9u);
+        double mean = 0;
+        for (uint32_t v = 0; v < nv; ++v) mean += visibility(vis, stride, v, 0) / nv;
+        EXPECT_LT(mean, 0.95) << basis;
+        EXPECT_GT(mean, 0.2) << basis;
+        if (basis == "sh2") sh2 = vis;
+        else EXPECT_LT(mean_abs_diff(vis, sh2, stride, nv, lights), 0.12) << basis << " vs sh2";
+    }
+}
+
+TEST(Probes, SpacingFourMatchesSpacingOneAtLessTraceCost) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=1024"});
+    SceneAssets assets = load_assets(scene);
+    auto lights = frame_lights(scene, 0);
+    uint32_t nv = uint32_t(assets.grooms[0].vertex_count());
+    MethodRun one(scene, assets, "probes", {{"spacing", 1}});
+    MethodRun four(scene, assets, "probes", {{"spacing", 4}});
+    MethodRun one_b(scene, assets, "probes", {{"spacing", 1}, {"seed", 2}});
+    uint32_t stride = one.renderer->setup().visibility_stride;
+    auto v1 = one.get<uint32_t>("light_visibility"), v4 = four.get<uint32_t>("light_visibility"),
+         v1b = one_b.get<uint32_t>("light_visibility");
+    double d14 = mean_abs_diff(v1, v4, stride, nv, lights), noise = mean_abs_diff(v1, v1b, stride, nv, lights);
+    // The talk: "one probe per four vertices ... very similar to one probe per one vertex".
+    EXPECT_LT(d14, 0.04) << "spacing 1 vs 4";
+    EXPECT_LT(d14, 1.5 * noise + 0.01) << "spacing 1 vs 4 differs about as much as two seeds (" << noise << ")";
+    EXPECT_GT(static_cast<ProbesMethod&>(*one.method).probe_count(),
+              3u * static_cast<ProbesMethod&>(*four.method).probe_count());
+    // Trace cost scales with the probes (timestamps of one frame; generous margin).
+    double t1 = one.pass_ms("probes_trace"), t4 = four.pass_ms("probes_trace");
+    EXPECT_LT(t4, 0.7 * t1) << "probes_trace: spacing 4 " << t4 << " ms, spacing 1 " << t1 << " ms";
+}
+
+TEST(Probes, MoreRaysLessNoiseBetweenSeeds) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=256"});
+    SceneAssets assets = load_assets(scene);
+    auto lights = frame_lights(scene, 0);
+    uint32_t nv = uint32_t(assets.grooms[0].vertex_count());
+    std::map<int, double> noise;
+    std::map<int, double> image_noise;
+    for (int rays : {8, 128}) {
+        MethodRun a(scene, assets, "probes", {{"rays", rays}, {"seed", 1}});
+        MethodRun b(scene, assets, "probes", {{"rays", rays}, {"seed", 7}});
+        uint32_t stride = a.renderer->setup().visibility_stride;
+        noise[rays] = mean_abs_diff(a.get<uint32_t>("light_visibility"), b.get<uint32_t>("light_visibility"), stride,
+                                    nv, lights);
+        Image ia = a.renderer->read_image(), ib = b.renderer->read_image();
+        double d = 0;
+        for (size_t i = 0; i < ia.data.size(); ++i) d += std::abs(ia.data[i] - ib.data[i]);
+        image_noise[rays] = d;
+    }
+    EXPECT_GT(noise[8], 0.0);
+    EXPECT_LT(noise[128], 0.5 * noise[8]) << "visibility: 8 rays " << noise[8] << ", 128 rays " << noise[128];
+    EXPECT_LT(image_noise[128], 0.5 * image_noise[8]) << "image: 8 rays " << image_noise[8] << ", 128 rays " << image_noise[128];
+}
+
+TEST(Probes, BadParametersGiveClearErrors) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=32,32", "grooms[0].procedural.strands=64"});
+    SceneAssets assets = load_assets(scene);
+    auto expect_error = [&](const nlohmann::json& params, const std::string& words) {
+        auto m = create_method("probes");
+        m->configure(params);
+        try {
+            Renderer r(context(), scene, assets, *m, {});
+            FAIL() << "expected an error for " << params.dump();
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+        }
+    };
+    expect_error({{"basis", "xyz"}}, "basis 'xyz' is not one of sh2, sh3, sg");
+    expect_error({{"spacing", 0}}, "spacing 0 is outside 1..64");
+    expect_error({{"rays", 0}}, "rays 0 is outside 1..1024");
+    expect_error({{"steps", 0}}, "steps 0 is outside");
+    expect_error({{"grid_resolution", 257}}, "grid_resolution 257 is outside 2..256");
+    expect_error({{"sharpness", 0.0}}, "sharpness 0 is outside");
+    expect_error({{"start_offset", -1.0}}, "start_offset");
+    expect_error({{"seed", -3}}, "seed -3");
+    auto m = create_method("probes");
+    EXPECT_THROW(m->configure({{"basis", 2}}), Error);
+    EXPECT_THROW(m->configure({{"resolution", 64}}), Error) << "resolution is a scene key, not a parameter";
+}

@@ -1,0 +1,54 @@
+// Compares a frame's GPU atlas and image with the CPU rasterizer and compositor run on the
+// same inputs (the models as the GPU left them: tiles, downscale, LOD counts and stride).
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "frame_fixture.h"
+#include "pipeline/stages/cpu_compose.h"
+#include "pipeline/stages/cpu_raster.h"
+
+namespace strandlab::test {
+
+struct Comparison {
+    size_t layer_mismatches = 0, layer_entries = 0;
+    uint32_t max_coverage_diff = 0;
+    size_t covered_pixels = 0;
+    double max_image_diff = 0;
+};
+
+inline Comparison compare(FrameRun& run, uint32_t alpha_degree) {
+    auto models = run.get<shader::ModelGpu>("models");
+    models.resize(run.renderer->setup().models.size());
+    auto clip = run.get<shader::ClipVertex>("clip_vertices");
+    auto flags = run.get<uint32_t>("vertex_flags");
+    auto depth = run.get<float>("mesh_depth");
+    auto gpu_atlas = run.get<uint32_t>("atlas");
+    const auto& setup = run.renderer->setup();
+    CpuAtlas cpu = cpu_raster({setup.resolution, setup.atlas_pixels, &models, &clip, &flags, &depth});
+    Comparison c;
+    const uint32_t ap = setup.atlas_pixels;
+    for (size_t i = 0; i < size_t(shader::ATLAS_LAYERS) * ap; ++i) {
+        if (cpu.layers[i] != shader::PAYLOAD_EMPTY) ++c.layer_entries;
+        if (cpu.layers[i] != gpu_atlas[i]) ++c.layer_mismatches;
+    }
+    for (uint32_t p = 0; p < ap; ++p) {
+        uint32_t g = gpu_atlas[size_t(shader::ATLAS_LAYERS) * ap + p], h = cpu.coverage[p];
+        c.max_coverage_diff = std::max(c.max_coverage_diff, g > h ? g - h : h - g);
+        if (h) ++c.covered_pixels;
+    }
+    auto shaded = run.get<glm::vec4>("shaded");
+    auto mesh_color = run.get<glm::vec4>("mesh_color");
+    Image cimg = cpu_compose({setup.resolution, alpha_degree, &models, &clip, &shaded, &mesh_color, &cpu, &flags});
+    Image gimg = run.renderer->read_image();
+    for (size_t i = 0; i < gimg.data.size(); ++i)
+        c.max_image_diff = std::max(c.max_image_diff,
+                                    double(std::abs(gimg.data[i] - cimg.data[i])) / (1.0 + std::abs(cimg.data[i])));
+    return c;
+}
+
+// Coverage is float per fragment, rounded to 1/4096 before the atomic add; CPU and GPU may
+// round a fragment differently by one unit, so a pixel may differ by a few units.
+constexpr uint32_t kCoverageTolerance = 8;  // 8/4096 ~ 0.002 of a pixel
+
+}  // namespace strandlab::test

@@ -1,0 +1,174 @@
+// LOD budget arithmetic (the talk's three phases) and the effect on the GPU: a prefix of
+// strands, thicker, every other vertex when far; the rasterizer still matches its CPU twin.
+#include <cmath>
+#include <cstring>
+#include <numeric>
+
+#include "pipeline/effects/lod.h"
+#include "pipeline/core/error.h"
+#include "raster_compare.h"
+
+using namespace strandlab;
+using strandlab::test::FrameRun;
+using strandlab::test::scene_path;
+
+namespace {
+
+// Strand offsets of n strands of `verts` vertices each.
+std::vector<uint32_t> uniform_offsets(uint32_t n, uint32_t verts) {
+    std::vector<uint32_t> o(n + 1);
+    for (uint32_t i = 0; i <= n; ++i) o[i] = i * verts;
+    return o;
+}
+
+constexpr double kTile = 64.0 * 64.0;
+
+}  // namespace
+
+TEST(LodBudget, TileBudgetSetsTheStrandCount) {
+    auto off = uniform_offsets(20000, 17);  // 16 segments per strand
+    LodSettings s;                          // 2000 segments per 64x64 tile
+    auto r = compute_lod(s, {{&off, 3 * kTile, 1.f}});
+    ASSERT_EQ(r.size(), 1u);
+    EXPECT_EQ(r[0].strands, 6000u / 16u);  // 3 tiles -> 6000 segments -> 375 strands
+    EXPECT_EQ(r[0].segments, 6000u);
+    EXPECT_EQ(r[0].vertices, off[375]);
+    EXPECT_FLOAT_EQ(r[0].radius_scale, std::sqrt(20000.f / 375.f));
+    EXPECT_EQ(r[0].stride, 1u);
+    // Doubling the area doubles the strands (until the cap).
+    auto r2 = compute_lod(s, {{&off, 6 * kTile, 1.f}});
+    EXPECT_EQ(r2[0].strands, 750u);
+}
+
+TEST(LodBudget, QualityCapLimitsLargeScreenArea) {
+    auto off = uniform_offsets(100000, 9);
+    LodSettings s;
+    s.max_strands = 65536;
+    auto r = compute_lod(s, {{&off, 1e9, 1.f}});
+    EXPECT_EQ(r[0].strands, 65536u);
+    EXPECT_FLOAT_EQ(r[0].radius_scale, std::sqrt(100000.f / 65536.f));
+}
+
+TEST(LodBudget, SmallModelsAreNeverReduced) {
+    auto off = uniform_offsets(800, 33);
+    LodSettings s;  // min_strands 1000
+    s.max_strands = 100;
+    s.global_cap = 10;
+    auto r = compute_lod(s, {{&off, 0.0, 100.f}});
+    EXPECT_EQ(r[0].strands, 800u);
+    EXPECT_EQ(r[0].segments, 800u * 32u);
+    EXPECT_FLOAT_EQ(r[0].radius_scale, 1.f);
+}
+
+TEST(LodBudget, GlobalCapReducesProportionally) {
+    auto a = uniform_offsets(50000, 33), b = uniform_offsets(50000, 17), small = uniform_offsets(500, 33);
+    LodSettings s;
+    s.global_cap = 200000;
+    // Areas giving 300000 and 100000 segments, plus 16000 fixed: 416000 > cap.
+    auto r = compute_lod(s, {{&a, 150 * kTile, 1.f}, {&b, 50 * kTile, 1.f}, {&small, 1e6, 1.f}});
+    EXPECT_EQ(r[2].strands, 500u);
+    uint64_t total = r[0].segments + r[1].segments + r[2].segments;
+    EXPECT_LE(total, s.global_cap);
+    EXPECT_GT(total, s.global_cap - 32 - 16);  // tight up to one strand per model
+    // Same factor for both: (200000 - 16000) / 400000 = 0.46.
+    EXPECT_NEAR(double(r[0].segments) / 300000.0, 0.46, 1e-3);
+    EXPECT_NEAR(double(r[1].segments) / 100000.0, 0.46, 1e-3);
+    EXPECT_TRUE(r[0].reduced_by_cap);
+    EXPECT_FLOAT_EQ(r[0].radius_scale, std::sqrt(50000.f / float(r[0].strands)));
+    // Under the cap nothing changes.
+    s.global_cap = 1000000;
+    auto u = compute_lod(s, {{&a, 150 * kTile, 1.f}});
+    EXPECT_EQ(u[0].segments, 300000u);
+    EXPECT_FALSE(u[0].reduced_by_cap);
+}
+
+TEST(LodBudget, FarModelsSkipEveryOtherVertex) {
+    std::vector<uint32_t> off{0, 5, 9, 17};  // strands of 4, 3 and 7 segments
+    LodSettings s;
+    s.min_strands = 0;
+    s.skip_distance = 10.f;
+    auto near_r = compute_lod(s, {{&off, 1e9, 5.f}});
+    auto far_r = compute_lod(s, {{&off, 1e9, 20.f}});
+    EXPECT_EQ(near_r[0].stride, 1u);
+    EXPECT_EQ(far_r[0].stride, 2u);
+    EXPECT_EQ(far_r[0].segments, 14u);
+    EXPECT_EQ(far_r[0].drawn_segments, 2u + 2u + 4u);  // ceil(4/2), ceil(3/2), ceil(7/2)
+}
+
+TEST(LodBudget, ProjectedAreaOfABox) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=200,100"});
+    CameraMatrices cam = camera_matrices(scene, 0);
+    Bounds near_box{glm::vec3(-0.1f, 1.35f, -0.1f), glm::vec3(0.1f, 1.55f, 0.1f)};
+    Bounds far_box{glm::vec3(-0.1f, 1.35f, -5.1f), glm::vec3(0.1f, 1.55f, -4.9f)};
+    double a = projected_area(near_box, cam.view_proj, {200, 100});
+    double b = projected_area(far_box, cam.view_proj, {200, 100});
+    EXPECT_GT(a, 1000.0);
+    EXPECT_LE(a, 200.0 * 100.0);
+    EXPECT_LT(b, a / 10.0);
+    Bounds behind{glm::vec3(-0.1f, 1.35f, 0.9f), glm::vec3(0.1f, 1.55f, 1.2f)};  // straddles the camera
+    EXPECT_EQ(projected_area(behind, cam.view_proj, {200, 100}), 200.0 * 100.0);
+}
+
+TEST(LodScene, BadLodSettingsAreRefused) {
+    for (const char* bad : {"lod={\"max_strands\":0}", "lod={\"tile_budget\":-1}", "lod={\"strands\":5}",
+                            "lod={\"skip_distance\":\"far\"}"}) {
+        try {
+            load_scene(scene_path("small.json"), {bad});
+            FAIL() << bad;
+        } catch (const Error& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(scene_path("small.json"), 0), 0u) << e.what();
+            EXPECT_NE(std::string(e.what()).find("lod"), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST(LodFrame, DrawsAPrefixThickerAndMatchesTheCpuRasterizer) {
+    FrameRun run(scene_path("small.json"),
+                 {"resolution=128,128", "effects=[\"lod\"]", "lod={\"max_strands\":1200,\"min_strands\":100,\"tile_budget\":1e6}"});
+    auto models = run.get<shader::ModelGpu>("models");
+    const Groom& g = run.assets.grooms[0];
+    EXPECT_EQ(models[0].vertices.y, g.strand_offsets[1200]);
+    EXPECT_FLOAT_EQ(models[0].lod.x, std::sqrt(float(g.strand_count()) / 1200.f));
+    // The projected radius of a kept vertex grew by the scale.
+    auto clip = run.get<shader::ClipVertex>("clip_vertices");
+    auto pos = run.get<glm::vec4>("positions");
+    uint32_t v = 3;
+    float z = -(camera_matrices(run.scene, 0).view * glm::vec4(glm::vec3(pos[v]), 1.f)).z;
+    float focal = 128.f / (2.f * std::tan(glm::radians(run.scene.camera.fov_y_deg) * 0.5f));
+    float expected = pos[v].w * models[0].lod.x * focal / z;
+    float got;
+    std::memcpy(&got, &clip[v].data.w, 4);
+    EXPECT_NEAR(got, expected, 1e-4f * expected);
+    const auto& rep = run.renderer->effect_report().at("lod");
+    EXPECT_EQ(rep.at("models")[0].at("strands").get<uint32_t>(), 1200u);
+    EXPECT_EQ(run.renderer->setup().models[0].segment_count, rep.at("drawn_segments").get<uint64_t>());
+    auto c = strandlab::test::compare(run, 2);
+    EXPECT_GT(c.layer_entries, 1000u);
+    EXPECT_EQ(c.layer_mismatches, 0u);
+    EXPECT_LE(c.max_coverage_diff, strandlab::test::kCoverageTolerance);
+    EXPECT_LT(c.max_image_diff, 1e-3);
+    // No payload names a segment beyond the prefix.
+    auto atlas = run.get<uint32_t>("atlas");
+    uint32_t ap = run.renderer->setup().atlas_pixels;
+    for (size_t i = 0; i < size_t(shader::ATLAS_LAYERS) * ap; ++i)
+        if (atlas[i] != shader::PAYLOAD_EMPTY) ASSERT_LT(atlas[i] & shader::SEGMENT_MASK, models[0].vertices.y);
+}
+
+TEST(LodFrame, EveryOtherVertexMatchesTheCpuRasterizer) {
+    FrameRun run(scene_path("small.json"), {"resolution=128,128", "effects=[\"lod\"]", "lod={\"skip_distance\":0.5,\"tile_budget\":1e6}"});
+    auto models = run.get<shader::ModelGpu>("models");
+    ASSERT_EQ(models[0].draw.x, 2u);
+    auto c = strandlab::test::compare(run, 2);
+    EXPECT_GT(c.layer_entries, 1000u);
+    EXPECT_EQ(c.layer_mismatches, 0u);
+    EXPECT_LT(c.max_image_diff, 1e-3);
+    // Only even (or tip) vertices start a drawn segment.
+    auto atlas = run.get<uint32_t>("atlas");
+    auto flags = run.get<uint32_t>("vertex_flags");
+    uint32_t ap = run.renderer->setup().atlas_pixels;
+    for (size_t i = 0; i < size_t(shader::ATLAS_LAYERS) * ap; ++i)
+        if (atlas[i] != shader::PAYLOAD_EMPTY)
+            ASSERT_EQ(flags[models[0].vertices.x + (atlas[i] & shader::SEGMENT_MASK)] & shader::VERTEX_ODD, 0u);
+    Image img = run.renderer->read_image();
+    for (float x : img.data) ASSERT_TRUE(std::isfinite(x));
+}

@@ -1,0 +1,145 @@
+// The DFTL simulation (Mueller et al. 2012): inextensibility, head collisions against the
+// SDF, hanging under gravity, determinism, and the SDF itself (CPU fallback, file round trip).
+#include <cmath>
+#include <cstdio>
+
+#include "effects_fixture.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/sdf_grid.h"
+#include "pipeline/effects/simulation.h"
+
+using namespace strandlab;
+using namespace strandlab::test;
+
+namespace {
+std::string sim_scene(const std::string& tag, const std::function<void(nlohmann::json&)>& more = {}) {
+    return edited_scene("small.json", tag, [&](nlohmann::json& j) {
+        j["grooms"][0]["procedural"]["strands"] = 256;
+        j["effects"] = {"simulation"};
+        j["simulation"] = {{"substeps", 4}, {"sdf_resolution", 48}, {"density_resolution", 0}};
+        if (more) more(j);
+    });
+}
+// The simulated positions (second half of sim_pos) after frames 0..n-1.
+std::vector<glm::vec3> simulate(FrameRun& run, int frames) {
+    for (int f = 1; f < frames; ++f) run.renderer->run_frame(float(f));
+    auto all = run.get<glm::vec4>("sim_pos");
+    size_t nv = all.size() / 2;
+    std::vector<glm::vec3> out;
+    for (size_t i = 0; i < nv; ++i) out.push_back(glm::vec3(all[nv + i]));
+    return out;
+}
+const SimulationEffect& sim_effect(FrameRun& run) {
+    for (auto& e : run.renderer->graph().effects())
+        if (auto* s = dynamic_cast<const SimulationEffect*>(e.get())) return *s;
+    throw std::runtime_error("no simulation effect");
+}
+}  // namespace
+
+TEST(Simulation, KeepsLengthsAndStaysOutOfTheHead) {
+    FrameRun run(sim_scene("sim_len"), {"resolution=64,64"});
+    auto p = simulate(run, 25);  // 25 frames x 4 substeps = 100 steps
+    const Groom& g = run.assets.grooms[0];
+    const DenseSdf& sdf = sim_effect(run).sdf();
+    ASSERT_EQ(sdf.source, "cpu");  // the runtime library: no OpenVDB builder installed
+    float worst_len = 0.f, worst_pen = 0.f, moved = 0.f;
+    for (size_t st = 0; st < g.strand_count(); ++st)
+        for (uint32_t v = g.strand_offsets[st]; v < g.strand_offsets[st + 1]; ++v) {
+            ASSERT_TRUE(finite(p[v]));
+            moved = std::max(moved, glm::length(p[v] - g.positions[v]));
+            if (v == g.strand_offsets[st]) {
+                EXPECT_EQ(p[v], g.positions[v]);  // roots pinned
+                continue;
+            }
+            float rest = glm::length(g.positions[v] - g.positions[v - 1]);
+            worst_len = std::max(worst_len, std::abs(glm::length(p[v] - p[v - 1]) - rest) / rest);
+            worst_pen = std::max(worst_pen, -sdf.sample(p[v]));
+        }
+    std::printf("100 steps: worst segment length error %.2e (relative), deepest penetration %.2e m, largest move %.3f m\n",
+                worst_len, worst_pen, moved);
+    EXPECT_GT(moved, 0.01f);        // the hair did fall
+    EXPECT_LT(worst_len, 0.01f);    // each segment within 1% of its rest length
+    EXPECT_LT(worst_pen, 0.001f);   // no vertex more than 1 mm inside the head
+}
+
+TEST(Simulation, StrandsHangDownUnderGravityAlone) {
+    // No head to collide with: each strand must end up hanging straight below its root.
+    auto file = sim_scene("sim_hang", [](nlohmann::json& j) {
+        j["grooms"][0].erase("attach_to");
+        j["meshes"] = nlohmann::json::array();
+        j["simulation"]["air_drag"] = 8.0;
+    });
+    FrameRun run(file, {"resolution=32,32"});
+    auto p = simulate(run, 60);
+    const Groom& g = run.assets.grooms[0];
+    double mean_down = 0;
+    float worst_down = 1.f;
+    for (size_t st = 0; st < g.strand_count(); ++st) {
+        uint32_t r = g.strand_offsets[st], tip = g.strand_offsets[st + 1] - 1;
+        float len = 0.f;
+        for (uint32_t v = r + 1; v <= tip; ++v) len += glm::length(g.positions[v] - g.positions[v - 1]);
+        float down = (p[r].y - p[tip].y) / len;  // 1: tip exactly one strand length below the root
+        mean_down += down;
+        worst_down = std::min(worst_down, down);
+    }
+    mean_down /= double(g.strand_count());
+    std::printf("hanging: mean (root.y - tip.y) / length %.4f, worst %.4f\n", mean_down, worst_down);
+    EXPECT_GT(mean_down, 0.97);
+    EXPECT_GT(worst_down, 0.9f);
+}
+
+TEST(Simulation, IsDeterministicAndRepeatsAFrameExactly) {
+    auto file = sim_scene("sim_det");
+    FrameRun a(file, {"resolution=32,32"}), b(file, {"resolution=32,32"});
+    auto pa = simulate(a, 8), pb = simulate(b, 8);
+    ASSERT_EQ(pa.size(), pb.size());
+    for (size_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa[i], pb[i]) << i;
+    // Re-running frame 7 (warm-up / timing) starts from the same committed state.
+    a.renderer->run_frame(7.f);
+    auto again = a.get<glm::vec4>("sim_pos");
+    for (size_t i = 0; i < pa.size(); ++i) ASSERT_EQ(glm::vec3(again[pa.size() + i]), pa[i]) << i;
+}
+
+TEST(Simulation, CpuSdfIsSignedDistanceToTheHead) {
+    Scene s = load_scene(scene_path("small.json"));
+    SceneAssets a = load_assets(s);
+    const Mesh& head = a.meshes[0];
+    DenseSdf sdf = compute_sdf_cpu(head, sdf_layout(head.bounds(), 40));
+    // Inside the skull (its centre) negative, far outside positive, on a vertex ~0.
+    EXPECT_LT(sdf.sample(glm::vec3(0, 1.5f, 0)), -0.5f * sdf.band);
+    EXPECT_NEAR(sdf.sample(glm::vec3(0, 1.5f, 0.3f)), sdf.band, 1e-6f);
+    for (size_t v = 0; v < head.positions.size(); v += 97) EXPECT_LT(std::abs(sdf.sample(head.positions[v])), 0.6f * sdf.voxel);
+    // Just outside along the normal: about that distance.
+    glm::vec3 q = head.positions[500] + 0.5f * sdf.band * head.normals[500];
+    EXPECT_NEAR(sdf.sample(q), 0.5f * sdf.band, 0.3f * sdf.voxel);
+
+    std::string file = ::testing::TempDir() + "strandlab_head.sdf";
+    write_sdf(file, sdf);
+    DenseSdf back = read_sdf(file);
+    EXPECT_EQ(back.dims, sdf.dims);
+    EXPECT_EQ(back.values, sdf.values);
+    std::FILE* f = std::fopen(file.c_str(), "r+b");
+    std::fseek(f, 0, SEEK_SET);
+    std::fputs("XXXX", f);
+    std::fclose(f);
+    EXPECT_THROW(read_sdf(file), Error);
+}
+
+TEST(Simulation, SceneParametersAreValidated) {
+    auto bad = [](const std::function<void(nlohmann::json&)>& edit, const std::string& needle) {
+        auto file = edited_scene("small.json", "sim_bad", edit);
+        try {
+            load_scene(file);
+            ADD_FAILURE() << "expected an error mentioning " << needle;
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+            EXPECT_EQ(std::string(e.what()).rfind(file, 0), 0u) << e.what();
+        }
+    };
+    bad([](auto& j) { j["effects"] = {"simulation"}; j["simulation"] = {{"substeps", 0}}; }, "simulation.substeps");
+    bad([](auto& j) { j["effects"] = {"simulation"}; j["simulation"] = {{"dampin", 0.5}}; }, "simulation.dampin");
+    bad([](auto& j) { j["simulation"] = {{"substeps", 2}}; }, "simulation");
+    bad([](auto& j) { j["effects"] = {"wind"}; }, "wind");
+    bad([](auto& j) { j["effects"] = {"wind"}; j["wind"] = {{"strength", -1}}; }, "wind.strength");
+    bad([](auto& j) { j["effects"] = {"wind"}; j["wind"] = {{"direction", {0, 0, 0}}}; }, "wind.direction");
+}
