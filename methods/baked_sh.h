@@ -21,7 +21,11 @@ namespace strandlab {
 struct BakedShSettings {
     uint32_t rays = 64;
     uint32_t order = 2;
-    float miss_bias = 0.5f;
+    // Default 4 crossings: against exactly traced transmittance (directional light and the
+    // environment's directions, order 2, 32 rays) the mean |error| was smallest at 4 on both
+    // small.json (0.20 vs 0.30 at 0.5) and hero.json (0.091 vs 0.094) and the mean signed
+    // error crossed zero between 2 and 4; 0.5 darkens on average, 8 and more brighten.
+    float miss_bias = 4.f;
     float mesh_crossings = 8.f;
     uint64_t seed = 1;
 };

@@ -12,7 +12,7 @@
 
 namespace strandlab {
 
-void add_offline_commands(CLI::App& app) {
+void install_offline_side() {
     // The full binary reads PLY meshes and writes renders as EXR.
     enable_ply_loading();
     density_vdb_writer() = write_vdb;  // `--set dump_vdb=FILE` of the volume methods
@@ -23,6 +23,10 @@ void add_offline_commands(CLI::App& app) {
         return file;
     });
     register_method("exact-visibility", [] { return std::make_unique<ExactVisibilityMethod>(); });
+}
+
+void add_offline_commands(CLI::App& app) {
+    install_offline_side();
     add_reference_command(app);
     add_merge_command(app);
     add_compare_command(app);

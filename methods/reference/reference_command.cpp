@@ -1,7 +1,7 @@
 // `strandlab reference`: renders a path-traced reference batch (EXR + PNG preview + JSON
-// record), or with --kind visibility the exact-visibility reference (the pipeline's frame
-// with exactly traced light visibility, same files), or with --benchmark compares the path tracer's ray throughput against raw
-// Embree queries on the same scene in the same run.
+// record); with --kind visibility the exact-visibility reference (the pipeline's frame with
+// exactly traced light visibility, same files); or with --benchmark compares the path
+// tracer's ray throughput against raw Embree queries on the same scene in the same run.
 #include <time.h>
 
 #include <atomic>
@@ -325,7 +325,8 @@ void run_reference(const ReferenceArgs& a) {
 
 void add_reference_command(CLI::App& app) {
     auto args = std::make_shared<ReferenceArgs>();
-    CLI::App* cmd = app.add_subcommand("reference", "Render a reference: a path-traced batch, or --kind visibility (EXR, PNG preview, JSON)");
+    CLI::App* cmd = app.add_subcommand(
+        "reference", "Render a reference: a path-traced batch, or --kind visibility (EXR, PNG preview, JSON)");
     cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
     cmd->add_option("--spp", args->spp, "Samples per pixel (default 64; --benchmark: 4)");
     cmd->add_option("--seed", args->seed, "Seed; batches with different seeds merge exactly")->capture_default_str();

@@ -104,7 +104,7 @@ float shadow_transmittance(const ShadowRayResult& r, const std::vector<float>& f
     if (r.blocked) return 0.f;  // a mesh blocks completely
     float t = 1.f;
     for (size_t g = 0; g < r.crossings_per_groom.size(); ++g)
-        if (r.crossings_per_groom[g] > 0) t *= transmittance_from_crossings(float(r.crossings_per_groom[g]), fibre_t[g]);
+        if (const uint32_t n = r.crossings_per_groom[g]; n > 0) t *= transmittance_from_crossings(float(n), fibre_t[g]);
     return t;
 }
 

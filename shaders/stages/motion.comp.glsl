@@ -52,5 +52,5 @@ void main() {
     float t = l2 > 0.0 ? clamp(dot(vec2(pix) + 0.5 - a, e) / l2, 0.0, 1.0) : 0.0;
     vec2 cur = mix(a, b, t);
     vec2 prev = mix(previous(v, a), previous(v + 1u, b), t);
-    motion[idx] = vec4(cur - prev, float(v), t);
+    motion[idx] = vec4(pc.has_prev == 0u ? vec2(0.0) : cur - prev, float(v), t);
 }

@@ -3,8 +3,9 @@
 // One invocation per strand; the root is pinned to its rest position in head space.
 // Per substep: predict p = x + dt v + dt^2 a (gravity, wind, air drag); follow the leader
 // p_i <- p_{i-1} + L_i (p_i - p_{i-1}) / |p_i - p_{i-1}|, with the head SDF pushing p_i
-// out (then projected back on the length sphere); correction d_i = p_i(before) - p_i(after);
-// velocity v_i = (p_i - x_i) / dt - s_damping d_{i+1} / dt (the paper's eq. 9).
+// out (then projected back on the length sphere); its correction is d_i = p_i(after) - p_i(before);
+// velocity v_i = (p_i - x_i) / dt - s_damping d_{i+1} / dt (the paper's velocity correction: the leader
+// takes the reaction to the correction of its follower).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
 #include "stages/effect_types.h"
@@ -110,7 +111,7 @@ void main() {
             vec3 q = prev_p + len * safe_dir(p - prev_p);
             q = collide(q);
             q = prev_p + len * safe_dir(q - prev_p);
-            vec3 d = p - q;
+            vec3 d = q - p;  // d_i
             // Velocity of vertex i-1 (now that d_i is known); the root keeps zero.
             if (i > 1) sim_vel[v - 1] = vec4((prev_p - prev_x) / dt - damping * d / dt, 0.0);
             sim_pos[v - 1] = vec4(prev_p, 0.0);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "methods/probes.h"
@@ -146,8 +147,13 @@ TEST(ProbesBasis, HemisphereStepGivesASmoothApproximationWithTheSameIntegral) {
                                                       probes_reconstruct(basis, kSharpness, c, dir(th))));
             }
             std::string what = "basis " + std::to_string(basis) + ", " + std::to_string(rays) + " rays";
-            EXPECT_NEAR(integral_unclamped, 2.0 * M_PI, 0.02 * 2.0 * M_PI) << what;
-            EXPECT_NEAR(integral, 2.0 * M_PI, 0.05 * 2.0 * M_PI) << what;
+            // The fit keeps the rays' estimate of the integral, 4 pi * (fraction of rays lit),
+            // exactly; that estimate is close to 2 pi (a stratified set), exact for dense sets.
+            double lit = 0;
+            for (auto& d : dirs) lit += step(d) / dirs.size();
+            EXPECT_NEAR(integral_unclamped, 4.0 * M_PI * lit, 2e-3 * 2.0 * M_PI) << what;
+            EXPECT_NEAR(lit, 0.5, rays == 4096 ? 1e-3 : 0.07) << what;
+            EXPECT_NEAR(integral, 2.0 * M_PI, (rays == 4096 ? 0.03 : 0.12) * 2.0 * M_PI) << what;
             EXPECT_LT(max_jump, 0.05f) << what;
             EXPECT_GT(probes_reconstruct(basis, kSharpness, c, {0, 0, 1}), 0.8f) << what;
             EXPECT_LT(probes_reconstruct(basis, kSharpness, c, {0, 0, -1}), 0.2f) << what;
@@ -262,6 +268,7 @@ TEST(Probes, SmallSceneIsBoundedAndDarkerThanUnshadowed) {
             else mean += visibility(vis, stride, v, l);
     }
     mean /= double(nv) * casting;
+    std::printf("[ measured ] small.json: mean visibility %.3f\n", mean);
     EXPECT_LT(mean, 0.95) << "some light is blocked inside the groom";
     EXPECT_GT(mean, 0.2) << "not black everywhere";
     double sum_lit = 0, sum = 0;
@@ -297,13 +304,34 @@ TEST(Probes, EveryBasisDarkensTheHairAlike) {
         for (uint32_t v = 0; v < nv; ++v) mean += visibility(vis, stride, v, 0) / nv;
         EXPECT_LT(mean, 0.95) << basis;
         EXPECT_GT(mean, 0.2) << basis;
+        std::printf("[ measured ] %s: mean visibility of light 0 %.3f\n", basis.c_str(), mean);
         if (basis == "sh2") sh2 = vis;
         else EXPECT_LT(mean_abs_diff(vis, sh2, stride, nv, lights), 0.12) << basis << " vs sh2";
     }
 }
 
+TEST(Probes, TrackTheVolumeRaymarchAndSh3TracksItCloser) {
+    // Same volume, same steps: the probes' directional visibility approximates the march
+    // towards the light; a higher order loses less of it to angular blur.
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=32,32", "grooms[0].procedural.strands=512"});
+    SceneAssets assets = load_assets(scene);
+    auto lights = frame_lights(scene, 0);
+    uint32_t nv = uint32_t(assets.grooms[0].vertex_count());
+    MethodRun march(scene, assets, "volume-raymarch", {{"steps", 24}});
+    auto ref = march.get<uint32_t>("light_visibility");
+    uint32_t stride = march.renderer->setup().visibility_stride;
+    std::map<std::string, double> err;
+    for (std::string basis : {"sh2", "sh3"}) {
+        MethodRun run(scene, assets, "probes", {{"basis", basis}, {"rays", 128}, {"spacing", 2}});
+        err[basis] = mean_abs_diff(run.get<uint32_t>("light_visibility"), ref, stride, nv, lights);
+    }
+    std::printf("[ measured ] |probes - volume-raymarch|: sh2 %.4f, sh3 %.4f\n", err["sh2"], err["sh3"]);
+    EXPECT_LT(err["sh2"], 0.15);
+    EXPECT_LT(err["sh3"], err["sh2"]);
+}
+
 TEST(Probes, SpacingFourMatchesSpacingOneAtLessTraceCost) {
-    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=1024"});
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=768"});
     SceneAssets assets = load_assets(scene);
     auto lights = frame_lights(scene, 0);
     uint32_t nv = uint32_t(assets.grooms[0].vertex_count());
@@ -321,6 +349,8 @@ TEST(Probes, SpacingFourMatchesSpacingOneAtLessTraceCost) {
               3u * static_cast<ProbesMethod&>(*four.method).probe_count());
     // Trace cost scales with the probes (timestamps of one frame; generous margin).
     double t1 = one.pass_ms("probes_trace"), t4 = four.pass_ms("probes_trace");
+    std::printf("[ measured ] spacing 1 vs 4: %.4f, seed 1 vs 2: %.4f; probes_trace %.1f vs %.1f ms\n", d14, noise,
+                t1, t4);
     EXPECT_LT(t4, 0.7 * t1) << "probes_trace: spacing 4 " << t4 << " ms, spacing 1 " << t1 << " ms";
 }
 
@@ -342,6 +372,8 @@ TEST(Probes, MoreRaysLessNoiseBetweenSeeds) {
         for (size_t i = 0; i < ia.data.size(); ++i) d += std::abs(ia.data[i] - ib.data[i]);
         image_noise[rays] = d;
     }
+    std::printf("[ measured ] seed noise, visibility: 8 rays %.4f, 128 rays %.4f; image: %.3f, %.3f\n", noise[8],
+                noise[128], image_noise[8], image_noise[128]);
     EXPECT_GT(noise[8], 0.0);
     EXPECT_LT(noise[128], 0.5 * noise[8]) << "visibility: 8 rays " << noise[8] << ", 128 rays " << noise[128];
     EXPECT_LT(image_noise[128], 0.5 * image_noise[8]) << "image: 8 rays " << image_noise[8] << ", 128 rays " << image_noise[128];

@@ -42,7 +42,7 @@ uint64_t all_segments(FrameRun& run) {
 
 TEST(Cull, OcclusionIsExactAgainstTheCpuRasterizer) {
     // The back of the groom hides behind the head: culled, and the atlas is unchanged.
-    FrameRun run(scene_path("small.json"), {"resolution=160,160", "effects=[\"occlusion-culling\"]"});
+    FrameRun run(scene_path("small.json"), {"resolution=320,320", "effects=[\"occlusion-culling\"]"});
     auto names = run.renderer->graph().pass_names();
     std::vector<std::string> expected{"clear", "transform", "mesh_raster", "mesh_shade", "depth_downsample", "cull",
                                       "sort", "atlas_alloc", "raster", "shade", "compose"};
@@ -62,7 +62,7 @@ TEST(Cull, OcclusionIsExactAgainstTheCpuRasterizer) {
 TEST(Cull, OffScreenSegmentsAreCulledExactly) {
     // The camera looks past the head: most of it is off screen.
     FrameRun run(scene_path("small.json"),
-                 {"resolution=128,128", "effects=[\"occlusion-culling\"]", "camera.target=[0.25,1.55,0.0]"});
+                 {"resolution=128,128", "effects=[\"occlusion-culling\"]", "camera.target=[0.6,1.45,0.0]"});
     Visible v = read_visible(run);
     auto clip = run.get<shader::ClipVertex>("clip_vertices");
     auto flags = run.get<uint32_t>("vertex_flags");

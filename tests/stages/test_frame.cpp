@@ -1,5 +1,6 @@
 // The first complete frame on lavapipe (validation on): finite, plausible, and the
 // background is exactly the environment.
+#include <algorithm>
 #include <cmath>
 
 #include "frame_fixture.h"
@@ -65,7 +66,13 @@ TEST(Frame, StaticSceneRunsOnlyTheFramePasses) {
 }
 
 TEST(Frame, UnimplementedEffectIsRefused) {
-    Scene scene = load_scene(scene_path("small.json"), {"effects=[\"simulation\"]"});
+    // A known effect this build does not implement (yet), whichever that is.
+    std::string missing;
+    auto impl = registered_effects();
+    for (auto& e : known_effects())
+        if (std::find(impl.begin(), impl.end(), e) == impl.end()) missing = e;
+    if (missing.empty()) GTEST_SKIP() << "every known effect is implemented";
+    Scene scene = load_scene(scene_path("small.json"), {"effects=[\"" + missing + "\"]"});
     SceneAssets assets = load_assets(scene);
     gpu::Context ctx({"", true});
     auto method = create_method("unshadowed");
@@ -73,7 +80,7 @@ TEST(Frame, UnimplementedEffectIsRefused) {
         Renderer r(ctx, scene, assets, *method, {});
         FAIL() << "expected an error";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("simulation"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find(missing), std::string::npos);
         EXPECT_NE(std::string(e.what()).find("small.json"), std::string::npos);
     }
 }

@@ -1,6 +1,7 @@
 // Skinning: import-time root binding (closest triangle, barycentrics, octahedral frame,
 // strands in the root frame) and the `skin` pass following the animated head.
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -41,7 +42,7 @@ TEST(Skinning, OctahedralEncodingIsAccurate) {
     for (int i = 0; i < 10000; ++i) {
         glm::vec3 v = glm::normalize(glm::vec3(n(rng), n(rng), n(rng)));
         glm::vec3 d = decode_octahedral(encode_octahedral(v));
-        EXPECT_GT(glm::dot(v, d), std::cos(1e-4f)) << i;  // 2 x 16 bits: well under 0.1 mrad
+        EXPECT_LT(glm::length(v - d), 1e-4f) << i;  // 2 x 16 bits: well under 0.1 mrad
     }
 }
 
@@ -65,7 +66,11 @@ TEST(Skinning, RestPoseAndRigidRotationRoundTripOnTheCpu) {
     std::vector<glm::vec3> moved, want;
     for (auto& p : head.positions) moved.push_back(glm::vec3(xf * glm::vec4(p, 1.f)));
     for (auto& p : g.positions) want.push_back(glm::vec3(xf * glm::vec4(p, 1.f)));
-    EXPECT_LT(max_rel_error(skin_positions(b.lods[0], g, head, moved), want), 1e-5f);
+    // Float rounding of the moved mesh vertices (1 ulp at 1.5 m over 1 cm edges) tilts the
+    // triangle frames by ~1e-5 rad: rigid motion is reproduced to that, not bit-exactly.
+    float e = max_rel_error(skin_positions(b.lods[0], g, head, moved), want);
+    std::printf("rigid motion on the CPU: max error %.2e relative\n", e);
+    EXPECT_LT(e, 2e-5f);
 }
 
 TEST(Skinning, GpuPassReproducesRestPoseAndFollowsTheHeadJoint) {

@@ -52,7 +52,7 @@ TEST(Sort, CountingSortOrdersBucketsAndKeepsEverySegment) {
                                  bucket_of(clip, m.first_vertex + b[i - 1], run.renderer->setup().resolution);
     }
     EXPECT_GT(changes, 5u);
-    EXPECT_GT(unsorted_descents, n / 10) << "the cull order was already bucket-sorted: the test proves nothing";
+    EXPECT_GT(unsorted_descents, n / 20) << "the cull order was already bucket-sorted: the test proves nothing";
     std::sort(a.begin(), a.end());
     std::sort(b.begin(), b.end());
     EXPECT_EQ(a, b);

@@ -1,0 +1,176 @@
+// `strandlab bench raster SCENE`: the raster pass of one frame, timed in one run for the
+// shipped rasterizer (flattened loop, bucket-sorted list, Morton order per workgroup), its
+// naive 2D-loop variant and the unsorted list, against a speed-of-light kernel doing the
+// same atomic writes to the same atlas addresses without the geometry (DESIGN.md,
+// "Performance measurement"). Ratios side by side.
+#include <algorithm>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "pipeline/app/commands.h"
+#include "pipeline/core/assets.h"
+#include "pipeline/core/error.h"
+#include "pipeline/gpu/timer.h"
+#include "pipeline/renderer.h"
+#include "pipeline/stages/raster.h"
+
+namespace strandlab {
+
+namespace {
+
+struct BenchRequest {
+    std::filesystem::path scene;
+    std::string device;
+    std::vector<std::string> sets;
+    int repeat = 7;
+    float frame = 0.f;
+    uint32_t atlas_tiles = 0;
+};
+
+struct Variant {
+    std::string label;
+    RasterVariant v;
+    const char* list;  // buffer of segments, or nullptr: every segment
+};
+
+void clear_atlas(VkCommandBuffer cmd, Resources& res, uint32_t atlas_pixels) {
+    auto& atlas = res.get("atlas");
+    VkDeviceSize layers = VkDeviceSize(atlas_pixels) * 4 * shader::ATLAS_LAYERS;
+    vkCmdFillBuffer(cmd, atlas.buffer, 0, layers, shader::PAYLOAD_EMPTY);
+    vkCmdFillBuffer(cmd, atlas.buffer, layers, VkDeviceSize(atlas_pixels) * 4, 0u);
+    gpu::compute_barrier(cmd);
+}
+
+double median(std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+}
+
+void run_raster_bench(const BenchRequest& req) {
+    Scene scene = load_scene(req.scene, req.sets);
+    // The variants draw the cull pass's lists: culling is on whatever the scene says.
+    if (!scene.has_effect("occlusion-culling") && !scene.has_effect("hat-culling"))
+        scene.effects.push_back("occlusion-culling");
+    SceneAssets assets = load_assets(scene);
+    gpu::Context ctx({req.device, false});
+    auto method = create_method("unshadowed");
+    RenderOptions opt;
+    opt.atlas_tiles = req.atlas_tiles;
+    opt.frame = req.frame;
+    Renderer renderer(ctx, scene, assets, *method, opt);
+    renderer.run_frame(req.frame);
+    Resources& res = renderer.resources();
+    const FrameSetup& setup = renderer.setup();
+
+    uint64_t visible = 0, total = 0;
+    {
+        auto state = gpu::download<uint32_t>(ctx, res.get("cull_state"));
+        for (size_t m = 0; m < setup.models.size(); ++m) {
+            visible += state[4 + m * 8 + 3];
+            total += setup.models[m].segment_count;
+        }
+    }
+    // Fragment capture for the speed-of-light kernel (8 bytes per fragment).
+    uint64_t cap_bytes = std::min<uint64_t>(ctx.props.limits.maxStorageBufferRange, 1ull << 30);
+    cap_bytes = std::min<uint64_t>(cap_bytes, 16 + (uint64_t(64) << 20) * 8) & ~uint64_t(15);
+    uint32_t capacity = uint32_t((cap_bytes - 16) / 8);
+    gpu::Buffer& capture = res.create("bench_capture", cap_bytes);
+    gpu::Timer timer(ctx);
+    gpu::Program sol = gpu::create_program(ctx, "raster_sol");
+
+    auto time_it = [&](const std::function<void(VkCommandBuffer)>& rec) {
+        std::vector<double> ms;
+        for (int i = 0; i < req.repeat + 1; ++i) {
+            VkCommandBuffer cmd = gpu::begin_commands(ctx);
+            timer.reset(cmd);
+            clear_atlas(cmd, res, setup.atlas_pixels);
+            timer.begin(cmd, "x");
+            rec(cmd);
+            timer.end(cmd);
+            gpu::end_submit_wait(ctx, cmd);
+            if (i > 0) ms.push_back(timer.results()[0].ms);  // the first run warms up
+        }
+        return median(ms);
+    };
+    auto run_raster = [&](const Variant& v, VkCommandBuffer cmd, gpu::Program& prog) {
+        PassContext pc{ctx, cmd, res, setup};
+        record_raster(pc, prog, v.list ? &res.get(v.list) : nullptr, capture);
+    };
+    // Captures a variant's fragments, then times the same atomics without geometry.
+    auto speed_of_light = [&](const Variant& v, uint64_t* fragments) {
+        std::vector<uint32_t> header{0, capacity, 0, 0};
+        gpu::upload(ctx, capture, header.data(), 16);
+        RasterVariant cv = v.v;
+        cv.capture = 1;
+        gpu::Program prog = create_raster_program(ctx, cv);
+        VkCommandBuffer cmd = gpu::begin_commands(ctx);
+        clear_atlas(cmd, res, setup.atlas_pixels);
+        run_raster(v, cmd, prog);
+        gpu::end_submit_wait(ctx, cmd);
+        gpu::destroy_program(ctx, prog);
+        gpu::download(ctx, capture, header.data(), 16);
+        *fragments = header[0];
+        uint32_t n = std::min(header[0], capacity);
+        if (header[0] > capacity)
+            spdlog::warn("{} fragments, the capture holds {}: speed of light covers that share", header[0], capacity);
+        struct { uint32_t atlas_pixels, count; } push{setup.atlas_pixels, n};
+        return time_it([&](VkCommandBuffer c) {
+            gpu::dispatch_push(ctx, c, sol, {&capture, &res.get("atlas")}, push, gpu::groups_for(n, sol.local_size[0]));
+        });
+    };
+
+    std::vector<Variant> variants{
+        {"flattened, sorted + Morton (shipped)", {true, true, false, 0}, "raster_list"},
+        {"flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"},
+        {"flattened, unsorted (cull order)", {true, false, false, 0}, "cull_list"},
+        {"naive 2D loop, sorted + Morton", {true, true, true, 0}, "raster_list"},
+        {"naive 2D loop, unsorted", {true, false, true, 0}, "cull_list"},
+        {"flattened, no culling (all segments)", {false, false, false, 0}, nullptr},
+    };
+    std::vector<double> ms;
+    for (auto& v : variants) {
+        gpu::Program prog = create_raster_program(ctx, v.v);
+        ms.push_back(time_it([&](VkCommandBuffer cmd) { run_raster(v, cmd, prog); }));
+        gpu::destroy_program(ctx, prog);
+    }
+    uint64_t frags_sorted = 0, frags_unsorted = 0;
+    double sol_sorted = speed_of_light(variants[0], &frags_sorted);
+    double sol_unsorted = speed_of_light(variants[2], &frags_unsorted);
+    gpu::destroy_program(ctx, sol);
+
+    std::cout << fmt::format("raster benchmark: {} on {} ({}x{}), {} models, {} of {} segments visible, "
+                             "{} fragments, median of {} runs\n",
+                             scene.name, ctx.device_name(), setup.resolution.x, setup.resolution.y, setup.models.size(),
+                             visible, total, frags_sorted, req.repeat);
+    std::cout << fmt::format("{:<40} {:>10} {:>12} {:>14}\n", "variant", "ms", "vs shipped", "vs speed of light");
+    for (size_t i = 0; i < variants.size(); ++i) {
+        bool unsorted = variants[i].list && std::string(variants[i].list) == "cull_list";
+        double sol_ms = unsorted ? sol_unsorted : sol_sorted;
+        std::cout << fmt::format("{:<40} {:>10.3f} {:>11.2f}x {:>13.2f}x\n", variants[i].label, ms[i], ms[i] / ms[0],
+                                 ms[i] / sol_ms);
+    }
+    std::cout << fmt::format("{:<40} {:>10.3f} {:>11.2f}x {:>13.2f}x\n", "speed of light (sorted order)", sol_sorted,
+                             sol_sorted / ms[0], 1.0);
+    std::cout << fmt::format("{:<40} {:>10.3f} {:>11.2f}x {:>13.2f}x\n", "speed of light (cull order)", sol_unsorted,
+                             sol_unsorted / ms[0], 1.0);
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+    auto* bench = app.add_subcommand("bench", "Benchmarks: a pass against its naive variant and its speed of light");
+    bench->require_subcommand(1);
+    auto req = std::make_shared<BenchRequest>();
+    auto* raster = bench->add_subcommand("raster", "Raster pass variants (loops, sorting) vs a speed-of-light kernel");
+    raster->add_option("scene", req->scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
+    raster->add_option("--device", req->device, "Vulkan device name (substring; default lavapipe)");
+    raster->add_option("--set", req->sets, "Scene key path overrides (resolution=256,256)");
+    raster->add_option("--repeat", req->repeat, "Timed runs per variant (median)")->capture_default_str()->check(CLI::Range(1, 1000));
+    raster->add_option("--frame", req->frame, "Scene frame")->capture_default_str();
+    raster->add_option("--atlas-tiles", req->atlas_tiles, "Atlas capacity in tiles (0: the whole screen)");
+    raster->callback([req] { run_raster_bench(*req); });
+}
+
+}  // namespace strandlab
