@@ -1,4 +1,5 @@
 #include "methods/reference/commands.h"
+#include "methods/bake/baked_sh_bake.h"
 #include "methods/reference/experiment.h"
 #include "methods/reference/export_command.h"
 #include "methods/bake/sdf_bake.h"
@@ -23,6 +24,7 @@ void install_offline_side() {
         return file;
     });
     register_method("exact-visibility", [] { return std::make_unique<ExactVisibilityMethod>(); });
+    install_baked_sh_baker();  // baked-sh bakes in-process when no file is given
 }
 
 void add_offline_commands(CLI::App& app) {

@@ -375,13 +375,13 @@ TEST(BakedShRender, SmallSceneIsFiniteAndDarkerThanUnshadowed) {
     m->configure({{"rays", 16}});
     Image img = render(scene, assets, *m);
     ASSERT_EQ(img.data.size(), ref.data.size());
-    double darker = 0;
+    int darker = 0;  // values at least 5% darker: shadowed hair (a small part of the frame)
     for (size_t i = 0; i < img.data.size(); ++i) {
         ASSERT_TRUE(std::isfinite(img.data[i]));
         EXPECT_LE(img.data[i], ref.data[i] + 1e-4f) << i;
-        darker += ref.data[i] - img.data[i];
+        darker += img.data[i] < 0.95f * ref.data[i];
     }
-    EXPECT_GT(darker, 1e-3 * sum(ref));  // shadows on the hair (a small part of the frame)
+    EXPECT_GT(darker, 200);
     EXPECT_GT(m->report()["memory_bytes"].get<uint64_t>(), 0u);
 }
 

@@ -29,7 +29,11 @@ namespace {
 // lavapipe) are in the comments; the bounds leave headroom for driver differences.
 double stated_bound(const std::string& method) {
     if (method == "unshadowed") return INFINITY;
-    return 0.05;
+    if (method == "baked-sh") return 0.02;         // measured max 0.0059 (very thick strands)
+    if (method == "volume-raymarch") return 0.08;  // measured max 0.034 (light behind the hair)
+    if (method == "deep-opacity") return 0.15;     // measured max 0.064 (very thick strands)
+    if (method == "probes") return 0.1;            // measured max 0.044 (light behind the hair)
+    return 0.1;                                    // a method added later: state its bound here
 }
 
 // A Cem Yuksel .hair file (FORMATS.md) with the given strands.

@@ -17,7 +17,7 @@ DenseSdf mesh_to_sdf_openvdb(const Mesh& mesh, const SdfLayout& l) {
     xf->postTranslate(openvdb::Vec3d(l.origin.x + 0.5 * l.voxel, l.origin.y + 0.5 * l.voxel, l.origin.z + 0.5 * l.voxel));
     std::vector<openvdb::Vec3s> pts;
     std::vector<openvdb::Vec3I> tris;
-    for (auto& p : mesh.positions) pts.push_back(xf->worldToIndex(openvdb::Vec3d(p.x, p.y, p.z)));
+    for (auto& p : mesh.positions) pts.push_back(openvdb::Vec3s(p.x, p.y, p.z));  // world space: xf maps to voxels
     for (size_t t = 0; t < mesh.triangle_count(); ++t)
         tris.push_back({mesh.indices[3 * t], mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]});
     std::vector<openvdb::Vec4I> quads;
