@@ -43,13 +43,13 @@ def cycles_run(work, name):
             "cpu_s": st["render_cpu_s"]}
 
 
-def linear_fit(xs, ys):
-    """Least squares y = a + b x."""
-    n = len(xs)
-    mx, my = sum(xs) / n, sum(ys) / n
-    sxx = sum((x - mx) ** 2 for x in xs)
-    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
-    return my - b * mx, b
+def robust_linear_fit(xs, ys):
+    """y = a + b x by Theil-Sen (median of pairwise slopes): one run slowed by a busy
+    machine does not move it, unlike least squares."""
+    slopes = [(ys[j] - ys[i]) / (xs[j] - xs[i]) for i in range(len(xs)) for j in range(i + 1, len(xs))
+              if xs[j] != xs[i]]
+    b = statistics.median(slopes)
+    return statistics.median(y - b * x for x, y in zip(xs, ys)), b
 
 
 def error_constant(series, long_spp):
@@ -86,7 +86,7 @@ def main():
         fits = {}
         for key in ("cpu_s", "wall_s"):
             pts = [(r["spp"], r[key]) for r in series + [long_run]]
-            fa, fb = linear_fit([p[0] for p in pts], [p[1] for p in pts])
+            fa, fb = robust_linear_fit([p[0] for p in pts], [p[1] for p in pts])
             fits[key] = {"fixed_s": fa, "per_spp_s": fb, "to_target_s": fa + fb * spp_needed}
         summary["renderers"][name] = {"series": series, "long": long_run, "error_constant": c,
                                       "spp_to_target": spp_needed, "time_fits": fits}
