@@ -180,8 +180,11 @@ TEST(ProbesBasis, SharpLobeRingsButTheEvaluationStaysInUnitRange) {
                 ASSERT_TRUE(std::isfinite(v));
             }
             if (basis != PROBES_SG) {  // SH rings: below 0 around a lit cone, above 1 around a hole
-                if (!hole) EXPECT_LT(lo, -0.005f) << "the hard case must be hard (basis " << basis << ")";
-                else EXPECT_GT(hi, 1.005f) << "the hard case must be hard (basis " << basis << ")";
+                if (!hole) {
+                    EXPECT_LT(lo, -0.005f) << "the hard case must be hard (basis " << basis << ")";
+                } else {
+                    EXPECT_GT(hi, 1.005f) << "the hard case must be hard (basis " << basis << ")";
+                }
             }
             EXPECT_GE(clo, 0.f);
             EXPECT_LE(chi, 1.f);
@@ -263,9 +266,13 @@ TEST(Probes, SmallSceneIsBoundedAndDarkerThanUnshadowed) {
     for (uint32_t l = 0; l < lights.size(); ++l) {
         bool casts = lights[l].radiance_shadows.w > 0.5f;
         casting += casts;
-        for (uint32_t v = 0; v < nv; ++v)
-            if (!casts) ASSERT_EQ(visibility(vis, stride, v, l), 1.f) << "light " << l << " casts no shadows";
-            else mean += visibility(vis, stride, v, l);
+        for (uint32_t v = 0; v < nv; ++v) {
+            if (!casts) {
+                ASSERT_EQ(visibility(vis, stride, v, l), 1.f) << "light " << l << " casts no shadows";
+            } else {
+                mean += visibility(vis, stride, v, l);
+            }
+        }
     }
     mean /= double(nv) * casting;
     std::printf("[ measured ] small.json: mean visibility %.3f\n", mean);
