@@ -65,22 +65,15 @@ TEST(Frame, StaticSceneRunsOnlyTheFramePasses) {
     EXPECT_LT(run.renderer->graph().barriers(), int(expected.size()));
 }
 
-TEST(Frame, UnimplementedEffectIsRefused) {
-    // A known effect this build does not implement (yet), whichever that is.
-    std::string missing;
+TEST(Frame, EveryKnownEffectIsImplementedAndUnknownOnesAreRefused) {
     auto impl = registered_effects();
     for (auto& e : known_effects())
-        if (std::find(impl.begin(), impl.end(), e) == impl.end()) missing = e;
-    if (missing.empty()) GTEST_SKIP() << "every known effect is implemented";
-    Scene scene = load_scene(scene_path("small.json"), {"effects=[\"" + missing + "\"]"});
-    SceneAssets assets = load_assets(scene);
-    gpu::Context ctx({"", true});
-    auto method = create_method("unshadowed");
+        EXPECT_NE(std::find(impl.begin(), impl.end(), e), impl.end()) << "no implementation of effect " << e;
     try {
-        Renderer r(ctx, scene, assets, *method, {});
+        load_scene(scene_path("small.json"), {"effects=[\"fur-physics\"]"});
         FAIL() << "expected an error";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find(missing), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("fur-physics"), std::string::npos);
         EXPECT_NE(std::string(e.what()).find("small.json"), std::string::npos);
     }
 }

@@ -155,6 +155,11 @@ TEST(SkinShadows, ReusesTheMethodsDensityGrid) {
     EXPECT_FALSE(owns);
     EXPECT_EQ(own.get<uint32_t>("skin_shadow"), shared.get<uint32_t>("skin_shadow"));
     EXPECT_EQ(own.get<float>("density"), shared.get<float>("density"));
+    // Without the effect the method's density pass stays where it was, after raster.
+    FrameRun plain(scene_path("small.json"), {"resolution=32,32"}, {}, "volume-raymarch");
+    names = plain.renderer->graph().pass_names();
+    EXPECT_LT(index_of(names, "raster"), index_of(names, "density"));
+    EXPECT_EQ(index_of(names, "skin_shadows"), names.size());
 }
 
 TEST(SkinShadows, AmbientOcclusionFollowsItsParameters) {
