@@ -10,7 +10,11 @@ OUT="${OUT:-results/default}"
 mkdir -p "$OUT"
 methods=$(./build/bin/strandlab methods --json | python3 -c 'import json,sys; print(" ".join(m["name"] for m in json.load(sys.stdin)))')
 for m in $methods; do
-  ./build/bin/strandlab render "$SCENE" --method "$m" --out "$OUT" ${DEVICE:+--device "$DEVICE"}
+  extra=()
+  # The shipped method bakes in-process first; 16 rays per vertex keeps the default
+  # scene's bake (2.1M vertices) to minutes on two cores.
+  [ "$m" = baked-sh ] && extra=(--set rays=16)
+  ./build/bin/strandlab render "$SCENE" --method "$m" --out "$OUT" ${DEVICE:+--device "$DEVICE"} "${extra[@]}"
 done
 python3 experiments/summarize.py "$OUT" > "$OUT/summary.md"
 cat "$OUT/summary.md"
