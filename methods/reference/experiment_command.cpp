@@ -125,10 +125,12 @@ size_t run_experiment(const ExperimentOptions& opt) {
     }
     check_keys(cfg, {"name", "out", "scenes", "methods", "set", "references", "timed_frames", "warmup_frames"}, where, "");
     fs::path base = opt.config.parent_path();
-    fs::path out = opt.out.empty() ? fs::path(cfg.value("out", "results/experiment")) : opt.out;
+    // Paths in the config are relative to the config file.
+    auto rel = [&](const fs::path& p) { return p.is_absolute() ? p : (base / p).lexically_normal(); };
+    fs::path out = opt.out.empty() ? rel(cfg.value("out", "experiment-results")) : opt.out;
     json refs = cfg.value("references", json::object());
     check_keys(refs, {"dir", "path", "visibility"}, where, "references");
-    fs::path ref_dir = refs.value("dir", (out / "references").string());
+    fs::path ref_dir = refs.contains("dir") ? rel(refs["dir"].get<std::string>()) : out / "references";
     json path_cfg = refs.value("path", json::object());
     check_keys(path_cfg, {"spp", "seed", "max_depth"}, where, "references.path");
     std::vector<std::string> global_sets = cfg.value("set", std::vector<std::string>{});
