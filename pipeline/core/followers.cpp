@@ -5,24 +5,10 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/procedural.h"
+#include "pipeline/core/rng.h"
 
 namespace strandlab {
-namespace {
-
-// splitmix64 (platform-independent, unlike std distributions).
-struct Rng {
-    uint64_t s;
-    explicit Rng(uint64_t seed) : s(seed) {}
-    uint64_t next() {
-        uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    float uniform() { return float(next() >> 40) * (1.f / 16777216.f); }
-};
-
-}  // namespace
+using Rng = SplitMix64;
 
 Groom make_followers(const Groom& guides, const Followers& f) {
     guides.validate(guides.source.empty() ? "guide groom" : guides.source);
