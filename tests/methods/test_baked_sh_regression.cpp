@@ -15,6 +15,7 @@
 
 #include "methods/reference/commands.h"
 #include "methods/reference/metrics.h"
+#include "methods/reference/path_tracer.h"
 #include "methods/visibility_method.h"
 #include "pipeline/core/assets.h"
 #include "pipeline/io/offline/exr_io.h"
@@ -61,7 +62,11 @@ TEST(BakedShRegression, ErrorAndImageStayAtTheGolden) {
         SCOPED_TRACE(name);
         Scene scene = load_scene(kRoot / "experiments/scenes" / (name + ".json"), {"resolution=96,96"});
         SceneAssets assets = load_assets(scene);
-        Image ref_path = read_exr(kRoot / "results/references/regression" / (name + "-path.exr"));
+        ExrAttributes attrs;
+        Image ref_path = read_exr(kRoot / "results/references/regression" / (name + "-path.exr"), &attrs);
+        // A changed scene invalidates its committed reference (DESIGN.md, References).
+        ASSERT_EQ(attrs["scene_hash"], scene_hash(scene))
+            << name << "-path.exr is stale: rerender it (see the comment at the top of this file)";
         Image ref_vis = render(ctx, scene, assets, "exact-visibility", json::object());
         Image img = render(ctx, scene, assets, "baked-sh", kParams);
         ImageMetrics mp = compute_metrics(img, ref_path, "baked-sh", "path reference");
