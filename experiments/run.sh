@@ -14,7 +14,7 @@ for m in $methods; do
   # The shipped method bakes in-process first; 16 rays per vertex keeps the default
   # scene's bake (2.1M vertices) to minutes on two cores.
   [ "$m" = baked-sh ] && extra=(--set rays=16)
-  ./build/bin/strandlab render "$SCENE" --method "$m" --out "$OUT" ${DEVICE:+--device "$DEVICE"} "${extra[@]}"
+  ./build/bin/strandlab render "$SCENE" --method "$m" --out "$OUT" --frames-timed 3 ${DEVICE:+--device "$DEVICE"} "${extra[@]}"
 done
 python3 experiments/summarize.py "$OUT" > "$OUT/summary.md"
 cat "$OUT/summary.md"
