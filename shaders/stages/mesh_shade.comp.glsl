@@ -8,6 +8,7 @@
 // original shading exactly.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/mesh_surface.glsl"
 #include "shared/lights.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -35,20 +36,11 @@ void main() {
         return;
     }
     uint t = vis.x;
-    vec3 p0 = mesh_positions[mesh_indices[3 * t]].xyz, p1 = mesh_positions[mesh_indices[3 * t + 1]].xyz,
-         p2 = mesh_positions[mesh_indices[3 * t + 2]].xyz;
-    // The camera ray through the pixel centre, intersected with the triangle's plane.
-    vec2 ndc = (vec2(pix) + 0.5) / vec2(frame.screen.xy) * 2.0 - 1.0;
-    vec4 far_h = frame.inv_view_proj * vec4(ndc, 1.0, 1.0);
-    vec3 dir = normalize(far_h.xyz / far_h.w - frame.eye_focal.xyz);
-    vec3 e1 = p1 - p0, e2 = p2 - p0, pv = cross(dir, e2);
-    float det = dot(e1, pv);
-    vec3 tv = frame.eye_focal.xyz - p0, qv = cross(tv, e1);
-    float b1 = clamp(dot(tv, pv) / det, 0.0, 1.0), b2 = clamp(dot(dir, qv) / det, 0.0, 1.0 - b1);
-    vec3 pos = p0 + b1 * e1 + b2 * e2;
-    vec3 n = normalize((1.0 - b1 - b2) * mesh_normals[mesh_indices[3 * t]].xyz +
-                       b1 * mesh_normals[mesh_indices[3 * t + 1]].xyz + b2 * mesh_normals[mesh_indices[3 * t + 2]].xyz);
-    if (dot(n, dir) > 0.0) n = -n;  // two-sided
+    MeshSurface surf = mesh_surface(frame.inv_view_proj, frame.eye_focal.xyz, frame.screen.xy, pix,
+                                    mesh_positions[mesh_indices[3 * t]].xyz, mesh_positions[mesh_indices[3 * t + 1]].xyz,
+                                    mesh_positions[mesh_indices[3 * t + 2]].xyz, mesh_normals[mesh_indices[3 * t]].xyz,
+                                    mesh_normals[mesh_indices[3 * t + 1]].xyz, mesh_normals[mesh_indices[3 * t + 2]].xyz);
+    vec3 pos = surf.pos, n = surf.normal, dir = surf.dir;
     vec3 albedo = mesh_albedo[t].xyz;
     // Uniform environment: the cosine-weighted integral over the hemisphere is pi L.
     vec3 radiance = albedo * frame.environment.xyz;

@@ -15,6 +15,7 @@
 // (as light_visibility), then packUnorm2x16(AO, SO).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/mesh_surface.glsl"
 #include "shared/lights.glsl"
 #include "methods/density_grid.h"
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -63,21 +64,13 @@ void main() {
         skin_shadow[base + stride] = 0xFFFFFFFFu;
         return;
     }
-    // The surface point and normal exactly as mesh_shade reconstructs them.
+    // The surface point and normal exactly as mesh_shade reconstructs them (shared/mesh_surface.glsl).
     uint t = vis.x;
-    vec3 p0 = mesh_positions[mesh_indices[3 * t]].xyz, p1 = mesh_positions[mesh_indices[3 * t + 1]].xyz,
-         p2 = mesh_positions[mesh_indices[3 * t + 2]].xyz;
-    vec2 ndc = (vec2(pix) + 0.5) / vec2(frame.screen.xy) * 2.0 - 1.0;
-    vec4 far_h = frame.inv_view_proj * vec4(ndc, 1.0, 1.0);
-    vec3 dir = normalize(far_h.xyz / far_h.w - frame.eye_focal.xyz);
-    vec3 e1 = p1 - p0, e2 = p2 - p0, pv = cross(dir, e2);
-    float det = dot(e1, pv);
-    vec3 tv = frame.eye_focal.xyz - p0, qv = cross(tv, e1);
-    float b1 = clamp(dot(tv, pv) / det, 0.0, 1.0), b2 = clamp(dot(dir, qv) / det, 0.0, 1.0 - b1);
-    vec3 pos = p0 + b1 * e1 + b2 * e2;
-    vec3 n = normalize((1.0 - b1 - b2) * mesh_normals[mesh_indices[3 * t]].xyz +
-                       b1 * mesh_normals[mesh_indices[3 * t + 1]].xyz + b2 * mesh_normals[mesh_indices[3 * t + 2]].xyz);
-    if (dot(n, dir) > 0.0) n = -n;  // two-sided
+    MeshSurface surf = mesh_surface(frame.inv_view_proj, frame.eye_focal.xyz, frame.screen.xy, pix,
+                                    mesh_positions[mesh_indices[3 * t]].xyz, mesh_positions[mesh_indices[3 * t + 1]].xyz,
+                                    mesh_positions[mesh_indices[3 * t + 2]].xyz, mesh_normals[mesh_indices[3 * t]].xyz,
+                                    mesh_normals[mesh_indices[3 * t + 1]].xyz, mesh_normals[mesh_indices[3 * t + 2]].xyz);
+    vec3 pos = surf.pos, n = surf.normal, dir = surf.dir;
 
     for (uint l0 = 0u; l0 < frame.lights.x; l0 += 4u) {
         vec4 f = vec4(1.0);
