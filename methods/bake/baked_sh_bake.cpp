@@ -89,18 +89,7 @@ RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const
     EmbreeScene::init_context(ctx.base, skip);
     ctx.base.rtc.filter = count_filter;
     ctx.mesh_clearance = mesh_clearance;  // t is in scene units: d is a unit vector
-    RTCRayHit rh;
-    rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
-    rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
-    rh.ray.tnear = 0.f;
-    rh.ray.tfar = std::numeric_limits<float>::infinity();
-    rh.ray.time = 0.f;
-    rh.ray.mask = 0xffffffffu;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = make_rayhit(o, d);
     rtcIntersect1(scene.handle(), &ctx.base.rtc, &rh);
     RayCrossings c;
     c.mesh = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;

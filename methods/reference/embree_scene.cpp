@@ -231,9 +231,7 @@ Hit EmbreeScene::make_hit(const RTCRayHit& rh) const {
     return hit;
 }
 
-Hit EmbreeScene::intersect(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar, SkipStrand skip) const {
-    FilterContext ctx;
-    init_context(ctx, skip);
+RTCRayHit make_rayhit(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar) {
     RTCRayHit rh;
     rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
     rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
@@ -243,9 +241,14 @@ Hit EmbreeScene::intersect(const glm::vec3& o, const glm::vec3& d, float tnear, 
     rh.ray.mask = 0xffffffffu;
     rh.ray.id = 0;
     rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.geomID = rh.hit.primID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+
+Hit EmbreeScene::intersect(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar, SkipStrand skip) const {
+    FilterContext ctx;
+    init_context(ctx, skip);
+    RTCRayHit rh = make_rayhit(o, d, tnear, tfar);
     rtcIntersect1(scene_, &ctx.rtc, &rh);
     return make_hit(rh);
 }

@@ -22,6 +22,10 @@ namespace strandlab {
 // (Embree manual, "Performance Recommendations"); call this once per thread or task.
 void enable_ftz_daz();
 
+// A ray (and an empty hit) for rtcIntersect1 from o along the unit direction d.
+RTCRayHit make_rayhit(const glm::vec3& o, const glm::vec3& d, float tnear = 0.f,
+                      float tfar = std::numeric_limits<float>::infinity());
+
 constexpr uint32_t kNoId = RTC_INVALID_GEOMETRY_ID;
 
 // What a query ignores: the strand a ray leaves (geom_id of its groom, strand index).

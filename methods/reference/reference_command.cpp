@@ -189,19 +189,6 @@ Timing time_parallel(size_t n, uint32_t threads, Fn&& fn) {
     return {seconds_since(t0), cpu_seconds() - c0};
 }
 
-RTCRayHit make_rayhit(const glm::vec3& o, const glm::vec3& d) {
-    RTCRayHit rh;
-    rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
-    rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
-    rh.ray.tnear = 0.f;
-    rh.ray.tfar = std::numeric_limits<float>::infinity();
-    rh.ray.time = 0.f;
-    rh.ray.mask = 0xffffffffu;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = rh.hit.primID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    return rh;
-}
 
 // Path tracer rays/s against raw rtcIntersect1/rtcOccluded1 on rays prepared beforehand:
 // camera rays through random pixel positions, and incoherent rays leaving hair hit points
