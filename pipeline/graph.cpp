@@ -19,7 +19,8 @@ std::vector<std::string> PassGraph::pass_names() const {
 void PassGraph::record(PassContext& pc, gpu::Timer& timer) {
     std::set<std::string> written, read;
     barriers_ = 0;
-    for (auto& p : passes_) {
+    for (size_t i = 0; i < passes_.size(); ++i) {
+        auto& p = passes_[i];
         bool hazard = false;
         for (auto& in : p->inputs()) hazard |= written.count(in) > 0;
         for (auto& out : p->outputs()) hazard |= written.count(out) > 0 || read.count(out) > 0;
@@ -29,7 +30,7 @@ void PassGraph::record(PassContext& pc, gpu::Timer& timer) {
             written.clear();
             read.clear();
         }
-        timer.begin(pc.cmd, p->name());
+        timer.begin(pc.cmd, p->name(), owners_[i]);
         p->record(pc);
         timer.end(pc.cmd);
         for (auto& in : p->inputs()) read.insert(in);
@@ -81,40 +82,43 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
     PassGraph g;
     auto slot = [&](PassSlot s) {
         for (auto& e : effects)
-            for (auto& p : e->passes(ctx, s)) g.add(std::move(p));
+            for (auto& p : e->passes(ctx, s)) g.add(std::move(p), "effect:" + e->name());
     };
     g.add(make_clear_pass());
     slot(PassSlot::BeforeTransform);
     g.add(make_transform_pass(ctx));
     // The meshes before the AfterTransform slot: occlusion culling tests against their depth.
     g.add(make_mesh_raster_pass(ctx));
+    // Passes with their owners (for time accounting).
+    using Owned = std::vector<std::pair<PassPtr, std::string>>;
     auto collect = [&](PassSlot s) {
-        std::vector<PassPtr> v;
+        Owned v;
         for (auto& e : effects)
-            for (auto& p : e->passes(ctx, s)) v.push_back(std::move(p));
+            for (auto& p : e->passes(ctx, s)) v.emplace_back(std::move(p), "effect:" + e->name());
         return v;
     };
-    auto add_all = [&](std::vector<PassPtr>& v) {
-        for (auto& p : v)
-            if (p) g.add(std::move(p));
+    auto add_all = [&](Owned& v) {
+        for (auto& [p, owner] : v)
+            if (p) g.add(std::move(p), owner);
     };
-    std::vector<PassPtr> before_shade = collect(PassSlot::BeforeMeshShade), after_transform = collect(PassSlot::AfterTransform),
-                         method_passes = method.passes(ctx);
+    Owned before_shade = collect(PassSlot::BeforeMeshShade), after_transform = collect(PassSlot::AfterTransform),
+          method_passes;
+    for (auto& p : method.passes(ctx)) method_passes.emplace_back(std::move(p), "method");
     // A BeforeMeshShade pass (skin shadows) may read a buffer that no pass so far wrote and
     // that a later pass builds for its own use (the density volume of the volume-raymarch or
     // probes method, or of the simulation): that pass moves ahead, so the frame builds it once.
     std::set<std::string> written;
     for (auto& p : g.passes())
         for (auto& o : p->outputs()) written.insert(o);
-    for (auto& p : before_shade)
-        for (auto& in : p->inputs())
+    for (auto& bp : before_shade)
+        for (auto& in : bp.first->inputs())
             for (auto* later : {&after_transform, &method_passes})
-                for (auto& q : *later)
+                for (auto& [q, owner] : *later)
                     if (q && !written.count(in)) {
                         auto outs = q->outputs();
                         if (std::find(outs.begin(), outs.end(), in) == outs.end()) continue;
                         for (auto& o : outs) written.insert(o);
-                        g.add(std::move(q));
+                        g.add(std::move(q), owner);
                     }
     add_all(before_shade);
     bool skin_shadows = std::any_of(effects.begin(), effects.end(), [](auto& e) { return e->name() == "skin-shadows"; });

@@ -15,8 +15,13 @@ class VisibilityMethod;
 
 class PassGraph {
 public:
-    void add(PassPtr p) { passes_.push_back(std::move(p)); }
+    // `owner` tags the pass for time accounting: "pipeline", "effect:NAME" or "method".
+    void add(PassPtr p, std::string owner = "pipeline") {
+        passes_.push_back(std::move(p));
+        owners_.push_back(std::move(owner));
+    }
     std::vector<std::string> pass_names() const;
+    const std::vector<std::string>& pass_owners() const { return owners_; }
     const std::vector<PassPtr>& passes() const { return passes_; }
     // Records every pass: a barrier before a pass that touches a buffer written (or
     // writes one read) since the last barrier, and a timestamp pair around it.
@@ -30,6 +35,7 @@ public:
 
 private:
     std::vector<PassPtr> passes_;
+    std::vector<std::string> owners_;
     std::vector<std::unique_ptr<Effect>> effects_;
     int barriers_ = 0;
 };

@@ -205,10 +205,14 @@ std::vector<gpu::PassTime> Renderer::run_frame(float frame) {
     VkCommandBuffer cmd = gpu::begin_commands(ctx_);
     timer_->reset(cmd);
     update_frame(cmd, frame);
+    timer_->frame_begin(cmd);  // after update_frame's uploads and their barrier
     PassContext pc{ctx_, cmd, *res_, setup_};
     graph_.record(pc, *timer_);
+    timer_->frame_end(cmd);
     gpu::end_submit_wait(ctx_, cmd);
-    return timer_->results();
+    auto out = timer_->results();
+    last_frame_ms_ = timer_->frame_ms();
+    return out;
 }
 
 Image Renderer::read_image() {
@@ -225,14 +229,23 @@ RenderResult Renderer::render_at(float frame) {
     RenderResult r;
     for (int i = 0; i < opt_.warmup_frames; ++i) run_frame(frame);
     std::vector<std::vector<gpu::PassTime>> runs;
-    for (int i = 0; i < std::max(opt_.timed_frames, 1); ++i) runs.push_back(run_frame(frame));
+    std::vector<double> frames;
+    for (int i = 0; i < std::max(opt_.timed_frames, 1); ++i) {
+        runs.push_back(run_frame(frame));
+        frames.push_back(last_frame_ms_);
+    }
+    auto median = [](std::vector<double> v) {
+        std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+        return v[v.size() / 2];
+    };
     for (size_t p = 0; p < runs[0].size(); ++p) {
         std::vector<double> ms;
         for (auto& run : runs) ms.push_back(run[p].ms);
-        std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
-        r.passes.push_back({runs[0][p].name, ms[ms.size() / 2]});
-        r.frame_ms += ms[ms.size() / 2];
+        const double m = median(ms);
+        r.passes.push_back({runs[0][p].name, m, runs[0][p].owner});
+        r.frame_ms += m;
     }
+    r.gpu_frame_ms = median(frames);
     r.image = read_image();
     for (auto& [name, bytes] : res_->sizes()) r.memory[name] = bytes;
     for (auto& m : setup_.models) r.segments += m.segment_count;

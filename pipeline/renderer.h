@@ -28,6 +28,7 @@ struct RenderResult {
     Image image;                              // linear RGB
     std::vector<gpu::PassTime> passes;        // median per pass, in graph order
     double frame_ms = 0;                      // sum of the pass medians
+    double gpu_frame_ms = 0;                  // median of the measured frames (one timestamp pair each)
     std::map<std::string, uint64_t> memory;   // bytes per GPU buffer
     uint64_t segments = 0;                    // segments submitted to the rasterizer
     std::vector<std::string> pass_names;
@@ -69,6 +70,7 @@ private:
     std::vector<uint32_t> model_groom_;     // groom index of each model slot (far to near)
     std::vector<ModelInfo> groom_models_;   // vertex ranges in groom order
     nlohmann::json effect_report_ = nlohmann::json::object();
+    double last_frame_ms_ = 0;  // the last run_frame's measured frame
 
 public:
     // What the effects reported about the last frame (e.g. LOD segment counts).

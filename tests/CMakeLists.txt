@@ -1,7 +1,7 @@
 # One test executable per folder of tests/ (mirroring the source tree). GPU tests run on
 # lavapipe with the validation layer on and fail on any validation message.
 include(GoogleTest)
-set(STRANDLAB_TEST_DATA ${PROJECT_SOURCE_DIR}/../shared/data)
+set(STRANDLAB_TEST_DATA ${PROJECT_SOURCE_DIR}/experiments/assets)
 
 function(strandlab_test name dir)
   file(GLOB src CONFIGURE_DEPENDS ${dir}/*.cpp)
@@ -29,3 +29,7 @@ if(STRANDLAB_OFFLINE)
   strandlab_test(test_methods methods strandlab_offline)
   strandlab_test(test_reference reference strandlab_offline)
 endif()
+
+# The figure and summary scripts (Python, Debian's matplotlib/numpy: /usr/bin/python3, not a
+# pyenv interpreter that lacks them), on synthetic results folders.
+add_test(NAME Figures.Scripts COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/figures/test_figures.py)

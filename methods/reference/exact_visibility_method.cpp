@@ -58,13 +58,14 @@ nlohmann::json ExactVisibilityMethod::report() const {
             {"rays", stats_.rays},
             {"queries", stats_.queries},
             {"crossings", stats_.crossings},
+            {"stopped_rays", stats_.stopped},
             {"rays_per_s", stats_.rays_per_s()},
             {"memory_bytes", memory_bytes_},
             {"vertices", vertices_},
             {"lights", lights_},
             {"notes",
              "offline Embree trace of every (vertex, shadow-casting light) ray, no per-frame pass; transmittance "
-             "quantized to 1/255 like every method; lights with shadows:false are not traced (1)"}};
+             "quantized to 1/255 like every method (a ray stops once below half that step); lights with shadows:false are not traced (1)"}};
 }
 
 }  // namespace strandlab

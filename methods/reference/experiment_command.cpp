@@ -1,14 +1,22 @@
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <set>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "methods/baked_sh.h"
+#include "methods/reference/exact_visibility_method.h"
 #include "methods/reference/experiment.h"
 #include "methods/reference/flip.h"
 #include "methods/reference/metrics.h"
 #include "methods/reference/path_tracer.h"
+#include "methods/reference/reference_cache.h"
+#include "methods/reference/transmittance_error.h"
+#include "pipeline/gpu/buffer.h"
 #include "pipeline/core/assets.h"
 #include "pipeline/core/error.h"
 #include "pipeline/io/image_io.h"
@@ -78,38 +86,35 @@ std::string file_safe(std::string s) {
     return s;
 }
 
-// Path-traced reference of a scene, cached by scene hash (references are expensive: render
-// once, commit under results/references/, reuse).
-Image path_reference(const Scene& scene, const SceneAssets& assets, const json& cfg, const fs::path& dir,
-                     const std::string& label, json& info) {
-    std::string hash = scene_hash(scene);
-    fs::path file = dir / fmt::format("{}-path-{}.exr", label, hash);
-    info["path_reference"] = file.string();
-    if (fs::exists(file)) {
-        ExrAttributes attrs;
-        Image img = read_exr(file, &attrs);
-        info["path_reference_spp"] = attrs.count("spp") ? attrs["spp"] : "?";
-        return img;
-    }
-    PathTracerOptions o;
-    o.spp = cfg.value("spp", 64u);
-    o.seed = cfg.value("seed", 1u);
-    o.max_depth = cfg.value("max_depth", 32u);
-    o.progress = true;
-    spdlog::info("path-traced reference of '{}' at {} spp (cached as {})", label, o.spp, file.string());
-    auto t0 = std::chrono::steady_clock::now();
-    PathTracerStats st;
-    Image img = render_path_traced(scene, assets, o, &st);
-    double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    fs::create_directories(dir);
-    write_exr(file, img,
-              {{"kind", "path"}, {"scene", scene.name}, {"scene_hash", hash}, {"spp", std::to_string(o.spp)},
-               {"seed", std::to_string(o.seed)}, {"max_depth", std::to_string(o.max_depth)},
-               {"time_s", fmt::format("{:.3f}", s)}},
-              true);
-    info["path_reference_spp"] = std::to_string(o.spp);
-    return read_exr(file);  // the committed (half) image, so a rerun sees the same reference
+Image crop_image(const Image& img, const std::array<int, 4>& c) {
+    Image out(c[2], c[3], img.channels);
+    for (int y = 0; y < c[3]; ++y)
+        for (int x = 0; x < c[2]; ++x)
+            for (int k = 0; k < img.channels; ++k) out.at(x, y, k) = img.at(c[0] + x, c[1] + y, k);
+    return out;
 }
+
+// The crop of a scene: the config's [x, y, w, h], else a centred square of at most 512.
+std::array<int, 4> scene_crop(const json& sc, const Scene& scene, const std::string& where) {
+    const int W = int(scene.resolution.x), H = int(scene.resolution.y);
+    if (!sc.contains("crop")) {
+        const int s = std::min({512, W, H});
+        return {(W - s) / 2, (H - s) / 2, s, s};
+    }
+    const json& c = sc["crop"];
+    if (!c.is_array() || c.size() != 4) fail_file(where, "scenes[].crop must be [x, y, width, height]");
+    std::array<int, 4> r{};
+    for (int i = 0; i < 4; ++i) {
+        if (!c[size_t(i)].is_number_integer()) fail_file(where, "scenes[].crop[{}] must be an integer", i);
+        r[size_t(i)] = c[size_t(i)].get<int>();
+    }
+    if (r[0] < 0 || r[1] < 0 || r[2] <= 0 || r[3] <= 0 || r[0] + r[2] > W || r[1] + r[3] > H)
+        fail_file(where, "crop [{}, {}, {}, {}] of '{}' lies outside its {}x{} frame", r[0], r[1], r[2], r[3],
+                  scene.name, W, H);
+    return r;
+}
+
+std::string num(double v) { return fmt::format("{:.6g}", v); }
 
 }  // namespace
 
@@ -123,88 +128,250 @@ size_t run_experiment(const ExperimentOptions& opt) {
     } catch (const json::exception& e) {
         fail_file(where, "not valid JSON: {}", e.what());
     }
-    check_keys(cfg, {"name", "out", "scenes", "methods", "set", "references", "timed_frames", "warmup_frames"}, where, "");
+    check_keys(cfg, {"name", "out", "scenes", "methods", "set", "references", "timed_frames", "warmup_frames", "flip",
+                     "save_exr"},
+               where, "");
     fs::path base = opt.config.parent_path();
     // Paths in the config are relative to the config file.
     auto rel = [&](const fs::path& p) { return p.is_absolute() ? p : (base / p).lexically_normal(); };
     fs::path out = opt.out.empty() ? rel(cfg.value("out", "experiment-results")) : opt.out;
     json refs = cfg.value("references", json::object());
-    check_keys(refs, {"dir", "path", "visibility"}, where, "references");
+    check_keys(refs, {"dir", "cache", "path"}, where, "references");
     fs::path ref_dir = refs.contains("dir") ? rel(refs["dir"].get<std::string>()) : out / "references";
-    json path_cfg = refs.value("path", json::object());
-    check_keys(path_cfg, {"spp", "seed", "max_depth"}, where, "references.path");
+    fs::path cache_dir = refs.contains("cache") ? rel(refs["cache"].get<std::string>()) : ref_dir / "cache";
+    // No "path" (or null): no path-traced reference; the exact-visibility one is always made.
+    const bool with_path = refs.contains("path") && !refs["path"].is_null();
+    PathReferenceSettings path_settings;
+    std::optional<glm::ivec2> path_resolution;
+    if (with_path) {
+        const json& pc = refs["path"];
+        check_keys(pc, {"spp", "batches", "seed", "max_depth", "resolution"}, where, "references.path");
+        path_settings.spp = pc.value("spp", 64u);
+        path_settings.batches = pc.value("batches", 4u);
+        path_settings.seed = pc.value("seed", 1u);
+        path_settings.max_depth = pc.value("max_depth", 32u);
+        if (pc.contains("resolution")) {
+            auto r = pc["resolution"].get<std::vector<int>>();
+            if (r.size() != 2 || r[0] <= 0 || r[1] <= 0)
+                fail_file(where, "references.path.resolution must be [width, height]");
+            path_resolution = glm::ivec2(r[0], r[1]);
+        }
+    }
+    const int timed = cfg.value("timed_frames", 9), warmup = cfg.value("warmup_frames", 3);
+    if (timed < 1 || warmup < 0) fail_file(where, "timed_frames must be >= 1 and warmup_frames >= 0");
+    const bool full_flip = cfg.value("flip", true), save_exr = cfg.value("save_exr", false);
     std::vector<std::string> global_sets = cfg.value("set", std::vector<std::string>{});
     if (!cfg.contains("scenes") || !cfg["scenes"].is_array() || cfg["scenes"].empty())
         fail_file(where, "\"scenes\" must be a non-empty list");
     if (!cfg.contains("methods") || !cfg["methods"].is_array() || cfg["methods"].empty())
         fail_file(where, "\"methods\" must be a non-empty list");
+    size_t total_rows = 0;
+    uint32_t max_bake_order = 1;
     for (auto& m : cfg["methods"]) {
-        check_keys(m, {"name", "sweep", "set"}, where, "methods[]");
-        create_method(m.at("name").get<std::string>());  // unknown names fail before any work
+        check_keys(m, {"name", "sweep"}, where, "methods[]");
+        auto probe = create_method(m.at("name").get<std::string>());  // unknown names fail before any work
+        for (auto& params : expand_sweep(m.value("sweep", json()), where)) {
+            probe->configure(params);  // so do unknown parameters and wrong types
+            ++total_rows;
+            if (probe->params().contains("file") && probe->params().contains("order") && probe->params().contains("rays"))
+                max_bake_order = std::max(max_bake_order, probe->params()["order"].get<uint32_t>());
+        }
     }
+    total_rows *= cfg["scenes"].size();
+    for (auto& sc : cfg["scenes"]) check_keys(sc, {"file", "label", "set", "crop"}, where, "scenes[]");
+
+    for (auto& label : opt.scenes) {
+        bool found = false;
+        for (auto& sc : cfg["scenes"])
+            found |= sc.value("label", fs::path(sc.at("file").get<std::string>()).stem().string()) == label;
+        if (!found) fail_file(where, "--scenes names '{}', which is not a scene label of the config", label);
+    }
+    auto selected = [&](const std::string& label) {
+        return opt.scenes.empty() || std::find(opt.scenes.begin(), opt.scenes.end(), label) != opt.scenes.end();
+    };
+    if (!opt.scenes.empty()) total_rows = total_rows / cfg["scenes"].size() * opt.scenes.size();
+
     fs::create_directories(out / "images");
-    std::ofstream csv(out / "results.csv");
-    csv << "scene,method,params,rmse_path,relmse_path,smape_path,flip_path,rmse_vis,relmse_vis,smape_vis,flip_vis,"
-           "frame_ms,method_ms,passes,memory_bytes,method_memory_bytes,offline_s,segments,device,image\n";
-    json manifest = {{"config", where}, {"scenes", json::array()}};
-    size_t rows = 0;
+    const bool appending = opt.append && fs::exists(out / "results.csv");
+    json old_manifest;
+    if (appending) {
+        std::ifstream mf(out / "manifest.json");
+        try {
+            old_manifest = json::parse(mf);
+        } catch (const json::exception& e) {
+            fail_file((out / "manifest.json").string(), "--append: not valid JSON: {}", e.what());
+        }
+    }
+    std::ofstream csv(out / "results.csv", appending ? std::ios::app : std::ios::trunc);
+    if (!csv) fail_file((out / "results.csv").string(), "cannot write");
+    if (!appending) csv << "scene,method,params,device,width,height,lod,vertices,segments,timed_frames,warmup_frames,frame_ms,"
+           "method_ms,method_memory_bytes,memory_bytes,offline_s,rmse_path,relmse_path,smape_path,flip_path,path_noise,"
+           "path_below_noise,rmse_vis,relmse_vis,smape_vis,flip_vis,t_mae,t_p95,t_bias,t_pairs,t_hist,passes,image,"
+           "heatmap,pass_sum_ms\n";
     gpu::Context ctx({opt.device, false});
+    json manifest = {{"config", where}, {"device", ctx.device_name()}, {"scenes", json::array()}};
+    if (appending) {
+        if (old_manifest.value("device", "") != ctx.device_name())
+            fail_file((out / "manifest.json").string(), "--append: its rows are from '{}', this run is on '{}'",
+                      old_manifest.value("device", ""), ctx.device_name());
+        manifest["scenes"] = old_manifest.value("scenes", json::array());
+    }
+    size_t rows = 0;
+    const auto t_start = std::chrono::steady_clock::now();
     for (auto& sc : cfg["scenes"]) {
-        check_keys(sc, {"file", "label", "set"}, where, "scenes[]");
         fs::path file = base / sc.at("file").get<std::string>();
         std::string label = sc.value("label", file.stem().string());
+        if (!selected(label)) continue;
         std::vector<std::string> sets = global_sets;
         for (auto& s : sc.value("set", std::vector<std::string>{})) sets.push_back(s);
         Scene scene = load_scene(file, sets);
         SceneAssets assets = load_assets(scene);
-        json info = {{"label", label}, {"file", file.string()}};
-        Image ref_path = path_reference(scene, assets, path_cfg, ref_dir, label, info);
-        // The exact-visibility reference: the pipeline's shading with exactly traced visibility.
-        auto exact = create_method("exact-visibility");
-        Renderer exact_r(ctx, scene, assets, *exact, RenderOptions{2, 0, 0, 1});
-        Image ref_vis = exact_r.render().image;
-        write_png(out / "images" / (file_safe(label) + "_reference-path.png"), ref_path);
-        write_png(out / "images" / (file_safe(label) + "_reference-visibility.png"), ref_vis);
+        const auto crop = scene_crop(sc, scene, where);
+        const bool lod = std::find(scene.effects.begin(), scene.effects.end(), "lod") != scene.effects.end();
+        uint64_t vertices = 0;
+        for (auto& g : assets.grooms) vertices += g.vertex_count();
+        json info = {{"label", label}, {"file", file.string()}, {"width", scene.resolution.x},
+                     {"height", scene.resolution.y}, {"crop", crop}, {"vertices", vertices}, {"lod", lod}};
+
+        // The exact-visibility reference: its per-vertex table (cached) and the frame it shades.
+        VisibilityReferenceTable exact_table = visibility_reference_table(scene, assets, cache_dir, label);
+        Image ref_vis;
+        {
+            ExactVisibilityMethod exact;
+            VisibilityStats st;
+            st.rays = exact_table.rays, st.stopped = exact_table.stopped, st.time_s = exact_table.time_s;
+            exact.set_table(unpack_visibility(exact_table), st);
+            Renderer er(ctx, scene, assets, exact, RenderOptions{2, 0, 0, 1});
+            ref_vis = er.render().image;
+        }
+        const fs::path vis_exr = ref_dir / fmt::format("{}-visibility-{}.exr", label, exact_table.scene_hash);
+        if (!fs::exists(vis_exr)) {
+            fs::create_directories(ref_dir);
+            write_exr(vis_exr, ref_vis,
+                      {{"kind", "visibility"}, {"scene", scene.name}, {"scene_hash", exact_table.scene_hash},
+                       {"trace_s", fmt::format("{:.3f}", exact_table.time_s)},
+                       {"rays", std::to_string(exact_table.rays)}, {"stopped_rays", std::to_string(exact_table.stopped)},
+                       {"device", ctx.device_name()}},
+                      true);
+        }
+        info["reference_visibility"] = vis_exr.string();
+        info["exact_visibility_s"] = exact_table.time_s;
+        info["exact_visibility_rays"] = exact_table.rays;
+        const Image ref_vis_crop = crop_image(ref_vis, crop);
+        write_png(out / "images" / (file_safe(label) + "_reference-visibility.png"), ref_vis_crop);
+        info["reference_visibility_image"] = file_safe(label) + "_reference-visibility.png";
+        if (save_exr) write_exr(out / "images" / (file_safe(label) + "_reference-visibility.exr"), ref_vis);
+        std::vector<bool> shadow_light;
+        for (auto& l : frame_lights(scene, 0.f)) shadow_light.push_back(l.radiance_shadows.w != 0.f);
+
+        // The path-traced reference, at its own (integer fraction of the frame's) resolution.
+        std::optional<PathReference> ref_path;
+        if (with_path) {
+            std::vector<std::string> psets = sets;
+            if (path_resolution) psets.push_back(fmt::format("resolution={},{}", path_resolution->x, path_resolution->y));
+            Scene pscene = load_scene(file, psets);
+            ref_path = path_reference(pscene, assets, path_settings, ref_dir, label);
+            // Fails early (before any method runs) when the sizes do not divide.
+            downsample_box(ref_vis, ref_path->image.width, ref_path->image.height, "the frame");
+            const int f = ref_vis.width / ref_path->image.width;
+            write_png(out / "images" / (file_safe(label) + "_reference-path.png"),
+                      crop_image(ref_path->image, {crop[0] / f, crop[1] / f, crop[2] / f, crop[3] / f}));
+            info["reference_path_image"] = file_safe(label) + "_reference-path.png";
+            info["reference_path"] = ref_path->file.string();
+            info["path_noise"] = ref_path->noise;
+            info["path_halves_relmse"] = ref_path->halves_relmse;
+            info["path_spp"] = ref_path->spp;
+            info["path_batches"] = ref_path->batches;
+            info["path_s"] = ref_path->time_s;
+            info["path_width"] = ref_path->image.width;
+            info["path_height"] = ref_path->image.height;
+        } else {
+            info["path_noise"] = nullptr;
+        }
+
         for (auto& m : cfg["methods"]) {
             std::string name = m["name"];
             for (auto& params : expand_sweep(m.value("sweep", json()), where)) {
                 auto method = create_method(name);
                 method->configure(params);
+                double bake_s = -1;
+                // A bake-backed method with no file gets its bake from the cache (baked once
+                // per scene and settings, at the sweep's highest order).
+                if (method->params().contains("file") && method->params()["file"] == "" &&
+                    method->params().contains("order") && method->params().contains("rays")) {
+                    json p = method->params();
+                    p["file"] = cached_baked_sh(scene, assets, baked_sh_settings(p), max_bake_order, cache_dir, label,
+                                                &bake_s).string();
+                    method->configure(p);
+                }
                 RenderOptions ro;
-                ro.timed_frames = cfg.value("timed_frames", 3);
-                ro.warmup_frames = cfg.value("warmup_frames", 1);
-                spdlog::info("{}: {} {}", label, name, params_label(params));
+                ro.timed_frames = timed;
+                ro.warmup_frames = warmup;
+                spdlog::info("[{}/{}] {}: {} {}", rows + 1, total_rows, label, name, params_label(params));
                 Renderer r(ctx, scene, assets, *method, ro);
                 RenderResult res = r.render();
-                ImageMetrics mp = compute_metrics(res.image, ref_path, name, "path reference");
+                std::vector<uint32_t> vis;
+                if (method->provides_visibility()) vis = gpu::download<uint32_t>(ctx, r.resources().get("light_visibility"));
+                const TransmittanceError te =
+                    transmittance_error(vis, exact_table.packed, exact_table.vertex_count, exact_table.stride, shadow_light);
                 ImageMetrics mv = compute_metrics(res.image, ref_vis, name, "visibility reference");
+                if (!full_flip) mv.flip_mean = -1;
+                std::optional<ImageMetrics> mp;
+                if (ref_path) {
+                    Image down = downsample_box(res.image, ref_path->image.width, ref_path->image.height, name);
+                    mp = compute_metrics(down, ref_path->image, name, "path reference");
+                    if (!full_flip) mp->flip_mean = -1;
+                }
                 std::string stem = file_safe(label + "_" + name + "_" + params_label(params));
-                write_png(out / "images" / (stem + ".png"), res.image);
-                write_png_display(out / "images" / (stem + "_flip.png"),
-                                  make_error_heatmap(compute_flip(res.image, ref_path).map, 1.f));
+                const Image img_crop = crop_image(res.image, crop);
+                write_png(out / "images" / (stem + ".png"), img_crop);
+                write_png_display(out / "images" / (stem + "_heat.png"),
+                                  make_error_heatmap(compute_flip(img_crop, ref_vis_crop).map, 1.f));
+                if (save_exr) write_exr(out / "images" / (stem + ".exr"), res.image);
                 double method_ms = 0;
                 std::string passes;
-                std::set<std::string> frame_passes{"clear", "transform", "mesh_raster", "mesh_shade", "atlas_alloc",
-                                                   "raster", "shade", "compose"};
                 for (auto& p : res.passes) {
-                    passes += (passes.empty() ? "" : ";") + fmt::format("{}={:.3f}", p.name, p.ms);
-                    if (!frame_passes.count(p.name)) method_ms += p.ms;
+                    if (!passes.empty()) passes += ';';
+                    passes += fmt::format("{}={:.4f}", p.name, p.ms);
+                    if (p.owner == "method") method_ms += p.ms;
                 }
                 uint64_t mem = 0;
                 for (auto& [k, v] : res.memory) mem += v;
                 json rep = method->report();
+                double offline_s = bake_s >= 0 ? bake_s
+                                   : rep.contains("offline_s") && rep["offline_s"].is_number() ? rep["offline_s"].get<double>()
+                                                                                                : 0.0;
+                std::string hist;
+                for (size_t b = 0; b < te.histogram.size(); ++b) {
+                    if (b) hist += ';';
+                    hist += std::to_string(te.histogram[b]);
+                }
+                auto flip_cell = [](double f) { return f < 0 ? std::string() : num(f); };
                 csv << csv_escape(label) << "," << name << "," << csv_escape(params_label(params)) << ","
-                    << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", mp.rmse, mp.relmse, mp.smape,
-                                   mp.flip_mean, mv.rmse, mv.relmse, mv.smape, mv.flip_mean)
-                    << "," << fmt::format("{:.4f},{:.4f}", res.frame_ms, method_ms) << "," << csv_escape(passes) << ","
-                    << mem << "," << report_bytes(rep) << ","
-                    << fmt::format("{:.3f}", rep.contains("offline_s") && rep["offline_s"].is_number() ? rep["offline_s"].get<double>() : 0.0) << "," << res.segments << ","
-                    << csv_escape(ctx.device_name()) << "," << stem << ".png\n";
+                    << csv_escape(ctx.device_name()) << "," << scene.resolution.x << "," << scene.resolution.y << ","
+                    << (lod ? 1 : 0) << "," << vertices << "," << res.segments << "," << timed << "," << warmup << ","
+                    << fmt::format("{:.4f},{:.4f}", res.gpu_frame_ms, method_ms) << "," << report_bytes(rep) << ","
+                    << mem << "," << fmt::format("{:.3f}", offline_s) << ",";
+                if (mp)
+                    csv << num(mp->rmse) << "," << num(mp->relmse) << "," << num(mp->smape) << ","
+                        << flip_cell(mp->flip_mean) << "," << num(ref_path->noise) << ","
+                        << (mp->relmse < 2.0 * ref_path->noise ? 1 : 0) << ",";
+                else
+                    csv << ",,,,,,";
+                csv << num(mv.rmse) << "," << num(mv.relmse) << "," << num(mv.smape) << "," << flip_cell(mv.flip_mean)
+                    << "," << num(te.mae) << "," << num(te.p95) << "," << num(te.bias) << "," << te.pairs << ","
+                    << hist << "," << csv_escape(passes) << "," << stem << ".png," << stem << "_heat.png,"
+                    << fmt::format("{:.4f}", res.frame_ms) << "\n";
                 csv.flush();
                 ++rows;
+                const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+                spdlog::info("  frame {:.3f} ms (method {:.3f}), relMSE vs exact {:.4g}, transmittance MAE {:.4f}; "
+                             "{}/{} rows, {:.0f} s elapsed",
+                             res.gpu_frame_ms, method_ms, mv.relmse, te.mae, rows, total_rows, el);
             }
         }
         manifest["scenes"].push_back(info);
+        std::ofstream(out / "manifest.json") << manifest.dump(2) << "\n";  // kept current as scenes finish
     }
     std::ofstream(out / "manifest.json") << manifest.dump(2) << "\n";
     if (opt.plots) {
@@ -222,6 +389,8 @@ void add_experiment_command(CLI::App& app) {
     cmd->add_option("--out", opt->out, "Output folder (default: the config's \"out\")");
     cmd->add_option("--device", opt->device, "Vulkan device name (substring; default lavapipe)");
     cmd->add_flag("!--no-plots", opt->plots, "Skip the plots");
+    cmd->add_option("--scenes", opt->scenes, "Only these scene labels (comma-separated)")->delimiter(',');
+    cmd->add_flag("--append", opt->append, "Add to the output folder's results.csv and manifest.json (same device)");
     cmd->callback([opt] { run_experiment(*opt); });
 }
 

@@ -163,6 +163,8 @@ void run_visibility_reference(const ReferenceArgs& a, const Scene& scene, const 
               {"device", ctx.device_name()},
               {"queries", st.queries},
               {"crossings", st.crossings},
+              {"stopped_rays", st.stopped},
+              {"stop_below", vo.stop_below},
               {"vertices", method.report()["vertices"]},
               {"lights", renderer.setup().light_count},
               {"passes", pj},

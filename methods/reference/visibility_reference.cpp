@@ -36,30 +36,31 @@ struct FibreHit {
 // strand within the chord of an earlier entry continues that passage. A strand that turns
 // back across the ray enters again further than a chord away: a second crossing. And a ray
 // that starts inside another strand's tube first leaves it: that strand's first hit is an
-// exit and counts as a crossing.
-void count_crossings(const std::vector<FibreHit>& hits, std::vector<uint32_t>& per_groom) {
-    for (size_t i = 0; i < hits.size(); ++i) {
-        const FibreHit& h = hits[i];
-        bool count = true;
-        for (size_t j = 0; j < i && count; ++j) {
-            const FibreHit& e = hits[j];
-            if (e.groom != h.groom || e.strand != h.strand) continue;
-            if (!h.entering) count = false;  // an exit after other hits of its strand
-            else if (e.entering && std::max(e.prim, h.prim) - std::min(e.prim, h.prim) <= 1 &&
-                     h.t - e.t < std::max(e.chord, h.chord))
-                count = false;
-        }
-        per_groom[h.groom] += count;
+// exit and counts as a crossing. Hits arrive in increasing t (one closest-hit query each),
+// so whether the newest hit counts depends only on the hits before it.
+bool counts_as_crossing(const std::vector<FibreHit>& hits) {
+    const FibreHit& h = hits.back();
+    for (size_t j = 0; j + 1 < hits.size(); ++j) {
+        const FibreHit& e = hits[j];
+        if (e.groom != h.groom || e.strand != h.strand) continue;
+        if (!h.entering) return false;  // an exit after other hits of its strand
+        if (e.entering && std::max(e.prim, h.prim) - std::min(e.prim, h.prim) <= 1 &&
+            h.t - e.t < std::max(e.chord, h.chord))
+            return false;
     }
+    return true;
 }
 
 }  // namespace
 
 ShadowRayResult trace_shadow_ray(const EmbreeScene& es, const Scene& scene, const SceneAssets& assets,
                                  const glm::vec3& origin, const shader::LightGpu& light, SkipStrand skip,
-                                 float mesh_clearance) {
+                                 float mesh_clearance, float stop_below, const std::vector<float>* fibre_t) {
     ShadowRayResult out;
     out.crossings_per_groom.assign(assets.grooms.size(), 0);
+    if (stop_below > 0.f && (!fibre_t || fibre_t->size() != assets.grooms.size()))
+        fail("trace_shadow_ray: stop_below needs one fibre transmittance per groom");
+    float t_so_far = 1.f;  // transmittance of the crossings counted so far
     const uint32_t type = uint32_t(light.direction_type.w) & 0xffu;
     glm::vec3 d;
     float tfar;
@@ -93,10 +94,20 @@ ShadowRayResult trace_shadow_ray(const EmbreeScene& es, const Scene& scene, cons
             const float sin_a = std::max(glm::length(glm::cross(h.x, d / len)), 1e-3f);
             // 10% slack: Embree's hits on a tube are exact to far better than that.
             hits.push_back({h.index, h.strand, h.prim_id, h.t * len, 2.2f * r / sin_a, glm::dot(h.ng, d) < 0.f});
+            if (counts_as_crossing(hits)) {
+                ++out.crossings_per_groom[h.index];
+                if (stop_below > 0.f) {
+                    t_so_far *= (*fibre_t)[h.index];
+                    if (t_so_far < stop_below) {
+                        out.stopped = true;
+                        break;
+                    }
+                }
+            }
         }
         tnear = std::nextafter(h.t, std::numeric_limits<float>::infinity());
     }
-    if (!out.blocked) count_crossings(hits, out.crossings_per_groom);
+    if (out.blocked) std::fill(out.crossings_per_groom.begin(), out.crossings_per_groom.end(), 0u);
     return out;
 }
 
@@ -149,14 +160,14 @@ VisibilityTable compute_exact_visibility(const EmbreeScene& es, const Scene& sce
     size_t shadow_lights = 0;
     for (auto& l : lights) shadow_lights += l.radiance_shadows.w != 0.f;
 
-    std::atomic<uint64_t> queries{0}, crossings{0};
+    std::atomic<uint64_t> queries{0}, crossings{0}, stopped{0};
     Progress progress("exact visibility", nv, opt.progress);
     auto t0 = std::chrono::steady_clock::now();
     tbb::task_arena arena(opt.threads ? int(opt.threads) : tbb::task_arena::automatic);
     arena.execute([&] {
         tbb::parallel_for(tbb::blocked_range<uint64_t>(0, nv, 256), [&](const tbb::blocked_range<uint64_t>& r) {
             enable_ftz_daz();
-            uint64_t q = 0, c = 0;
+            uint64_t q = 0, c = 0, st = 0;
             for (uint64_t v = r.begin(); v < r.end(); ++v) {
                 const size_t g = size_t(std::upper_bound(first_vertex.begin(), first_vertex.end(), uint32_t(v)) -
                                         first_vertex.begin()) - 1;
@@ -169,14 +180,16 @@ VisibilityTable compute_exact_visibility(const EmbreeScene& es, const Scene& sce
                 for (size_t l = 0; l < lights.size(); ++l) {
                     if (lights[l].radiance_shadows.w == 0.f) continue;  // shade ignores it: stays 1
                     ShadowRayResult s = trace_shadow_ray(es, scene, assets, gr.positions[local], lights[l], skip,
-                                                         radius);
+                                                         radius, opt.stop_below, &fibre_t);
                     q += s.queries;
+                    st += s.stopped;
                     for (uint32_t n : s.crossings_per_groom) c += n;
                     table.transmittance[size_t(v) * lights.size() + l] = shadow_transmittance(s, fibre_t);
                 }
             }
             queries += q;
             crossings += c;
+            stopped += st;
             progress.advance(r.size());
         });
     });
@@ -185,6 +198,7 @@ VisibilityTable compute_exact_visibility(const EmbreeScene& es, const Scene& sce
         stats->rays = nv * shadow_lights;
         stats->queries = queries;
         stats->crossings = crossings;
+        stats->stopped = stopped;
         stats->time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     return table;

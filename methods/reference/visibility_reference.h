@@ -17,14 +17,23 @@
 
 namespace strandlab {
 
+// Half of the 8-bit step of light_visibility: a transmittance below it packs to 0.
+inline constexpr float kVisibilityStopBelow = 0.5f / 255.f;
+
 struct VisibilityOptions {
     float frame = 0.f;      // scene time of the lights
+    // A ray stops once its transmittance falls below this: further crossings only lower it,
+    // and below half of the 8-bit step every method's light_visibility stores 0. The default
+    // keeps the packed table exact while sparing the dense grooms' hundreds of crossings;
+    // 0 counts every crossing (the float table then holds the full t^n).
+    float stop_below = kVisibilityStopBelow;
     uint32_t threads = 0;   // 0: all hardware threads
     bool progress = false;  // progress bar on stderr
 };
 
 struct VisibilityStats {
     uint64_t rays = 0;       // shadow rays traced (vertex x shadow-casting light)
+    uint64_t stopped = 0;    // rays that stopped early below VisibilityOptions::stop_below
     uint64_t queries = 0;    // rtcIntersect1 calls (a ray continues past every fibre it crosses)
     uint64_t crossings = 0;  // fibre crossings counted over all rays
     double build_s = 0.0;    // BVH build (0 when the caller passed an EmbreeScene)
@@ -48,14 +57,19 @@ struct VisibilityTable {
 // axis is within the fibre's radius of the surface it grows from (a root on the scalp), and
 // light from behind that surface still meets the rest of the closed mesh further along.
 // `scene` and `assets` are those `es` was built from (fibre radii for the crossing rule).
+// With `stop_below` > 0 and one fibre transmittance per groom in `fibre_t`, the ray stops
+// as soon as the transmittance of the crossings counted so far is below `stop_below`
+// (`stopped` is then set; the counts are those up to that point, blocked stays false).
 struct ShadowRayResult {
     std::vector<uint32_t> crossings_per_groom;  // indexed by groom
     bool blocked = false;                        // a mesh lies between origin and light
+    bool stopped = false;                        // stopped early below stop_below
     uint32_t queries = 0;
 };
 ShadowRayResult trace_shadow_ray(const EmbreeScene& es, const Scene& scene, const SceneAssets& assets,
                                  const glm::vec3& origin, const shader::LightGpu& light, SkipStrand skip = {},
-                                 float mesh_clearance = 0.f);
+                                 float mesh_clearance = 0.f, float stop_below = 0.f,
+                                 const std::vector<float>* fibre_t = nullptr);
 
 // The transmittance of that ray under the crossing rule, with one fibre transmittance per groom.
 float shadow_transmittance(const ShadowRayResult& r, const std::vector<float>& fibre_t);

@@ -120,9 +120,9 @@ nlohmann::json render_frames(gpu::Context& ctx, Renderer& renderer, int frames, 
         std::filesystem::path fstem = stem.string() + tag;
         write_png(fstem.string() + ".png", r.image);
         auto linear = write_linear_image(fstem, r.image, attrs);
-        nlohmann::json fj{{"frame", f}, {"image", linear.filename().string()}, {"frame_ms", r.frame_ms},
+        nlohmann::json fj{{"frame", f}, {"image", linear.filename().string()}, {"frame_ms", r.frame_ms}, {"gpu_frame_ms", r.gpu_frame_ms},
                           {"passes", nlohmann::json::array()}, {"effects", renderer.effect_report()}};
-        for (auto& p : r.passes) fj["passes"].push_back({{"name", p.name}, {"ms", p.ms}});
+        for (auto& p : r.passes) fj["passes"].push_back({{"name", p.name}, {"ms", p.ms}, {"owner", p.owner}});
         if (!cur.motion.empty())
             fj["motion"] = write_motion_images(stem.string() + "_motion" + tag, cur, attrs);
         if (f > 0) {

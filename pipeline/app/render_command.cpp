@@ -104,8 +104,9 @@ nlohmann::json run_render(const RenderRequest& req) {
     j["scene_json"] = scene.json;
     j["device"] = ctx.device_name();
     j["passes"] = nlohmann::json::array();
-    for (auto& p : r.passes) j["passes"].push_back({{"name", p.name}, {"ms", p.ms}});
-    j["frame_ms"] = r.frame_ms;
+    for (auto& p : r.passes) j["passes"].push_back({{"name", p.name}, {"ms", p.ms}, {"owner", p.owner}});
+    j["frame_ms"] = r.frame_ms;          // sum of the pass medians
+    j["gpu_frame_ms"] = r.gpu_frame_ms;  // median of the measured frames
     j["memory"] = r.memory;
     uint64_t total = 0;
     for (auto& [k, v] : r.memory) total += v;

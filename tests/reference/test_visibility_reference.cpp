@@ -269,6 +269,31 @@ TEST(VisibilityReference, TableCoversEveryVertexAndLightInGroomOrder) {
     EXPECT_EQ(t.at(9 + 5 + 2, 2), 1.f);     // groom 1, strand 1: nothing below
 }
 
+// Stopping a ray once its transmittance is below half the 8-bit step must not change the
+// packed table the shade pass reads, on a groom dense enough that many rays stop.
+TEST(VisibilityReference, EarlyStopKeepsThePackedTableExact) {
+    const std::string file = std::string(STRANDLAB_SOURCE_DIR) + "/experiments/scenes/small.json";
+    Scene scene = load_scene(file, {"grooms[0].procedural.strands=1024", "grooms[0].material.melanin=0.95"});
+    SceneAssets assets = load_assets(scene);
+    VisibilityOptions full, early;
+    full.stop_below = 0.f;
+    VisibilityStats sf, se;
+    VisibilityTable tf = compute_exact_visibility(scene, assets, full, &sf);
+    VisibilityTable te = compute_exact_visibility(scene, assets, early, &se);
+    EXPECT_EQ(sf.stopped, 0u);
+    EXPECT_GT(se.stopped, se.rays / 100) << "the scene is too sparse to exercise the early stop";
+    EXPECT_LT(se.queries, sf.queries);
+    const uint32_t stride = (tf.light_count + 3) / 4;
+    EXPECT_EQ(pack_visibility(tf, stride), pack_visibility(te, stride));
+    // Where a ray stopped its float value is below the threshold, never above the full one's.
+    for (size_t i = 0; i < tf.transmittance.size(); ++i) {
+        if (te.transmittance[i] != tf.transmittance[i]) {
+            ASSERT_LT(te.transmittance[i], kVisibilityStopBelow);
+            ASSERT_LE(tf.transmittance[i], te.transmittance[i]);
+        }
+    }
+}
+
 TEST(VisibilityReference, PacksAsUnorm8x4WithOpaquePadding) {
     VisibilityTable t;
     t.vertex_count = 2;

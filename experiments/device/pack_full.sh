@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Packs the FULL offline binary (`strandlab`: references, bakes, experiments) for a GPU
+# machine that has no Embree, OpenVDB, OpenEXR, TBB or assimp: the binary and its SPIR-V
+# into .device/full/, and the Debian packages of every shared library that `ldd` names
+# (except the C runtime and the Vulkan loader, which the machine or .gl/ provides) into
+# .device/debs/. On the GPU machine experiments/device/run_full.sh unpacks them into a
+# private root (never into /) and runs the binary against it.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+rm -rf .device/full .device/debs && mkdir -p .device/full .device/debs
+cp build/bin/strandlab .device/full/
+cp -r build/bin/shaders .device/full/
+# Library -> owning package (dpkg -S), skipping what every Debian/Ubuntu base system has.
+pkgs=$(ldd build/bin/strandlab | awk '/=>/ {print $3}' | xargs -r readlink -f | sort -u |
+       xargs -r dpkg -S 2>/dev/null | cut -d: -f1 | sort -u |
+       grep -v -x -E 'libc6|libgcc-s1|libstdc\+\+6|libvulkan1|zlib1g' || true)
+[ -n "$pkgs" ] || { echo "pack_full.sh: ldd found no libraries to carry (is build/bin/strandlab built?)" >&2; exit 1; }
+(cd .device/debs && apt-get download $pkgs >/dev/null 2>&1) ||
+  { echo "pack_full.sh: apt-get download failed for: $pkgs (run apt-get update first)" >&2; exit 1; }
+echo "carried packages: $(echo $pkgs | wc -w)"
+du -sh .device/full .device/debs

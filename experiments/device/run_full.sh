@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# On the GPU machine: unpacks the Vulkan loader (.gl/) into / as the device notes say, the
+# carried library packages (.device/debs/, from pack_full.sh) into a private root, checks
+# that the binary resolves every library and sees the NVIDIA device, then runs
+# `strandlab "$@"` from .device/full/ with the NVIDIA device available.
+set -euo pipefail
+for f in .gl/*.deb; do dpkg -x "$f" /; done
+ldconfig
+root=/tmp/strandlab-root
+mkdir -p "$root"
+for f in .device/debs/*.deb; do dpkg -x "$f" "$root"; done
+export LD_LIBRARY_PATH="$root/usr/lib/x86_64-linux-gnu:$root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
+if ldd .device/full/strandlab | grep -q "not found"; then
+  echo "run_full.sh: unresolved libraries:" >&2; ldd .device/full/strandlab | grep "not found" >&2; exit 1
+fi
+if ! .device/full/strandlab info 2>/dev/null | grep -qi nvidia; then
+  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+fi
+exec .device/full/strandlab "$@"

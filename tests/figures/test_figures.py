@@ -1,0 +1,400 @@
+#!/usr/bin/env python3
+"""Tests of experiments/figures/plot_accuracy.py and experiments/summarize.py.
+
+Run: python3 tests/figures/test_figures.py     (plain unittest; needs python3-matplotlib and
+python3-numpy). Builds small, obviously synthetic results folders in a temporary directory
+(never under results/), runs both scripts on them and checks what they write.
+Set KEEP_FIGURE_TEST_OUTPUT=DIR to keep the synthetic folder (DIR/synthetic) for a look.
+"""
+import csv
+import json
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+sys.dont_write_bytecode = True
+REPO = pathlib.Path(__file__).resolve().parents[2]
+PLOT = REPO / "experiments" / "figures" / "plot_accuracy.py"
+SUMMARIZE = REPO / "experiments" / "summarize.py"
+sys.path.insert(0, str(PLOT.parent))
+
+try:
+    import numpy as np
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError as e:  # fail loudly: a skipped figure test would look like a passing one
+    sys.exit(f"{e}: these tests need matplotlib and numpy (Debian: python3-matplotlib python3-numpy), "
+             f"which {sys.executable} cannot import")
+
+import plot_accuracy  # noqa: E402
+
+COLUMNS = plot_accuracy.COLUMNS
+DEVICE = "Synthetic GPU 9000 (test data)"
+CROP = (24, 16)  # w, h of the synthetic crops
+NOISE_A = 0.001
+
+# Scene synthetic-a has a path reference (noise 0.001); synthetic-b has none.
+# (method, params, frame_ms, relmse_vis, relmse_path, t_mae)
+ROWS_A = [
+    ("unshadowed", "default", 1.0, 0.05, 0.08, 0.20),
+    ("alpha", "a=1", 2.0, 0.010, 0.0015, 0.05),   # below noise (0.0015 < 2 * 0.001)
+    ("alpha", "a=2", 4.0, 0.012, 0.0012, 0.03),   # vis: dominated by a=1; below noise
+    ("alpha", "a=3", 8.0, 0.002, 0.0030, 0.01),
+    ("beta", "b=1", 3.0, 0.004, 0.0025, 0.04),
+    ("beta", "b=2", 3.0, 0.004, 0.0040, 0.06),    # vis: identical to b=1 (a tie: both kept)
+    ("beta", "b=3", 16.0, 0.0, 0.0028, 0.0),      # zero error: must survive the log axis
+]
+ROWS_B = [
+    ("unshadowed", "default", 1.0, 0.05, None, 0.20),
+    ("beta", "b=1", 2.0, 0.02, None, 0.06),
+    ("alpha", "a=1", 5.0, 0.01, None, 0.02),
+    ("alpha", "a=2", 6.0, 0.03, None, 0.01),      # vis: dominated by a=1 and b=1
+]
+EXPECTED_FRONT = {
+    ("synthetic-a", "vis"): {"unshadowed default", "alpha a=1", "beta b=1", "beta b=2", "alpha a=3", "beta b=3"},
+    ("synthetic-a", "path"): {"unshadowed default", "alpha a=1", "alpha a=2"},
+    ("synthetic-a", "transmittance"): {"unshadowed default", "alpha a=1", "beta b=1", "alpha a=2",
+                                       "alpha a=3", "beta b=3"},
+    ("synthetic-b", "vis"): {"unshadowed default", "beta b=1", "alpha a=1"},
+    ("synthetic-b", "transmittance"): {"unshadowed default", "beta b=1", "alpha a=1", "alpha a=2"},
+}
+
+
+def stem(scene, method, params):
+    return plot_accuracy.file_part(f"{scene}_{method}_{params}")
+
+
+def crop_pixels(seed):
+    """A distinct random 8-bit RGB crop, so the test can find it pixel for pixel in the grid."""
+    rng = np.random.default_rng(seed)
+    return rng.integers(0, 256, size=(CROP[1], CROP[0], 3), dtype=np.uint8)
+
+
+def save_png(path, pixels):
+    plt.imsave(path, pixels)
+
+
+def t_hist(mae, bias, pairs=1000):
+    """40 synthetic counts on [-1, 1], most pairs in the bin of the bias, a tail of size ~mae."""
+    counts = [0] * 40
+    centre = min(39, max(0, int((bias + 1) / 0.05)))
+    tail = min(39, max(0, int((bias + mae * 4 + 1) / 0.05)))
+    counts[tail] += pairs // 10
+    counts[centre] += pairs - pairs // 10
+    return ";".join(map(str, counts))
+
+
+def make_results(folder, missing_heatmap=("synthetic-b", "alpha", "a=1")):
+    """Writes a synthetic results folder; returns {(scene, method, params): seed of its crop}."""
+    folder = pathlib.Path(folder)
+    (folder / "images").mkdir(parents=True, exist_ok=True)
+    seeds, lines = {}, []
+    for scene, rows in (("synthetic-a", ROWS_A), ("synthetic-b", ROWS_B)):
+        for method, params, ms, vis, path, mae in rows:
+            seed = len(seeds) + 1
+            seeds[(scene, method, params)] = seed
+            s = stem(scene, method, params)
+            save_png(folder / "images" / f"{s}.png", crop_pixels(seed))
+            if (scene, method, params) != missing_heatmap:
+                save_png(folder / "images" / f"{s}_heatmap.png", crop_pixels(1000 + seed))
+            bias = mae if method == "unshadowed" else -mae / 2
+            has_path = path is not None
+            lines.append({
+                "scene": scene, "method": method, "params": params, "device": DEVICE,
+                "width": 64, "height": 48, "lod": 0, "vertices": 1200, "segments": 1000,
+                "timed_frames": 5, "warmup_frames": 2, "frame_ms": ms,
+                "method_ms": 0 if method == "unshadowed" else ms - 0.5,
+                "method_memory_bytes": 0 if method == "unshadowed" else 3 * 2**20,
+                "memory_bytes": 10 * 2**20, "offline_s": 0,
+                "rmse_path": path * 2 if has_path else "", "relmse_path": path if has_path else "",
+                "smape_path": path if has_path else "", "flip_path": 0.1 if has_path else "",
+                "path_noise": NOISE_A if has_path else "",
+                "path_below_noise": int(path < 2 * NOISE_A) if has_path else "",
+                "rmse_vis": vis * 2, "relmse_vis": vis, "smape_vis": vis, "flip_vis": "",
+                "t_mae": mae, "t_p95": min(1, mae * 3), "t_bias": bias, "t_pairs": 1000,
+                "t_hist": t_hist(mae, bias),
+                "passes": "raster=0.5;shade=0.25" + ("" if method == "unshadowed" else f";{method}={ms - 0.75:g}"),
+                "image": f"{s}.png", "heatmap": f"{s}_heatmap.png",
+            })
+    write_csv(folder / "results.csv", lines)
+    save_png(folder / "images" / "synthetic-a_reference-visibility.png", crop_pixels(5000))
+    save_png(folder / "images" / "synthetic-a_reference-path.png", crop_pixels(5001))
+    save_png(folder / "images" / "synthetic-b_reference-visibility.png", crop_pixels(5002))
+    manifest = {
+        "config": "synthetic-test-config.json", "device": DEVICE,
+        "scenes": [
+            {"label": "synthetic-a", "file": "synthetic-a.json", "width": 64, "height": 48,
+             "crop": [8, 8, CROP[0], CROP[1]],
+             "reference_visibility_image": "synthetic-a_reference-visibility.png",
+             "reference_path_image": "synthetic-a_reference-path.png", "path_noise": NOISE_A,
+             "path_spp": 16, "path_batches": 4, "exact_visibility_s": 0.5},
+            {"label": "synthetic-b", "file": "synthetic-b.json", "width": 64, "height": 48,
+             "crop": [8, 8, CROP[0], CROP[1]],
+             "reference_visibility_image": "synthetic-b_reference-visibility.png",
+             "path_noise": None, "exact_visibility_s": 0.5},
+        ],
+    }
+    (folder / "manifest.json").write_text(json.dumps(manifest, indent=2))
+    return seeds
+
+
+def write_csv(path, lines, columns=COLUMNS):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
+        w.writeheader()
+        for line in lines:
+            w.writerow(line)
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def run(script, folder):
+    return subprocess.run([sys.executable, str(script), str(folder)], capture_output=True, text=True,
+                          timeout=300)
+
+
+def find_block(haystack, needle):
+    """Whether needle (h, w, 3 uint8) occurs exactly, unresampled, somewhere in haystack."""
+    h, w = needle.shape[:2]
+    ys, xs = np.nonzero(np.all(haystack == needle[0, 0], axis=-1))
+    for y, x in zip(ys, xs):
+        if y + h <= haystack.shape[0] and x + w <= haystack.shape[1] and \
+                np.array_equal(haystack[y:y + h, x:x + w], needle):
+            return True
+    return False
+
+
+def as_uint8(img):
+    return np.round(img[..., :3] * 255).astype(np.uint8) if img.dtype.kind == "f" else img[..., :3]
+
+
+def markdown_table(text, scene):
+    """Rows of the Markdown table under '## scene', as dicts by header."""
+    block = text.split(f"## {scene}\n", 1)[1].split("\n## ", 1)[0]
+    lines = [l for l in block.splitlines() if l.startswith("|")]
+    split = lambda l: [c.strip() for c in re.split(r"(?<!\\)\|", l.strip())[1:-1]]
+    head = split(lines[0])
+    return [dict(zip(head, split(l))) for l in lines[2:]]
+
+
+class ParetoFront(unittest.TestCase):
+    def front(self, pts):
+        return plot_accuracy.pareto_front(pts)
+
+    def test_dominated_points_are_excluded(self):
+        pts = [(1, 10), (2, 5), (3, 7), (4, 1), (5, 1), (0.5, 20), (2.5, 5)]
+        # (3,7) by (2,5); (5,1) by (4,1): same error, slower; (2.5,5) by (2,5)
+        self.assertEqual(self.front(pts), [5, 0, 1, 3])
+
+    def test_identical_points_are_both_kept(self):
+        self.assertEqual(self.front([(1, 2), (1, 2), (3, 1)]), [0, 1, 2])
+
+    def test_same_time_keeps_the_more_accurate(self):
+        self.assertEqual(self.front([(1, 3), (1, 2), (1, 4)]), [1])
+
+    def test_zero_error_and_single_and_empty(self):
+        self.assertEqual(self.front([(5, 0.0), (1, 0.5), (6, 0.0)]), [1, 0])
+        self.assertEqual(self.front([(1, 1)]), [0])
+        self.assertEqual(self.front([]), [])
+
+    def test_sorted_by_time(self):
+        pts = [(9, 0.1), (1, 0.9), (5, 0.5)]
+        self.assertEqual(self.front(pts), [1, 2, 0])
+
+
+class PointStyle(unittest.TestCase):
+    def test_hollow_only_within_noise_and_only_against_the_path_reference(self):
+        row = {"path_below_noise": 1, "relmse_path": 0.001, "relmse_vis": 0.01, "t_mae": 0.0}
+        self.assertEqual(plot_accuracy.point_style(row, "path"), (True, False))
+        self.assertEqual(plot_accuracy.point_style(row, "vis"), (False, False))
+        self.assertEqual(plot_accuracy.point_style(row, "transmittance"), (False, True))  # 0: at the floor
+        for below in (0, None):
+            self.assertEqual(plot_accuracy.point_style(dict(row, path_below_noise=below), "path"), (False, False))
+
+
+class Scripts(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        keep = os.environ.get("KEEP_FIGURE_TEST_OUTPUT")
+        cls.tmp = pathlib.Path(keep) if keep else pathlib.Path(tempfile.mkdtemp(prefix="strandlab-figures-"))
+        cls.folder = cls.tmp / "synthetic"
+        if cls.folder.exists():
+            shutil.rmtree(cls.folder)
+        cls.seeds = make_results(cls.folder)
+        cls.plot = run(PLOT, cls.folder)
+        cls.summary = run(SUMMARIZE, cls.folder)
+        cls.keep = bool(keep)
+
+    @classmethod
+    def tearDownClass(cls):
+        if not cls.keep:
+            shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_plot_succeeds_and_writes_every_file(self):
+        self.assertEqual(self.plot.returncode, 0, self.plot.stderr)
+        plots = self.folder / "plots"
+        for name in ["synthetic-a_error_vs_time.png", "synthetic-b_error_vs_time.png",
+                     "synthetic-a_transmittance_error.png", "synthetic-b_transmittance_error.png",
+                     "image_grid.png", "pareto.csv"]:
+            self.assertTrue((plots / name).is_file(), name)
+            self.assertGreater((plots / name).stat().st_size, 100, name)
+
+    def test_missing_image_is_a_warning(self):
+        self.assertEqual(self.plot.returncode, 0, self.plot.stderr)
+        self.assertIn("warning", self.plot.stderr)
+        self.assertIn("synthetic-b_alpha_a_1_heatmap.png", self.plot.stderr)
+
+    def test_scene_without_path_reference_has_no_path_panel(self):
+        a = plt.imread(self.folder / "plots" / "synthetic-a_error_vs_time.png")
+        b = plt.imread(self.folder / "plots" / "synthetic-b_error_vs_time.png")
+        self.assertEqual(a.shape[0], b.shape[0])
+        self.assertAlmostEqual(b.shape[1] / a.shape[1], 2 / 3, delta=0.02)  # two panels of three
+
+    def test_pareto_csv_holds_exactly_the_front(self):
+        rows = read_csv(self.folder / "plots" / "pareto.csv")
+        got = {}
+        for r in rows:
+            got.setdefault((r["scene"], r["reference"]), []).append(r)
+        self.assertEqual(set(got), set(EXPECTED_FRONT))
+        for key, expected in EXPECTED_FRONT.items():
+            names = [f"{r['method']} {r['params']}" for r in got[key]]
+            self.assertEqual(sorted(names), sorted(expected), key)
+            times = [float(r["frame_ms"]) for r in got[key]]
+            self.assertEqual(times, sorted(times), key)
+        below = {r["params"]: r["path_below_noise"] for r in got[("synthetic-a", "path")]}
+        self.assertEqual(below, {"default": "0", "a=1": "1", "a=2": "1"})
+
+    def test_image_grid_shows_the_best_crops_unresampled(self):
+        grid = as_uint8(plt.imread(self.folder / "plots" / "image_grid.png"))
+        s = self.seeds
+        # Most accurate by relmse_vis: alpha a=3 (a), beta b=3 (a), alpha a=1 (b), beta b=1 (b).
+        for key in [("synthetic-a", "unshadowed", "default"), ("synthetic-a", "alpha", "a=3"),
+                    ("synthetic-a", "beta", "b=3"), ("synthetic-b", "alpha", "a=1"),
+                    ("synthetic-b", "beta", "b=1")]:
+            self.assertTrue(find_block(grid, crop_pixels(s[key])), f"crop of {key}")
+        for key in [("synthetic-a", "alpha", "a=3"), ("synthetic-a", "beta", "b=3")]:
+            self.assertTrue(find_block(grid, crop_pixels(1000 + s[key])), f"heatmap of {key}")
+        for seed in (5000, 5001, 5002):
+            self.assertTrue(find_block(grid, crop_pixels(seed)), f"reference crop {seed}")
+        for key in [("synthetic-a", "alpha", "a=1"), ("synthetic-a", "beta", "b=1"),
+                    ("synthetic-b", "alpha", "a=2")]:
+            self.assertFalse(find_block(grid, crop_pixels(s[key])), f"{key} is not its method's best")
+
+    def test_summary_marks_the_right_rows(self):
+        self.assertEqual(self.summary.returncode, 0, self.summary.stderr)
+        out = self.summary.stdout
+        for scene, rows in (("synthetic-a", ROWS_A), ("synthetic-b", ROWS_B)):
+            table = markdown_table(out, scene)
+            self.assertEqual(len(table), len(rows))
+            times = [float(r["frame ms"]) for r in table]
+            self.assertEqual(times, sorted(times))
+            on_front = {f"{r['method']} {r['params']}" for r in table if r["Pareto (vs exact)"] == "yes"}
+            self.assertEqual(on_front, EXPECTED_FRONT[(scene, "vis")])
+            noisy = {f"{r['method']} {r['params']}" for r in table if "(noise)" in r["relMSE vs path"]}
+            self.assertEqual(noisy, {"alpha a=1", "alpha a=2"} if scene == "synthetic-a" else set())
+        b = markdown_table(out, "synthetic-b")
+        self.assertTrue(all(r["relMSE vs path"] == "-" for r in b))
+        a = {f"{r['method']} {r['params']}": r for r in markdown_table(out, "synthetic-a")}
+        self.assertEqual(a["alpha a=3"]["method MiB"], "3.0")
+        self.assertEqual(a["alpha a=3"]["T bias"], "-0.0050")
+        self.assertIn(DEVICE, out)
+        self.assertIn("64x48", out)
+        self.assertIn("median of 5 timed frames after 2 warm-up frames", out)
+        self.assertIn(str(self.folder / "plots" / "image_grid.png"), out)
+
+
+class BadInput(unittest.TestCase):
+    def setUp(self):
+        self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="strandlab-figures-bad-"))
+        make_results(self.tmp)
+        self.lines = read_csv(self.tmp / "results.csv")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def both(self, *must_mention):
+        for script in (PLOT, SUMMARIZE):
+            p = run(script, self.tmp)
+            self.assertNotEqual(p.returncode, 0, f"{script.name} accepted it")
+            self.assertNotIn("Traceback", p.stderr, script.name)
+            for word in must_mention:
+                self.assertIn(word, p.stderr, f"{script.name}: {p.stderr}")
+        self.assertFalse((self.tmp / "plots" / "image_grid.png").exists())
+
+    def test_missing_column(self):
+        write_csv(self.tmp / "results.csv", self.lines, [c for c in COLUMNS if c != "t_mae"])
+        self.both("missing column", "t_mae")
+
+    def test_malformed_number(self):
+        self.lines[2]["frame_ms"] = "fast"
+        write_csv(self.tmp / "results.csv", self.lines)
+        self.both("line 4", "frame_ms", "'fast'")
+
+    def test_non_finite_number(self):
+        self.lines[0]["relmse_vis"] = "nan"
+        write_csv(self.tmp / "results.csv", self.lines)
+        self.both("line 2", "relmse_vis")
+
+    def test_short_histogram(self):
+        self.lines[1]["t_hist"] = ";".join(["1"] * 39)
+        write_csv(self.tmp / "results.csv", self.lines)
+        self.both("line 3", "t_hist", "39")
+
+    def test_repeated_configuration_the_later_row_counts(self):
+        # As after re-measuring a scene with --append: a warning, and the later row is used.
+        again = dict(self.lines[3], frame_ms=0.25)  # synthetic-a alpha a=3, now the fastest
+        write_csv(self.tmp / "results.csv", self.lines + [again])
+        for script in (PLOT, SUMMARIZE):
+            p = run(script, self.tmp)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertIn(f"line {len(self.lines) + 2}", p.stderr)
+            self.assertIn("repeats line 5", p.stderr)
+        table = markdown_table(p.stdout, "synthetic-a")
+        self.assertEqual(len(table), len(ROWS_A))
+        self.assertEqual((table[0]["method"], table[0]["params"], table[0]["frame ms"]), ("alpha", "a=3", "0.250"))
+
+    def test_both_lods_of_a_configuration_are_two_configurations(self):
+        lod1 = dict(self.lines[-1], lod=1, frame_ms=0.5, segments=500)
+        write_csv(self.tmp / "results.csv", self.lines + [lod1])
+        for script in (PLOT, SUMMARIZE):
+            p = run(script, self.tmp)
+            self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("| alpha | a=2 lod=1 | 0.500 |", p.stdout)
+        self.assertIn("| alpha | a=2 lod=0 | 6.000 |", p.stdout)
+        front = [r for r in read_csv(self.tmp / "plots" / "pareto.csv") if r["scene"] == "synthetic-b"]
+        self.assertIn(("alpha", "a=2", "1"), {(r["method"], r["params"], r["lod"]) for r in front})
+
+    def test_missing_and_empty_results(self):
+        (self.tmp / "results.csv").unlink()
+        self.both("results.csv", "not found")
+        (self.tmp / "results.csv").write_text("")
+        self.both("results.csv", "empty")
+        write_csv(self.tmp / "results.csv", [])
+        self.both("results.csv", "no data rows")
+
+
+class RenderReports(unittest.TestCase):
+    def test_summarize_still_reads_a_folder_of_render_reports(self):
+        # experiments/run.sh summarizes `strandlab render` JSONs (no results.csv) with the same script.
+        with tempfile.TemporaryDirectory(prefix="strandlab-figures-render-") as tmp:
+            report = {"scene": {"name": "synthetic", "resolution": [64, 48]}, "device": DEVICE, "method": "alpha",
+                      "frame_ms": 2.5, "passes": [{"name": "raster", "ms": 1.0}, {"name": "alpha", "ms": 1.5}],
+                      "memory_total_bytes": 2**20, "segments": 1000,
+                      "pipeline": {"timed_frames": 3, "warmup_frames": 1}}
+            (pathlib.Path(tmp) / "alpha.json").write_text(json.dumps(report))
+            p = run(SUMMARIZE, tmp)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertIn("| alpha | 2.50 | 1.00 | 1.50 | 1.0 | 1000 |", p.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
