@@ -1,20 +1,20 @@
 #!/usr/bin/env bash
-# The main job: installs the dependencies, builds, and renders the default scene with
-# every visibility method that exists, writing images, timings and a summary to
-# results/default/ (override the scene, folder or device with SCENE=, OUT=, DEVICE=).
+# The main job: installs the dependencies, builds, and measures what each visibility method's
+# accuracy costs in time on the default scene: every method's frame time (median of GPU
+# frames after warm-up), its image error against the exact-visibility reference (rendered,
+# then cached by scene hash under build/cache/) and its per-vertex transmittance error,
+# with an image grid and error-vs-time plots, into results/default/.
+#
+#   CONFIG=experiments/configs/main-full.json bash experiments/run.sh   # hero at 1920x1080, full groom
+#   DEVICE=nvidia bash experiments/run.sh                               # on a GPU (default: lavapipe)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash .ci/setup.sh
-SCENE="${SCENE:-experiments/scenes/hero.json}"
+CONFIG="${CONFIG:-experiments/configs/main.json}"
 OUT="${OUT:-results/default}"
 mkdir -p "$OUT"
-methods=$(./build/bin/strandlab methods --json | python3 -c 'import json,sys; print(" ".join(m["name"] for m in json.load(sys.stdin)))')
-for m in $methods; do
-  extra=()
-  # The shipped method bakes in-process first; 16 rays per vertex keeps the default
-  # scene's bake (2.1M vertices) to minutes on two cores.
-  [ "$m" = baked-sh ] && extra=(--set rays=16)
-  ./build/bin/strandlab render "$SCENE" --method "$m" --out "$OUT" --frames-timed 3 ${DEVICE:+--device "$DEVICE"} "${extra[@]}"
-done
-python3 experiments/summarize.py "$OUT" > "$OUT/summary.md"
+./build/bin/strandlab experiment "$CONFIG" --out "$OUT" ${DEVICE:+--device "$DEVICE"}
+# Debian's python has matplotlib (a pyenv python3 first on PATH may not).
+/usr/bin/python3 experiments/summarize.py "$OUT" > "$OUT/summary.md"
 cat "$OUT/summary.md"
+echo "image grid: $OUT/plots/image_grid.png"

@@ -74,8 +74,8 @@ std::vector<MethodParam> BakedShMethod::parameters() const {
         {"file", "", "baked file from `strandlab bake`; empty: bake in-process (full binary only)"},
         {"rays", 64, "stratified rays per vertex (bake)"},
         {"order", 2, "SH order: 1 = 1 coefficient, 2 = 4 (L0+L1), 3 = 9 (bake)"},
-        {"miss_bias", 4.0, "a ray that hits nothing stores -miss_bias crossings: less overshadowing at glancing "
-                           "angles, backlit glow kept (bake; 4 minimised the transmittance error on small and hero)"},
+        {"miss_bias", 6.0, "a ray that hits nothing stores -miss_bias crossings: less overshadowing at glancing "
+                           "angles, backlit glow kept (bake; 6 minimised the transmittance error on the training scenes)"},
         {"mesh_crossings", 8.0, "crossings a head-mesh hit counts: large, so t^n ~ 0 (bake)"},
         {"seed", 1, "seed of the per-vertex ray directions (bake)"},
     };

@@ -21,11 +21,12 @@ namespace strandlab {
 struct BakedShSettings {
     uint32_t rays = 64;
     uint32_t order = 2;
-    // Default 4 crossings: against exactly traced transmittance (directional light and the
-    // environment's directions, order 2, 32 rays) the mean |error| was smallest at 4 on both
-    // small.json (0.20 vs 0.30 at 0.5) and hero.json (0.091 vs 0.094) and the mean signed
-    // error crossed zero between 2 and 4; 0.5 darkens on average, 8 and more brighten.
-    float miss_bias = 4.f;
+    // Default 6 crossings, chosen on the TRAINING scenes only (small, small-backlit,
+    // training-long; never the evaluation suite): the per-vertex transmittance MAE against
+    // exact visibility, averaged over them, was 0.166 at 6 against 0.171 at 4 and 0.169 at 8
+    // (16 rays, order 2; results/training/README.md, experiments/configs/training.json).
+    // Lower biases darken on average (-0.18 at 0), 6 leaks slightly (+0.046).
+    float miss_bias = 6.f;
     float mesh_crossings = 8.f;
     uint64_t seed = 1;
 };

@@ -116,7 +116,7 @@ std::vector<MethodParam> ProbesMethod::parameters() const {
             {"sharpness", 4.0, "lambda of the sg lobes exp(lambda (mu.w - 1)) (0.5..64; sg only)"},
             {"grid_resolution", 128, "voxels along each groom's longest axis (2..256; 256^3 floats = 64 MiB)"},
             {"steps", 24, "samples per grid a ray crosses, from start_offset to the grid exit (1..1024)"},
-            {"start_offset", 1.0, "voxels skipped from the probe before sampling (limits self-occlusion)"},
+            {"start_offset", 0.0, "voxels skipped from the probe before sampling (limits self-occlusion; 0 was best on the training scenes)"},
             {"seed", 1, "seeds the per-probe ray rotations and sample jitter (the same every frame)"}};
 }
 

@@ -57,11 +57,15 @@ void VisibilityMethod::configure(const nlohmann::json& overrides) {
             for (auto& p : parameters()) known += (known.empty() ? "" : ", ") + p.name;
             fail("method '{}' has no parameter '{}' (parameters: {})", name(), key, known.empty() ? "none" : known);
         }
-        const auto& def = params_[key];
+        // The declared default fixes the type, not the current value: a float parameter set to
+        // an integer (0) once must still take 0.25 later.
+        nlohmann::json def;
+        for (auto& p : parameters())
+            if (p.name == key) def = p.default_value;
         bool ok = def.type() == value.type() || (def.is_number() && value.is_number() && !def.is_number_integer()) ||
                   (def.is_number_integer() && value.is_number_unsigned());
         if (!ok) fail("method '{}': parameter '{}' must be {} (got {})", name(), key, def.type_name(), value.dump());
-        params_[key] = value;
+        params_[key] = def.is_number_float() && value.is_number() ? nlohmann::json(value.get<double>()) : value;
     }
 }
 

@@ -9,7 +9,7 @@ namespace strandlab {
 std::vector<MethodParam> VolumeRaymarchMethod::parameters() const {
     return {{"grid_resolution", 128, "voxels along each groom's longest axis (2..256; 256^3 floats = 64 MiB)"},
             {"steps", 32, "samples per grid crossed, evenly spaced from start_offset to the grid exit (or the light)"},
-            {"start_offset", 1.0, "voxels skipped from the vertex before sampling (limits self-occlusion)"},
+            {"start_offset", 0.0, "voxels skipped from the vertex before sampling (limits self-occlusion; 0 was best on the training scenes)"},
             {"dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)"}};
 }
 

@@ -9,7 +9,7 @@
 //   grid_resolution int  128  voxels along each groom's longest axis (2..256)
 //   steps         int    32   samples per grid crossed; step = (exit - start) / steps, the
 //                             exit being where the ray leaves the grid or reaches a point/spot light
-//   start_offset  float  1.0  voxels skipped from the vertex (its own deposit otherwise self-occludes)
+//   start_offset  float  0.0  voxels skipped from the vertex (0 was best on the training scenes)
 //   dump_vdb      string ""   write the density grids of the last frame to this OpenVDB file
 //                             (full `strandlab` binary only)
 #pragma once

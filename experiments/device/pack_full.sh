@@ -17,5 +17,11 @@ pkgs=$(ldd build/bin/strandlab | awk '/=>/ {print $3}' | xargs -r readlink -f | 
 [ -n "$pkgs" ] || { echo "pack_full.sh: ldd found no libraries to carry (is build/bin/strandlab built?)" >&2; exit 1; }
 (cd .device/debs && apt-get download $pkgs >/dev/null 2>&1) ||
   { echo "pack_full.sh: apt-get download failed for: $pkgs (run apt-get update first)" >&2; exit 1; }
+# The GPU test executables and the Vulkan validation layer, for experiments/device/gpu_tests.sh.
+rm -rf .device/tests && mkdir -p .device/tests
+for t in test_stages test_methods; do cp "build/tests/$t" .device/tests/; done
+pwd > .device/tests/source_dir.txt  # the tests find their data under this path
+(cd .device/tests && apt-get download vulkan-validationlayers >/dev/null 2>&1) ||
+  { echo "pack_full.sh: apt-get download vulkan-validationlayers failed" >&2; exit 1; }
 echo "carried packages: $(echo $pkgs | wc -w)"
-du -sh .device/full .device/debs
+du -sh .device/full .device/debs .device/tests

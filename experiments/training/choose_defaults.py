@@ -37,23 +37,30 @@ def main(folder):
         if col not in rows[0]:
             sys.exit(f"{path}: missing column '{col}'")
     scenes = sorted({r["scene"] for r in rows})
-    # (method, swept parameter) -> value -> scene -> (t_mae, t_bias); rays etc. fixed in the
-    # config are the same for every row of a group and ignored.
-    groups = defaultdict(lambda: defaultdict(dict))
+    # A sweep block of the config is the set of rows of one method that name the same
+    # parameters; its swept parameter is the one whose value varies inside it (the others
+    # are held: rays, or a value chosen in an earlier step of the search).
+    blocks = defaultdict(list)
     for i, r in enumerate(rows):
         p = parse_params(r["params"])
         try:
             mae, bias = float(r["t_mae"]), float(r["t_bias"])
         except ValueError:
             sys.exit(f"{path}: row {i + 2}: t_mae/t_bias is not a number")
-        for k, v in p.items():
-            if k in ("rays", "order"):
+        blocks[(r["method"], tuple(sorted(p)))].append((p, r["scene"], mae, bias))
+    # (method, swept parameter, held values) -> value -> scene -> (t_mae, t_bias)
+    groups = defaultdict(lambda: defaultdict(dict))
+    for (method, keys), members in blocks.items():
+        for k in keys:
+            if len({p[k] for p, _, _, _ in members}) < 2:
                 continue
-            groups[(r["method"], k)][v][r["scene"]] = (mae, bias)
+            for p, scene, mae, bias in members:
+                held = " ".join(f"{h}={p[h]}" for h in keys if h != k)
+                groups[(method, k, held)][p[k]][scene] = (mae, bias)
     print(f"Training scenes: {', '.join(scenes)} (device: {rows[0].get('device', '?')}).\n")
-    print("| method | parameter | value | mean transmittance MAE | mean bias | per scene MAE | chosen |")
-    print("|---|---|---|---|---|---|---|")
-    for (method, key), values in sorted(groups.items()):
+    print("| method | parameter | held | value | mean transmittance MAE | mean bias | per scene MAE | chosen |")
+    print("|---|---|---|---|---|---|---|---|")
+    for (method, key, held), values in sorted(groups.items()):
         complete = {v: s for v, s in values.items() if len(s) == len(scenes)}
         if not complete:
             continue
@@ -63,7 +70,7 @@ def main(folder):
             s = complete[v]
             per = ", ".join(f"{sc} {s[sc][0]:.4f}" for sc in scenes)
             b = sum(x for _, x in s.values()) / len(s)
-            print(f"| {method} | {key} | {v} | {mean[v]:.4f} | {b:+.4f} | {per} | {'**yes**' if v == best else ''} |")
+            print(f"| {method} | {key} | {held} | {v} | {mean[v]:.4f} | {b:+.4f} | {per} | {'**yes**' if v == best else ''} |")
 
 
 if __name__ == "__main__":

@@ -91,6 +91,17 @@ ShadowRayResult trace_shadow_ray(const EmbreeScene& es, const Scene& scene, cons
             const Groom& g = assets.grooms[h.index];
             const float r = g.thickness.empty() ? scene.grooms[h.index].material.radius
                                                 : std::max(g.thickness[h.prim_id], g.thickness[h.prim_id + 1]);
+            // A ray running inside a tube almost along its axis meets the same segment again
+            // one float step further on each query (seen on a real groom: over a million
+            // queries for one ray). Such a repeat adds no crossing under the rule above (a
+            // re-entry or exit of the same segment within its chord), so step one fibre
+            // radius past it instead of one ulp.
+            if (!hits.empty() && hits.back().groom == h.index && hits.back().strand == h.strand &&
+                hits.back().prim == h.prim_id && (h.t * len - hits.back().t) < 1e-3f * r) {
+                ++out.repeats;
+                tnear = h.t + r / len;
+                continue;
+            }
             const float sin_a = std::max(glm::length(glm::cross(h.x, d / len)), 1e-3f);
             // 10% slack: Embree's hits on a tube are exact to far better than that.
             hits.push_back({h.index, h.strand, h.prim_id, h.t * len, 2.2f * r / sin_a, glm::dot(h.ng, d) < 0.f});

@@ -65,6 +65,7 @@ struct ShadowRayResult {
     bool blocked = false;                        // a mesh lies between origin and light
     bool stopped = false;                        // stopped early below stop_below
     uint32_t queries = 0;
+    uint32_t repeats = 0;                        // degenerate repeat hits of one segment stepped over
 };
 ShadowRayResult trace_shadow_ray(const EmbreeScene& es, const Scene& scene, const SceneAssets& assets,
                                  const glm::vec3& origin, const shader::LightGpu& light, SkipStrand skip = {},

@@ -381,7 +381,7 @@ TEST(BakedShRender, SmallSceneIsFiniteAndDarkerThanUnshadowed) {
         EXPECT_LE(img.data[i], ref.data[i] + 1e-4f) << i;
         darker += img.data[i] < 0.95f * ref.data[i];
     }
-    EXPECT_GT(darker, 100);  // 176 at the default bias (4), 128x128, 512 strands
+    EXPECT_GT(darker, 60);  // 93 at the default bias (6; 176 at 4), 128x128, 512 strands
     EXPECT_GT(m->report()["memory_bytes"].get<uint64_t>(), 0u);
 }
 

@@ -307,6 +307,18 @@ TEST(VolumeRaymarch, StartOffsetReducesSelfOcclusion) {
     EXPECT_GT(mean[1], mean[0] + 1e-3);
 }
 
+// The declared default fixes a parameter's type: a float parameter given an integer once
+// still takes a fraction later (an experiment sweep reconfigures one method object), and an
+// integer parameter still refuses a fraction.
+TEST(VolumeRaymarch, ParameterTypesComeFromTheDeclaredDefault) {
+    auto m = create_method("volume-raymarch");
+    m->configure({{"start_offset", 0}});
+    EXPECT_TRUE(m->params()["start_offset"].is_number_float());
+    EXPECT_NO_THROW(m->configure({{"start_offset", 0.25}}));
+    EXPECT_DOUBLE_EQ(m->params()["start_offset"].get<double>(), 0.25);
+    EXPECT_THROW(m->configure({{"steps", 2.5}}), Error);
+}
+
 TEST(VolumeRaymarch, BadParametersGiveClearErrors) {
     Scene scene = load_scene(scene_path("small.json"), {"resolution=32,32", "grooms[0].procedural.strands=64"});
     SceneAssets assets = load_assets(scene);

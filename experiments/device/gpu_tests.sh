@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# On the GPU machine (after pack_full.sh; carry .gl/ and .device/): runs the GPU test
+# executables on the NVIDIA driver with the Vulkan validation layer on (a test fails on any
+# validation message), the GPU-vs-CPU raster comparisons among them. Writes the GoogleTest
+# output to $OUT/gpu-tests.txt. The tests name their data by the build's absolute source
+# path, so that path is linked to this checkout when it does not exist here.
+set -uo pipefail
+cd "$(dirname "$0")/../.."
+OUT="${OUT:-/tmp/strandlab-out}"
+mkdir -p "$OUT"
+for f in .gl/*.deb; do dpkg -x "$f" /; done
+ldconfig
+root=/tmp/strandlab-root
+mkdir -p "$root"
+for f in .device/debs/*.deb .device/tests/*.deb; do dpkg -x "$f" "$root"; done
+export LD_LIBRARY_PATH="$root/usr/lib/x86_64-linux-gnu:$root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
+export VK_LAYER_PATH="$root/usr/share/vulkan/explicit_layer.d"
+export STRANDLAB_SHADERS="$PWD/.device/full/shaders" STRANDLAB_VALIDATION=1
+src=$(cat .device/tests/source_dir.txt)  # STRANDLAB_SOURCE_DIR of the build (pack_full.sh)
+if [ -n "$src" ] && [ ! -e "$src" ]; then mkdir -p "$(dirname "$src")"; ln -s "$PWD" "$src"; fi
+if ! vulkaninfo >/dev/null 2>&1 && [ -f /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json ]; then
+  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+fi
+rc=0
+{
+  echo "GPU: $(nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null)"
+  for t in test_stages test_methods; do
+    echo "== $t"
+    timeout 300 ".device/tests/$t" --gtest_brief=1 2>&1 | grep -v -E '^\[[0-9-]+ [0-9:.]+\] \[info\]' || rc=1
+  done
+} | tee "$OUT/gpu-tests.txt"
+exit $rc
