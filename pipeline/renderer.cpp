@@ -1,5 +1,7 @@
 #include "pipeline/renderer.h"
 
+#include <chrono>
+
 #include <algorithm>
 #include <cmath>
 
@@ -227,7 +229,11 @@ RenderResult Renderer::render() { return render_at(opt_.frame); }
 
 RenderResult Renderer::render_at(float frame) {
     RenderResult r;
-    for (int i = 0; i < opt_.warmup_frames; ++i) run_frame(frame);
+    const auto w0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < opt_.warmup_frames ||
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() < opt_.warmup_s;
+         ++i)
+        run_frame(frame);
     std::vector<std::vector<gpu::PassTime>> runs;
     std::vector<double> frames;
     for (int i = 0; i < std::max(opt_.timed_frames, 1); ++i) {
@@ -246,6 +252,8 @@ RenderResult Renderer::render_at(float frame) {
         r.frame_ms += m;
     }
     r.gpu_frame_ms = median(frames);
+    r.gpu_frame_ms_min = *std::min_element(frames.begin(), frames.end());
+    r.gpu_frame_ms_max = *std::max_element(frames.begin(), frames.end());
     r.image = read_image();
     for (auto& [name, bytes] : res_->sizes()) r.memory[name] = bytes;
     for (auto& m : setup_.models) r.segments += m.segment_count;

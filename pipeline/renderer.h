@@ -20,6 +20,10 @@ struct RenderOptions {
     uint32_t alpha_degree = 2;   // coverage-to-alpha fit: 2 (shipped) or 5
     uint32_t atlas_tiles = 0;    // atlas capacity in tiles; 0 = enough for the whole screen
     int warmup_frames = 1;
+    // Warm-up also lasts at least this long (frames back to back): a discrete GPU idle for a
+    // while (CPU work between configurations) runs its first tens of milliseconds at low
+    // clocks, which a few short frames do not cover (seen on an H100: 2-6x slower passes).
+    double warmup_s = 0;
     int timed_frames = 5;        // median over these
     float frame = 0.f;           // scene time (frame number) rendered
 };
@@ -29,6 +33,7 @@ struct RenderResult {
     std::vector<gpu::PassTime> passes;        // median per pass, in graph order
     double frame_ms = 0;                      // sum of the pass medians
     double gpu_frame_ms = 0;                  // median of the measured frames (one timestamp pair each)
+    double gpu_frame_ms_min = 0, gpu_frame_ms_max = 0;  // their spread
     std::map<std::string, uint64_t> memory;   // bytes per GPU buffer
     uint64_t segments = 0;                    // segments submitted to the rasterizer
     std::vector<std::string> pass_names;

@@ -128,8 +128,8 @@ size_t run_experiment(const ExperimentOptions& opt) {
     } catch (const json::exception& e) {
         fail_file(where, "not valid JSON: {}", e.what());
     }
-    check_keys(cfg, {"name", "out", "scenes", "methods", "set", "references", "timed_frames", "warmup_frames", "flip",
-                     "save_exr"},
+    check_keys(cfg, {"name", "out", "scenes", "methods", "set", "references", "timed_frames", "warmup_frames", "warmup_s",
+                     "flip", "save_exr"},
                where, "");
     fs::path base = opt.config.parent_path();
     // Paths in the config are relative to the config file.
@@ -158,6 +158,7 @@ size_t run_experiment(const ExperimentOptions& opt) {
         }
     }
     const int timed = cfg.value("timed_frames", 9), warmup = cfg.value("warmup_frames", 3);
+    const double warmup_s = cfg.value("warmup_s", 0.0);
     if (timed < 1 || warmup < 0) fail_file(where, "timed_frames must be >= 1 and warmup_frames >= 0");
     const bool full_flip = cfg.value("flip", true), save_exr = cfg.value("save_exr", false);
     std::vector<std::string> global_sets = cfg.value("set", std::vector<std::string>{});
@@ -207,7 +208,7 @@ size_t run_experiment(const ExperimentOptions& opt) {
     if (!appending) csv << "scene,method,params,device,width,height,lod,vertices,segments,timed_frames,warmup_frames,frame_ms,"
            "method_ms,method_memory_bytes,memory_bytes,offline_s,rmse_path,relmse_path,smape_path,flip_path,path_noise,"
            "path_below_noise,rmse_vis,relmse_vis,smape_vis,flip_vis,t_mae,t_p95,t_bias,t_pairs,t_hist,passes,image,"
-           "heatmap,pass_sum_ms\n";
+           "heatmap,pass_sum_ms,frame_ms_min,frame_ms_max\n";
     gpu::Context ctx({opt.device, false});
     json manifest = {{"config", where}, {"device", ctx.device_name()}, {"scenes", json::array()}};
     if (appending) {
@@ -307,6 +308,7 @@ size_t run_experiment(const ExperimentOptions& opt) {
                 RenderOptions ro;
                 ro.timed_frames = timed;
                 ro.warmup_frames = warmup;
+                ro.warmup_s = warmup_s;
                 spdlog::info("[{}/{}] {}: {} {}", rows + 1, total_rows, label, name, params_label(params));
                 Renderer r(ctx, scene, assets, *method, ro);
                 RenderResult res = r.render();
@@ -314,13 +316,12 @@ size_t run_experiment(const ExperimentOptions& opt) {
                 if (method->provides_visibility()) vis = gpu::download<uint32_t>(ctx, r.resources().get("light_visibility"));
                 const TransmittanceError te =
                     transmittance_error(vis, exact_table.packed, exact_table.vertex_count, exact_table.stride, shadow_light);
-                ImageMetrics mv = compute_metrics(res.image, ref_vis, name, "visibility reference");
-                if (!full_flip) mv.flip_mean = -1;
+                ImageMetrics mv =
+                    compute_metrics(res.image, ref_vis, name, "visibility reference", FlipInput::linear_hdr, full_flip);
                 std::optional<ImageMetrics> mp;
                 if (ref_path) {
                     Image down = downsample_box(res.image, ref_path->image.width, ref_path->image.height, name);
-                    mp = compute_metrics(down, ref_path->image, name, "path reference");
-                    if (!full_flip) mp->flip_mean = -1;
+                    mp = compute_metrics(down, ref_path->image, name, "path reference", FlipInput::linear_hdr, full_flip);
                 }
                 std::string stem = file_safe(label + "_" + name + "_" + params_label(params));
                 const Image img_crop = crop_image(res.image, crop);
@@ -361,7 +362,7 @@ size_t run_experiment(const ExperimentOptions& opt) {
                 csv << num(mv.rmse) << "," << num(mv.relmse) << "," << num(mv.smape) << "," << flip_cell(mv.flip_mean)
                     << "," << num(te.mae) << "," << num(te.p95) << "," << num(te.bias) << "," << te.pairs << ","
                     << hist << "," << csv_escape(passes) << "," << stem << ".png," << stem << "_heat.png,"
-                    << fmt::format("{:.4f}", res.frame_ms) << "\n";
+                    << fmt::format("{:.4f},{:.4f},{:.4f}", res.frame_ms, res.gpu_frame_ms_min, res.gpu_frame_ms_max) << "\n";
                 csv.flush();
                 ++rows;
                 const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

@@ -48,7 +48,7 @@ void check_metric_image(const Image& img, const std::string& name) {
 }
 
 ImageMetrics compute_metrics(const Image& test, const Image& ref, const std::string& test_name, const std::string& ref_name,
-                             FlipInput flip_input) {
+                             FlipInput flip_input, bool with_flip) {
     check_pair(test, ref, test_name, ref_name);
     double se = 0, rel = 0, smape = 0;
     for (size_t p = 0; p < test.pixel_count(); ++p)
@@ -64,11 +64,15 @@ ImageMetrics compute_metrics(const Image& test, const Image& ref, const std::str
     m.rmse = std::sqrt(se / n);
     m.relmse = rel / n;
     m.smape = smape / n;
+    m.width = test.width;
+    m.height = test.height;
+    if (!with_flip) {
+        m.flip_mean = -1;  // not computed
+        return m;
+    }
     const FlipResult flip = flip_input == FlipInput::srgb_ldr ? compute_flip_ldr(test, ref) : compute_flip(test, ref);
     m.flip_mean = flip.mean;
     m.flip_exposures = flip.exposures;
-    m.width = test.width;
-    m.height = test.height;
     return m;
 }
 

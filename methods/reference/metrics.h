@@ -25,9 +25,11 @@ struct ImageMetrics {
 
 // Over the RGB channels (alpha ignored), on the values as given (for sRGB inputs RMSE, relMSE
 // and SMAPE are of the display values). Throws strandlab::Error starting with the name of
-// the offending image on a size mismatch, fewer than 3 channels or any NaN/Inf.
+// the offending image on a size mismatch, fewer than 3 channels or any NaN/Inf. With
+// `with_flip` false FLIP is skipped (flip_mean = -1): at 1080p it costs seconds.
 ImageMetrics compute_metrics(const Image& test, const Image& ref, const std::string& test_name = "test",
-                             const std::string& ref_name = "reference", FlipInput flip_input = FlipInput::linear_hdr);
+                             const std::string& ref_name = "reference", FlipInput flip_input = FlipInput::linear_hdr,
+                             bool with_flip = true);
 
 // Validates one image for metrics (>= 3 channels, consistent size, all finite).
 void check_metric_image(const Image& img, const std::string& name);

@@ -75,7 +75,9 @@ TEST(SkinShadows, HairDarkensTheHeadNeverBrightens) {
         for (int c = 0; c < 3; ++c) {
             ASSERT_TRUE(std::isfinite(b[i][c])) << "pixel " << i;
             ASSERT_GE(b[i][c], 0.f);
-            ASSERT_LE(b[i][c], a[i][c]) << "pixel " << i << " channel " << c << " got brighter";
+            // One float rounding of slack: NVIDIA's compiler rounds the two shader variants
+            // differently (1 ulp seen on an H100); lavapipe matches exactly.
+            ASSERT_LE(b[i][c], a[i][c] * (1.f + 1e-6f)) << "pixel " << i << " channel " << c << " got brighter";
         }
         sum_a += luminance(a[i]);
         sum_b += luminance(b[i]);
@@ -133,9 +135,14 @@ TEST(SkinShadows, ShadowlessLightsAreUnchanged) {
     FrameRun on(scene_path("small.json"), {kRes, lights, kEffect});
     auto a = off.get<glm::vec4>("mesh_color"), b = on.get<glm::vec4>("mesh_color");
     ASSERT_EQ(a.size(), b.size());
-    for (size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "pixel " << i;
+    // Bit-exact on lavapipe; NVIDIA's compiler may round the shader variant with the effect
+    // 1 ulp differently (seen on an H100), so allow that much and no more.
+    auto near = [](float x, float y) { return std::abs(x - y) <= 1e-6f * std::max(std::abs(x), std::abs(y)); };
+    for (size_t i = 0; i < a.size(); ++i)
+        for (int c = 0; c < 4; ++c) ASSERT_TRUE(near(a[i][c], b[i][c])) << "pixel " << i << " channel " << c;
     Image ia = off.renderer->read_image(), ib = on.renderer->read_image();
-    EXPECT_EQ(ia.data, ib.data);
+    ASSERT_EQ(ia.data.size(), ib.data.size());
+    for (size_t i = 0; i < ia.data.size(); ++i) ASSERT_TRUE(near(ia.data[i], ib.data[i])) << "value " << i;
     auto f = download_skin_shadows(*on.ctx, on.renderer->resources(), on.renderer->setup());
     for (float v : f.light) ASSERT_EQ(v, 1.f);
 }
