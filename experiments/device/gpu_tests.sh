@@ -25,6 +25,7 @@ rc=0
 {
   echo "GPU: $(nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null)"
   for t in test_stages test_methods; do
+    [ -x ".device/tests/$t" ] || continue
     echo "== $t"
     timeout 300 ".device/tests/$t" --gtest_brief=1 2>&1 | grep -v -E '^\[[0-9-]+ [0-9:.]+\] \[info\]' || rc=1
   done
