@@ -15,6 +15,20 @@ endif()
 
 option(STRANDLAB_OFFLINE "Build the offline side (Embree, OpenVDB, OpenEXR): references, bakes, metrics" ON)
 option(STRANDLAB_TESTS "Build the tests" ON)
+# Sanitizers for every target (tests/sanitize.sh builds build-asan/ with address,undefined).
+set(STRANDLAB_SANITIZE "" CACHE STRING "Comma list of -fsanitize= checks for every target (empty: none)")
+# Only the libFuzzer targets of tests/fuzz/ and the sources they need (clang; tests/fuzz/run.sh
+# builds build-fuzz/). Needs no Vulkan and no offline libraries but assimp.
+option(STRANDLAB_FUZZ "Build only the fuzz targets (clang, libFuzzer)" OFF)
+if(STRANDLAB_SANITIZE)
+  add_compile_options(-fsanitize=${STRANDLAB_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${STRANDLAB_SANITIZE})
+endif()
+if(STRANDLAB_FUZZ)
+  add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 # --- runtime dependencies: Vulkan and header-only libraries --------------------------
 find_package(Vulkan REQUIRED)

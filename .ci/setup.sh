@@ -10,6 +10,7 @@ PACKAGES=(
   libglm-dev nlohmann-json3-dev libcli11-dev libfmt-dev libspdlog-dev libstb-dev libtinyobjloader-dev
   libembree-dev libopenvdb-dev libboost-iostreams-dev libopenexr-dev libtbb-dev libassimp-dev
   libgtest-dev libbenchmark-dev python3-matplotlib python3-numpy
+  clang llvm libclang-rt-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -181,7 +181,8 @@ BakedSh read_baked_sh(const std::filesystem::path& file) {
         fail_file(where, "{} bytes, expected {} for {} vertices x {} coefficients ({})", bytes.size(), expect, vertices,
                   count, bytes.size() < expect ? "truncated" : "trailing data");
     b.coeffs.resize(vertices * count);
-    std::memcpy(b.coeffs.data(), bytes.data() + r.at, b.coeffs.size() * sizeof(uint16_t));
+    // A bake of no vertices has no coefficients: memcpy from/to a null pointer is undefined.
+    if (!b.coeffs.empty()) std::memcpy(b.coeffs.data(), bytes.data() + r.at, b.coeffs.size() * sizeof(uint16_t));
     for (size_t i = 0; i < b.coeffs.size(); ++i)
         if ((b.coeffs[i] & 0x7c00u) == 0x7c00u)  // half exponent all ones: inf or NaN
             fail_file(where, "coefficient {} (vertex {}) is not finite", i % count, i / count);

@@ -3,8 +3,10 @@
 #include "pipeline/core/scene.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <set>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -71,7 +73,8 @@ struct Node {
     // Checks that this is an object whose keys all belong to `known`.
     void keys(std::initializer_list<const char*> known) const {
         if (!j.is_object()) error("must be an object");
-        for (const auto& [k, v] : j.items()) {
+        for (const auto& item : j.items()) {
+            const std::string& k = item.key();  // not a structured binding: clang 14 (fuzz build) cannot capture one
             bool ok = std::any_of(known.begin(), known.end(), [&](const char* n) { return k == n; });
             if (!ok) {
                 std::string list;
@@ -408,7 +411,10 @@ std::vector<PathPart> split_path(const std::string& path, const std::string& whe
             if (close == std::string::npos || close == i + 1) bad("unterminated or empty [index]");
             std::string num = path.substr(i + 1, close - i - 1);
             if (!std::all_of(num.begin(), num.end(), ::isdigit)) bad("an [index] must be a non-negative integer");
-            parts.push_back({"", std::stol(num)});
+            long index = 0;
+            const auto [end, ec] = std::from_chars(num.data(), num.data() + num.size(), index);
+            if (ec != std::errc() || end != num.data() + num.size()) bad("an [index] is out of range");
+            parts.push_back({"", index});
             i = close + 1;
             if (i < path.size() && path[i] == '.') ++i;
         } else {
@@ -427,8 +433,20 @@ std::vector<PathPart> split_path(const std::string& path, const std::string& whe
     return parts;
 }
 
-json parse_override_value(const std::string& text) {
-    json v = json::parse(text, nullptr, false);
+// Scenes nest a few levels deep. nlohmann's parser is iterative, but copying, comparing and
+// dumping a document recurse, so a deeply nested document (a broken or hostile file, or
+// --set value) would overflow the stack later on: refuse it while parsing.
+constexpr int kMaxJsonDepth = 64;
+
+json::parser_callback_t depth_guard(const std::string& where, const std::string& what) {
+    return [where, what](int depth, json::parse_event_t, json&) {
+        if (depth > kMaxJsonDepth) fail_file(where, "{} nests deeper than {} levels", what, kMaxJsonDepth);
+        return true;
+    };
+}
+
+json parse_override_value(const std::string& text, const std::string& where, const std::string& assignment) {
+    json v = json::parse(text, depth_guard(where, fmt::format("override '{}'", assignment)), false);
     if (!v.is_discarded()) return v;
     // A comma list of numbers: "256,256".
     json arr = json::array();
@@ -453,11 +471,18 @@ json parse_override_value(const std::string& text) {
 }  // namespace
 
 void apply_override(json& doc, const std::string& assignment, const std::string& where) {
+    // Overrides come from the command line, not from a parsed (UTF-8 checked) file: a key or
+    // string that is not UTF-8 would make every later dump() of the scene throw.
+    try {
+        (void)json(assignment).dump();
+    } catch (const json::type_error&) {
+        fail_file(where, "override '{}' is not valid UTF-8", assignment);
+    }
     size_t eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
         fail_file(where, "override '{}' must be key.path=value", assignment);
     std::string path = assignment.substr(0, eq);
-    json value = parse_override_value(assignment.substr(eq + 1));
+    json value = parse_override_value(assignment.substr(eq + 1), where, assignment);
     std::vector<PathPart> parts = split_path(path, where, assignment);
     json* cur = &doc;
     std::string walked;
@@ -581,15 +606,15 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
 }
 
 Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-    std::ifstream in(file);
+    std::ifstream in(file, std::ios::binary);
     if (!in) fail_file(file.string(), "cannot open the scene file");
-    json doc = json::parse(in, nullptr, false);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto guard = depth_guard(file.string(), "the document");
+    json doc = json::parse(text, guard, false);
     if (doc.is_discarded()) {
         // Re-parse with exceptions for the position of the syntax error.
-        in.clear();
-        in.seekg(0);
         try {
-            doc = json::parse(in);
+            doc = json::parse(text, guard);
         } catch (const json::parse_error& e) {
             fail_file(file.string(), "not valid JSON: {}", e.what());
         }

@@ -175,5 +175,22 @@ TEST_F(PlyTest, RejectsBadFiles) {
     }
 }
 
+// Fuzzing findings (tests/fuzz/fuzz_ply.cpp): each was a crash or a leak in assimp.
+TEST_F(PlyTest, FuzzFindingsAreClearErrors) {
+    const std::string header =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n";
+    // A face with no corners: assimp counts it as a polygon, then its triangulation aborts
+    // on an assertion (numOut != pMesh->mNumFaces).
+    const auto empty_face = write("empty_face.ply", header + "0 1 0\n3 0 1 2\n0\n");
+    expect_file_error([&] { load_ply(empty_face); }, empty_face, "face 1 has no vertex indices");
+    // An ASCII value that is not a number: assimp throws and leaks the mesh it was building.
+    const auto word = write("word.ply", header + "0 1 x\n3 0 1 2\n3 2 1 0\n");
+    expect_file_error([&] { load_ply(word); }, word, "value 'x' of element 'vertex' entry 2 is not a number");
+    // Numbers in every form the check accepts still load.
+    const auto forms = write("forms.ply", header + "+0 1e0 -0.0\n3 0 1 2\n3 2 1 0\n");
+    EXPECT_EQ(load_ply(forms).triangle_count(), 2u);
+}
+
 }  // namespace
 }  // namespace strandlab

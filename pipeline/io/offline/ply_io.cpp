@@ -23,8 +23,10 @@ namespace strandlab {
 namespace {
 
 // assimp 5.2's PLY reader does not check the body against the header: a truncated file
-// reads padding as data or trips an assertion in post-processing. So the body is walked
-// here first (header counts against the bytes or tokens actually present).
+// reads padding as data or trips an assertion in post-processing. And when it gives up on
+// an ASCII value that is not a number, it leaks the mesh it was building. So the body is
+// walked here first (header counts against the bytes or tokens actually present, and every
+// ASCII value a number).
 struct PlyProperty {
     int size = 0;       // scalar size, or the list's item size
     int count_size = 0; // > 0 for a list: the size of its count
@@ -99,6 +101,13 @@ void check_ply_body(const std::string& file) {
         while (pos < bytes.size() && !std::isspace(static_cast<unsigned char>(bytes[pos]))) ++pos;
         return std::string_view(bytes).substr(start, pos - start);
     };
+    // An ASCII value must be a number ("nan" and "inf" parse here and are refused later).
+    const auto is_number = [](std::string_view t) {
+        if (!t.empty() && t[0] == '+') t.remove_prefix(1);
+        double v = 0;
+        auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+        return ec == std::errc() && end == t.data() + t.size();
+    };
     for (const PlyElement& e : elements) {
         bool fixed = true;
         uint64_t row = 0;
@@ -122,8 +131,13 @@ void check_ply_body(const std::string& file) {
                         if (ec != std::errc() || end != t.data() + t.size())
                             fail_file(file, "cannot read PLY: list size '{}' in element '{}' is not a count", t, e.name);
                     }
-                    for (uint64_t k = 0; k < items; ++k)
-                        if (token().empty()) truncated(e, i);
+                    for (uint64_t k = 0; k < items; ++k) {
+                        const std::string_view t = token();
+                        if (t.empty()) truncated(e, i);
+                        if (!is_number(t))
+                            fail_file(file, "cannot read PLY: value '{}' of element '{}' entry {} is not a number", t,
+                                      e.name, i);
+                    }
                     continue;
                 }
                 if (p.count_size) {
@@ -170,12 +184,16 @@ Mesh load_ply(const std::filesystem::path& path) {
             if (in->HasNormals() && !finite(glm::vec3(in->mNormals[v].x, in->mNormals[v].y, in->mNormals[v].z)))
                 fail_file(file, "normal of vertex {} is not finite (NaN or Inf)", v);
         }
-        // Out-of-range corners would make the post-processing read out of bounds.
-        for (unsigned f = 0; f < in->mNumFaces; ++f)
+        // Out-of-range corners would make the post-processing read out of bounds, and a face
+        // without corners trips an assertion in assimp's triangulation (it counts the empty
+        // face as a polygon, then finds nothing to split).
+        for (unsigned f = 0; f < in->mNumFaces; ++f) {
+            if (in->mFaces[f].mNumIndices == 0) fail_file(file, "face {} has no vertex indices", f);
             for (unsigned c = 0; c < in->mFaces[f].mNumIndices; ++c)
                 if (in->mFaces[f].mIndices[c] >= in->mNumVertices)
                     fail_file(file, "face {} references vertex {}, but there are {} vertices", f,
                               in->mFaces[f].mIndices[c], in->mNumVertices);
+        }
     }
     const aiScene* scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
     check(scene);

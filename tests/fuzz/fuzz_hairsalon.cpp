@@ -1,0 +1,18 @@
+// USC-HairSalon .data, through the extension dispatch (pipeline/io/hairsalon_format.cpp, groom_dispatch.cpp).
+#include "pipeline/io/groom_io.h"
+#include "tests/fuzz/fuzz_common.h"
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+    strandlab::fuzz::quiet();
+    return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    const auto file = strandlab::fuzz::write_input(data, size, "input.data");
+    strandlab::fuzz::loads_or_names_file(file, [&] {
+        const strandlab::Groom g = strandlab::load_groom(file);
+        // A loaded groom is whole: validate() must accept it again.
+        g.validate(file.string());
+    });
+    return 0;
+}

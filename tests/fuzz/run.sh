@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, ASan + UBSan) into build-fuzz/ and runs every target
+# for SECONDS each, up to JOBS targets at a time (default: nproc), then prints a Markdown
+# summary (also written to --summary FILE). Exits non-zero on any finding: a crash, a
+# sanitizer report, a leak, a timeout, an out-of-memory, or an exception other than
+# strandlab::Error naming the file (tests/fuzz/fuzz_common.h).
+#
+#   tests/fuzz/run.sh SECONDS [JOBS] [--summary FILE] [--targets "hair obj ..."]
+#
+# Seeds: tests/fuzz/corpus/<target>/ (read only; regenerate with make_corpus.py).
+# Work corpus (grows run to run): build-fuzz/work/corpus/<target>/.
+# Findings (crashing inputs): build-fuzz/work/findings/<target>/; logs: build-fuzz/work/logs/.
+# Reproduce one: build-fuzz/bin/fuzz_<target> FILE
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+ROOT=$PWD
+
+usage() { echo "usage: tests/fuzz/run.sh SECONDS [JOBS] [--summary FILE] [--targets \"a b\"]" >&2; exit 2; }
+[ $# -ge 1 ] || usage
+SECONDS_EACH=$1; shift
+[[ $SECONDS_EACH =~ ^[0-9]+$ ]] || usage
+JOBS=$(nproc)
+if [ $# -ge 1 ] && [[ $1 =~ ^[0-9]+$ ]]; then JOBS=$1; shift; fi
+SUMMARY=""
+TARGETS="hair tfx4 tfx2 hairsalon obj ply scene baked_sh"
+while [ $# -gt 0 ]; do
+  case $1 in
+    --summary) SUMMARY=$(realpath -m "$2"); shift 2 ;;
+    --targets) TARGETS=$2; shift 2 ;;
+    *) usage ;;
+  esac
+done
+
+# Per-input limits: inputs up to max_len bytes (the seeds are all far smaller; binary
+# formats need a few hundred bytes per strand), 10 s per input (every loader is linear in
+# its input: a slow input is a finding), 2 GiB of memory (a loader must check counts
+# against the file size before allocating).
+TIMEOUT=10
+RSS_MB=2048
+max_len() {
+  case $1 in
+    scene) echo 16384 ;;
+    obj|ply|tfx2) echo 8192 ;;
+    *) echo 8192 ;;
+  esac
+}
+
+export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/strandlab-ccache}"
+cmake -S . -B build-fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DSTRANDLAB_FUZZ=ON >/dev/null
+ninja -C build-fuzz -j"$JOBS" >/dev/null
+
+WORK=$ROOT/build-fuzz/work
+# The targets write each input to a file: on tmpfs when there is one.
+if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
+mkdir -p "$WORK/logs"
+# Leaks are findings; UBSan reports abort (the build also uses -fno-sanitize-recover=all).
+export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:symbolize=1"
+export UBSAN_OPTIONS="halt_on_error=1:abort_on_error=1:print_stacktrace=1"
+
+run_one() {
+  local t=$1
+  local corpus=$WORK/corpus/$t findings=$WORK/findings/$t log=$WORK/logs/$t.log
+  mkdir -p "$corpus" "$findings"
+  local dict=()
+  [ -f "tests/fuzz/$t.dict" ] && dict=(-dict="tests/fuzz/$t.dict")
+  set +e
+  "build-fuzz/bin/fuzz_$t" "$corpus" "tests/fuzz/corpus/$t" "${dict[@]}" \
+    -max_total_time="$SECONDS_EACH" -max_len="$(max_len "$t")" -timeout=$TIMEOUT -rss_limit_mb=$RSS_MB \
+    -malloc_limit_mb=$RSS_MB -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1
+  echo $? >"$WORK/logs/$t.rc"
+  set -e
+}
+
+rm -f "$WORK"/logs/*.rc
+running=0
+for t in $TARGETS; do
+  [ -x "build-fuzz/bin/fuzz_$t" ] || { echo "no fuzz target '$t'" >&2; exit 2; }
+  run_one "$t" &
+  running=$((running + 1))
+  if [ $running -ge "$JOBS" ]; then wait -n; running=$((running - 1)); fi
+done
+wait
+
+stat() { grep -m1 "^stat::$2:" "$WORK/logs/$1.log" | awk '{print $2}' || true; }
+count() { find "$WORK/findings/$1" -maxdepth 1 -name "$2-*" | wc -l; }
+fail=0
+{
+  echo "| target | executions | exec/s | crashes | timeouts | leaks | OOMs | corpus | exit |"
+  echo "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
+  for t in $TARGETS; do
+    rc=$(cat "$WORK/logs/$t.rc")
+    execs=$(stat "$t" number_of_executed_units); rate=$(stat "$t" average_exec_per_sec)
+    crashes=$(count "$t" crash); timeouts=$(count "$t" timeout); leaks=$(count "$t" leak); ooms=$(count "$t" oom)
+    corpus=$(grep -o "corp: [0-9]*/[0-9]*[bKM]*" "$WORK/logs/$t.log" | tail -1 | sed "s/corp: //" || true)
+    echo "| $t | ${execs:-?} | ${rate:-?} | $crashes | $timeouts | $leaks | $ooms | ${corpus:-?} | $rc |"
+    if [ "$rc" != 0 ] || [ "$crashes$timeouts$leaks$ooms" != 0000 ]; then fail=1; fi
+  done
+  echo
+  echo "$SECONDS_EACH s per target, $JOBS at a time; -max_len 8192 (scene: 16384), -timeout $TIMEOUT, -rss_limit_mb $RSS_MB."
+  echo "Corpus: inputs/bytes in the work corpus (build-fuzz/work/corpus/). Findings: build-fuzz/work/findings/<target>/, logs: build-fuzz/work/logs/."
+} | tee ${SUMMARY:+"$SUMMARY"}
+exit $fail

@@ -1,0 +1,51 @@
+// The scene file as a loader (load_scene): inputs the fuzzer (tests/fuzz/fuzz_scene.cpp)
+// found to escape as something other than a strandlab::Error naming the file.
+#include <string>
+
+#include "io/io_test_files.h"
+#include "pipeline/core/scene.h"
+
+namespace strandlab {
+namespace {
+
+using test::expect_file_error;
+using test::TempDir;
+
+std::string nested(size_t depth) { return std::string(depth, '[') + std::string(depth, ']'); }
+
+TEST(SceneFile, OverridesThatAreNotUtf8AreClearErrors) {
+    TempDir dir;
+    const auto file = dir.write_text("scene.json", "{}");
+    // Was nlohmann::json::type_error 316 from the error message's dump() of the value.
+    expect_file_error([&] { load_scene(file, {"frames=\xff\xfe"}); }, file, "is not valid UTF-8");
+    // Was accepted, then every later dump() of the scene (outputs, bake hash) threw.
+    expect_file_error([&] { load_scene(file, {"name=caf\xe9"}); }, file, "is not valid UTF-8");
+    expect_file_error([&] { load_scene(file, {"na\xc3me=1"}); }, file, "is not valid UTF-8");
+    // UTF-8 itself is fine.
+    EXPECT_EQ(load_scene(file, {"name=caf\xc3\xa9"}).name, "caf\xc3\xa9");
+}
+
+TEST(SceneFile, OverrideIndexOutOfRangeIsAClearError) {
+    TempDir dir;
+    const auto file = dir.write_text("scene.json", R"({"lights": [{"type": "environment"}]})");
+    // Was std::out_of_range from std::stol.
+    expect_file_error([&] { load_scene(file, {"lights[99999999999999999999].intensity=1"}); }, file,
+                      "an [index] is out of range");
+    expect_file_error([&] { load_scene(file, {"lights[1].intensity=1"}); }, file, "does not exist");
+    EXPECT_EQ(load_scene(file, {"lights[0].intensity=2"}).lights[0].intensity, 2.0f);
+}
+
+TEST(SceneFile, DeeplyNestedJsonIsAClearError) {
+    TempDir dir;
+    // Was a stack overflow: copying and dumping a document recurse once per level.
+    const auto deep = dir.write_text("deep.json", R"({"name": )" + nested(1000000) + "}");
+    expect_file_error([&] { load_scene(deep); }, deep, "the document nests deeper than 64 levels");
+    const auto file = dir.write_text("scene.json", "{}");
+    expect_file_error([&] { load_scene(file, {"name=" + nested(1000000)}); }, file, "nests deeper than 64 levels");
+    // Nesting within the limit reaches the normal validation.
+    const auto shallow = dir.write_text("shallow.json", R"({"name": )" + nested(60) + "}");
+    expect_file_error([&] { load_scene(shallow); }, shallow, "name: must be a string");
+}
+
+}  // namespace
+}  // namespace strandlab
