@@ -4,6 +4,8 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
+#include <iterator>
 #include <filesystem>
 #include <fstream>
 
@@ -28,6 +30,19 @@ CliRun run(const std::string& args) {
     while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
     int status = p ? pclose(p) : -1;
     return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+}
+
+// Runs a binary with stdout and stderr captured apart; returns the exit code.
+int run_split(const std::string& binary, const std::string& args, const fs::path& out, const fs::path& err) {
+    const std::string cmd = std::string(STRANDLAB_BIN_DIR) + "/" + binary + " " + args + " >" + out.string() + " 2>" +
+                            err.string();
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string read_text(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 fs::path temp_dir(const std::string& name) {
@@ -110,6 +125,41 @@ TEST(Cli, BadInputGivesAClearMessageAndNonZeroExit) {
         EXPECT_NE(r.code, 0) << c.args;
         EXPECT_LT(r.code, 128) << "crashed: " << c.args << "\n" << r.output;
         EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+    }
+    fs::remove_all(dir);
+}
+
+// Logs and errors go to stderr, stdout carries only the requested output: a failing
+// `inspect --json > out.json` leaves out.json empty, and a verbose one leaves it parseable.
+TEST(Cli, ErrorsAndLogsGoToStderrSoJsonOnStdoutStaysClean) {
+    auto dir = temp_dir("streams");
+    const fs::path broken = dir / "broken.tfx";
+    {
+        std::ofstream f(broken, std::ios::binary);
+        const float version = 4.0f;
+        f.write(reinterpret_cast<const char*>(&version), sizeof version);
+        f << "truncated header";
+    }
+    const fs::path out = dir / "out.json", err = dir / "err.txt";
+    std::vector<std::string> binaries = {"strandlab-rt"};
+    if (fs::exists(fs::path(STRANDLAB_BIN_DIR) / "strandlab")) binaries.push_back("strandlab");
+    for (const std::string& bin : binaries) {
+        EXPECT_EQ(run_split(bin, "inspect " + broken.string() + " --json", out, err), 1) << bin;
+        EXPECT_EQ(read_text(out), "") << bin << ": stdout must carry no error";
+        const std::string e = read_text(err);
+        EXPECT_NE(e.find(broken.string() + ": file is truncated"), std::string::npos) << bin << ": stderr: " << e;
+
+        // Success with debug logging on (-v): this head names a material file it does not
+        // ship, which the OBJ loader logs at debug level. The log goes to stderr, and stdout
+        // is exactly the JSON document.
+        const fs::path head = fs::path(STRANDLAB_SHARED_DATA) / "digital-salon/female_head.obj";
+        EXPECT_EQ(run_split(bin, "-v inspect " + head.string() + " --json", out, err), 0) << bin;
+        const nlohmann::json d = nlohmann::json::parse(read_text(out), nullptr, false);
+        ASSERT_FALSE(d.is_discarded()) << bin << ": stdout is not JSON: " << read_text(out);
+        EXPECT_EQ(d["kind"], "mesh") << bin;
+        EXPECT_EQ(d["source"], head.string()) << bin;
+        const std::string log = read_text(err);
+        EXPECT_NE(log.find("[debug] " + head.string() + ": Material file"), std::string::npos) << bin << ": " << log;
     }
     fs::remove_all(dir);
 }
