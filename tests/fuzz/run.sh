@@ -5,8 +5,9 @@
 # sanitizer report, a leak, a timeout, an out-of-memory, or an exception other than
 # strandlab::Error naming the file (tests/fuzz/fuzz_common.h).
 #
-#   tests/fuzz/run.sh SECONDS [JOBS] [--summary FILE] [--targets "hair obj ..."]
+#   tests/fuzz/run.sh SECONDS [JOBS] [--summary FILE] [--targets "hair obj ..."] [--runs N]
 #
+# --runs N stops a target after N executions if that comes before SECONDS.
 # Seeds: tests/fuzz/corpus/<target>/ (read only; regenerate with make_corpus.py).
 # Work corpus (grows run to run): build-fuzz/work/corpus/<target>/.
 # Findings (crashing inputs): build-fuzz/work/findings/<target>/; logs: build-fuzz/work/logs/.
@@ -15,18 +16,20 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 ROOT=$PWD
 
-usage() { echo "usage: tests/fuzz/run.sh SECONDS [JOBS] [--summary FILE] [--targets \"a b\"]" >&2; exit 2; }
+usage() { echo "usage: tests/fuzz/run.sh SECONDS [JOBS] [--summary FILE] [--targets \"a b\"] [--runs N]" >&2; exit 2; }
 [ $# -ge 1 ] || usage
 SECONDS_EACH=$1; shift
 [[ $SECONDS_EACH =~ ^[0-9]+$ ]] || usage
 JOBS=$(nproc)
 if [ $# -ge 1 ] && [[ $1 =~ ^[0-9]+$ ]]; then JOBS=$1; shift; fi
 SUMMARY=""
+RUNS=-1
 TARGETS="hair tfx4 tfx2 hairsalon obj ply scene baked_sh"
 while [ $# -gt 0 ]; do
   case $1 in
     --summary) SUMMARY=$(realpath -m "$2"); shift 2 ;;
     --targets) TARGETS=$2; shift 2 ;;
+    --runs) RUNS=$2; shift 2; [[ $RUNS =~ ^[0-9]+$ ]] || usage ;;
     *) usage ;;
   esac
 done
@@ -66,7 +69,7 @@ run_one() {
   [ -f "tests/fuzz/$t.dict" ] && dict=(-dict="tests/fuzz/$t.dict")
   set +e
   "build-fuzz/bin/fuzz_$t" "$corpus" "tests/fuzz/corpus/$t" "${dict[@]}" \
-    -max_total_time="$SECONDS_EACH" -max_len="$(max_len "$t")" -timeout=$TIMEOUT -rss_limit_mb=$RSS_MB \
+    -max_total_time="$SECONDS_EACH" -runs="$RUNS" -max_len="$(max_len "$t")" -timeout=$TIMEOUT -rss_limit_mb=$RSS_MB \
     -malloc_limit_mb=$RSS_MB -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1
   echo $? >"$WORK/logs/$t.rc"
   set -e
@@ -97,7 +100,7 @@ fail=0
     if [ "$rc" != 0 ] || [ "$crashes$timeouts$leaks$ooms" != 0000 ]; then fail=1; fi
   done
   echo
-  echo "$SECONDS_EACH s per target, $JOBS at a time; -max_len 8192 (scene: 16384), -timeout $TIMEOUT, -rss_limit_mb $RSS_MB."
+  echo "$SECONDS_EACH s per target$([ "$RUNS" -ge 0 ] && echo " or $RUNS executions"), $JOBS at a time; -max_len 8192 (scene: 16384), -timeout $TIMEOUT, -rss_limit_mb $RSS_MB."
   echo "Corpus: inputs/bytes in the work corpus (build-fuzz/work/corpus/). Findings: build-fuzz/work/findings/<target>/, logs: build-fuzz/work/logs/."
 } | tee ${SUMMARY:+"$SUMMARY"}
 exit $fail
