@@ -59,11 +59,13 @@ if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDI
 mkdir -p "$WORK/logs"
 # Leaks are findings; UBSan reports abort (the build also uses -fno-sanitize-recover=all).
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:symbolize=1"
+export LSAN_OPTIONS="suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:abort_on_error=1:print_stacktrace=1"
 
 run_one() {
   local t=$1
   local corpus=$WORK/corpus/$t findings=$WORK/findings/$t log=$WORK/logs/$t.log
+  rm -rf "$findings"  # this run's findings only (crashing inputs of earlier runs are in git or fixed)
   mkdir -p "$corpus" "$findings"
   local dict=()
   [ -f "tests/fuzz/$t.dict" ] && dict=(-dict="tests/fuzz/$t.dict")
@@ -87,7 +89,14 @@ wait
 
 stat() { grep -m1 "^stat::$2:" "$WORK/logs/$1.log" | awk '{print $2}' || true; }
 count() { find "$WORK/findings/$1" -maxdepth 1 -name "$2-*" | wc -l; }
+# Findings decide the exit status here, outside the pipe into tee below (a variable set in a
+# piped block lives in a subshell and would never reach `exit`).
 fail=0
+for t in $TARGETS; do
+  rc=$(cat "$WORK/logs/$t.rc")
+  n=$(find "$WORK/findings/$t" -maxdepth 1 -type f | wc -l)
+  if [ "$rc" != 0 ] || [ "$n" != 0 ]; then fail=1; fi
+done
 {
   echo "| target | executions | exec/s | crashes | timeouts | leaks | OOMs | corpus | exit |"
   echo "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
@@ -97,7 +106,6 @@ fail=0
     crashes=$(count "$t" crash); timeouts=$(count "$t" timeout); leaks=$(count "$t" leak); ooms=$(count "$t" oom)
     corpus=$(grep -o "corp: [0-9]*/[0-9]*[bKM]*" "$WORK/logs/$t.log" | tail -1 | sed "s/corp: //" || true)
     echo "| $t | ${execs:-?} | ${rate:-?} | $crashes | $timeouts | $leaks | $ooms | ${corpus:-?} | $rc |"
-    if [ "$rc" != 0 ] || [ "$crashes$timeouts$leaks$ooms" != 0000 ]; then fail=1; fi
   done
   echo
   echo "$SECONDS_EACH s per target$([ "$RUNS" -ge 0 ] && echo " or $RUNS executions"), $JOBS at a time; -max_len 8192 (scene: 16384), -timeout $TIMEOUT, -rss_limit_mb $RSS_MB."

@@ -187,6 +187,13 @@ TEST_F(PlyTest, FuzzFindingsAreClearErrors) {
     // An ASCII value that is not a number: assimp throws and leaks the mesh it was building.
     const auto word = write("word.ply", header + "0 1 x\n3 0 1 2\n3 2 1 0\n");
     expect_file_error([&] { load_ply(word); }, word, "value 'x' of element 'vertex' entry 2 is not a number");
+    // Control bytes or unknown lines in the header: assimp scans them with a seek per byte
+    // (a 264-byte fuzz input ran over 13 s).
+    const auto nul = write("nul.ply", std::string("ply\nformat ascii 1.0\0\0\0\4\n", 25) +
+                                          "element vertex 0\nend_header\n");
+    expect_file_error([&] { load_ply(nul); }, nul, "control byte");
+    const auto odd = write("odd.ply", "ply\nformat ascii 1.0\ncommex_indices\nelement vertex 0\nend_header\n");
+    expect_file_error([&] { load_ply(odd); }, odd, "unknown header line 'commex_indices'");
     // Numbers in every form the check accepts still load.
     const auto forms = write("forms.ply", header + "+0 1e0 -0.0\n3 0 1 2\n3 2 1 0\n");
     EXPECT_EQ(load_ply(forms).triangle_count(), 2u);

@@ -82,7 +82,14 @@ void check_ply_body(const std::string& file) {
         } else if (key == "end_header") {
             body = size_t(header.tellg());
             break;
+        } else if (key != "comment" && key != "obj_info" && !key.empty()) {
+            // assimp scans such lines byte by byte with a seek each (a 264-byte file with
+            // NULs in its header took over 13 s under the fuzzer): refuse them here.
+            fail_file(file, "cannot read PLY: unknown header line '{}'", line.substr(0, 40));
         }
+        for (unsigned char c : line)
+            if (c < 0x20 && c != '\t')
+                fail_file(file, "cannot read PLY: the header holds a control byte (0x{:02x})", unsigned(c));
     }
     if (body == std::string::npos) fail_file(file, "cannot read PLY: the header has no end_header");
     const bool ascii = format == "ascii";
