@@ -615,7 +615,7 @@ Scene load_scene(const std::filesystem::path& file, const std::vector<std::strin
         // Re-parse with exceptions for the position of the syntax error.
         try {
             doc = json::parse(text, guard);
-        } catch (const json::parse_error& e) {
+        } catch (const json::exception& e) {  // parse_error, or out_of_range for a number beyond double
             fail_file(file.string(), "not valid JSON: {}", e.what());
         }
         fail_file(file.string(), "not valid JSON");

@@ -216,6 +216,7 @@ put("scene", "bad_key", b'{"camera": {"fov": 30}}')
 put("scene", "bad_json", b'{"resolution": [64, 64],,}')
 # Fuzz findings (now clear errors; tests/io/test_scene_file.cpp).
 put("scene", "override_not_utf8", b"{}\0frames=\xff\xfe\0name=caf\xe9")
+put("scene", "number_overflow", b'{"camera": {"fov_y_deg": 31e390}}')
 put("scene", "deep", '{"name": ' + "[" * 100 + "]" * 100 + "}")
 put("scene", "override_index_range", b'{"lights": [{"type": "environment"}]}\0lights[99999999999999999999].intensity=1')
 put("scene", "bad_override_path", b"{}\0camera..fov_y_deg=1\0grooms[x]=1\0a[99999999999999999999]=1")

@@ -47,5 +47,16 @@ TEST(SceneFile, DeeplyNestedJsonIsAClearError) {
     expect_file_error([&] { load_scene(shallow); }, shallow, "name: must be a string");
 }
 
+TEST(SceneFile, NumberBeyondDoubleIsAClearError) {
+    TempDir dir;
+    // Was nlohmann::json::out_of_range 406 from the re-parse that finds the error position.
+    const auto file = dir.write_text("scene.json", R"({"camera": {"fov_y_deg": 31e390}})");
+    expect_file_error([&] { load_scene(file); }, file, "not valid JSON");
+    expect_file_error([&] { load_scene(file); }, file, "number overflow parsing '31e390'");
+    // As a --set value it is no JSON number: it stays a string, which the key refuses.
+    const auto empty = dir.write_text("empty.json", "{}");
+    expect_file_error([&] { load_scene(empty, {"frames=31e390"}); }, empty, "frames: must be an integer");
+}
+
 }  // namespace
 }  // namespace strandlab
