@@ -9,5 +9,5 @@ bash .ci/setup.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
 FUZZ_SECONDS=${STRANDLAB_FUZZ_SECONDS:-20}
 if [ "$FUZZ_SECONDS" != 0 ]; then
-  bash tests/fuzz/run.sh "$FUZZ_SECONDS" --summary build-fuzz/smoke.md
+  STRANDLAB_FUZZ_SEED=${STRANDLAB_FUZZ_SEED:-1} bash tests/fuzz/run.sh "$FUZZ_SECONDS" --summary build-fuzz/smoke.md
 fi

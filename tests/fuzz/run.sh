@@ -24,6 +24,9 @@ JOBS=$(nproc)
 if [ $# -ge 1 ] && [[ $1 =~ ^[0-9]+$ ]]; then JOBS=$1; shift; fi
 SUMMARY=""
 RUNS=-1
+# libFuzzer's seed (STRANDLAB_FUZZ_SEED; unset: random). With a seed the mutation sequence is
+# fixed and a time limit runs a prefix of it: CI's smoke run sets 1, so it is repeatable.
+SEED=${STRANDLAB_FUZZ_SEED:-}
 TARGETS="hair tfx4 tfx2 hairsalon obj ply scene baked_sh"
 while [ $# -gt 0 ]; do
   case $1 in
@@ -71,7 +74,7 @@ run_one() {
   [ -f "tests/fuzz/$t.dict" ] && dict=(-dict="tests/fuzz/$t.dict")
   set +e
   "build-fuzz/bin/fuzz_$t" "$corpus" "tests/fuzz/corpus/$t" "${dict[@]}" \
-    -max_total_time="$SECONDS_EACH" -runs="$RUNS" -max_len="$(max_len "$t")" -timeout=$TIMEOUT -rss_limit_mb=$RSS_MB \
+    ${SEED:+-seed=$SEED} -max_total_time="$SECONDS_EACH" -runs="$RUNS" -max_len="$(max_len "$t")" -timeout=$TIMEOUT -rss_limit_mb=$RSS_MB \
     -malloc_limit_mb=$RSS_MB -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1
   echo $? >"$WORK/logs/$t.rc"
   set -e
