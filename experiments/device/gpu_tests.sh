@@ -21,13 +21,29 @@ if [ -n "$src" ] && [ ! -e "$src" ]; then mkdir -p "$(dirname "$src")"; ln -s "$
 if ! vulkaninfo >/dev/null 2>&1 && [ -f /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json ]; then
   export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
 fi
+# A first run on an H100 lost the driver after ~44 test cases ("no Vulkan driver found":
+# vkCreateInstance -> VK_ERROR_INCOMPATIBLE_DRIVER). The NVIDIA driver opens device files
+# per instance, so the open-file limit and the test's peak count of open files are logged.
+soft=$(ulimit -Sn); hard=$(ulimit -Hn)
+ulimit -n "$hard" 2>/dev/null || true
 rc=0
 {
   echo "GPU: $(nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null)"
+  echo "open-file limit: soft $soft, hard $hard, tests run with $(ulimit -Sn)"
   for t in test_stages test_methods; do
     [ -x ".device/tests/$t" ] || continue
     echo "== $t"
-    timeout 300 ".device/tests/$t" --gtest_brief=1 2>&1 | grep -v -E '^\[[0-9-]+ [0-9:.]+\] \[info\]' || rc=1
+    ".device/tests/$t" --gtest_brief=1 > "/tmp/$t.log" 2>&1 &
+    pid=$!
+    peak=0
+    while kill -0 "$pid" 2>/dev/null; do
+      n=$(ls "/proc/$pid/fd" 2>/dev/null | wc -l)
+      [ "$n" -gt "$peak" ] && peak=$n
+      sleep 0.2
+    done
+    wait "$pid" || rc=1
+    grep -v -E '^\[[0-9-]+ [0-9:.]+\] \[info\]' "/tmp/$t.log"
+    echo "$t: peak open files $peak"
   done
 } | tee "$OUT/gpu-tests.txt"
 exit $rc

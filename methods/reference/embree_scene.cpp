@@ -74,6 +74,21 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
         fail_file(where, "assets do not match the scene ({} grooms and {} meshes loaded, {} and {} described)",
                   assets.grooms.size(), assets.meshes.size(), scene.grooms.size(), scene.meshes.size());
 
+    // The destructor does not run when the constructor throws (a bad vertex, say): release
+    // the Embree objects made so far, or they leak.
+    struct Release {
+        EmbreeScene* self;
+        RTCGeometry geom = nullptr;
+        bool done = false;
+        ~Release() {
+            if (done) return;
+            if (geom) rtcReleaseGeometry(geom);
+            if (self->scene_) rtcReleaseScene(self->scene_);
+            if (self->device_) rtcReleaseDevice(self->device_);
+            self->scene_ = nullptr;
+            self->device_ = nullptr;
+        }
+    } release{this};
     device_ = rtcNewDevice(nullptr);
     if (!device_) fail_file(where, "cannot create an Embree device (error {})", int(rtcGetDeviceError(nullptr)));
     rtcSetDeviceErrorFunction(device_, on_device_error, &device_errors());
@@ -107,7 +122,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
             }
         }
         if (index.empty()) continue;
-        RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
+        RTCGeometry geom = release.geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
         auto* vb = static_cast<glm::vec4*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
                                                                    sizeof(glm::vec4), g.positions.size()));
         for (size_t v = 0; v < g.positions.size(); ++v) {
@@ -130,6 +145,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
         rtcCommitGeometry(geom);
         uint32_t id = rtcAttachGeometry(scene_, geom);
         rtcReleaseGeometry(geom);
+        release.geom = nullptr;
         if (id != geoms_.size()) fail_file(gwhere, "unexpected Embree geometry id {}", id);
         segments_ += index.size();
         geoms_.push_back(std::move(info));
@@ -146,7 +162,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
         info.indices = m.indices;
         info.normals = m.normals;
         if (info.normals.size() != m.positions.size()) info.normals.clear();  // faceted shading
-        RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+        RTCGeometry geom = release.geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
         auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                                3 * sizeof(float), m.positions.size()));
         for (size_t v = 0; v < m.positions.size(); ++v) {
@@ -160,12 +176,14 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
         rtcCommitGeometry(geom);
         uint32_t id = rtcAttachGeometry(scene_, geom);
         rtcReleaseGeometry(geom);
+        release.geom = nullptr;
         if (id != geoms_.size()) fail_file(mwhere, "unexpected Embree geometry id {}", id);
         triangles_ += m.triangle_count();
         geoms_.push_back(std::move(info));
     }
     rtcCommitScene(scene_);
     check_device(device_, where);
+    release.done = true;
 }
 
 EmbreeScene::~EmbreeScene() {

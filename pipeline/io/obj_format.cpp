@@ -1,8 +1,11 @@
 // Wavefront OBJ through tinyobjloader: all shapes merged into one mesh, polygons
 // triangulated. Positions keep the file's vertex numbering (so a head's vertex count is
 // the file's); normals come from the file when every face corner names one, averaged per
-// vertex, and are computed from the triangles otherwise.
+// vertex, and are computed from the triangles otherwise. Materials are never read (the
+// renderer's materials come from the scene file), so `mtllib` names nothing.
 #include <tiny_obj_loader.h>
+
+#include <string_view>
 
 #include <spdlog/spdlog.h>
 
@@ -11,18 +14,63 @@
 
 namespace strandlab {
 
+namespace {
+
+bool is_blank(char c) { return c == ' ' || c == '\t'; }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+// tinyobjloader's number parser (tinyobj::tryParseDouble, 2.0.0rc10) accumulates an
+// exponent in an int and overflows it (undefined behaviour, found by fuzz_obj) on ten or
+// more significant exponent digits; its skin-weight lines (`vw`) cast a float joint id to
+// int unchecked. So before tinyobjloader sees the text: a number whose exponent has more
+// than four significant digits (beyond any float: the value would be 0 or Inf) is refused
+// naming its line, and `vw` lines, which strandlab never uses, become comments.
+void guard_obj_text(std::string& text, const std::string& file) {
+    size_t line_no = 0;
+    for (size_t begin = 0; begin < text.size();) {
+        size_t end = text.find_first_of("\n\r", begin);
+        if (end == std::string::npos) end = text.size();
+        ++line_no;
+        size_t k = begin;
+        while (k < end && is_blank(text[k])) ++k;
+        size_t kw_end = k;
+        while (kw_end < end && !is_blank(text[kw_end])) ++kw_end;
+        const std::string_view keyword(text.data() + k, kw_end - k);
+        if (keyword == "vw") text[k] = '#';
+        // Only these keywords' arguments go through tryParseDouble.
+        if (keyword == "v" || keyword == "vn" || keyword == "vt" || keyword == "vp" || keyword == "t") {
+            for (size_t i = kw_end; i + 1 < end; ++i) {
+                if ((text[i] != 'e' && text[i] != 'E') || i == 0 || !(is_digit(text[i - 1]) || text[i - 1] == '.'))
+                    continue;
+                size_t d = i + 1;
+                if (d < end && (text[d] == '+' || text[d] == '-')) ++d;
+                while (d < end && text[d] == '0') ++d;
+                size_t digits = 0;
+                while (d + digits < end && is_digit(text[d + digits])) ++digits;
+                if (digits > 4) {
+                    size_t t0 = i, t1 = d + digits;
+                    while (t0 > begin && !is_blank(text[t0 - 1])) --t0;
+                    std::string token = text.substr(t0, std::min<size_t>(t1 - t0, 40));
+                    fail_file(file, "line {}: the exponent of '{}' is beyond any float", line_no, token);
+                }
+            }
+        }
+        begin = end + 1;
+    }
+}
+
+}  // namespace
+
 Mesh load_obj(const std::filesystem::path& path) {
     const std::string file = path.string();
-    {
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(path, ec)) fail_file(file, "cannot open: no such file");
-    }
+    const std::vector<uint8_t> bytes = io_detail::read_file_bytes(path);
+    std::string text(bytes.begin(), bytes.end());
+    guard_obj_text(text, file);
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
     config.vertex_color = false;
-    config.mtl_search_path = path.parent_path().string();
     tinyobj::ObjReader reader;
-    if (!reader.ParseFromFile(file, config)) {
+    if (!reader.ParseFromString(text, std::string(), config)) {
         std::string why = reader.Error();
         while (!why.empty() && (why.back() == '\n' || why.back() == '\r')) why.pop_back();
         fail_file(file, "cannot parse OBJ: {}", why.empty() ? "unknown error" : why);

@@ -161,6 +161,10 @@ put("obj", "sintel_head_piece", "\n".join(["o piece"] + verts + faces) + "\n")
 put("obj", "index_out_of_range", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")
 put("obj", "no_faces", "v 0 0 0\nv 1 0 0\n")
 put("obj", "nan_vertex", "v 0 nan 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+# Fuzz findings guarded in obj_format.cpp: a ten-digit exponent (int overflow inside
+# tinyobjloader) and skin weights (its unchecked float -> int joint id).
+put("obj", "huge_exponent", "v 0 0 0\nv 1 0 0\nv 0 1e+2147483649 0\nf 1 2 3\n")
+put("obj", "skin_weights", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvw 0 1 0.5 2 0.5\nvw 1 1e39 1\nf 1 2 3\n")
 put("obj", "garbage", "f 1/2/3/4 //\nv x y z\nvn\n")
 
 

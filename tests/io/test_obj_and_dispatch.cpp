@@ -69,6 +69,27 @@ TEST(ObjFormat, RejectsMalformed) {
     expect_file_error([&] { load_mesh(absent); }, absent, "no such file");
 }
 
+TEST(ObjFormat, GuardsTinyobjloadersNumberParser) {
+    // An exponent of ten digits overflowed tinyobjloader's int (UBSan, fuzz_obj): refused
+    // naming the line. Leading zeros are no digits of magnitude; four digits still load
+    // (the value overflows to Inf or underflows to 0, and Inf is refused as not finite).
+    TempDir dir;
+    const auto huge = dir.write_text("huge.obj", "v 0 0 0\nv 1 0 0\nv 0 1e+2147483649 0\nf 1 2 3\n");
+    expect_file_error([&] { load_obj(huge); }, huge, "line 3: the exponent of '1e+2147483649' is beyond any float");
+    const auto zeros = dir.write_text("zeros.obj", "v 0 0 0\nv 1e-0000000000000 0 0\nv 0 1E+00001 0\nf 1 2 3\n");
+    EXPECT_FLOAT_EQ(load_obj(zeros).positions[2].y, 10.f);
+    const auto tiny = dir.write_text("tiny.obj", "v 0 0 0\nv 1 0 0\nv 0 1 1e-9999\nf 1 2 3\n");
+    EXPECT_EQ(load_obj(tiny).positions[2].z, 0.f);
+    // Names are not numbers: an object called 1e99999 loads.
+    const auto named = dir.write_text("named.obj", "o 1e99999\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    EXPECT_EQ(load_obj(named).triangle_count(), 1u);
+    // Skin weights are not read (their joint-id cast is unchecked in tinyobjloader), and a
+    // missing material library is no error: materials come from the scene.
+    const auto weights = dir.write_text("weights.obj",
+                                        "mtllib none.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvw 0 1e39 1\nf 1 2 3\n");
+    EXPECT_EQ(load_obj(weights).positions.size(), 3u);
+}
+
 TEST(MeshDispatch, PlyNeedsTheOfflineSideAndUnknownExtensionsFail) {
     TempDir dir;
     const auto ply = dir.write_text("tri.ply", "ply\n");
