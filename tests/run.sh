@@ -7,10 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash .ci/setup.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
-# Off by default: fuzz_obj has an open finding inside tinyobjloader (UBSan in
-# tinyobj::tryParseDouble on a malformed number) that would fail every run until the OBJ
-# loader guards against it. STRANDLAB_FUZZ_SECONDS=20 runs the smoke test.
-FUZZ_SECONDS=${STRANDLAB_FUZZ_SECONDS:-0}
+FUZZ_SECONDS=${STRANDLAB_FUZZ_SECONDS:-20}
 if [ "$FUZZ_SECONDS" != 0 ]; then
   STRANDLAB_FUZZ_SEED=${STRANDLAB_FUZZ_SEED:-1} bash tests/fuzz/run.sh "$FUZZ_SECONDS" --summary build-fuzz/smoke.md
 fi
