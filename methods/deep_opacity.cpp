@@ -151,7 +151,7 @@ std::vector<uint32_t> deep_opacity_light_maps(const std::vector<shader::LightGpu
     std::vector<uint32_t> out;
     uint32_t next = 0;
     for (auto& l : lights) {
-        bool env = (uint32_t(l.direction_type.w) & 256u) != 0;
+        bool env = (uint32_t(l.direction_type.w) & shader::LIGHT_ENV_FLAG) != 0;
         bool shadows = l.radiance_shadows.w > 0.5f;
         out.push_back(shadows && (environment || !env) ? next++ : kNoMap);
     }

@@ -33,7 +33,7 @@ std::vector<LightGpu> frame_lights(const Scene& scene, float frame, glm::vec3* e
             if (environment) *environment += a.radiance;
             for (auto& d : environment_directions())
                 // Light travels along -d; each direction carries its share of the sphere.
-                out.push_back({glm::vec4(-d, float(LIGHT_DIRECTIONAL | 256u)), glm::vec4(0.f),
+                out.push_back({glm::vec4(-d, float(LIGHT_DIRECTIONAL | LIGHT_ENV_FLAG)), glm::vec4(0.f),
                                glm::vec4(a.radiance * float(4.0 * M_PI / ENV_DIRECTIONS), a.shadows ? 1.f : 0.f)});
             continue;
         }

@@ -34,6 +34,8 @@ SL_CONST uint MAX_ATLAS_SHIFT = 4;      // atlas_alloc downscales a model's spac
 SL_CONST uint LIGHT_DIRECTIONAL = 0;
 SL_CONST uint LIGHT_POINT = 1;
 SL_CONST uint LIGHT_SPOT = 2;
+SL_CONST uint LIGHT_ENV_FLAG = 256u;   // type bit 8: one of the uniform environment's directions
+SL_CONST uint LIGHT_TYPE_MASK = 255u;
 
 struct LightGpu {
     vec4 direction_type;    // xyz: direction the light travels (directional, spot); w: type

@@ -11,15 +11,12 @@ struct LightSample {
     bool shadows;
 };
 
-// Lights flagged with type bit 8 are directions of the uniform environment.
-const uint LIGHT_ENV_FLAG = 256u;
-
 LightSample sample_light(LightGpu l, vec3 p) {
     LightSample s;
     uint type = uint(l.direction_type.w);
     s.is_environment = (type & LIGHT_ENV_FLAG) != 0u;
     s.shadows = l.radiance_shadows.w > 0.5;
-    type &= 255u;
+    type &= LIGHT_TYPE_MASK;
     if (type == LIGHT_DIRECTIONAL) {
         s.wi = -l.direction_type.xyz;
         s.irradiance = l.radiance_shadows.xyz;
