@@ -179,6 +179,10 @@ def ply_header(fmt, nv, nf, normals=False, face_count="uchar", face_index="int")
 
 cube_v = [(x, y, z) for x in (0, 1) for y in (0, 1) for z in (0, 1)]
 cube_f = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+# Fuzz finding: a second `element vertex` made assimp write past its vertex buffer.
+put("ply", "element_twice", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+    "property float z\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+    "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
 put("ply", "ascii_triangle", ply_header("ascii", 3, 1) + b"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
 put("ply", "ascii_normals", ply_header("ascii", 3, 1, normals=True) + b"0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n")
 put("ply", "binary_le_cube",

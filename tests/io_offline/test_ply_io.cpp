@@ -191,9 +191,32 @@ TEST_F(PlyTest, FuzzFindingsAreClearErrors) {
     // (a 264-byte fuzz input ran over 13 s).
     const auto nul = write("nul.ply", std::string("ply\nformat ascii 1.0\0\0\0\4\n", 25) +
                                           "element vertex 0\nend_header\n");
-    expect_file_error([&] { load_ply(nul); }, nul, "control byte");
+    expect_file_error([&] { load_ply(nul); }, nul, "control or non-ASCII byte");
     const auto odd = write("odd.ply", "ply\nformat ascii 1.0\ncommex_indices\nelement vertex 0\nend_header\n");
     expect_file_error([&] { load_ply(odd); }, odd, "unknown header line 'commex_indices'");
+    // An element declared twice: assimp sized the vertex storage from the first declaration
+    // (1 vertex) and wrote the second's three past its end (valgrind: invalid write).
+    const auto twice = write("twice.ply",
+                             "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                             "property float z\nelement vertex 3\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                             "end_header\n0 0 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    expect_file_error([&] { load_ply(twice); }, twice, "element 'vertex' is declared twice");
+    // Fields that assimp and the walk would split differently: a property line with more
+    // than a name (assimp then read a vertex coordinate as a list size of 14294967295 and
+    // asked for 11 GB), a non-ASCII header byte, an entry's line with extra values, and
+    // values after the last element.
+    const auto more = write("more.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x junk\n"
+                                        "property float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n");
+    expect_file_error([&] { load_ply(more); }, more, "bad line 'property float x junk'");
+    const auto high = write("high.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\xff\nend_header\n");
+    expect_file_error([&] { load_ply(high); }, high, "non-ASCII byte (0xff)");
+    const auto wide = write("wide.ply", header + "0 1 0 5\n3 0 1 2\n3 2 1 0\n");
+    expect_file_error([&] { load_ply(wide); }, wide, "entry 2 has 4 values where its properties take 3");
+    const auto tail = write("tail.ply", header + "0 1 0\n3 0 1 2\n3 2 1 0\n7 7\n");
+    expect_file_error([&] { load_ply(tail); }, tail, "values after the last element ('7' ...)");
+    const auto big_list = write("big_list.ply", header + "0 1 0\n3 0 1 2\n256 2 1 0\n");
+    expect_file_error([&] { load_ply(big_list); }, big_list, "list size '256' in element 'face' is not a count");
     // Numbers in every form the check accepts still load.
     const auto forms = write("forms.ply", header + "+0 1e0 -0.0\n3 0 1 2\n3 2 1 0\n");
     EXPECT_EQ(load_ply(forms).triangle_count(), 2u);

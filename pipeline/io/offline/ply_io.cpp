@@ -62,13 +62,20 @@ void check_ply_body(const std::string& file) {
             words >> format;
         } else if (key == "element") {
             PlyElement e;
-            if (!(words >> e.name >> e.count)) fail_file(file, "cannot read PLY: bad line '{}'", line);
+            std::string extra;
+            if (!(words >> e.name >> e.count) || (words >> extra)) fail_file(file, "cannot read PLY: bad line '{}'", line);
+            // assimp sizes an element's storage from its first declaration and fills it from
+            // every one of that name: a second `element vertex` wrote past the end of its
+            // buffer (valgrind: invalid write in libassimp; ASan saw its heap corrupted).
+            for (const PlyElement& seen : elements)
+                if (seen.name == e.name) fail_file(file, "cannot read PLY: element '{}' is declared twice", e.name);
             elements.push_back(e);
         } else if (key == "property") {
             if (elements.empty()) fail_file(file, "cannot read PLY: property before any element");
             std::string type;
             words >> type;
             PlyProperty p;
+            std::string name, extra;
             if (type == "list") {
                 std::string count_type, item_type;
                 words >> count_type >> item_type;
@@ -78,6 +85,8 @@ void check_ply_body(const std::string& file) {
             } else if (!(p.size = ply_type_size(type))) {
                 fail_file(file, "cannot read PLY: unknown property type '{}'", type);
             }
+            // One name and nothing after it: assimp and this walk must agree on the layout.
+            if (!(words >> name) || (words >> extra)) fail_file(file, "cannot read PLY: bad line '{}'", line);
             elements.back().properties.push_back(p);
         } else if (key == "end_header") {
             body = size_t(header.tellg());
@@ -88,8 +97,8 @@ void check_ply_body(const std::string& file) {
             fail_file(file, "cannot read PLY: unknown header line '{}'", line.substr(0, 40));
         }
         for (unsigned char c : line)
-            if (c < 0x20 && c != '\t')
-                fail_file(file, "cannot read PLY: the header holds a control byte (0x{:02x})", unsigned(c));
+            if ((c < 0x20 && c != '\t') || c >= 0x7f)
+                fail_file(file, "cannot read PLY: the header holds a control or non-ASCII byte (0x{:02x})", unsigned(c));
     }
     if (body == std::string::npos) fail_file(file, "cannot read PLY: the header has no end_header");
     const bool ascii = format == "ascii";
@@ -101,12 +110,23 @@ void check_ply_body(const std::string& file) {
     const auto truncated = [&](const PlyElement& e, uint64_t i) {
         fail_file(file, "file is truncated: element '{}' declares {} entries, entry {} is incomplete", e.name, e.count, i);
     };
-    // Next ASCII token, or empty at the end of the file.
-    const auto token = [&]() {
-        while (pos < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[pos]))) ++pos;
-        const size_t start = pos;
-        while (pos < bytes.size() && !std::isspace(static_cast<unsigned char>(bytes[pos]))) ++pos;
-        return std::string_view(bytes).substr(start, pos - start);
+    // The next line holding anything, split into tokens (ASCII PLY is one entry per line:
+    // assimp reads it line by line, so a walk by tokens alone could disagree with it).
+    std::vector<std::string_view> tokens;
+    const auto next_line = [&]() {
+        tokens.clear();
+        while (tokens.empty() && pos < bytes.size()) {
+            size_t end = bytes.find('\n', pos);
+            if (end == std::string::npos) end = bytes.size();
+            for (size_t k = pos; k < end;) {
+                while (k < end && std::isspace(static_cast<unsigned char>(bytes[k]))) ++k;
+                const size_t start = k;
+                while (k < end && !std::isspace(static_cast<unsigned char>(bytes[k]))) ++k;
+                if (k > start) tokens.push_back(std::string_view(bytes).substr(start, k - start));
+            }
+            pos = end + 1;
+        }
+        return !tokens.empty();
     };
     // An ASCII value must be a number ("nan" and "inf" parse here and are refused later).
     const auto is_number = [](std::string_view t) {
@@ -127,26 +147,41 @@ void check_ply_body(const std::string& file) {
             pos += e.count * row;
             continue;
         }
+        if (ascii) {
+            for (uint64_t i = 0; i < e.count; ++i) {
+                if (!next_line()) truncated(e, i);
+                size_t t = 0;
+                const auto value = [&]() {
+                    if (t == tokens.size() && pos >= bytes.size()) truncated(e, i);  // the file's last line
+                    if (t == tokens.size())
+                        fail_file(file, "cannot read PLY: line of element '{}' entry {} has too few values", e.name, i);
+                    return tokens[t++];
+                };
+                for (const PlyProperty& p : e.properties) {
+                    uint64_t items = 1;
+                    if (p.count_size) {
+                        const std::string_view c = value();
+                        auto [end, ec] = std::from_chars(c.data(), c.data() + c.size(), items);
+                        const uint64_t most = p.count_size >= 4 ? 0xffffffffull : (1ull << (8 * p.count_size)) - 1;
+                        if (ec != std::errc() || end != c.data() + c.size() || items > most)
+                            fail_file(file, "cannot read PLY: list size '{}' in element '{}' is not a count", c, e.name);
+                    }
+                    for (uint64_t k = 0; k < items; ++k) {
+                        const std::string_view v = value();
+                        if (!is_number(v))
+                            fail_file(file, "cannot read PLY: value '{}' of element '{}' entry {} is not a number", v,
+                                      e.name, i);
+                    }
+                }
+                if (t != tokens.size())
+                    fail_file(file, "cannot read PLY: line of element '{}' entry {} has {} values where its properties take {}",
+                              e.name, i, tokens.size(), t);
+            }
+            continue;
+        }
         for (uint64_t i = 0; i < e.count; ++i)
             for (const PlyProperty& p : e.properties) {
                 uint64_t items = 1;
-                if (ascii) {
-                    if (p.count_size) {
-                        const std::string_view t = token();
-                        if (t.empty()) truncated(e, i);
-                        auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), items);
-                        if (ec != std::errc() || end != t.data() + t.size())
-                            fail_file(file, "cannot read PLY: list size '{}' in element '{}' is not a count", t, e.name);
-                    }
-                    for (uint64_t k = 0; k < items; ++k) {
-                        const std::string_view t = token();
-                        if (t.empty()) truncated(e, i);
-                        if (!is_number(t))
-                            fail_file(file, "cannot read PLY: value '{}' of element '{}' entry {} is not a number", t,
-                                      e.name, i);
-                    }
-                    continue;
-                }
                 if (p.count_size) {
                     if (bytes.size() - pos < size_t(p.count_size)) truncated(e, i);
                     uint8_t raw[8] = {};
@@ -160,6 +195,8 @@ void check_ply_body(const std::string& file) {
                 pos += items * uint64_t(p.size);
             }
     }
+    if (ascii && next_line())
+        fail_file(file, "cannot read PLY: values after the last element ('{}' ...)", tokens[0].substr(0, 20));
 }
 
 }  // namespace
