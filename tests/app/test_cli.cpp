@@ -149,8 +149,8 @@ TEST(Cli, ErrorsAndLogsGoToStderrSoJsonOnStdoutStaysClean) {
         const std::string e = read_text(err);
         EXPECT_NE(e.find(broken.string() + ": file is truncated"), std::string::npos) << bin << ": stderr: " << e;
 
-        // Success with debug logging on (-v): this head names a material file it does not
-        // ship, which the OBJ loader logs at debug level. The log goes to stderr, and stdout
+        // Success with debug logging on (-v): this head names a material that no material
+        // file defines (the OBJ loader reads none), which it logs at debug level. The log goes to stderr, and stdout
         // is exactly the JSON document.
         const fs::path head = fs::path(STRANDLAB_SHARED_DATA) / "digital-salon/female_head.obj";
         EXPECT_EQ(run_split(bin, "-v inspect " + head.string() + " --json", out, err), 0) << bin;
@@ -159,7 +159,7 @@ TEST(Cli, ErrorsAndLogsGoToStderrSoJsonOnStdoutStaysClean) {
         EXPECT_EQ(d["kind"], "mesh") << bin;
         EXPECT_EQ(d["source"], head.string()) << bin;
         const std::string log = read_text(err);
-        EXPECT_NE(log.find("[debug] " + head.string() + ": Material file"), std::string::npos) << bin << ": " << log;
+        EXPECT_NE(log.find("[debug] " + head.string() + ": material [ 'material_0' ] not found"), std::string::npos) << bin << ": " << log;
     }
     fs::remove_all(dir);
 }
