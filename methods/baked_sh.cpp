@@ -20,26 +20,70 @@ struct Push {
     uint32_t model, order;
 };
 
+// The current frame of every vertex (shaders/methods/baked_sh_frames.comp.glsl), one
+// invocation per strand, from the current `positions` and, with FRAME_ROOT_SKIN, the
+// skinning's root records and head triangles.
+class BakedShFramesPass : public Pass {
+public:
+    BakedShFramesPass(gpu::Context& ctx, uint32_t flags, uint32_t strands)
+        : ctx_(ctx),
+          skinned_(flags & shader::FRAME_ROOT_SKIN),
+          strands_(strands),
+          prog_(gpu::create_program(ctx, "baked_sh_frames",
+                                    {skinned_ ? 1u : 0u, (flags & shader::FRAME_TRANSPORT) ? 1u : 0u})) {}
+    ~BakedShFramesPass() override { gpu::destroy_program(ctx_, prog_); }
+    std::string name() const override { return "baked_sh_frames"; }
+    std::vector<std::string> inputs() const override {
+        std::vector<std::string> in{"baked_sh_strands", "positions"};
+        if (skinned_) in.insert(in.end(), {"skin_roots", "mesh_positions", "mesh_rest_positions", "mesh_indices"});
+        return in;
+    }
+    std::vector<std::string> outputs() const override { return {"baked_sh_frames"}; }
+    void record(PassContext& pc) override {
+        auto& r = pc.res;
+        // Without skinning the root bindings are not read: any buffer fills their slots.
+        auto root = [&](const char* name) { return &r.get(skinned_ ? name : "baked_sh_strands"); };
+        gpu::dispatch_push(ctx_, pc.cmd, prog_,
+                           {&r.get("baked_sh_strands"), &r.get("positions"), root("skin_roots"), root("mesh_positions"),
+                            root("mesh_rest_positions"), root("mesh_indices"), &r.get("baked_sh_frames")},
+                           strands_, gpu::groups_for(strands_, prog_.local_size[0]));
+    }
+
+private:
+    gpu::Context& ctx_;
+    bool skinned_;
+    uint32_t strands_;
+    gpu::Program prog_;
+};
+
 class BakedShVisibilityPass : public Pass {
 public:
-    BakedShVisibilityPass(gpu::Context& ctx, uint32_t order)
-        : ctx_(ctx), order_(order), prog_(gpu::create_program(ctx, "baked_sh_visibility")) {}
+    BakedShVisibilityPass(gpu::Context& ctx, uint32_t order, bool local_frame)
+        : ctx_(ctx),
+          order_(order),
+          local_frame_(local_frame),
+          prog_(gpu::create_program(ctx, "baked_sh_visibility", {local_frame ? 1u : 0u})) {}
     ~BakedShVisibilityPass() override { gpu::destroy_program(ctx_, prog_); }
     std::string name() const override { return "baked_sh_visibility"; }
-    std::vector<std::string> inputs() const override { return {"frame", "models", "positions", "baked_sh"}; }
+    std::vector<std::string> inputs() const override {
+        std::vector<std::string> in{"frame", "models", "positions", "baked_sh"};
+        if (local_frame_) in.push_back("baked_sh_frames");
+        return in;
+    }
     std::vector<std::string> outputs() const override { return {"light_visibility"}; }
     void record(PassContext& pc) override {
         auto& r = pc.res;
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
             gpu::dispatch_push(ctx_, pc.cmd, prog_,
                                {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("baked_sh"),
-                                &r.get("light_visibility")},
+                                &r.get("light_visibility"), &r.get(local_frame_ ? "baked_sh_frames" : "baked_sh")},
                                Push{m, order_}, gpu::groups_for(pc.setup.models[m].vertex_count, prog_.local_size[0]));
     }
 
 private:
     gpu::Context& ctx_;
     uint32_t order_;
+    bool local_frame_;
     gpu::Program prog_;
 };
 
@@ -66,6 +110,7 @@ BakedShSettings baked_sh_settings(const nlohmann::json& p) {
     s.miss_bias = real("miss_bias", 0.f, 1e4f);
     s.mesh_crossings = real("mesh_crossings", 0.f, 1e4f);
     s.seed = uint64_t(integer("seed", 0, INT64_MAX));
+    s.frame = parse_baked_sh_frame(p.at("frame").get<std::string>());
     return s;
 }
 
@@ -78,12 +123,16 @@ std::vector<MethodParam> BakedShMethod::parameters() const {
                            "angles, backlit glow kept (bake; 6 minimised the transmittance error on the training scenes)"},
         {"mesh_crossings", 8.0, "crossings a head-mesh hit counts: large, so t^n ~ 0 (bake)"},
         {"seed", 1, "seed of the per-vertex ray directions (bake)"},
+        {"frame", "strand", "frame of the baked directions: \"strand\" moves with the hair (skinned root TBN, "
+                            "parallel-transported along the strand under simulation; the identity on a static "
+                            "scene), \"world\" stays where the bake was made (bake)"},
     };
 }
 
 void BakedShMethod::prepare(MethodSetup& ms) {
     const BakedShSettings s = baked_sh_settings(params_);
     const std::string file = params_.at("file").get<std::string>();
+    const uint32_t wanted_frame = baked_sh_frame_flags(ms.scene, s.frame);
     auto t0 = std::chrono::steady_clock::now();
     if (file.empty()) {
         if (!has_baked_sh_baker())
@@ -100,7 +149,18 @@ void BakedShMethod::prepare(MethodSetup& ms) {
             spdlog::info("{}: using the file's bake settings (rays {}, order {}, miss_bias {}, mesh_crossings {}, seed "
                          "{}); the rays/order/miss_bias/mesh_crossings/seed parameters only apply to a bake",
                          file, baked_.rays, baked_.order, baked_.miss_bias, baked_.mesh_crossings, baked_.seed);
+        if (baked_.frame != wanted_frame)
+            spdlog::warn("{}: baked in the {} frame; frame '{}' asks for the {} frame in scene '{}': the file's frame "
+                         "is used (re-run `strandlab bake` for the other)",
+                         file, baked_sh_frame_description(baked_.frame), baked_sh_frame_name(s.frame),
+                         baked_sh_frame_description(wanted_frame), ms.scene.name);
     }
+    // The file's frame needs the skinning's root frames at lookup.
+    if ((baked_.frame & shader::FRAME_ROOT_SKIN) && !ms.scene.has_effect("skinning"))
+        fail_file(file.empty() ? ms.scene.path.string() : file,
+                  "baked in the {} frame, which follows the skinned roots; scene '{}' has no 'skinning' effect "
+                  "(bake it again for this scene, or with frame=world)",
+                  baked_sh_frame_description(baked_.frame), ms.scene.name);
     offline_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const uint64_t vertices = baked_.vertex_count();
     if (vertices != [&] { uint64_t n = 0; for (auto& m : ms.setup.models) n += m.vertex_count; return n; }())
@@ -113,11 +173,26 @@ void BakedShMethod::prepare(MethodSetup& ms) {
     gpu::upload(ms.gpu, ms.res.create("baked_sh", sh_bytes_), half);
     visibility_bytes_ = std::max<uint64_t>(vertices * ms.setup.visibility_stride * 4, 4);
     ms.res.create("light_visibility", visibility_bytes_);
+
+    frames_ = StrandFrameTable{};
+    frames_.flags = baked_.frame;
+    if (baked_.frame != 0) {
+        frames_ = strand_frame_table(ms.scene, ms.assets, baked_.frame);
+        if ((baked_.frame & shader::FRAME_ROOT_SKIN) && ms.res.get("skin_roots").size < frames_.strands.size() * 16)
+            fail("method 'baked-sh': {} strands, the skinning's root buffer holds fewer", frames_.strands.size());
+        const uint64_t strand_bytes = std::max<uint64_t>(frames_.strands.size(), 1) * sizeof(shader::StrandFrameGpu);
+        gpu::upload(ms.gpu, ms.res.create("baked_sh_strands", strand_bytes), frames_.strands);
+        frame_bytes_ = std::max<uint64_t>(vertices, 1) * 8;  // a quaternion as 4 x snorm16 per vertex
+        ms.res.create("baked_sh_frames", frame_bytes_);
+        frame_bytes_ += strand_bytes;
+    }
 }
 
 std::vector<PassPtr> BakedShMethod::passes(gpu::Context& ctx) {
     std::vector<PassPtr> p;
-    p.push_back(std::make_unique<BakedShVisibilityPass>(ctx, baked_.order));
+    if (baked_.frame != 0)
+        p.push_back(std::make_unique<BakedShFramesPass>(ctx, baked_.frame, uint32_t(frames_.strands.size())));
+    p.push_back(std::make_unique<BakedShVisibilityPass>(ctx, baked_.order, baked_.frame != 0));
     return p;
 }
 
@@ -127,11 +202,16 @@ nlohmann::json BakedShMethod::report() const {
             {"bake_s", baked_.bake_s},
             {"baked", {{"rays", baked_.rays}, {"order", baked_.order}, {"miss_bias", baked_.miss_bias},
                        {"mesh_crossings", baked_.mesh_crossings}, {"seed", baked_.seed},
+                       {"frame", baked_sh_frame_description(baked_.frame)}, {"frame_flags", baked_.frame},
                        {"scene_hash", baked_.scene_hash}}},
-            {"memory_bytes", sh_bytes_ + visibility_bytes_},
+            {"memory_bytes", sh_bytes_ + visibility_bytes_ + frame_bytes_},
+            {"frame_bytes", frame_bytes_},
             {"bytes_per_vertex", baked_.bytes_per_vertex()},
-            {"notes", "static scenes: directions are world (rest) space; baked on the unreduced groom (LOD keeps the "
-                      "removed strands' shadows)"}};
+            {"notes", baked_.frame == 0
+                          ? "directions in world (rest) space: under skinning or simulation the shadows stay where the "
+                            "bake put them; baked on the unreduced groom (LOD keeps the removed strands' shadows)"
+                          : "directions in each vertex's strand frame, turned into its current frame at lookup (pass "
+                            "baked_sh_frames); baked on the unreduced groom (LOD keeps the removed strands' shadows)"}};
 }
 
 }  // namespace strandlab

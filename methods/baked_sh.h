@@ -5,14 +5,19 @@
 // low-order real SH and stored per vertex (methods/baked_sh_file.h). Per frame, the pass
 // `baked_sh_visibility` evaluates n in every light's direction and writes t^max(n,0).
 //
-// The directions are world (= rest) space: under animation the bake would have to be
-// rotated with the groom's rest frame; the scenes of this issue are static. The bake is of
-// the unreduced groom: with LOD the kept strands still see the removed ones (see
+// Parameter `frame` (methods/baked_sh_frame.h): "strand" (default) bakes each vertex's
+// function in a frame that moves with its strand (the skinned root TBN, parallel-transported
+// along the strand under simulation) and turns the light direction into the vertex's current
+// frame at lookup, so the shadows follow skinning and simulation; "world" keeps world (= rest)
+// space directions, whose shadows stay where the bake put them. A static scene's strand
+// frame is the identity: both give the same bake and image there. The bake is of the
+// unreduced groom: with LOD the kept strands still see the removed ones (see
 // bake_baked_sh_prefix in methods/bake/baked_sh_bake.h to measure that).
 #pragma once
 #include <functional>
 
 #include "methods/baked_sh_file.h"
+#include "methods/baked_sh_frame.h"
 #include "methods/visibility_method.h"
 
 namespace strandlab {
@@ -29,6 +34,9 @@ struct BakedShSettings {
     float miss_bias = 6.f;
     float mesh_crossings = 8.f;
     uint64_t seed = 1;
+    // Strand by default: on a static scene it is the world frame exactly (never worse), and
+    // under motion it is the only one whose shadows move with the hair.
+    BakedShFrame frame = BakedShFrame::Strand;
 };
 BakedShSettings baked_sh_settings(const nlohmann::json& params);
 
@@ -56,8 +64,9 @@ public:
 private:
     BakedSh baked_;
     std::string source_;     // file name or "in-process bake"
+    StrandFrameTable frames_;  // frames_.flags == baked_.frame; the table only when it is not 0
     double offline_s_ = 0;   // this run: bake or load time
-    uint64_t sh_bytes_ = 0, visibility_bytes_ = 0;
+    uint64_t sh_bytes_ = 0, visibility_bytes_ = 0, frame_bytes_ = 0;
 };
 
 }  // namespace strandlab

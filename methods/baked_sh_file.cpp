@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "methods/strand_frame.h"
 #include "pipeline/core/error.h"
 
 namespace strandlab {
@@ -15,8 +16,6 @@ namespace strandlab {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'L', 'B', 'A', 'K', 'S', 'H', '\0'};
-// magic, 4 u32, 2 f32, 2 u64, f64, hash[16], u64, u32 groom count
-constexpr size_t kFixedHeader = 8 + 4 * 4 + 2 * 4 + 2 * 8 + 8 + 16 + 8 + 4;
 
 constexpr uint64_t kFnvBasis = 14695981039346656037ull, kFnvPrime = 1099511628211ull;
 
@@ -113,6 +112,7 @@ uint64_t baked_sh_geometry_hash(const Scene& scene, const SceneAssets& assets) {
 void write_baked_sh(const std::filesystem::path& file, const BakedSh& b) {
     const std::string where = file.string();
     if (b.order < 1 || b.order > kBakedShMaxOrder) fail_file(where, "cannot write SH order {}", b.order);
+    if (b.frame & ~shader::FRAME_ALL) fail_file(where, "cannot write frame flags {}", b.frame);
     if (b.coeffs.size() != b.vertex_count() * b.coefficient_count())
         fail_file(where, "{} coefficients for {} vertices of order {}", b.coeffs.size(), b.vertex_count(), b.order);
     Writer w;
@@ -121,6 +121,7 @@ void write_baked_sh(const std::filesystem::path& file, const BakedSh& b) {
     w.put(b.order);
     w.put(b.coefficient_count());
     w.put(b.rays);
+    w.put(b.frame);
     w.put(b.miss_bias);
     w.put(b.mesh_crossings);
     w.put(b.seed);
@@ -152,10 +153,16 @@ BakedSh read_baked_sh(const std::filesystem::path& file) {
     Reader r{bytes, where, 8};
     BakedSh b;
     uint32_t version = r.get<uint32_t>("version");
-    if (version != kBakedShVersion) fail_file(where, "version {} (this build reads {})", version, kBakedShVersion);
+    if (version != 1 && version != kBakedShVersion)
+        fail_file(where, "version {} (this build reads versions 1 and {})", version, kBakedShVersion);
     b.order = r.get<uint32_t>("order");
     uint32_t count = r.get<uint32_t>("coefficient count");
     b.rays = r.get<uint32_t>("rays");
+    // Version 1 predates the frame: its directions are world space, which is frame 0.
+    b.frame = version >= 2 ? r.get<uint32_t>("frame") : 0u;
+    if (b.frame & ~shader::FRAME_ALL)
+        fail_file(where, "unknown frame flags {} (known: 1 = skinned root frame, 2 = transport along the strand)",
+                  b.frame);
     b.miss_bias = r.get<float>("miss_bias");
     b.mesh_crossings = r.get<float>("mesh_crossings");
     b.seed = r.get<uint64_t>("seed");

@@ -3,9 +3,11 @@
 // scattering events"), with miss rays stored as -miss_bias. Written by the offline bake
 // (methods/bake/baked_sh_bake.h), read by the runtime (methods/baked_sh.h).
 //
-// File layout (little-endian), version 1:
+// File layout (little-endian), version 2:
 //   char[8]  magic "SLBAKSH\0"
 //   u32      version, order (1..3), coefficient count (order^2), rays per vertex
+//   u32      frame: FRAME_* flags (shaders/methods/strand_frame.h) of the directions'
+//            frame; 0 = world. Version 1 files have no such field and are world space.
 //   f32      miss_bias, mesh_crossings
 //   u64      seed, vertex count
 //   f64      bake seconds (wall clock, informative)
@@ -28,12 +30,13 @@
 
 namespace strandlab {
 
-constexpr uint32_t kBakedShVersion = 1;
+constexpr uint32_t kBakedShVersion = 2;  // 2 added the frame; version 1 files still load (world frame)
 constexpr uint32_t kBakedShMaxOrder = 3;
 
 struct BakedSh {
     uint32_t order = 2;
     uint32_t rays = 0;
+    uint32_t frame = 0;       // FRAME_* flags of the coefficients' frame (methods/baked_sh_frame.h); 0 = world
     float miss_bias = 0.f;
     float mesh_crossings = 0.f;
     uint64_t seed = 0;

@@ -54,8 +54,9 @@ void run_bake(const BakeArgs& a) {
     SceneAssets assets = load_assets(scene);
     uint64_t vertices = 0;
     for (auto& g : assets.grooms) vertices += g.vertex_count();
-    spdlog::info("baking {} for '{}': {} vertices x {} rays, order {}, miss_bias {}, mesh_crossings {}", a.method,
-                 scene.name, vertices, settings.rays, settings.order, settings.miss_bias, settings.mesh_crossings);
+    spdlog::info("baking {} for '{}': {} vertices x {} rays, order {}, miss_bias {}, mesh_crossings {}, {} frame",
+                 a.method, scene.name, vertices, settings.rays, settings.order, settings.miss_bias,
+                 settings.mesh_crossings, baked_sh_frame_description(baked_sh_frame_flags(scene, settings.frame)));
     BakeStats st;
     BakedSh b = bake_baked_sh(scene, assets, settings, &st, a.threads);
     if (a.out.has_parent_path()) {
@@ -88,6 +89,8 @@ void run_bake(const BakeArgs& a) {
     j["rays_per_s"] = st.rays_per_s();
     j["threads"] = a.threads ? int(a.threads) : tbb::this_task_arena::max_concurrency();
     j["bytes_per_vertex"] = b.bytes_per_vertex();
+    j["frame"] = baked_sh_frame_description(b.frame);
+    j["frame_flags"] = b.frame;
     j["file_bytes"] = bytes;
     const std::string json_path = a.out.string() + ".json";
     std::ofstream f(json_path);

@@ -132,8 +132,16 @@ void sh_accumulate(uint32_t order, const glm::vec3& d, float f, float weight, fl
     for (uint32_t k = 0; k < order * order; ++k) c[k] += weight * f * y[k];
 }
 
-BakedSh bake_baked_sh(const Scene& scene, const SceneAssets& assets, const BakedShSettings& s, BakeStats* stats,
-                      uint32_t threads, bool progress) {
+namespace {
+
+// The bake of `rest`'s vertices (its hashes and counts) traced in `assets` (the same topology,
+// possibly posed), each vertex's stratified rays turned by frames[v] (empty: world). The
+// coefficients are of the vertex's frame, recorded as `frame`; with frame 0 and frames given,
+// they are projected on the turned (world) directions instead: a world-space bake whose rays
+// are the turned set.
+BakedSh bake_in_frames(const Scene& scene, const SceneAssets& rest, const SceneAssets& assets, uint32_t frame,
+                       const std::vector<glm::vec4>& frames, const BakedShSettings& s, BakeStats* stats,
+                       uint32_t threads, bool progress) {
     if (s.order < 1 || s.order > kBakedShMaxOrder) fail("baked-sh bake: order {} (supported: 1 to {})", s.order, kBakedShMaxOrder);
     if (s.rays == 0) fail("baked-sh bake: rays must be at least 1");
     auto t0 = std::chrono::steady_clock::now();
@@ -144,8 +152,9 @@ BakedSh bake_baked_sh(const Scene& scene, const SceneAssets& assets, const Baked
     b.miss_bias = s.miss_bias;
     b.mesh_crossings = s.mesh_crossings;
     b.seed = s.seed;
+    b.frame = frame;
     b.scene_hash = baked_sh_scene_hash(scene);
-    b.geometry_hash = baked_sh_geometry_hash(scene, assets);
+    b.geometry_hash = baked_sh_geometry_hash(scene, rest);
     for (auto& g : assets.grooms) b.groom_vertices.push_back(uint32_t(g.vertex_count()));
     const uint32_t K = b.coefficient_count();
     const uint64_t total = b.vertex_count();
@@ -181,12 +190,17 @@ BakedSh bake_baked_sh(const Scene& scene, const SceneAssets& assets, const Baked
                         const float clearance = g.thickness.empty() ? radius : g.thickness[v];
                         float c[kBakedShMaxOrder * kBakedShMaxOrder] = {};
                         for (uint32_t i = 0; i < s.rays; ++i) {
+                            // The stratified set lies in the vertex's frame and is projected there;
+                            // the ray goes out along its world image. So a bake of the same hair in
+                            // another pose, whose frames turned with it, traces the same rays
+                            // relative to the hair (world frame: the two are the same direction).
                             const glm::vec3 d = stratified_direction(i, s.rays, global, s.seed);
-                            const RayCrossings rc = count_crossings(*embree, g.positions[v], d, clearance, skip);
+                            const glm::vec3 dw = frames.empty() ? d : shader::quat_rotate(frames[global], d);
+                            const RayCrossings rc = count_crossings(*embree, g.positions[v], dw, clearance, skip);
                             miss += rc.miss();
                             mesh += rc.mesh;
                             cross += rc.hair;
-                            sh_accumulate(s.order, d, ray_value(rc, s), weight, c);
+                            sh_accumulate(s.order, frame != 0 ? d : dw, ray_value(rc, s), weight, c);
                         }
                         for (uint32_t k = 0; k < K; ++k) b.coeffs[global * K + k] = glm::packHalf1x16(c[k]);
                     }
@@ -205,6 +219,46 @@ BakedSh bake_baked_sh(const Scene& scene, const SceneAssets& assets, const Baked
     b.bake_s = seconds_since(t0);
     if (stats) *stats = st;
     return b;
+}
+
+}  // namespace
+
+BakedSh bake_baked_sh(const Scene& scene, const SceneAssets& assets, const BakedShSettings& s, BakeStats* stats,
+                      uint32_t threads, bool progress) {
+    const uint32_t frame = baked_sh_frame_flags(scene, s.frame);
+    // The rest frame of every vertex (not built for the world frame: the identity).
+    std::vector<glm::vec4> frames;
+    if (frame != 0) frames = strand_rest_frames(strand_frame_table(scene, assets, frame), assets);
+    return bake_in_frames(scene, assets, assets, frame, frames, s, stats, threads, progress);
+}
+
+BakedSh bake_baked_sh_posed(const Scene& scene, const SceneAssets& rest, const SceneAssets& posed,
+                            const BakedShSettings& s, BakeStats* stats, uint32_t threads) {
+    if (posed.grooms.size() != rest.grooms.size() || posed.meshes.size() != rest.meshes.size())
+        fail("baked-sh posed bake: the pose has {} grooms and {} meshes, the rest {} and {}", posed.grooms.size(),
+             posed.meshes.size(), rest.grooms.size(), rest.meshes.size());
+    std::vector<glm::vec3> positions;
+    for (size_t g = 0; g < rest.grooms.size(); ++g) {
+        if (posed.grooms[g].strand_offsets != rest.grooms[g].strand_offsets)
+            fail("baked-sh posed bake: groom {} ('{}') has other strands in the pose", g, rest.grooms[g].name);
+        positions.insert(positions.end(), posed.grooms[g].positions.begin(), posed.grooms[g].positions.end());
+    }
+    std::vector<std::vector<glm::vec3>> meshes;
+    for (size_t m = 0; m < rest.meshes.size(); ++m) {
+        if (posed.meshes[m].positions.size() != rest.meshes[m].positions.size() ||
+            posed.meshes[m].indices != rest.meshes[m].indices)
+            fail("baked-sh posed bake: mesh {} ('{}') has other vertices or triangles in the pose", m, rest.meshes[m].name);
+        meshes.push_back(posed.meshes[m].positions);
+    }
+    const uint32_t frame = baked_sh_frame_flags(scene, s.frame);
+    std::vector<glm::vec4> frames;
+    if (frame != 0) {
+        // The frames of this pose (bound at rest, as the skinning binds), on the CPU: the
+        // ground truth must not go through the GPU frame pass it checks.
+        const StrandFrameTable table = strand_frame_table(scene, rest, frame);
+        frames = strand_vertex_frames(table, strand_current_roots(table, rest, meshes), positions);
+    }
+    return bake_in_frames(scene, rest, posed, 0, frames, s, stats, threads, false);
 }
 
 BakedSh bake_baked_sh_prefix(const Scene& scene, const SceneAssets& assets, const BakedShSettings& s,

@@ -53,6 +53,17 @@ void sh_accumulate(uint32_t order, const glm::vec3& d, float f, float weight, fl
 BakedSh bake_baked_sh(const Scene& scene, const SceneAssets& assets, const BakedShSettings& s,
                       BakeStats* stats = nullptr, uint32_t threads = 0, bool progress = true);
 
+// A world-space bake (frame 0) of `rest`'s hair as it is in another pose: `posed` has the same
+// strands and mesh triangles, moved (e.g. skinned to some frame). Rays are traced in the posed
+// geometry; with s.frame strand, each vertex's stratified set is turned into its frame in that
+// pose (computed on the CPU from the rest binding), i.e. the rays the rest bake traced, turned
+// with the hair, and projected on those world directions. The result carries `rest`'s hashes,
+// so it renders with `scene`; being world space, its lookup involves no frame. It is the
+// ground truth a rest bake turned at lookup is measured against, with the same rays, so the
+// two differ only where the lookup's rotation is wrong (tests/methods/test_baked_sh_motion.cpp).
+BakedSh bake_baked_sh_posed(const Scene& scene, const SceneAssets& rest, const SceneAssets& posed,
+                            const BakedShSettings& s, BakeStats* stats = nullptr, uint32_t threads = 0);
+
 // LOD experiment: the bake of the prefix of the first kept[g] strands of each groom alone,
 // their radius scaled by sqrt(total / kept) as the LOD pass does. Its vertices are the
 // first vertices of the full bake, so the two can be compared vertex by vertex.

@@ -238,11 +238,16 @@ BakedSh truncate_baked_sh(const BakedSh& b, uint32_t order) {
 fs::path cached_baked_sh(const Scene& scene, const SceneAssets& assets, const BakedShSettings& s, uint32_t max_order,
                          const fs::path& cache_dir, const std::string& label, double* bake_s) {
     const std::string geometry = fmt::format("{:016x}", baked_sh_geometry_hash(scene, assets));
+    const uint32_t frame = baked_sh_frame_flags(scene, s.frame);
     auto key_for = [&](uint32_t order) {
         // Geometry only: a bake sees neither lights nor camera, so scenes that differ in
         // those alone (hero and backlit) share it.
-        const std::string k = fmt::format("{}|rays={}|order={}|miss={}|mesh={}|seed={}", geometry, s.rays, order,
-                                          s.miss_bias, s.mesh_crossings, s.seed);
+        std::string k = fmt::format("{}|rays={}|order={}|miss={}|mesh={}|seed={}", geometry, s.rays, order,
+                                    s.miss_bias, s.mesh_crossings, s.seed);
+        // The frame the scene resolves the setting to: a world bake (frame 0, which is also
+        // the strand frame of a static scene) keeps the key it had before frames existed, so
+        // those cached files stay valid; a moving frame is another bake.
+        if (frame != 0) k += fmt::format("|frame={}", frame);
         return cache_dir / fmt::format("bsh-{:016x}.bsh", fnv1a(k));
     };
     const fs::path want = key_for(s.order);
@@ -252,6 +257,9 @@ fs::path cached_baked_sh(const Scene& scene, const SceneAssets& assets, const Ba
         BakedSh b;
         if (fs::exists(full)) {
             b = read_baked_sh(full);
+            if (b.frame != frame)
+                fail_file(full.string(), "cached bake is in the {} frame, its key says {}: delete it to re-bake",
+                          baked_sh_frame_description(b.frame), baked_sh_frame_description(frame));
         } else {
             BakedShSettings bs = s;
             bs.order = bake_order;

@@ -2,16 +2,25 @@
 // baked_sh_visibility: per vertex and light, the baked number of fibre crossings n in the
 // light's direction from the vertex's clamped SH (methods/baked_sh.h), as t^n in
 // `light_visibility` (4 x unorm8 per uint). One dispatch per model.
+// With LOCAL_FRAME the coefficients are in the vertex's local frame (strand_frame.h) and the
+// light direction is rotated into that frame before the evaluation. That is the same as
+// rotating the SH into world space (SH rotation commutes with evaluation:
+// sum_k (D(R) c)_k Y_k(w) = sum_k c_k Y_k(R^T w)), and cheaper: one quaternion rotation per
+// light, against building and applying the per-band rotation matrices (1 + 9 + 25 terms at
+// order 3) per vertex.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
 #include "shared/lights.glsl"
+#include "methods/strand_frame.h"
 layout(local_size_x = 128) in;
+layout(constant_id = 0) const uint LOCAL_FRAME = 0;  // 1: the bake's frame is not world (BakedSh::frame != 0)
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 3) readonly buffer Coeffs { uint coeffs[]; };  // half floats, two per uint, low half first
 layout(std430, binding = 4) writeonly buffer Visibility { uint light_visibility[]; };
+layout(std430, binding = 5) readonly buffer Frames { uvec2 frames[]; };  // baked_sh_frames (LOCAL_FRAME only)
 layout(push_constant) uniform Push { uint model; uint order; } pc;
 
 float coeff(uint i) {
@@ -38,6 +47,11 @@ void main() {
     float c[9] = float[9](0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     for (uint k = 0u; k < count; ++k) c[k] = coeff(v * count + k);
     vec3 p = positions[v].xyz;
+    vec4 q = quat_identity();
+    if (LOCAL_FRAME == 1u) {
+        uvec2 f = frames[v];
+        q = normalize(vec4(unpackSnorm2x16(f.x), unpackSnorm2x16(f.y)));
+    }
     float t_fibre = m.shadow.x;
     uint stride = m.vertices.z;
     for (uint w = 0u; w < stride; ++w) {
@@ -48,7 +62,8 @@ void main() {
             LightSample ls = sample_light(frame.light[l], p);
             if (!ls.shadows) continue;  // the shade pass ignores it
             // Clamped SH: a negative reconstruction (ringing) means no crossings.
-            vis[j] = crossings_to_transmittance(max(sh_eval(c, pc.order, ls.wi), 0.0), t_fibre);
+            vec3 wi = LOCAL_FRAME == 1u ? quat_rotate_inverse(q, ls.wi) : ls.wi;
+            vis[j] = crossings_to_transmittance(max(sh_eval(c, pc.order, wi), 0.0), t_fibre);
         }
         light_visibility[v * stride + w] = packUnorm4x8(vis);
     }

@@ -6,6 +6,7 @@
 // C++ twin: pipeline/core/skin_binding.cpp (root_frame, skin_positions).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/skin_frame.glsl"
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const uint FROM_SIMULATION = 0;
 
@@ -19,19 +20,6 @@ layout(std430, binding = 6) readonly buffer SimPos { vec4 sim_pos[]; };
 layout(std430, binding = 7) buffer Positions { vec4 positions[]; };
 layout(push_constant) uniform Push { uint vertices; uint sim_offset; } pc;
 
-float from_snorm(uint b) { return max(float(int(b << 16) >> 16) / 32767.0, -1.0); }
-vec3 decode_oct(uint p) {
-    vec2 e = vec2(from_snorm(p & 0xFFFFu), from_snorm(p >> 16));
-    vec3 v = vec3(e, 1.0 - abs(e.x) - abs(e.y));
-    if (v.z < 0.0) v.xy = vec2((1.0 - abs(e.y)) * (e.x >= 0.0 ? 1.0 : -1.0), (1.0 - abs(e.x)) * (e.y >= 0.0 ? 1.0 : -1.0));
-    return normalize(v);
-}
-mat3 tri_frame(vec3 a, vec3 b, vec3 c) {
-    vec3 n = normalize(cross(b - a, c - a));
-    vec3 t = normalize(b - a);
-    return mat3(t, cross(n, t), n);
-}
-
 void main() {
     uint v = gl_GlobalInvocationID.x;
     if (v >= pc.vertices) return;
@@ -39,10 +27,8 @@ void main() {
     uint i0 = mesh_indices[3u * r.x], i1 = mesh_indices[3u * r.x + 1u], i2 = mesh_indices[3u * r.x + 2u];
     vec3 a = mesh_positions[i0].xyz, b = mesh_positions[i1].xyz, c = mesh_positions[i2].xyz;
     vec3 a0 = mesh_rest[i0].xyz, b0 = mesh_rest[i1].xyz, c0 = mesh_rest[i2].xyz;
-    vec3 n = decode_oct(r.z), t = decode_oct(r.w);
-    t = normalize(t - n * dot(n, t));
-    mat3 stored = mat3(t, cross(n, t), n);
-    mat3 frame = tri_frame(a, b, c) * transpose(tri_frame(a0, b0, c0)) * stored;
+    mat3 stored = skin_stored_frame(r);
+    mat3 frame = skin_current_frame(stored, a, b, c, a0, b0, c0);
     vec2 uv = vec2(float(r.y & 0xFFFFu), float(r.y >> 16)) / 65535.0;
     vec3 origin = a + uv.x * (b - a) + uv.y * (c - a);
     vec3 local;

@@ -226,10 +226,12 @@ put("scene", "override_index_range", b'{"lights": [{"type": "environment"}]}\0li
 put("scene", "bad_override_path", b"{}\0camera..fov_y_deg=1\0grooms[x]=1\0a[99999999999999999999]=1")
 
 # ---- baked-sh files ------------------------------------------------------------------
-def baked(order, groom_vertices, coeff=0x3c00, version=1, count=None, rays=64):
+def baked(order, groom_vertices, coeff=0x3c00, version=1, count=None, rays=64, frame=0):
     nv = sum(groom_vertices)
     count = order * order if count is None else count
-    h = b"SLBAKSH\0" + u32(version, order, count, rays) + f32(0.5, 1.0) + struct.pack("<QQd", 7, nv, 1.25)
+    # Version 2 adds the frame flags after the rays; version 1 files (world frame) still load.
+    h = b"SLBAKSH\0" + u32(version, order, count, rays) + (u32(frame) if version >= 2 else b"")
+    h += f32(0.5, 1.0) + struct.pack("<QQd", 7, nv, 1.25)
     h += b"0123456789abcdef" + struct.pack("<QI", 0x1234, len(groom_vertices)) + u32(*groom_vertices)
     return h + struct.pack("<%dH" % (nv * order * order), *([coeff] * (nv * order * order)))
 
@@ -242,6 +244,10 @@ put("baked_sh", "truncated", baked(2, [4])[:-3])
 put("baked_sh", "wrong_count", baked(2, [1], count=9))
 put("baked_sh", "nan_coefficient", baked(1, [2], coeff=0x7e00))
 put("baked_sh", "bad_magic", b"SLBAKSX\0" + baked(1, [1])[8:])
+put("baked_sh", "v2_world", baked(2, [3], version=2))
+put("baked_sh", "v2_strand_frame", baked(2, [2, 3], version=2, frame=3))
+put("baked_sh", "v2_bad_frame", baked(1, [2], version=2, frame=8))
+put("baked_sh", "v3", baked(1, [2], version=3))
 
 if OUT.exists():
     shutil.rmtree(OUT)

@@ -107,6 +107,12 @@ TEST(BakedShSettings, BadParametersAreClearErrors) {
     EXPECT_THROW(baked_sh_settings(m3.params()), Error);
     BakedShMethod m4;
     EXPECT_THROW(m4.configure({{"rays", "many"}}), Error);
+    BakedShMethod m5;
+    m5.configure({{"frame", "local"}});
+    EXPECT_THROW(baked_sh_settings(m5.params()), Error);
+    BakedShMethod m6;
+    m6.configure(nlohmann::json::object());
+    EXPECT_EQ(baked_sh_settings(m6.params()).frame, BakedShFrame::Strand);
 }
 
 // Straight strands given by end points (one groom), radius r, no mesh.
@@ -275,6 +281,7 @@ TEST(BakedShFile, RoundTripAndCorruption) {
         std::ofstream(p, std::ios::binary | std::ios::trunc).write(s.data(), std::streamsize(s.size()));
     };
     auto bad = temp_file("bad.bsh");
+    std::string e;
     for (size_t cut : {size_t(4), size_t(40), size_t(90), bytes.size() - 1}) {
         write_bytes(bad, bytes.substr(0, cut));
         std::string e = error_of([&] { read_baked_sh(bad); });
@@ -292,10 +299,38 @@ TEST(BakedShFile, RoundTripAndCorruption) {
     EXPECT_NE(error_of([&] { read_baked_sh(bad); }).find("not finite"), std::string::npos);
     EXPECT_EQ(error_of([&] { read_baked_sh(temp_file("missing.bsh")); }).rfind(temp_file("missing.bsh").string(), 0), 0u);
 
+    // The frame field (version 2): kept through the round trip; unknown flags, versions and a
+    // version-1 file (no frame field: world space) as the older builds wrote it.
+    BakedSh framed = b;
+    framed.frame = shader::FRAME_ALL;
+    write_baked_sh(file, framed);
+    EXPECT_EQ(read_baked_sh(file).frame, shader::FRAME_ALL);
+    EXPECT_EQ(bytes.substr(8, 4), std::string("\x02\0\0\0", 4));  // the version
+    std::string v1 = bytes.substr(0, 24) + bytes.substr(28);  // without the u32 frame after the rays
+    v1[8] = 1;
+    write_bytes(bad, v1);
+    BakedSh old = read_baked_sh(bad);
+    EXPECT_EQ(old.frame, 0u);
+    EXPECT_EQ(old.coeffs, b.coeffs);
+    EXPECT_EQ(old.rays, b.rays);
+    EXPECT_EQ(old.geometry_hash, b.geometry_hash);
+    std::string flags = bytes;
+    flags[24] = 8;
+    write_bytes(bad, flags);
+    e = error_of([&] { read_baked_sh(bad); });
+    EXPECT_EQ(e.rfind(bad.string(), 0), 0u) << e;
+    EXPECT_NE(e.find("frame flags"), std::string::npos) << e;
+    std::string v3 = bytes;
+    v3[8] = 3;
+    write_bytes(bad, v3);
+    e = error_of([&] { read_baked_sh(bad); });
+    EXPECT_EQ(e.rfind(bad.string(), 0), 0u) << e;
+    EXPECT_NE(e.find("version 3"), std::string::npos) << e;
+
     // Against a different scene: vertex counts, then same counts but other geometry.
     Scene other = load_scene(kSmall, {"grooms[0].procedural.strands=65"});
     SceneAssets other_assets = load_assets(other);
-    std::string e = error_of([&] { check_baked_sh(r, other, other_assets, file.string()); });
+    e = error_of([&] { check_baked_sh(r, other, other_assets, file.string()); });
     EXPECT_EQ(e.rfind(file.string(), 0), 0u) << e;
     EXPECT_NE(e.find("vertex count mismatch"), std::string::npos) << e;
     Scene moved = load_scene(kSmall, {"grooms[0].procedural.strands=64", "grooms[0].procedural.seed=2"});

@@ -126,6 +126,29 @@ TEST(ReferenceCache, TruncatedBakeEqualsTheLowerOrderBake) {
     fs::remove_all(dir);
 }
 
+TEST(ReferenceCache, BakeKeyHoldsTheFrame) {
+    // A static scene's strand frame is the world frame: one bake. A skinned scene's strand
+    // frame is another bake, and its file records the frame.
+    fs::path dir = fresh_dir("bakeframe");
+    BakedShSettings s;
+    s.rays = 2;
+    BakedShSettings w = s;
+    w.frame = BakedShFrame::World;
+    Scene still = load_scene(kSmall, {"grooms[0].procedural.strands=64"});
+    SceneAssets still_assets = load_assets(still);
+    EXPECT_EQ(cached_baked_sh(still, still_assets, s, 2, dir, "small"),
+              cached_baked_sh(still, still_assets, w, 2, dir, "small"));
+    Scene skinned = load_scene(kSmall, {"grooms[0].procedural.strands=64", "effects=[\"skinning\"]"});
+    SceneAssets skinned_assets = load_assets(skinned);
+    const fs::path strand = cached_baked_sh(skinned, skinned_assets, s, 2, dir, "small");
+    const fs::path world = cached_baked_sh(skinned, skinned_assets, w, 2, dir, "small");
+    EXPECT_NE(strand, world);
+    EXPECT_EQ(world, cached_baked_sh(still, still_assets, w, 2, dir, "small"));  // same geometry, same world bake
+    EXPECT_EQ(read_baked_sh(strand).frame, shader::FRAME_ROOT_SKIN);
+    EXPECT_EQ(read_baked_sh(world).frame, 0u);
+    fs::remove_all(dir);
+}
+
 TEST(ReferenceCache, PathReferenceReportsItsNoiseAndIsReused) {
     Scene scene = load_scene(kSmall, {"resolution=32,32", "grooms[0].procedural.strands=256"});
     SceneAssets assets = load_assets(scene);
