@@ -125,7 +125,8 @@ std::vector<MethodParam> BakedShMethod::parameters() const {
         {"seed", 1, "seed of the per-vertex ray directions (bake)"},
         {"frame", "strand", "frame of the baked directions: \"strand\" moves with the hair (skinned root TBN, "
                             "parallel-transported along the strand under simulation; the identity on a static "
-                            "scene), \"world\" stays where the bake was made (bake)"},
+                            "scene), \"root\" with the skinned root only, \"world\" stays where the bake was made "
+                            "(bake)"},
     };
 }
 

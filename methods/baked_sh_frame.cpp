@@ -9,16 +9,20 @@ using namespace shader;
 BakedShFrame parse_baked_sh_frame(const std::string& name) {
     if (name == "world") return BakedShFrame::World;
     if (name == "strand") return BakedShFrame::Strand;
-    fail("method 'baked-sh': parameter 'frame' = '{}' must be \"world\" or \"strand\"", name);
+    if (name == "root") return BakedShFrame::Root;
+    fail("method 'baked-sh': parameter 'frame' = '{}' must be \"world\", \"strand\" or \"root\"", name);
 }
 
-const char* baked_sh_frame_name(BakedShFrame f) { return f == BakedShFrame::World ? "world" : "strand"; }
+const char* baked_sh_frame_name(BakedShFrame f) {
+    return f == BakedShFrame::World ? "world" : f == BakedShFrame::Strand ? "strand" : "root";
+}
 
 uint32_t baked_sh_frame_flags(const Scene& scene, BakedShFrame frame) {
     if (frame == BakedShFrame::World) return 0;
     uint32_t flags = 0;
     if (scene.has_effect("skinning")) flags |= FRAME_ROOT_SKIN;
-    if (scene.has_effect("simulation") || scene.has_effect("wind")) flags |= FRAME_TRANSPORT;
+    if (frame == BakedShFrame::Strand && (scene.has_effect("simulation") || scene.has_effect("wind")))
+        flags |= FRAME_TRANSPORT;
     return flags;
 }
 

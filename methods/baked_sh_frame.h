@@ -16,16 +16,20 @@
 
 namespace strandlab {
 
-enum class BakedShFrame { World, Strand };
+// World: world-space directions. Strand: the root frame, transported along the strand under
+// simulation. Root: the root frame alone (a strand's vertices all turn with its skinned root,
+// not with the strand's own bending under simulation; the world frame without skinning).
+enum class BakedShFrame { World, Strand, Root };
 
-// "world" | "strand"; anything else is an error naming the parameter.
+// "world" | "strand" | "root"; anything else is an error naming the parameter.
 BakedShFrame parse_baked_sh_frame(const std::string& name);
 const char* baked_sh_frame_name(BakedShFrame f);
 
 // The FRAME_* flags `frame` means for `scene`: world is 0; strand takes the root frame from
 // the skinning (FRAME_ROOT_SKIN) when the scene skins, and transports it along the strand
-// (FRAME_TRANSPORT) when it simulates (simulation or wind). A static scene's strand frame is
-// the identity, so its bake and lookup are the world ones, bit for bit.
+// (FRAME_TRANSPORT) when it simulates (simulation or wind); root only the former. A static
+// scene's strand and root frames are the identity, so its bake and lookup are the world
+// ones, bit for bit.
 uint32_t baked_sh_frame_flags(const Scene& scene, BakedShFrame frame);
 // "world", "strand (root)", "strand (transport)", "strand (root + transport)".
 std::string baked_sh_frame_description(uint32_t flags);

@@ -34,6 +34,7 @@ void add_offline_commands(CLI::App& app) {
     add_compare_command(app);
     add_bake_command(app);
     add_lod_error_command(app);
+    add_baked_motion_command(app);
     add_sdf_bake_command(app);  // `bake-sdf`; also makes OpenVDB the simulation's SDF builder
     add_export_command(app);
     add_experiment_command(app);

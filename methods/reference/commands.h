@@ -10,5 +10,6 @@ void add_reference_command(CLI::App& app);  // strandlab reference SCENE --spp N
 void add_merge_command(CLI::App& app);      // strandlab merge A.exr B.exr ... --out C.exr
 void add_compare_command(CLI::App& app);    // strandlab compare TEST.exr REF.exr [--json F] [--heatmap F.png]
 void add_lod_error_command(CLI::App& app);  // strandlab lod-bake-error SCENE (methods/bake)
+void add_baked_motion_command(CLI::App& app);  // strandlab baked-motion SCENE... --out DIR (methods/bake)
 void add_bake_command(CLI::App& app);       // strandlab bake SCENE --method baked-sh --out FILE [--set k=v] (methods/bake)
 }  // namespace strandlab

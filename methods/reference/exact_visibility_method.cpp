@@ -51,6 +51,24 @@ void ExactVisibilityMethod::prepare(MethodSetup& ms) {
                  vertices_, lights_, stats_.rays, stats_.time_s, stats_.rays_per_s() * 1e-6, stats_.build_s);
 }
 
+void ExactVisibilityMethod::trace_current_pose(gpu::Context& ctx, Renderer& renderer, const Scene& scene,
+                                               const SceneAssets& assets, float frame) {
+    const int threads = params().value("threads", 0);
+    const std::vector<glm::vec4> positions = gpu::download<glm::vec4>(ctx, renderer.resources().get("positions"));
+    VisibilityOptions opt;
+    opt.frame = frame;
+    opt.threads = uint32_t(std::max(threads, 0));
+    opt.progress = progress_;
+    const VisibilityTable table = compute_exact_visibility(scene, posed_assets(scene, assets, positions, frame), opt, &stats_);
+    offline_s_ += stats_.build_s + stats_.time_s;
+    const std::vector<uint32_t> packed = pack_visibility(table, renderer.setup().visibility_stride);
+    gpu::Buffer& buf = renderer.resources().get("light_visibility");
+    if (packed.size() * 4 > buf.size)
+        fail("exact-visibility: the traced pose has {} words, light_visibility holds {} bytes", packed.size(), buf.size);
+    if (!packed.empty()) gpu::upload(ctx, buf, packed);
+    frame_ = frame;
+}
+
 nlohmann::json ExactVisibilityMethod::report() const {
     return {{"offline_s", offline_s_},
             {"build_s", stats_.build_s},

@@ -4,6 +4,10 @@
 // runs. Against it, a method's error is only its visibility approximation (DESIGN.md,
 // "References"). Its cost is offline (report(): offline_s, rays/s) plus the table's memory.
 //
+// prepare() traces the rest pose (the assets as loaded). Under skinning or simulation a frame
+// has another pose: trace_current_pose() traces the one the renderer's last frame left and
+// replaces the table (reference --kind visibility does so for animated scenes).
+//
 // The table is quantized to 1/255 like every method's (the shade pass reads unorm8), so
 // the "exact" reference is exact to 8 bits.
 //
@@ -14,6 +18,7 @@
 
 #include "methods/reference/visibility_reference.h"
 #include "methods/visibility_method.h"
+#include "pipeline/renderer.h"
 
 namespace strandlab {
 
@@ -35,6 +40,13 @@ public:
     // A table computed beforehand (with its stats): prepare() uploads it instead of tracing.
     void set_table(VisibilityTable table, const VisibilityStats& stats);
     const VisibilityStats& stats() const { return stats_; }
+    // The reference of the frame `renderer` (rendering with this method) last ran: the pose it
+    // left in `positions` (skinned, simulated: posed_assets) and the meshes at `frame`, traced
+    // with the lights of `frame` and uploaded to its `light_visibility`. Run that frame again
+    // to shade with it (the same frame again is the same pose: the simulation commits a step
+    // only when the frame changes). On a static scene this is prepare()'s table.
+    void trace_current_pose(gpu::Context& ctx, Renderer& renderer, const Scene& scene, const SceneAssets& assets,
+                            float frame);
 
 private:
     float frame_ = 0.f;

@@ -129,20 +129,37 @@ ReferenceRecord path_record(const ReferenceArgs& a, const PathTracerStats& st) {
 
 // The exact-visibility reference: the pipeline's own frame (one, spp 1) with every light's
 // visibility traced exactly (exact_visibility_method.h). time_s and rays are the trace's.
+// Under skinning or simulation the frame's pose is traced, not the rest pose: the frames from
+// 0 run first (the simulation integrates them), then the pose they leave is traced and the
+// frame runs again with its table.
 void run_visibility_reference(const ReferenceArgs& a, const Scene& scene, const SceneAssets& assets) {
+    const bool moving = scene.has_effect("skinning") || scene.has_effect("simulation") || scene.has_effect("wind");
     VisibilityOptions vo;
     vo.frame = a.frame, vo.threads = a.threads, vo.progress = true;
     VisibilityStats st;
-    VisibilityTable table = compute_exact_visibility(scene, assets, vo, &st);
     ExactVisibilityMethod method;
     method.configure({{"threads", a.threads}});
     method.set_frame(a.frame);
-    method.set_table(std::move(table), st);
+    if (moving) {  // replaced by the pose's table below
+        VisibilityTable placeholder;
+        for (auto& g : assets.grooms) placeholder.vertex_count += uint32_t(g.vertex_count());
+        placeholder.light_count = uint32_t(frame_lights(scene, a.frame).size());
+        placeholder.transmittance.assign(size_t(placeholder.vertex_count) * placeholder.light_count, 1.f);
+        method.set_table(std::move(placeholder), st);
+    } else {
+        method.set_table(compute_exact_visibility(scene, assets, vo, &st), st);
+    }
 
     gpu::Context ctx({a.device, false});
     RenderOptions ro;
     ro.frame = a.frame, ro.warmup_frames = 0, ro.timed_frames = 1;
     Renderer renderer(ctx, scene, assets, method, ro);
+    if (moving) {
+        for (float f = 0.f; f < a.frame; f += 1.f) renderer.run_frame(f);
+        renderer.run_frame(a.frame);
+        method.trace_current_pose(ctx, renderer, scene, assets, a.frame);
+        st = method.stats();
+    }
     std::vector<gpu::PassTime> passes = renderer.run_frame(a.frame);
     Image img = renderer.read_image();
     for (size_t i = 0; i < img.data.size(); ++i)
@@ -165,6 +182,7 @@ void run_visibility_reference(const ReferenceArgs& a, const Scene& scene, const 
               {"crossings", st.crossings},
               {"stopped_rays", st.stopped},
               {"stop_below", vo.stop_below},
+              {"pose", moving ? "traced at the frame's skinned/simulated positions" : "rest (static scene)"},
               {"vertices", method.report()["vertices"]},
               {"lights", renderer.setup().light_count},
               {"passes", pj},

@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "pipeline/core/animation.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/hair_material.h"
 #include "pipeline/core/progress.h"
@@ -228,6 +229,23 @@ std::vector<uint32_t> pack_visibility(const VisibilityTable& table, uint32_t str
             word = (word & ~(0xffu << (8 * (l % 4)))) | (byte << (8 * (l % 4)));
         }
     return out;
+}
+
+SceneAssets posed_assets(const Scene& scene, const SceneAssets& assets, const std::vector<glm::vec4>& positions,
+                         float frame) {
+    SceneAssets posed = assets;
+    size_t v = 0;
+    for (Groom& g : posed.grooms) {
+        if (positions.size() < v + g.vertex_count())
+            fail("posed_assets: {} positions, the grooms have more vertices", positions.size());
+        for (glm::vec3& p : g.positions) p = glm::vec3(positions[v++]);
+    }
+    // `positions` may hold one padding entry (a buffer is never empty).
+    if (v != positions.size() && !(v == 0 && positions.size() == 1))
+        fail("posed_assets: {} positions for {} groom vertices", positions.size(), v);
+    for (size_t m = 0; m < posed.meshes.size() && m < scene.meshes.size(); ++m)
+        posed.meshes[m].positions = animate_mesh(scene.meshes[m], assets.meshes[m], frame, &posed.meshes[m].normals);
+    return posed;
 }
 
 }  // namespace strandlab

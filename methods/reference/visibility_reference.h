@@ -80,6 +80,14 @@ VisibilityTable compute_exact_visibility(const Scene& scene, const SceneAssets& 
 VisibilityTable compute_exact_visibility(const EmbreeScene& es, const Scene& scene, const SceneAssets& assets,
                                          const VisibilityOptions& opt, VisibilityStats* stats = nullptr);
 
+// The scene as a frame of the pipeline left it, for the exact reference of that frame: every
+// groom at `positions` (global vertex order, xyz of the renderer's `positions` buffer after
+// skinning and simulation) and every mesh at `frame` (animate_mesh, as the skinning uploads
+// it). Strands, radii and triangles are those of `assets` (the rest pose). Throws when
+// `positions` has another vertex count.
+SceneAssets posed_assets(const Scene& scene, const SceneAssets& assets, const std::vector<glm::vec4>& positions,
+                         float frame);
+
 // The table as the shade pass reads `light_visibility`: `stride` uints per vertex, light l
 // in byte l % 4 of uint l / 4 (packUnorm4x8: round(255 x)); padding bytes are 255.
 std::vector<uint32_t> pack_visibility(const VisibilityTable& table, uint32_t stride);

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Tests of experiments/figures/plot_accuracy.py and experiments/summarize.py.
+"""Tests of experiments/figures/plot_accuracy.py, experiments/figures/plot_baked_motion.py and
+experiments/summarize.py.
 
 Run: python3 tests/figures/test_figures.py     (plain unittest; needs python3-matplotlib and
 python3-numpy). Builds small, obviously synthetic results folders in a temporary directory
@@ -21,6 +22,7 @@ sys.dont_write_bytecode = True
 REPO = pathlib.Path(__file__).resolve().parents[2]
 PLOT = REPO / "experiments" / "figures" / "plot_accuracy.py"
 SUMMARIZE = REPO / "experiments" / "summarize.py"
+PLOT_MOTION = REPO / "experiments" / "figures" / "plot_baked_motion.py"
 sys.path.insert(0, str(PLOT.parent))
 
 try:
@@ -394,6 +396,73 @@ class RenderReports(unittest.TestCase):
             p = run(SUMMARIZE, tmp)
             self.assertEqual(p.returncode, 0, p.stderr)
             self.assertIn("| alpha | 2.50 | 1.00 | 1.50 | 1.0 | 1000 |", p.stdout)
+
+
+def make_motion_results(folder):
+    """A synthetic `strandlab baked-motion` folder: a skinned scene (root = strand) and a wind
+    scene (root = world) with 4 frames each, and the means the script must print."""
+    header = ["scene", "frame", "mean_displacement_m", "max_displacement_m"] + \
+        [f"{st}_{n}" for st in ("mae", "p95", "bias") for n in ("world", "strand", "root", "rebaked")] + \
+        ["pairs", "exact_s", "rebake_s", "positions_mismatch_m"]
+    scenes = []
+    for name, effects, same in (("synthetic-turn", ["skinning"], {"root": "strand"}),
+                                ("synthetic-wind", ["wind"], {"root": "world"})):
+        rows = []
+        for f in range(4):
+            r = {k: "" for k in header}
+            r.update(scene=name, frame=f, mean_displacement_m=0.01 * f, max_displacement_m=0.02 * f,
+                     mae_world=0.1 + 0.02 * f, mae_strand=0.1 + 0.005 * f, mae_rebaked=0.1, pairs=100,
+                     exact_s=1.0, rebake_s=1.0, positions_mismatch_m=0)
+            rows.append(r)
+        with open(folder / f"{name}.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=header)
+            w.writeheader()
+            w.writerows(rows)
+        scenes.append({"scene": name, "effects": effects, "same_as": same, "csv": f"{name}.csv", "device": DEVICE})
+    (folder / "summary.json").write_text(json.dumps({"rays": 32, "order": 2, "scenes": scenes}))
+
+
+class MotionPlot(unittest.TestCase):
+    def setUp(self):
+        self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="strandlab-figures-motion-"))
+        make_motion_results(self.tmp)
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def test_plot_and_means(self):
+        p = run(PLOT_MOTION, self.tmp)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        png = self.tmp / "plots" / "baked_motion.png"
+        self.assertTrue(png.is_file())
+        img = plt.imread(png)
+        self.assertGreater(img.shape[1], img.shape[0])  # one panel per scene, side by side
+        # world 0.1 + 0.02 f over f = 0..3: 0.13; strand 0.1075; the duplicate root is not listed.
+        self.assertIn("synthetic-turn: mean MAE over 4 frames: world 0.1300, strand 0.1075, rebaked 0.1000",
+                      p.stdout)
+        self.assertIn("synthetic-wind: mean MAE over 4 frames: world 0.1300, strand 0.1075, rebaked 0.1000",
+                      p.stdout)
+
+    def test_bad_input_names_the_file(self):
+        lines = read_csv(self.tmp / "synthetic-wind.csv")
+        lines[1]["mae_strand"] = "low"
+        with open(self.tmp / "synthetic-wind.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(lines[0].keys()))
+            w.writeheader()
+            w.writerows(lines)
+        p = run(PLOT_MOTION, self.tmp)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertNotIn("Traceback", p.stderr)
+        self.assertIn("synthetic-wind.csv line 3", p.stderr)
+        self.assertIn("'low'", p.stderr)
+        (self.tmp / "synthetic-turn.csv").unlink()
+        p = run(PLOT_MOTION, self.tmp)
+        self.assertIn("synthetic-turn.csv", p.stderr)
+        (self.tmp / "summary.json").unlink()
+        p = run(PLOT_MOTION, self.tmp)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("summary.json", p.stderr)
+        self.assertFalse((self.tmp / "plots" / "baked_motion.png").exists())
 
 
 if __name__ == "__main__":

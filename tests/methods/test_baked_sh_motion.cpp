@@ -132,6 +132,9 @@ TEST(BakedShFrameMath, FlagsFollowTheScenesEffects) {
     EXPECT_EQ(baked_sh_frame_flags(both, BakedShFrame::Strand), shader::FRAME_ALL);
     const Scene wind = load_scene(std::string(STRANDLAB_SOURCE_DIR) + "/experiments/scenes/wind.json");
     EXPECT_EQ(baked_sh_frame_flags(wind, BakedShFrame::Strand), shader::FRAME_TRANSPORT);
+    EXPECT_EQ(baked_sh_frame_flags(both, BakedShFrame::Root), shader::FRAME_ROOT_SKIN);  // no transport
+    EXPECT_EQ(baked_sh_frame_flags(wind, BakedShFrame::Root), 0u);  // no skinning: the world frame
+    EXPECT_EQ(parse_baked_sh_frame("root"), BakedShFrame::Root);
     EXPECT_THROW(parse_baked_sh_frame("local"), Error);
 }
 

@@ -480,5 +480,54 @@ TEST(ReferenceCommand, VisibilityKindWritesTheReferenceFiles) {
     std::filesystem::remove_all(out);
 }
 
+TEST(ReferenceCommand, VisibilityKindTracesTheFramesPoseOfAnAnimatedScene) {
+    const auto out = std::filesystem::temp_directory_path() / "strandlab_test_visibility_reference_pose";
+    std::filesystem::remove_all(out);
+    const std::string cmd = std::string(STRANDLAB_BIN_DIR) + "/strandlab reference " + STRANDLAB_SOURCE_DIR +
+                            "/experiments/scenes/head_turn.json --kind visibility --frame 3 --set resolution=32,18 "
+                            "--set grooms[0].procedural.strands=128 --out " + out.string() + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::ifstream f(out / "reference.json");
+    const nlohmann::json j = nlohmann::json::parse(f);
+    EXPECT_EQ(j.at("pose"), "traced at the frame's skinned/simulated positions");
+    EXPECT_EQ(j.at("frame"), 3.0);
+    EXPECT_GT(j.at("rays").get<uint64_t>(), 0u);
+}
+
+// Under skinning the exact reference of a frame is that frame's pose: trace_current_pose
+// traces the positions the renderer left (and the meshes at that frame), not the rest pose.
+TEST(ExactVisibilityMethod, FollowsTheCurrentFramesPose) {
+    const std::string file = std::string(STRANDLAB_SOURCE_DIR) + "/experiments/scenes/small.json";
+    Scene scene = load_scene(file, {"resolution=32,32", "grooms[0].procedural.strands=256", "effects=[\"skinning\"]",
+                                    "meshes[0].animation={\"pivot\":[0,1.5,0],\"blend\":[0,0],"
+                                    "\"rotate_deg\":{\"keys\":[[0,[0,0,0]],[1,[0,90,0]]]}}"});
+    SceneAssets assets = load_assets(scene);
+    gpu::Context ctx({"", true});
+    ExactVisibilityMethod exact;
+    exact.set_progress(false);
+    Renderer r(ctx, scene, assets, exact, RenderOptions{});
+    r.run_frame(1.f);
+    exact.trace_current_pose(ctx, r, scene, assets, 1.f);
+    const auto traced = gpu::download<uint32_t>(ctx, r.resources().get("light_visibility"));
+    // The same pose on the CPU: the skinning's twin and the animated head.
+    const auto positions = gpu::download<glm::vec4>(ctx, r.resources().get("positions"));
+    const SceneAssets pose = posed_assets(scene, assets, positions, 1.f);
+    const uint32_t stride = r.setup().visibility_stride;
+    VisibilityOptions at1;
+    at1.frame = 1.f;
+    EXPECT_EQ(traced, pack_visibility(compute_exact_visibility(scene, pose, at1), stride));
+    const auto rest = pack_visibility(compute_exact_visibility(scene, assets, at1), stride);
+    size_t differ = 0;
+    for (size_t i = 0; i < rest.size(); ++i) differ += rest[i] != traced[i];
+    EXPECT_GT(differ, rest.size() / 4) << "the turned head's shadows are elsewhere";
+    // The posed head really turned: its mesh moved with the hair.
+    float moved = 0.f;
+    for (size_t v = 0; v < assets.meshes[0].positions.size(); ++v)
+        moved = std::max(moved, glm::length(pose.meshes[0].positions[v] - assets.meshes[0].positions[v]));
+    EXPECT_GT(moved, 0.05f);
+    EXPECT_THROW(posed_assets(scene, assets, std::vector<glm::vec4>(positions.size() - 1), 1.f), Error);
+    EXPECT_EQ(ctx.validation_messages, 0);
+}
+
 }  // namespace
 }  // namespace strandlab
