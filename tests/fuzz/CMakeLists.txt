@@ -27,7 +27,7 @@ add_library(strandlab_fuzz_lib STATIC
   ${PROJECT_SOURCE_DIR}/pipeline/io/offline/ply_io.cpp
   ${PROJECT_SOURCE_DIR}/methods/baked_sh_file.cpp
   tinyobj_impl.cpp)
-target_include_directories(strandlab_fuzz_lib PUBLIC ${PROJECT_SOURCE_DIR} ${TINYOBJ_INCLUDE_DIR})
+target_include_directories(strandlab_fuzz_lib PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders ${TINYOBJ_INCLUDE_DIR})
 target_compile_definitions(strandlab_fuzz_lib PUBLIC GLM_FORCE_XYZW_ONLY SPDLOG_FMT_EXTERNAL)
 target_compile_options(strandlab_fuzz_lib PUBLIC ${san} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(strandlab_fuzz_lib PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog
