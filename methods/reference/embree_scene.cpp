@@ -139,6 +139,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
             rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_FLAGS, 0, RTC_FORMAT_UCHAR, 1, flags.size()));
         std::copy(flags.begin(), flags.end(), fb);
         info.vertices = vb;
+        info.segment_vertex = std::move(index);
         rtcSetGeometryUserData(geom, info.segment_strand.data());
         rtcSetGeometryIntersectFilterFunction(geom, skip_strand_filter);
         rtcSetGeometryOccludedFilterFunction(geom, skip_strand_filter);
@@ -147,7 +148,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
         rtcReleaseGeometry(geom);
         release.geom = nullptr;
         if (id != geoms_.size()) fail_file(gwhere, "unexpected Embree geometry id {}", id);
-        segments_ += index.size();
+        segments_ += info.segment_vertex.size();
         geoms_.push_back(std::move(info));
     }
 
@@ -213,7 +214,8 @@ Hit EmbreeScene::make_hit(const RTCRayHit& rh) const {
 
     if (info.kind == Hit::Kind::Hair) {
         hit.strand = info.segment_strand[rh.hit.primID];
-        const glm::vec4 a = info.vertices[rh.hit.primID], b = info.vertices[rh.hit.primID + 1];
+        hit.prim_id = info.segment_vertex[rh.hit.primID];
+        const glm::vec4 a = info.vertices[hit.prim_id], b = info.vertices[hit.prim_id + 1];
         glm::vec3 t = safe_normalize(glm::vec3(b) - glm::vec3(a), glm::vec3(1, 0, 0));
         // z: the viewer's direction projected perpendicular to the fibre; h is where the
         // surface normal's perpendicular part lies along y (a point at offset h across a

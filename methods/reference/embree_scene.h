@@ -40,7 +40,7 @@ struct Hit {
     float t = std::numeric_limits<float>::infinity();
     uint32_t geom_id = kNoId;
     uint32_t index = kNoId;    // groom index (Hair) or mesh index (Mesh), as in SceneAssets
-    uint32_t prim_id = kNoId;  // segment (first vertex index) or triangle
+    uint32_t prim_id = kNoId;  // Hair: the segment's first vertex (not Embree's primID, which counts segments); Mesh: triangle
     uint32_t strand = kNoId;   // Hair: strand index in its groom
     glm::vec3 p{0.f};          // hit point
     // Hair: BSDF frame (x tangent, z towards the viewer perpendicular to x, y = z cross x)
@@ -88,6 +88,7 @@ private:
         Hit::Kind kind;
         uint32_t index;
         std::vector<uint32_t> segment_strand;  // Hair: primID -> strand (the filter's user data)
+        std::vector<uint32_t> segment_vertex;  // Hair: primID -> the segment's first vertex (Embree's index buffer)
         const glm::vec4* vertices = nullptr;   // Hair: Embree's vertex buffer (x,y,z,r)
         std::vector<glm::vec3> normals;        // Mesh: per-vertex shading normals
         std::vector<uint32_t> indices;         // Mesh: 3 per triangle

@@ -139,6 +139,35 @@ TEST(EmbreeScene, RaysLeavingAStrandSkipIt) {
     EXPECT_GT(hits1, 20);  // some rays do reach the neighbour
 }
 
+TEST(EmbreeScene, HitsPastTheFirstStrandCarryTheirOwnSegment) {
+    // Embree's primID counts segments, not vertices: with two segments per strand, strand k's
+    // first segment is primID 2k but starts at vertex 3k. Hit::prim_id is the first vertex and
+    // the BSDF frame's tangent comes from that segment; reading vertices[primID] instead gave
+    // every strand past the first another strand's tangent (and the exact reference a wrong
+    // chord, its per-vertex thickness the wrong vertex).
+    const float r = 0.01f;
+    Scene scene;
+    SceneAssets assets;
+    // Strand 0 along x, strands 1..3 along y, z and a diagonal, each away from the others.
+    const std::vector<StrandSpec> strands = {
+        {{-1, 0, 0}, {1, 0, 0}}, {{3, -1, 0}, {3, 1, 0}}, {{6, 0, -1}, {6, 0, 1}}, {{8, -1, -1}, {10, 1, 1}}};
+    build(scene, assets, {strands}, r);
+    EmbreeScene es(scene, assets);
+    enable_ftz_daz();
+    for (uint32_t k = 0; k < strands.size(); ++k)
+        for (float f : {0.25f, 0.75f}) {  // one hit on each of the strand's two segments
+            const glm::vec3 axis = glm::normalize(strands[k].b - strands[k].a);
+            const glm::vec3 target = glm::mix(strands[k].a, strands[k].b, f);
+            // Towards the axis, perpendicular to it.
+            glm::vec3 d = glm::normalize(glm::cross(axis, glm::vec3(0.3f, 0.5f, 0.8f)));
+            Hit hit = es.intersect(target - 0.5f * d, d);
+            ASSERT_EQ(hit.kind, Hit::Kind::Hair) << "strand " << k;
+            EXPECT_EQ(hit.strand, k);
+            EXPECT_EQ(hit.prim_id, 3 * k + (f < 0.5f ? 0u : 1u)) << "strand " << k;
+            EXPECT_NEAR(std::abs(glm::dot(hit.x, axis)), 1.f, 1e-5f) << "strand " << k;
+        }
+}
+
 TEST(EmbreeScene, SkipAppliesToOneGroomOnly) {
     // Two grooms with one strand each at the same place in the strand list (strand 0):
     // skipping groom 0's strand 0 must still hit groom 1's strand 0 behind it.
