@@ -41,7 +41,7 @@ void count_filter(const RTCFilterFunctionNArguments* args) {
     auto* ctx = reinterpret_cast<CountContext*>(args->context);
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] == 0) continue;
-        // Only curve geometries carry user data (their segment -> strand table, embree_scene.h).
+        // Only curve geometries carry user data (CurveUserData, embree_scene.h).
         if (args->geometryUserPtr == nullptr) {  // mesh: accept (ends the ray) unless too close
             if (RTCRayN_tfar(args->ray, args->N, i) <= ctx->mesh_clearance) args->valid[i] = 0;
             continue;
@@ -54,7 +54,7 @@ void count_filter(const RTCFilterFunctionNArguments* args) {
         if (dn < 0.f && ctx->count < std::size(ctx->entries)) {
             const uint32_t prim = RTCHitN_primID(args->hit, args->N, i);
             ctx->entries[ctx->count++] = {RTCHitN_geomID(args->hit, args->N, i), prim,
-                                          static_cast<const uint32_t*>(args->geometryUserPtr)[prim],
+                                          static_cast<const CurveUserData*>(args->geometryUserPtr)->segment_strand[prim],
                                           RTCRayN_tfar(args->ray, args->N, i)};
         }
     }

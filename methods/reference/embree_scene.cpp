@@ -3,7 +3,9 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <string>
 
@@ -48,23 +50,63 @@ void check_device(RTCDevice device, const std::string& where) {
     }
 }
 
-// Rejects hits on the strand the query asked to skip (the one a ray leaves). Installed on
-// curve geometries only, so mesh hits pay nothing.
+// Whether a hit Embree reports on a round linear segment lies on its tube. Embree 3.13's
+// round-line intersector accepts cone hits with y > -ulp, y being the hit's position along
+// the axis times the segment's length (units of length^2), so short segments (L^2 not far
+// above 1e-7) accept hits on the cone continued behind their start: 12 L behind it for a
+// 1e-4 m segment, and with the whole scene scaled by 1e-2 a ray 13 fibre radii away from a
+// segment hit it (roundline_intersector.h, intersectCone). The distance of the hit point to
+// the segment (a capsule of the larger end radius) tells them apart; the slack covers
+// Embree's own accuracy (hits within 0.2% of the radius) and the hit point's rounding far
+// from the origin. The offset from the segment is computed from the ray origin's offset,
+// which is exact for nearby points, so it keeps its precision away from the origin.
+bool hit_on_tube(const CurveUserData& c, const RTCFilterFunctionNArguments* args, unsigned i) {
+    const uint32_t v = c.segment_vertex[RTCHitN_primID(args->hit, args->N, i)];
+    const glm::vec4 a = c.vertices[v], b = c.vertices[v + 1];
+    const glm::vec3 o(RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
+                      RTCRayN_org_z(args->ray, args->N, i));
+    const glm::vec3 d(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                      RTCRayN_dir_z(args->ray, args->N, i));
+    const float t = RTCRayN_tfar(args->ray, args->N, i);  // the candidate hit's distance
+    const glm::vec3 q = (o - glm::vec3(a)) + t * d;        // hit point relative to a
+    const glm::vec3 e = glm::vec3(b) - glm::vec3(a);
+    const float ee = glm::dot(e, e);
+    const float u = ee > 0.f ? std::clamp(glm::dot(q, e) / ee, 0.f, 1.f) : 0.f;
+    const glm::vec3 off = q - u * e;
+    const float extent = std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)});
+    const float tol = 1.5f * std::max(a.w, b.w) + 1e-6f * extent;
+    return glm::dot(off, off) <= tol * tol;
+}
+
+// Rejects hits on the strand the query asked to skip (the one a ray leaves), and the false
+// hits of hit_on_tube. Installed on curve geometries only, so mesh hits pay nothing.
 void skip_strand_filter(const RTCFilterFunctionNArguments* args) {
     const auto* ctx = reinterpret_cast<const EmbreeScene::FilterContext*>(args->context);
-    if (ctx->skip.geom_id == kNoId) return;
-    const auto* segment_strand = static_cast<const uint32_t*>(args->geometryUserPtr);
+    const auto& curve = *static_cast<const CurveUserData*>(args->geometryUserPtr);
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] == 0) continue;
-        if (RTCHitN_geomID(args->hit, args->N, i) != ctx->skip.geom_id) continue;
-        if (segment_strand[RTCHitN_primID(args->hit, args->N, i)] == ctx->skip.strand) args->valid[i] = 0;
+        if (ctx->skip.geom_id != kNoId && RTCHitN_geomID(args->hit, args->N, i) == ctx->skip.geom_id &&
+            curve.segment_strand[RTCHitN_primID(args->hit, args->N, i)] == ctx->skip.strand) {
+            args->valid[i] = 0;
+            continue;
+        }
+        if (!hit_on_tube(curve, args, i)) args->valid[i] = 0;
     }
 }
 
+// Scale-free: v is divided by its largest component first. Embree's unnormalized normal of
+// a round curve shrinks faster than the scene (smallest |Ng| seen: 5e-8 on a groom of
+// 1e-4 m fibres, 5e-14 with the scene scaled by 1e-2, 3e-32 by 1e-6), so the former
+// absolute threshold on |v|^2 (1e-30) fell back to the ray direction in small scenes and
+// made exits count as entries. Only a zero vector (or a denormal one, which FTZ/DAZ reads
+// as zero) falls back.
 glm::vec3 safe_normalize(const glm::vec3& v, const glm::vec3& fallback) {
-    float len2 = glm::dot(v, v);
-    return len2 > 1e-30f ? v / std::sqrt(len2) : fallback;
+    const float m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    if (!(m > 0.f) || !std::isfinite(m)) return fallback;
+    const glm::vec3 u = v / m;
+    return u / std::sqrt(glm::dot(u, u));
 }
+
 
 }  // namespace
 
@@ -140,7 +182,9 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
         std::copy(flags.begin(), flags.end(), fb);
         info.vertices = vb;
         info.segment_vertex = std::move(index);
-        rtcSetGeometryUserData(geom, info.segment_strand.data());
+        info.user = std::make_unique<CurveUserData>(
+            CurveUserData{info.segment_strand.data(), info.segment_vertex.data(), info.vertices});
+        rtcSetGeometryUserData(geom, info.user.get());
         rtcSetGeometryIntersectFilterFunction(geom, skip_strand_filter);
         rtcSetGeometryOccludedFilterFunction(geom, skip_strand_filter);
         rtcCommitGeometry(geom);

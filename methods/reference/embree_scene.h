@@ -8,6 +8,7 @@
 #pragma once
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include <embree3/rtcore.h>
@@ -21,6 +22,14 @@ namespace strandlab {
 // Embree expects flush-to-zero and denormals-are-zero in every thread that traces
 // (Embree manual, "Performance Recommendations"); call this once per thread or task.
 void enable_ftz_daz();
+
+// The user data of a curve geometry (rtcGetGeometryUserData; the filter functions read
+// it): per segment (Embree's primID) its strand and first vertex, and the vertex buffer.
+struct CurveUserData {
+    const uint32_t* segment_strand;
+    const uint32_t* segment_vertex;
+    const glm::vec4* vertices;  // x, y, z, radius
+};
 
 // A ray (and an empty hit) for rtcIntersect1 from o along the unit direction d.
 RTCRayHit make_rayhit(const glm::vec3& o, const glm::vec3& d, float tnear = 0.f,
@@ -89,6 +98,7 @@ private:
         uint32_t index;
         std::vector<uint32_t> segment_strand;  // Hair: primID -> strand (the filter's user data)
         std::vector<uint32_t> segment_vertex;  // Hair: primID -> the segment's first vertex (Embree's index buffer)
+        std::unique_ptr<CurveUserData> user;   // Hair: the geometry's user data (a stable address)
         const glm::vec4* vertices = nullptr;   // Hair: Embree's vertex buffer (x,y,z,r)
         std::vector<glm::vec3> normals;        // Mesh: per-vertex shading normals
         std::vector<uint32_t> indices;         // Mesh: 3 per triangle

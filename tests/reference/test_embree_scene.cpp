@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "methods/bake/baked_sh_bake.h"
 #include "methods/reference/embree_scene.h"
 #include "methods/reference/sampling.h"
 #include "pipeline/core/error.h"
@@ -166,6 +167,62 @@ TEST(EmbreeScene, HitsPastTheFirstStrandCarryTheirOwnSegment) {
             EXPECT_EQ(hit.prim_id, 3 * k + (f < 0.5f ? 0u : 1u)) << "strand " << k;
             EXPECT_NEAR(std::abs(glm::dot(hit.x, axis)), 1.f, 1e-5f) << "strand " << k;
         }
+}
+
+// One strand of the given vertices and radius.
+void build_strand(Scene& scene, SceneAssets& assets, const std::vector<glm::vec3>& vertices, float r) {
+    GroomDesc desc;
+    desc.name = "g";
+    desc.material.radius = r;
+    scene.grooms.push_back(desc);
+    Groom g;
+    g.name = desc.name;
+    g.positions = vertices;
+    g.strand_offsets = {0, uint32_t(vertices.size())};
+    assets.grooms.push_back(std::move(g));
+}
+
+TEST(EmbreeScene, ShortSegmentsGetNoHitsBeyondTheirEnds) {
+    // Embree 3.13's round-line intersector accepts cone hits down to y > -ulp, y in units of
+    // length^2: a 1e-4 m root segment (L^2 = 1e-8) took hits on its cone continued 12 L
+    // behind the root. A ray 5 L behind it, 50 fibre radii from the strand, must miss.
+    const float r = 1e-5f, L = 1e-4f;
+    Scene scene;
+    SceneAssets assets;
+    build_strand(scene, assets, {{0, 0, 0}, {0, L, 0}, {0, 0.5f, 0}}, r);
+    EmbreeScene es(scene, assets);
+    enable_ftz_daz();
+    EXPECT_FALSE(es.intersect({0, -5 * L, 1}, {0, 0, -1}).hit());
+    EXPECT_FALSE(es.occluded({0, -5 * L, 1}, {0, 0, -1}));
+    // The baked-sh bake's counting filter runs after the geometry's: no crossing either.
+    enable_crossing_counts(es);
+    EXPECT_EQ(count_crossings(es, {0, -5 * L, 1}, {0, 0, -1}, 0.f, {}).hair, 0u);
+    EXPECT_EQ(count_crossings(es, {0, 0.5f * L, 1}, {0, 0, -1}, 0.f, {}).hair, 1u);
+    // Through the short segment itself: a hit on its surface.
+    Hit h = es.intersect({0, 0.5f * L, 1}, {0, 0, -1});
+    ASSERT_EQ(h.kind, Hit::Kind::Hair);
+    EXPECT_NEAR(h.t, 1.f - r, 1e-6f);
+}
+
+TEST(EmbreeScene, TinyCurveNormalsStillTellEntryFromExit) {
+    // Embree's curve normal is unnormalized and shrinks with the segment (|Ng|^2 = 1e-32 on
+    // a 1e-5 m segment of a 1e-6 m fibre): the exit must still face along the ray, not fall
+    // back to facing it (which made the exact reference count every exit as an entry).
+    const float r = 1e-6f;
+    Scene scene;
+    SceneAssets assets;
+    build_strand(scene, assets, {{-0.25f, 0, 0}, {0, 0, 0}, {1e-5f, 0, 0}, {0.25f, 0, 0}}, r);
+    EmbreeScene es(scene, assets);
+    enable_ftz_daz();
+    const glm::vec3 o(5e-6f, 0.3f * r, 1.f), d(0, 0, -1);
+    Hit in = es.intersect(o, d);
+    ASSERT_EQ(in.kind, Hit::Kind::Hair);
+    EXPECT_EQ(in.prim_id, 1u);
+    EXPECT_LT(glm::dot(in.ng, d), 0.f);  // entering
+    Hit out = es.intersect(o, d, std::nextafter(in.t, INFINITY));
+    ASSERT_EQ(out.kind, Hit::Kind::Hair);
+    EXPECT_GT(out.t, in.t);
+    EXPECT_GT(glm::dot(out.ng, d), 0.f);  // leaving
 }
 
 TEST(EmbreeScene, SkipAppliesToOneGroomOnly) {
