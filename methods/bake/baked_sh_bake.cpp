@@ -88,8 +88,8 @@ RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const
     CountContext ctx;
     EmbreeScene::init_context(ctx.base, skip);
     ctx.base.rtc.filter = count_filter;
-    ctx.mesh_clearance = mesh_clearance;  // t is in scene units: d is a unit vector
-    RTCRayHit rh = make_rayhit(o, d);
+    ctx.mesh_clearance = mesh_clearance * scene.embree_scale();  // t is in Embree's units: d is a unit vector
+    RTCRayHit rh = scene.embree_ray(o, d);
     rtcIntersect1(scene.handle(), &ctx.base.rtc, &rh);
     RayCrossings c;
     c.mesh = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;

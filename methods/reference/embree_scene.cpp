@@ -108,6 +108,29 @@ glm::vec3 safe_normalize(const glm::vec3& v, const glm::vec3& fallback) {
 }
 
 
+// The power of two that brings a scene smaller than kMinEmbreeExtent up to it (1 for larger
+// scenes, whose results stay bit for bit). Embree 3.13's curve intersector has absolute
+// epsilons (ulp against a length^2, 1e-18 against the ray-cone quadratic's leading term):
+// with the whole scene scaled by 1e-6, a ray perpendicular to a single straight fibre
+// reported one hit on its axis instead of two on its surface. A power of two scales every
+// coordinate exactly, so the geometry Embree sees is the same up to that factor.
+constexpr float kMinEmbreeExtent = 0.25f;
+
+float embree_scale_for(const SceneAssets& assets) {
+    Bounds b;
+    for (const Groom& g : assets.grooms)
+        for (const glm::vec3& p : g.positions)
+            if (finite(p)) b.add(p);  // non-finite vertices are reported when the geometry is built
+    for (const Mesh& m : assets.meshes)
+        for (const glm::vec3& p : m.positions)
+            if (finite(p)) b.add(p);
+    if (b.empty()) return 1.f;
+    const glm::vec3 e = b.extent();
+    const float extent = std::max({e.x, e.y, e.z});
+    if (!(extent > 0.f) || extent >= kMinEmbreeExtent) return 1.f;
+    return std::ldexp(1.f, int(std::ceil(std::log2(kMinEmbreeExtent / extent))));
+}
+
 }  // namespace
 
 EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
@@ -136,6 +159,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
     rtcSetDeviceErrorFunction(device_, on_device_error, &device_errors());
     scene_ = rtcNewScene(device_);
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);  // curves gain from spatial splits
+    scale_ = embree_scale_for(assets);
     geoms_.reserve(assets.grooms.size() + assets.meshes.size());
 
     for (size_t gi = 0; gi < assets.grooms.size(); ++gi) {
@@ -171,7 +195,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
             float r = g.thickness.empty() ? radius : g.thickness[v];
             if (!finite(g.positions[v]) || !(r > 0.f && std::isfinite(r)))
                 fail_file(gwhere, "vertex {} has a non-finite position or a non-positive radius", v);
-            vb[v] = glm::vec4(g.positions[v], r);
+            vb[v] = glm::vec4(g.positions[v], r) * scale_;
             bounds_.add(g.positions[v]);
         }
         auto* ib = static_cast<uint32_t*>(
@@ -212,7 +236,8 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
                                                                3 * sizeof(float), m.positions.size()));
         for (size_t v = 0; v < m.positions.size(); ++v) {
             if (!finite(m.positions[v])) fail_file(mwhere, "vertex {} is not finite", v);
-            vb[3 * v] = m.positions[v].x, vb[3 * v + 1] = m.positions[v].y, vb[3 * v + 2] = m.positions[v].z;
+            const glm::vec3 p = m.positions[v] * scale_;
+            vb[3 * v] = p.x, vb[3 * v + 1] = p.y, vb[3 * v + 2] = p.z;
             bounds_.add(m.positions[v]);
         }
         auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
@@ -249,11 +274,11 @@ Hit EmbreeScene::make_hit(const RTCRayHit& rh) const {
     const glm::vec3 dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
     const glm::vec3 wo = -glm::normalize(dir);
     hit.kind = info.kind;
-    hit.t = rh.ray.tfar;
+    hit.t = rh.ray.tfar / scale_;  // exact: a power of two
     hit.geom_id = rh.hit.geomID;
     hit.prim_id = rh.hit.primID;
     hit.index = info.index;
-    hit.p = org + rh.ray.tfar * dir;
+    hit.p = (org + rh.ray.tfar * dir) / scale_;
     const glm::vec3 ng = safe_normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), wo);
 
     if (info.kind == Hit::Kind::Hair) {
@@ -309,10 +334,14 @@ RTCRayHit make_rayhit(const glm::vec3& o, const glm::vec3& d, float tnear, float
     return rh;
 }
 
+RTCRayHit EmbreeScene::embree_ray(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar) const {
+    return make_rayhit(o * scale_, d, tnear * scale_, tfar * scale_);
+}
+
 Hit EmbreeScene::intersect(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar, SkipStrand skip) const {
     FilterContext ctx;
     init_context(ctx, skip);
-    RTCRayHit rh = make_rayhit(o, d, tnear, tfar);
+    RTCRayHit rh = embree_ray(o, d, tnear, tfar);
     rtcIntersect1(scene_, &ctx.rtc, &rh);
     return make_hit(rh);
 }
@@ -320,15 +349,7 @@ Hit EmbreeScene::intersect(const glm::vec3& o, const glm::vec3& d, float tnear, 
 bool EmbreeScene::occluded(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar, SkipStrand skip) const {
     FilterContext ctx;
     init_context(ctx, skip);
-    RTCRay ray;
-    ray.org_x = o.x, ray.org_y = o.y, ray.org_z = o.z;
-    ray.dir_x = d.x, ray.dir_y = d.y, ray.dir_z = d.z;
-    ray.tnear = tnear;
-    ray.tfar = tfar;
-    ray.time = 0.f;
-    ray.mask = 0xffffffffu;
-    ray.id = 0;
-    ray.flags = 0;
+    RTCRay ray = embree_ray(o, d, tnear, tfar).ray;
     rtcOccluded1(scene_, &ctx.rtc, &ray);
     return ray.tfar < 0.f;  // Embree sets tfar to -inf on a hit
 }

@@ -31,7 +31,8 @@ struct CurveUserData {
     const glm::vec4* vertices;  // x, y, z, radius
 };
 
-// A ray (and an empty hit) for rtcIntersect1 from o along the unit direction d.
+// A ray (and an empty hit) for rtcIntersect1 from o along the unit direction d, as given
+// (EmbreeScene::embree_ray scales it into the scene's Embree units).
 RTCRayHit make_rayhit(const glm::vec3& o, const glm::vec3& d, float tnear = 0.f,
                       float tfar = std::numeric_limits<float>::infinity());
 
@@ -71,6 +72,14 @@ public:
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;
 
+    // Embree sees the scene multiplied by embree_scale(), a power of two that brings a scene
+    // smaller than 0.25 (its bounds' largest side) up to that size, so that Embree's absolute
+    // epsilons do not bite; 1 for larger scenes. intersect, occluded and make_hit take and
+    // give scene units; a raw query on handle() needs embree_ray() and make_hit().
+    float embree_scale() const { return scale_; }
+    RTCRayHit embree_ray(const glm::vec3& o, const glm::vec3& d, float tnear = 0.f,
+                         float tfar = std::numeric_limits<float>::infinity()) const;
+
     // Closest hit along o + t d (d need not be normalized; t is in units of |d|).
     Hit intersect(const glm::vec3& o, const glm::vec3& d, float tnear = 0.f,
                   float tfar = std::numeric_limits<float>::infinity(), SkipStrand skip = {}) const;
@@ -85,7 +94,7 @@ public:
         SkipStrand skip;
     };
     static void init_context(FilterContext& ctx, SkipStrand skip);
-    // Fills the Hit of a finished rtcIntersect1 (kind None if it missed).
+    // Fills the Hit of a finished rtcIntersect1 on an embree_ray (kind None if it missed).
     Hit make_hit(const RTCRayHit& rh) const;
 
     Bounds bounds() const { return bounds_; }
@@ -107,6 +116,7 @@ private:
     RTCScene scene_ = nullptr;
     std::vector<GeomInfo> geoms_;  // by geomID
     Bounds bounds_;
+    float scale_ = 1.f;  // scene units -> Embree's
     size_t segments_ = 0, triangles_ = 0;
 };
 

@@ -217,7 +217,7 @@ void run_benchmark(const ReferenceArgs& a, const Scene& scene, const SceneAssets
         Rng rng(i, 0, a.seed ^ 0xbe9c4a11u);
         glm::vec2 pos = rng.uniform2() * glm::vec2(scene.resolution);
         CameraRay r = camera_ray(cam, scene.resolution, pos);
-        camera_hits[i] = make_rayhit(r.origin, r.direction);
+        camera_hits[i] = es.embree_ray(r.origin, r.direction);
     }
     const Timing camera_t = time_parallel(n, a.threads, [&](size_t i) {
         EmbreeScene::FilterContext ctx;
@@ -250,7 +250,7 @@ void run_benchmark(const ReferenceArgs& a, const Scene& scene, const SceneAssets
     for (size_t i = 0; i < n; ++i) {
         const Hit& h = starts[i % starts.size()];
         Rng rng(i, 1, a.seed ^ 0x7f4a7c15u);
-        incoherent[i] = make_rayhit(h.p, sample_uniform_sphere(rng.uniform2()));
+        incoherent[i] = es.embree_ray(h.p, sample_uniform_sphere(rng.uniform2()));
         skips[i] = h.skip();
     }
     std::vector<RTCRayHit> work = incoherent;

@@ -225,6 +225,34 @@ TEST(EmbreeScene, TinyCurveNormalsStillTellEntryFromExit) {
     EXPECT_GT(glm::dot(out.ng, d), 0.f);  // leaving
 }
 
+TEST(EmbreeScene, TinySceneIntersectsLikeItsUnitCopy) {
+    // A fibre of radius 0.01 along x and a perpendicular ray, at scale 1 and scaled by 1e-6.
+    // At 1e-6 Embree alone reported one hit on the axis instead of the two surface hits;
+    // traced at a power-of-two larger scale it matches the unit scene.
+    for (float k : {1.f, 1e-6f}) {
+        Scene scene;
+        SceneAssets assets;
+        build(scene, assets, {{{{-k, 0, 0}, {k, 0, 0}}}}, 0.01f * k, 4);
+        EmbreeScene es(scene, assets);
+        enable_ftz_daz();
+        const float s = es.embree_scale();
+        EXPECT_EQ(std::exp2(std::round(std::log2(s))), s) << "a power of two";
+        EXPECT_EQ(s == 1.f, k == 1.f);
+        const glm::vec3 o(0.3f * k, 0.004f * k, k), d(0, 0, -1);
+        Hit in = es.intersect(o, d);
+        ASSERT_EQ(in.kind, Hit::Kind::Hair) << "scale " << k;
+        Hit out = es.intersect(o, d, std::nextafter(in.t, INFINITY));
+        ASSERT_EQ(out.kind, Hit::Kind::Hair) << "scale " << k;
+        const float dz = 0.01f * std::sqrt(1.f - 0.4f * 0.4f);  // half chord / radius 0.01
+        EXPECT_NEAR(in.t / k, 1.f - dz, 1e-5f);
+        EXPECT_NEAR(out.t / k, 1.f + dz, 1e-5f);
+        EXPECT_NEAR(in.p.z / k, dz, 1e-5f);  // hit points come back in scene units
+        EXPECT_LT(glm::dot(in.ng, d), 0.f);
+        EXPECT_GT(glm::dot(out.ng, d), 0.f);
+        EXPECT_NEAR(in.h, 0.4f, 2e-3f);
+    }
+}
+
 TEST(EmbreeScene, SkipAppliesToOneGroomOnly) {
     // Two grooms with one strand each at the same place in the strand list (strand 0):
     // skipping groom 0's strand 0 must still hit groom 1's strand 0 behind it.

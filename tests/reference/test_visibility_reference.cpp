@@ -10,6 +10,7 @@
 
 #include "methods/reference/exact_visibility_method.h"
 #include "methods/reference/visibility_reference.h"
+#include "pipeline/core/assets.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/hair_material.h"
 #include "pipeline/io/offline/exr_io.h"
@@ -267,6 +268,43 @@ TEST(VisibilityReference, TableCoversEveryVertexAndLightInGroomOrder) {
     EXPECT_EQ(t.at(9 + 2, 0), 1.f);         // groom 1, strand 0, x = 0: nothing above
     EXPECT_NEAR(t.at(9 + 2, 2), tf, kQuantum);  // lit from below through groom 0
     EXPECT_EQ(t.at(9 + 5 + 2, 2), 1.f);     // groom 1, strand 1: nothing below
+}
+
+// The procedural head with a straight groom, scaled as a whole by k (mesh, strands, fibre
+// radius; directional light and environment unchanged).
+Scene scaled_head_scene(double k) {
+    nlohmann::json s = nlohmann::json::parse(R"({
+      "name": "scaled", "resolution": [16, 16],
+      "meshes": [ { "name": "head", "procedural": "head" } ],
+      "grooms": [ { "name": "hair", "attach_to": "head",
+                    "procedural": { "style": "straight", "strands": 2000, "segments": 8, "length": 0.2, "seed": 2 } } ],
+      "lights": [ { "type": "directional", "direction": [-0.4, -0.6, -0.7] },
+                  { "type": "environment", "color": [0.4, 0.45, 0.5] } ] })");
+    s["meshes"][0]["transform"] = {{"translate", {0.0, 1.5 * k, 0.0}}, {"scale", k}};
+    s["grooms"][0]["material"] = {{"radius", 1e-4 * k}};
+    s["camera"] = {{"position", {0.0, 1.45 * k, 0.6 * k}}, {"target", {0.0, 1.45 * k, 0.0}},
+                   {"near", 0.01 * k}, {"far", 50 * k}};
+    return parse_scene(s, "scaled.json");
+}
+
+TEST(VisibilityReference, ScalingTheWholeSceneKeepsTheTable) {
+    // Transmittance does not depend on the scene's units. Embree's absolute epsilons made it
+    // do so: before EmbreeScene dropped false hits, normalized tiny normals and traced small
+    // scenes at a power-of-two larger scale, the key light's transmittance moved by more
+    // than 1e-3 on 8% of the vertices at 1e-2 and on 62% at 1e-6.
+    const Scene base = scaled_head_scene(1.0);
+    const SceneAssets base_assets = load_assets(base);
+    const VisibilityTable ref = compute_exact_visibility(base, base_assets, {});
+    for (double k : {1e-2, 1e-6, 1e3}) {
+        const Scene scene = scaled_head_scene(k);
+        const VisibilityTable t = compute_exact_visibility(scene, load_assets(scene), {});
+        ASSERT_EQ(t.transmittance.size(), ref.transmittance.size());
+        size_t moved = 0;
+        for (size_t i = 0; i < t.transmittance.size(); ++i)
+            moved += std::abs(t.transmittance[i] - ref.transmittance[i]) > kQuantum;
+        // A few rays graze a fibre at the float rounding of their origin at any scale.
+        EXPECT_LT(moved, t.transmittance.size() / 1000) << "scale " << k;
+    }
 }
 
 // Stopping a ray once its transmittance is below half the 8-bit step must not change the
