@@ -20,7 +20,9 @@ void main() {
         vec3 p = mesh_positions[mesh_indices[3 * t + k]].xyz;
         vec4 c = frame.view_proj * vec4(p, 1.0);
         float z = view_depth(frame.view, p);
-        if (c.w <= 1e-6 || z <= 0.0) return;  // no near-plane clipping: meshes stay in front of the camera
+        // No near-plane clipping: meshes stay in front of the camera. The test is relative
+        // (|ndc| <= 1e6), not a fixed w threshold, which dropped a micrometre-sized scene.
+        if (!(c.w > 0.0) || z <= 0.0 || any(greaterThan(abs(c.xy), vec2(1e6 * c.w)))) return;
         sp[k] = vec3((c.xy / c.w * 0.5 + 0.5) * vec2(frame.screen.xy), 0.0);
         inv_z[k] = 1.0 / z;
     }

@@ -24,7 +24,10 @@ void main() {
         vec4 p = positions[v];
         vec4 c = frame.view_proj * vec4(p.xyz, 1.0);
         float z = view_depth(frame.view, p.xyz);
-        int valid = (c.w > 1e-6 && z > 0.0) ? 1 : 0;
+        // In front of the eye, at any scene scale: a fixed w threshold (it was 1e-6) dropped
+        // every vertex of a scene a micrometre across. A w close to 0 may overflow ndc to inf;
+        // the guard band clamps it, and the bounds below come from the clamped position.
+        int valid = (c.w > 0.0 && z > 0.0) ? 1 : 0;
         vec2 ndc = valid == 1 ? c.xy / c.w : vec2(0.0);
         vec2 screen = (ndc * 0.5 + 0.5) * vec2(frame.screen.xy);
         vec2 fx = clamp(screen * float(1 << SUBPIXEL_BITS), vec2(-GUARD_BAND), vec2(GUARD_BAND));
@@ -34,7 +37,7 @@ void main() {
         float radius_scale = m.lod.x > 0.0 ? m.lod.x : 1.0;
         float radius_px = valid == 1 ? p.w * radius_scale * frame.eye_focal.w / z : 0.0;
         clip[v].data = ivec4(int(floor(fx.x)), int(floor(fx.y)), int(d16 | (uint(valid) << 16)), floatBitsToInt(radius_px));
-        pix = ivec2(floor(screen));
+        pix = ivec2(floor(fx)) >> SUBPIXEL_BITS;
         visible = valid == 1;
     }
     // Screen bounds of the valid vertices; lanes without one vote neutral values.

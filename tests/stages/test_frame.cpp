@@ -2,6 +2,10 @@
 // background is exactly the environment.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
 
 #include "frame_fixture.h"
 #include "pipeline/core/error.h"
@@ -82,4 +86,37 @@ TEST(Frame, UnknownMethodAndParameterAreErrors) {
     EXPECT_THROW(create_method("no-such-method"), Error);
     auto m = create_method("unshadowed");
     EXPECT_THROW(m->configure({{"steps", 3}}), Error);
+}
+
+TEST(Frame, MicrometreSceneRendersLikeItsUnitCopy) {
+    // The whole small scene scaled by 1e-6 (mesh, camera, fibre radius, the point light's
+    // position, and its intensity by 1e-12 so that its irradiance stays): the same image.
+    // transform and mesh_raster once dropped every vertex with clip w below 1e-6, i.e. all of
+    // a scene a micrometre across: the frame was only background.
+    const double k = 1e-6;
+    nlohmann::json s = nlohmann::json::parse(std::ifstream(scene_path("small.json")));
+    s["resolution"] = {64, 64};
+    auto scale3 = [&](nlohmann::json& v) { v = {v[0].get<double>() * k, v[1].get<double>() * k, v[2].get<double>() * k}; };
+    scale3(s["meshes"][0]["transform"]["translate"]);
+    s["meshes"][0]["transform"]["scale"] = k;
+    for (const char* key : {"position", "target"}) scale3(s["camera"][key]);
+    for (const char* key : {"near", "far"}) s["camera"][key] = s["camera"][key].get<double>() * k;
+    s["grooms"][0]["material"]["radius"] = s["grooms"][0]["material"]["radius"].get<double>() * k;
+    for (auto& l : s["lights"])
+        if (l.contains("position")) {
+            scale3(l["position"]);
+            l["intensity"] = l["intensity"].get<double>() * k * k;
+        }
+    const auto file = std::filesystem::temp_directory_path() / ("strandlab_micro_" + std::to_string(::getpid()) + ".json");
+    std::ofstream(file) << s.dump();
+    FrameRun micro(file.string(), {});
+    std::filesystem::remove(file);
+    FrameRun unit(scene_path("small.json"), {"resolution=64,64"});
+    const Image a = micro.renderer->read_image(), b = unit.renderer->read_image();
+    ASSERT_EQ(a.data.size(), b.data.size());
+    double max_diff = 0;
+    for (size_t i = 0; i < a.data.size(); ++i) max_diff = std::max(max_diff, double(std::abs(a.data[i] - b.data[i])));
+    // Float rounding of the camera and projection at 1e-6 m moves a few fixed-point positions
+    // (0.008 seen; 0.56 when the frame was only background).
+    EXPECT_LT(max_diff, 0.02) << "largest pixel difference";
 }
