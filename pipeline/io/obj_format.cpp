@@ -19,12 +19,36 @@ namespace {
 bool is_blank(char c) { return c == ' ' || c == '\t'; }
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
+// Whether `t` is a decimal number as tinyobj::tryParseDouble reads it: [+-] digits [. digits]
+// [(e|E) [+-] digits], with a digit before the exponent.
+bool is_obj_number(std::string_view t) {
+    size_t i = 0, digits = 0;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    while (i < t.size() && is_digit(t[i])) ++i, ++digits;
+    if (i < t.size() && t[i] == '.') {
+        ++i;
+        while (i < t.size() && is_digit(t[i])) ++i, ++digits;
+    }
+    if (digits == 0) return false;
+    if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+        ++i;
+        if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+        size_t exp_digits = 0;
+        while (i < t.size() && is_digit(t[i])) ++i, ++exp_digits;
+        if (exp_digits == 0) return false;
+    }
+    return i == t.size();
+}
+
 // tinyobjloader's number parser (tinyobj::tryParseDouble, 2.0.0rc10) accumulates an
 // exponent in an int and overflows it (undefined behaviour, found by fuzz_obj) on ten or
 // more significant exponent digits; its skin-weight lines (`vw`) cast a float joint id to
-// int unchecked. So before tinyobjloader sees the text: a number whose exponent has more
-// than four significant digits (beyond any float: the value would be 0 or Inf) is refused
-// naming its line, and `vw` lines, which strandlab never uses, become comments.
+// int unchecked; and a token it cannot parse (`nan`, `inf`, a word) silently becomes 0, so
+// `v 1 nan 0` loaded as (1, 0, 0). So before tinyobjloader sees the text: a number whose
+// exponent has more than four significant digits (beyond any float: the value would be 0 or
+// Inf) is refused naming its line, so is an argument of a `v` or `vn` line (the ones
+// strandlab reads) that is not a decimal number, and `vw` lines, which strandlab never
+// uses, become comments.
 void guard_obj_text(std::string& text, const std::string& file) {
     size_t line_no = 0;
     for (size_t begin = 0; begin < text.size();) {
@@ -37,6 +61,19 @@ void guard_obj_text(std::string& text, const std::string& file) {
         while (kw_end < end && !is_blank(text[kw_end])) ++kw_end;
         const std::string_view keyword(text.data() + k, kw_end - k);
         if (keyword == "vw") text[k] = '#';
+        if (keyword == "v" || keyword == "vn") {
+            for (size_t t0 = kw_end; t0 < end;) {
+                while (t0 < end && is_blank(text[t0])) ++t0;
+                if (t0 == end || text[t0] == '#') break;  // a trailing comment
+                size_t t1 = t0;
+                while (t1 < end && !is_blank(text[t1])) ++t1;
+                const std::string_view token(text.data() + t0, t1 - t0);
+                if (!is_obj_number(token))
+                    fail_file(file, "line {}: '{}' is not a finite decimal number", line_no,
+                              token.substr(0, std::min<size_t>(token.size(), 40)));
+                t0 = t1;
+            }
+        }
         // Only these keywords' arguments go through tryParseDouble.
         if (keyword == "v" || keyword == "vn" || keyword == "vt" || keyword == "vp" || keyword == "t") {
             for (size_t i = kw_end; i + 1 < end; ++i) {

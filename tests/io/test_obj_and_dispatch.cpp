@@ -90,6 +90,36 @@ TEST(ObjFormat, GuardsTinyobjloadersNumberParser) {
     EXPECT_EQ(load_obj(weights).positions.size(), 3u);
 }
 
+TEST(ObjFormat, RejectsNonFinitePositionsAndNormals) {
+    // NaN, Inf and a finite literal beyond float in a position or a normal: an error naming
+    // the file, never a silent 0 (tinyobjloader reads a token it cannot parse as 0: `v 1 nan
+    // 0` loaded as (1, 0, 0)) or a NaN mesh.
+    TempDir dir;
+    const struct {
+        const char* name;
+        std::string text;
+        const char* word;
+    } cases[] = {
+        {"nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n", "line 2: 'nan' is not a finite decimal number"},
+        {"inf.obj", "v 0 0 0\nv 1 0 0\nv inf 1 0\nf 1 2 3\n", "line 3: 'inf' is not a finite decimal number"},
+        {"neginf.obj", "v 0 0 -Infinity\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "line 1: '-Infinity' is not a finite"},
+        {"hex.obj", "v 0 0 0\nv 0x1p3 0 0\nv 0 1 0\nf 1 2 3\n", "line 2: '0x1p3' is not a finite"},
+        {"overflow.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n", "vertex 1 has a non-finite position"},
+        {"normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn NaN 0 1\nf 1//1 2//2 3//1\n",
+         "line 5: 'NaN' is not a finite decimal number"},
+        {"normaloverflow.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 -1e39 1\nf 1//1 2//2 3//1\n",
+         "normal of vertex 1 is not finite"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.name);
+        const auto file = dir.write_text(c.name, c.text);
+        expect_file_error([&] { load_obj(file); }, file, c.word);
+    }
+    // Numbers in every form tinyobjloader reads, and a trailing comment, still load.
+    const auto forms = dir.write_text("forms.obj", "v +0 -0. .5\nv 1.e2 2E-1 -3e+0 # a comment\nv 0 1 0 1\nf 1 2 3\n");
+    EXPECT_FLOAT_EQ(load_obj(forms).positions[1].x, 100.f);
+}
+
 TEST(MeshDispatch, PlyNeedsTheOfflineSideAndUnknownExtensionsFail) {
     TempDir dir;
     const auto ply = dir.write_text("tri.ply", "ply\n");
