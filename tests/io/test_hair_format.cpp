@@ -163,7 +163,10 @@ TEST(HairFormat, RejectsBadThickness) {
     h.thickness.assign(7, 0.1f);
     h.thickness[2] = std::numeric_limits<float>::quiet_NaN();
     const auto nan_file = dir.write("nanthick.hair", make_hair(h).bytes());
-    expect_file_error([&] { load_hair(nan_file); }, nan_file, "thickness");
+    expect_file_error([&] { load_hair(nan_file); }, nan_file, "thickness of point 2 is not finite");
+    h.thickness[2] = std::numeric_limits<float>::infinity();
+    const auto inf_file = dir.write("infthick.hair", make_hair(h).bytes());
+    expect_file_error([&] { load_hair(inf_file); }, inf_file, "thickness of point 2 is not finite");
     h.thickness[2] = -0.1f;
     const auto neg_file = dir.write("negthick.hair", make_hair(h).bytes());
     expect_file_error([&] { load_hair(neg_file); }, neg_file, "negative thickness");

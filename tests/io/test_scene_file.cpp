@@ -58,5 +58,38 @@ TEST(SceneFile, NumberBeyondDoubleIsAClearError) {
     expect_file_error([&] { load_scene(empty, {"frames=31e390"}); }, empty, "frames: must be an integer");
 }
 
+TEST(SceneFile, NaNAndInfAreClearErrorsInTheFileAndInOverrides) {
+    TempDir dir;
+    // JSON has no NaN or Inf: literals are invalid JSON, and a number beyond double is too.
+    for (const char* bad : {"NaN", "nan", "Infinity", "-Infinity", "inf", "1e400"}) {
+        SCOPED_TRACE(bad);
+        const auto file = dir.write_text("bad.json", std::string(R"({"camera": {"fov_y_deg": )") + bad + "}}");
+        expect_file_error([&] { load_scene(file); }, file, "not valid JSON");
+    }
+    // --set values that are not finite numbers stay strings, which number keys refuse,
+    // naming the scene file and the key; comma lists with such an item likewise.
+    const auto file = dir.write_text("scene.json", R"({"camera": {}, "lights": [{"type": "directional"}]})");
+    const struct {
+        const char* set;
+        const char* word;
+    } cases[] = {
+        {"camera.fov_y_deg=nan", "camera.fov_y_deg: must be a number"},
+        {"camera.near=inf", "camera.near: must be a number"},
+        {"camera.far=-Infinity", "camera.far: must be a number"},
+        {"camera.fov_y_deg=1e999", "camera.fov_y_deg: must be a number"},
+        {"camera.position=0,nan,1", "camera.position: must be an array of 3 numbers"},
+        {"lights[0].direction=0,-1,inf", "lights[0].direction: must be an array of 3 numbers"},
+        {"lights[0].intensity=NaN", "lights[0].intensity: must be a number"},
+        {"resolution=64,inf", "resolution"},
+        {"frames=nan", "frames: must be an integer"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.set);
+        expect_file_error([&] { load_scene(file, {c.set}); }, file, c.word);
+    }
+    // A finite number beyond float (every value is stored as one) is refused as not finite.
+    expect_file_error([&] { load_scene(file, {"camera.fov_y_deg=1e300"}); }, file, "camera.fov_y_deg: must be finite");
+}
+
 }  // namespace
 }  // namespace strandlab

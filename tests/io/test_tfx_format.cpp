@@ -106,10 +106,11 @@ TEST(TfxFormat, Rejects40ZeroStrandsAndShortStrands) {
 
 TEST(TfxFormat, Rejects40NaNAndInf) {
     TempDir dir;
-    for (float bad : {std::numeric_limits<float>::quiet_NaN(), -std::numeric_limits<float>::infinity()}) {
+    for (float bad : {std::numeric_limits<float>::quiet_NaN(), -std::numeric_limits<float>::infinity(),
+                      std::numeric_limits<float>::infinity()}) {
         Bytes b = make_tfx4(3, 4, false);
         b.set<float>(160 + 5 * 16 + 8, bad);  // z of strand 1, vertex 1
-        const auto file = dir.write(std::isnan(bad) ? "nan.tfx" : "inf.tfx", b.bytes());
+        const auto file = dir.write(std::isnan(bad) ? "nan.tfx" : bad < 0 ? "neginf.tfx" : "inf.tfx", b.bytes());
         expect_file_error([&] { load_tfx(file); }, file, "not finite");
     }
 }
@@ -183,6 +184,15 @@ TEST(TfxFormat, Rejects20Malformed) {
         {"count.tfx", head + "numStrands 3\nstrand 0 numVerts 2 texcoord 0 0\n0 0 0\n0 1 0\n", "numStrands"},
         {"nan.tfx", head + "strand 0 numVerts 2 texcoord 0 0\n0 nan 0\n0 1 0\n", "not finite"},
         {"inf.tfx", head + "strand 0 numVerts 2 texcoord 0 0\n0 0 0\ninf 1 0\n", "not finite"},
+        {"overflow.tfx", head + "strand 0 numVerts 2 texcoord 0 0\n0 0 0\n0 1e39 0\n", "'1e39' is not a number"},
+        // The header's numbers transform every vertex: NaN or Inf there too.
+        {"scale.tfx", head + "scale nan\nstrand 0 numVerts 2 texcoord 0 0\n0 0 0\n0 1 0\n", "line 2: scale is not finite"},
+        {"rotation.tfx", head + "rotation 0 inf 0\nstrand 0 numVerts 2 texcoord 0 0\n0 0 0\n0 1 0\n",
+         "line 2: rotation is not finite"},
+        {"translation.tfx", head + "translation -inf 0 0\nstrand 0 numVerts 2 texcoord 0 0\n0 0 0\n0 1 0\n",
+         "line 2: translation is not finite"},
+        {"radius.tfx", head + "maxRadiusAroundGuideHair nan\nstrand 0 numVerts 2 texcoord 0 0\n0 0 0\n0 1 0\n",
+         "line 2: maxRadiusAroundGuideHair is not finite"},
         {"word.tfx", head + "strand 0 numVerts 2 texcoord 0 0\n0 0 0\n0 one 0\n", "not a number"},
         {"two.tfx", head + "strand 0 numVerts 2 texcoord 0 0\n0 0 0\n0 1\n", "3 numbers"},
         {"one.tfx", head + "strand 0 numVerts 1 texcoord 0 0\n0 0 0\n", "at least 2"},

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 
 #include "pipeline/core/error.h"
@@ -172,6 +173,49 @@ TEST_F(PlyTest, RejectsBadFiles) {
         ADD_FAILURE() << "a PLY without faces loaded";
     } catch (const Error& e) {
         EXPECT_EQ(std::string(e.what()).rfind(faceless.string() + ":", 0), 0u) << e.what();
+    }
+}
+
+// NaN and Inf in either float array a mesh uses, binary and ASCII: an error naming the file.
+TEST_F(PlyTest, RejectsNonFinitePositionsAndNormals) {
+    const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    const std::string header =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
+        "property float x\nproperty float y\nproperty float z\n"
+        "property float nx\nproperty float ny\nproperty float nz\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    // Vertex 1's value k (0..2 position, 3..5 normal) replaced by `bad`.
+    auto binary = [&](int k, float bad) {
+        std::string b = header;
+        const float v[3][6] = {{0, 0, 0, 0, 0, 1}, {1, 0, 0, 0, 0, 1}, {0, 1, 0, 0, 0, 1}};
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 6; ++j) put(b, i == 1 && j == k ? bad : v[i][j]);
+        put<uint8_t>(b, 3), put<int32_t>(b, 0), put<int32_t>(b, 1), put<int32_t>(b, 2);
+        return b;
+    };
+    EXPECT_EQ(load_ply(write("finite.ply", binary(0, 1.f))).triangle_count(), 1u);
+    const struct {
+        const char* name;
+        int k;
+        float bad;
+        const char* word;
+    } cases[] = {{"posinf.ply", 1, inf, "vertex 1 is not finite"},
+                 {"negposinf.ply", 2, -inf, "vertex 1 is not finite"},
+                 {"normalnan.ply", 4, nan, "normal of vertex 1 is not finite"},
+                 {"normalinf.ply", 3, inf, "normal of vertex 1 is not finite"}};
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.name);
+        const auto file = write(c.name, binary(c.k, c.bad));
+        expect_file_error([&] { load_ply(file); }, file, c.word);
+    }
+    const std::string ascii_header =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    for (const char* word : {"nan", "inf", "1e39"}) {  // 1e39 overflows a float
+        SCOPED_TRACE(word);
+        const auto file = write(std::string("ascii_") + word + ".ply",
+                                ascii_header + "0 0 0\n1 " + word + " 0\n0 1 0\n3 0 1 2\n");
+        expect_file_error([&] { load_ply(file); }, file, "not finite");
     }
 }
 
