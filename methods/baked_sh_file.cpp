@@ -166,6 +166,9 @@ BakedSh read_baked_sh(const std::filesystem::path& file) {
     if (b.rays == 0) fail_file(where, "baked with 0 rays per vertex");
     if (!std::isfinite(b.miss_bias) || !std::isfinite(b.mesh_crossings))
         fail_file(where, "non-finite miss_bias or mesh_crossings in the header");
+    // Reported as the method's offline_s: NaN would reach the render JSON as null.
+    if (!std::isfinite(b.bake_s) || b.bake_s < 0)
+        fail_file(where, "bake seconds {} in the header is not a finite duration", b.bake_s);
     if (r.at + 16 > bytes.size()) fail_file(where, "truncated: file ends inside the header (scene hash)");
     b.scene_hash.assign(bytes.data() + r.at, 16);
     r.at += 16;

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <glm/gtc/packing.hpp>
 
@@ -291,6 +293,42 @@ TEST(BakedShFile, RoundTripAndCorruption) {
     write_bytes(bad, nan);
     EXPECT_NE(error_of([&] { read_baked_sh(bad); }).find("not finite"), std::string::npos);
     EXPECT_EQ(error_of([&] { read_baked_sh(temp_file("missing.bsh")); }).rfind(temp_file("missing.bsh").string(), 0), 0u);
+
+    // NaN or Inf in any float of the file: the header's miss_bias (offset 24), mesh_crossings
+    // (28) and bake seconds (48, a double), and a half-float coefficient (Inf, NaN). Each is
+    // an error naming the file. A NaN bake time was accepted and reached the render JSON.
+    auto patched = [&](size_t at, const void* v, size_t n) {
+        std::string b = bytes;
+        std::memcpy(b.data() + at, v, n);
+        return b;
+    };
+    const float f_nan = std::numeric_limits<float>::quiet_NaN(), f_inf = std::numeric_limits<float>::infinity();
+    const double d_nan = std::numeric_limits<double>::quiet_NaN(), d_inf = std::numeric_limits<double>::infinity();
+    float at24, at28;
+    double at48;
+    std::memcpy(&at24, bytes.data() + 24, 4), std::memcpy(&at28, bytes.data() + 28, 4), std::memcpy(&at48, bytes.data() + 48, 8);
+    ASSERT_EQ(at24, b.miss_bias);
+    ASSERT_EQ(at28, b.mesh_crossings);
+    ASSERT_EQ(at48, b.bake_s);
+    const uint16_t half_inf = 0x7c00, half_nan = 0xfe00;
+    const struct {
+        std::string bytes;
+        const char* word;
+    } non_finite[] = {
+        {patched(24, &f_nan, 4), "non-finite miss_bias"},
+        {patched(28, &f_inf, 4), "mesh_crossings"},
+        {patched(48, &d_nan, 8), "bake seconds"},
+        {patched(48, &d_inf, 8), "bake seconds"},
+        {patched(bytes.size() - 2, &half_inf, 2), "is not finite"},
+        {patched(bytes.size() - 4, &half_nan, 2), "is not finite"},
+    };
+    for (const auto& c : non_finite) {
+        SCOPED_TRACE(c.word);
+        write_bytes(bad, c.bytes);
+        const std::string e = error_of([&] { read_baked_sh(bad); });
+        EXPECT_EQ(e.rfind(bad.string() + ":", 0), 0u) << e;
+        EXPECT_NE(e.find(c.word), std::string::npos) << e;
+    }
 
     // Against a different scene: vertex counts, then same counts but other geometry.
     Scene other = load_scene(kSmall, {"grooms[0].procedural.strands=65"});
