@@ -3,7 +3,9 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <string>
 
@@ -48,22 +50,85 @@ void check_device(RTCDevice device, const std::string& where) {
     }
 }
 
-// Rejects hits on the strand the query asked to skip (the one a ray leaves). Installed on
-// curve geometries only, so mesh hits pay nothing.
+// Whether a hit Embree reports on a round linear segment lies on its tube. Embree 3.13's
+// round-line intersector accepts cone hits with y > -ulp, y being the hit's position along
+// the axis times the segment's length (units of length^2), so short segments (L^2 not far
+// above 1e-7) accept hits on the cone continued behind their start: 12 L behind it for a
+// 1e-4 m segment, and with the whole scene scaled by 1e-2 a ray 13 fibre radii away from a
+// segment hit it (roundline_intersector.h, intersectCone). The distance of the hit point to
+// the segment (a capsule of the larger end radius) tells them apart; the slack covers
+// Embree's own accuracy (hits within 0.2% of the radius) and the hit point's rounding far
+// from the origin. The offset from the segment is computed from the ray origin's offset,
+// which is exact for nearby points, so it keeps its precision away from the origin.
+bool hit_on_tube(const CurveUserData& c, const RTCFilterFunctionNArguments* args, unsigned i) {
+    const uint32_t v = c.segment_vertex[RTCHitN_primID(args->hit, args->N, i)];
+    const glm::vec4 a = c.vertices[v], b = c.vertices[v + 1];
+    const glm::vec3 o(RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
+                      RTCRayN_org_z(args->ray, args->N, i));
+    const glm::vec3 d(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                      RTCRayN_dir_z(args->ray, args->N, i));
+    const float t = RTCRayN_tfar(args->ray, args->N, i);  // the candidate hit's distance
+    const glm::vec3 q = (o - glm::vec3(a)) + t * d;        // hit point relative to a
+    const glm::vec3 e = glm::vec3(b) - glm::vec3(a);
+    const float ee = glm::dot(e, e);
+    const float u = ee > 0.f ? std::clamp(glm::dot(q, e) / ee, 0.f, 1.f) : 0.f;
+    const glm::vec3 off = q - u * e;
+    const float extent = std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)});
+    const float tol = 1.5f * std::max(a.w, b.w) + 1e-6f * extent;
+    return glm::dot(off, off) <= tol * tol;
+}
+
+// Rejects hits on the strand the query asked to skip (the one a ray leaves), and the false
+// hits of hit_on_tube. Installed on curve geometries only, so mesh hits pay nothing.
 void skip_strand_filter(const RTCFilterFunctionNArguments* args) {
     const auto* ctx = reinterpret_cast<const EmbreeScene::FilterContext*>(args->context);
-    if (ctx->skip.geom_id == kNoId) return;
-    const auto* segment_strand = static_cast<const uint32_t*>(args->geometryUserPtr);
+    const auto& curve = *static_cast<const CurveUserData*>(args->geometryUserPtr);
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] == 0) continue;
-        if (RTCHitN_geomID(args->hit, args->N, i) != ctx->skip.geom_id) continue;
-        if (segment_strand[RTCHitN_primID(args->hit, args->N, i)] == ctx->skip.strand) args->valid[i] = 0;
+        if (ctx->skip.geom_id != kNoId && RTCHitN_geomID(args->hit, args->N, i) == ctx->skip.geom_id &&
+            curve.segment_strand[RTCHitN_primID(args->hit, args->N, i)] == ctx->skip.strand) {
+            args->valid[i] = 0;
+            continue;
+        }
+        if (!hit_on_tube(curve, args, i)) args->valid[i] = 0;
     }
 }
 
+// Scale-free: v is divided by its largest component first. Embree's unnormalized normal of
+// a round curve shrinks faster than the scene (smallest |Ng| seen: 5e-8 on a groom of
+// 1e-4 m fibres, 5e-14 with the scene scaled by 1e-2, 3e-32 by 1e-6), so the former
+// absolute threshold on |v|^2 (1e-30) fell back to the ray direction in small scenes and
+// made exits count as entries. Only a zero vector (or a denormal one, which FTZ/DAZ reads
+// as zero) falls back.
 glm::vec3 safe_normalize(const glm::vec3& v, const glm::vec3& fallback) {
-    float len2 = glm::dot(v, v);
-    return len2 > 1e-30f ? v / std::sqrt(len2) : fallback;
+    const float m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    if (!(m > 0.f) || !std::isfinite(m)) return fallback;
+    const glm::vec3 u = v / m;
+    return u / std::sqrt(glm::dot(u, u));
+}
+
+
+// The power of two that brings a scene smaller than kMinEmbreeExtent up to it (1 for larger
+// scenes, whose results stay bit for bit). Embree 3.13's curve intersector has absolute
+// epsilons (ulp against a length^2, 1e-18 against the ray-cone quadratic's leading term):
+// with the whole scene scaled by 1e-6, a ray perpendicular to a single straight fibre
+// reported one hit on its axis instead of two on its surface. A power of two scales every
+// coordinate exactly, so the geometry Embree sees is the same up to that factor.
+constexpr float kMinEmbreeExtent = 0.25f;
+
+float embree_scale_for(const SceneAssets& assets) {
+    Bounds b;
+    for (const Groom& g : assets.grooms)
+        for (const glm::vec3& p : g.positions)
+            if (finite(p)) b.add(p);  // non-finite vertices are reported when the geometry is built
+    for (const Mesh& m : assets.meshes)
+        for (const glm::vec3& p : m.positions)
+            if (finite(p)) b.add(p);
+    if (b.empty()) return 1.f;
+    const glm::vec3 e = b.extent();
+    const float extent = std::max({e.x, e.y, e.z});
+    if (!(extent > 0.f) || extent >= kMinEmbreeExtent) return 1.f;
+    return std::ldexp(1.f, int(std::ceil(std::log2(kMinEmbreeExtent / extent))));
 }
 
 }  // namespace
@@ -94,6 +159,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
     rtcSetDeviceErrorFunction(device_, on_device_error, &device_errors());
     scene_ = rtcNewScene(device_);
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);  // curves gain from spatial splits
+    scale_ = embree_scale_for(assets);
     geoms_.reserve(assets.grooms.size() + assets.meshes.size());
 
     for (size_t gi = 0; gi < assets.grooms.size(); ++gi) {
@@ -129,7 +195,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
             float r = g.thickness.empty() ? radius : g.thickness[v];
             if (!finite(g.positions[v]) || !(r > 0.f && std::isfinite(r)))
                 fail_file(gwhere, "vertex {} has a non-finite position or a non-positive radius", v);
-            vb[v] = glm::vec4(g.positions[v], r);
+            vb[v] = glm::vec4(g.positions[v], r) * scale_;
             bounds_.add(g.positions[v]);
         }
         auto* ib = static_cast<uint32_t*>(
@@ -139,7 +205,10 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
             rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_FLAGS, 0, RTC_FORMAT_UCHAR, 1, flags.size()));
         std::copy(flags.begin(), flags.end(), fb);
         info.vertices = vb;
-        rtcSetGeometryUserData(geom, info.segment_strand.data());
+        info.segment_vertex = std::move(index);
+        info.user = std::make_unique<CurveUserData>(
+            CurveUserData{info.segment_strand.data(), info.segment_vertex.data(), info.vertices});
+        rtcSetGeometryUserData(geom, info.user.get());
         rtcSetGeometryIntersectFilterFunction(geom, skip_strand_filter);
         rtcSetGeometryOccludedFilterFunction(geom, skip_strand_filter);
         rtcCommitGeometry(geom);
@@ -147,7 +216,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
         rtcReleaseGeometry(geom);
         release.geom = nullptr;
         if (id != geoms_.size()) fail_file(gwhere, "unexpected Embree geometry id {}", id);
-        segments_ += index.size();
+        segments_ += info.segment_vertex.size();
         geoms_.push_back(std::move(info));
     }
 
@@ -167,7 +236,8 @@ EmbreeScene::EmbreeScene(const Scene& scene, const SceneAssets& assets) {
                                                                3 * sizeof(float), m.positions.size()));
         for (size_t v = 0; v < m.positions.size(); ++v) {
             if (!finite(m.positions[v])) fail_file(mwhere, "vertex {} is not finite", v);
-            vb[3 * v] = m.positions[v].x, vb[3 * v + 1] = m.positions[v].y, vb[3 * v + 2] = m.positions[v].z;
+            const glm::vec3 p = m.positions[v] * scale_;
+            vb[3 * v] = p.x, vb[3 * v + 1] = p.y, vb[3 * v + 2] = p.z;
             bounds_.add(m.positions[v]);
         }
         auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
@@ -204,16 +274,17 @@ Hit EmbreeScene::make_hit(const RTCRayHit& rh) const {
     const glm::vec3 dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
     const glm::vec3 wo = -glm::normalize(dir);
     hit.kind = info.kind;
-    hit.t = rh.ray.tfar;
+    hit.t = rh.ray.tfar / scale_;  // exact: a power of two
     hit.geom_id = rh.hit.geomID;
     hit.prim_id = rh.hit.primID;
     hit.index = info.index;
-    hit.p = org + rh.ray.tfar * dir;
+    hit.p = (org + rh.ray.tfar * dir) / scale_;
     const glm::vec3 ng = safe_normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), wo);
 
     if (info.kind == Hit::Kind::Hair) {
         hit.strand = info.segment_strand[rh.hit.primID];
-        const glm::vec4 a = info.vertices[rh.hit.primID], b = info.vertices[rh.hit.primID + 1];
+        hit.prim_id = info.segment_vertex[rh.hit.primID];
+        const glm::vec4 a = info.vertices[hit.prim_id], b = info.vertices[hit.prim_id + 1];
         glm::vec3 t = safe_normalize(glm::vec3(b) - glm::vec3(a), glm::vec3(1, 0, 0));
         // z: the viewer's direction projected perpendicular to the fibre; h is where the
         // surface normal's perpendicular part lies along y (a point at offset h across a
@@ -263,10 +334,14 @@ RTCRayHit make_rayhit(const glm::vec3& o, const glm::vec3& d, float tnear, float
     return rh;
 }
 
+RTCRayHit EmbreeScene::embree_ray(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar) const {
+    return make_rayhit(o * scale_, d, tnear * scale_, tfar * scale_);
+}
+
 Hit EmbreeScene::intersect(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar, SkipStrand skip) const {
     FilterContext ctx;
     init_context(ctx, skip);
-    RTCRayHit rh = make_rayhit(o, d, tnear, tfar);
+    RTCRayHit rh = embree_ray(o, d, tnear, tfar);
     rtcIntersect1(scene_, &ctx.rtc, &rh);
     return make_hit(rh);
 }
@@ -274,15 +349,7 @@ Hit EmbreeScene::intersect(const glm::vec3& o, const glm::vec3& d, float tnear, 
 bool EmbreeScene::occluded(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar, SkipStrand skip) const {
     FilterContext ctx;
     init_context(ctx, skip);
-    RTCRay ray;
-    ray.org_x = o.x, ray.org_y = o.y, ray.org_z = o.z;
-    ray.dir_x = d.x, ray.dir_y = d.y, ray.dir_z = d.z;
-    ray.tnear = tnear;
-    ray.tfar = tfar;
-    ray.time = 0.f;
-    ray.mask = 0xffffffffu;
-    ray.id = 0;
-    ray.flags = 0;
+    RTCRay ray = embree_ray(o, d, tnear, tfar).ray;
     rtcOccluded1(scene_, &ctx.rtc, &ray);
     return ray.tfar < 0.f;  // Embree sets tfar to -inf on a hit
 }

@@ -8,6 +8,7 @@
 #pragma once
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include <embree3/rtcore.h>
@@ -22,7 +23,16 @@ namespace strandlab {
 // (Embree manual, "Performance Recommendations"); call this once per thread or task.
 void enable_ftz_daz();
 
-// A ray (and an empty hit) for rtcIntersect1 from o along the unit direction d.
+// The user data of a curve geometry (rtcGetGeometryUserData; the filter functions read
+// it): per segment (Embree's primID) its strand and first vertex, and the vertex buffer.
+struct CurveUserData {
+    const uint32_t* segment_strand;
+    const uint32_t* segment_vertex;
+    const glm::vec4* vertices;  // x, y, z, radius
+};
+
+// A ray (and an empty hit) for rtcIntersect1 from o along the unit direction d, as given
+// (EmbreeScene::embree_ray scales it into the scene's Embree units).
 RTCRayHit make_rayhit(const glm::vec3& o, const glm::vec3& d, float tnear = 0.f,
                       float tfar = std::numeric_limits<float>::infinity());
 
@@ -40,7 +50,7 @@ struct Hit {
     float t = std::numeric_limits<float>::infinity();
     uint32_t geom_id = kNoId;
     uint32_t index = kNoId;    // groom index (Hair) or mesh index (Mesh), as in SceneAssets
-    uint32_t prim_id = kNoId;  // segment (first vertex index) or triangle
+    uint32_t prim_id = kNoId;  // Hair: the segment's first vertex (not Embree's primID, which counts segments); Mesh: triangle
     uint32_t strand = kNoId;   // Hair: strand index in its groom
     glm::vec3 p{0.f};          // hit point
     // Hair: BSDF frame (x tangent, z towards the viewer perpendicular to x, y = z cross x)
@@ -62,6 +72,14 @@ public:
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;
 
+    // Embree sees the scene multiplied by embree_scale(), a power of two that brings a scene
+    // smaller than 0.25 (its bounds' largest side) up to that size, so that Embree's absolute
+    // epsilons do not bite; 1 for larger scenes. intersect, occluded and make_hit take and
+    // give scene units; a raw query on handle() needs embree_ray() and make_hit().
+    float embree_scale() const { return scale_; }
+    RTCRayHit embree_ray(const glm::vec3& o, const glm::vec3& d, float tnear = 0.f,
+                         float tfar = std::numeric_limits<float>::infinity()) const;
+
     // Closest hit along o + t d (d need not be normalized; t is in units of |d|).
     Hit intersect(const glm::vec3& o, const glm::vec3& d, float tnear = 0.f,
                   float tfar = std::numeric_limits<float>::infinity(), SkipStrand skip = {}) const;
@@ -76,7 +94,7 @@ public:
         SkipStrand skip;
     };
     static void init_context(FilterContext& ctx, SkipStrand skip);
-    // Fills the Hit of a finished rtcIntersect1 (kind None if it missed).
+    // Fills the Hit of a finished rtcIntersect1 on an embree_ray (kind None if it missed).
     Hit make_hit(const RTCRayHit& rh) const;
 
     Bounds bounds() const { return bounds_; }
@@ -88,6 +106,8 @@ private:
         Hit::Kind kind;
         uint32_t index;
         std::vector<uint32_t> segment_strand;  // Hair: primID -> strand (the filter's user data)
+        std::vector<uint32_t> segment_vertex;  // Hair: primID -> the segment's first vertex (Embree's index buffer)
+        std::unique_ptr<CurveUserData> user;   // Hair: the geometry's user data (a stable address)
         const glm::vec4* vertices = nullptr;   // Hair: Embree's vertex buffer (x,y,z,r)
         std::vector<glm::vec3> normals;        // Mesh: per-vertex shading normals
         std::vector<uint32_t> indices;         // Mesh: 3 per triangle
@@ -96,6 +116,7 @@ private:
     RTCScene scene_ = nullptr;
     std::vector<GeomInfo> geoms_;  // by geomID
     Bounds bounds_;
+    float scale_ = 1.f;  // scene units -> Embree's
     size_t segments_ = 0, triangles_ = 0;
 };
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "methods/bake/baked_sh_bake.h"
 #include "methods/reference/embree_scene.h"
 #include "methods/reference/sampling.h"
 #include "pipeline/core/error.h"
@@ -137,6 +138,119 @@ TEST(EmbreeScene, RaysLeavingAStrandSkipIt) {
         ++hits1;
     }
     EXPECT_GT(hits1, 20);  // some rays do reach the neighbour
+}
+
+TEST(EmbreeScene, HitsPastTheFirstStrandCarryTheirOwnSegment) {
+    // Embree's primID counts segments, not vertices: with two segments per strand, strand k's
+    // first segment is primID 2k but starts at vertex 3k. Hit::prim_id is the first vertex and
+    // the BSDF frame's tangent comes from that segment; reading vertices[primID] instead gave
+    // every strand past the first another strand's tangent (and the exact reference a wrong
+    // chord, its per-vertex thickness the wrong vertex).
+    const float r = 0.01f;
+    Scene scene;
+    SceneAssets assets;
+    // Strand 0 along x, strands 1..3 along y, z and a diagonal, each away from the others.
+    const std::vector<StrandSpec> strands = {
+        {{-1, 0, 0}, {1, 0, 0}}, {{3, -1, 0}, {3, 1, 0}}, {{6, 0, -1}, {6, 0, 1}}, {{8, -1, -1}, {10, 1, 1}}};
+    build(scene, assets, {strands}, r);
+    EmbreeScene es(scene, assets);
+    enable_ftz_daz();
+    for (uint32_t k = 0; k < strands.size(); ++k)
+        for (float f : {0.25f, 0.75f}) {  // one hit on each of the strand's two segments
+            const glm::vec3 axis = glm::normalize(strands[k].b - strands[k].a);
+            const glm::vec3 target = glm::mix(strands[k].a, strands[k].b, f);
+            // Towards the axis, perpendicular to it.
+            glm::vec3 d = glm::normalize(glm::cross(axis, glm::vec3(0.3f, 0.5f, 0.8f)));
+            Hit hit = es.intersect(target - 0.5f * d, d);
+            ASSERT_EQ(hit.kind, Hit::Kind::Hair) << "strand " << k;
+            EXPECT_EQ(hit.strand, k);
+            EXPECT_EQ(hit.prim_id, 3 * k + (f < 0.5f ? 0u : 1u)) << "strand " << k;
+            EXPECT_NEAR(std::abs(glm::dot(hit.x, axis)), 1.f, 1e-5f) << "strand " << k;
+        }
+}
+
+// One strand of the given vertices and radius.
+void build_strand(Scene& scene, SceneAssets& assets, const std::vector<glm::vec3>& vertices, float r) {
+    GroomDesc desc;
+    desc.name = "g";
+    desc.material.radius = r;
+    scene.grooms.push_back(desc);
+    Groom g;
+    g.name = desc.name;
+    g.positions = vertices;
+    g.strand_offsets = {0, uint32_t(vertices.size())};
+    assets.grooms.push_back(std::move(g));
+}
+
+TEST(EmbreeScene, ShortSegmentsGetNoHitsBeyondTheirEnds) {
+    // Embree 3.13's round-line intersector accepts cone hits down to y > -ulp, y in units of
+    // length^2: a 1e-4 m root segment (L^2 = 1e-8) took hits on its cone continued 12 L
+    // behind the root. A ray 5 L behind it, 50 fibre radii from the strand, must miss.
+    const float r = 1e-5f, L = 1e-4f;
+    Scene scene;
+    SceneAssets assets;
+    build_strand(scene, assets, {{0, 0, 0}, {0, L, 0}, {0, 0.5f, 0}}, r);
+    EmbreeScene es(scene, assets);
+    enable_ftz_daz();
+    EXPECT_FALSE(es.intersect({0, -5 * L, 1}, {0, 0, -1}).hit());
+    EXPECT_FALSE(es.occluded({0, -5 * L, 1}, {0, 0, -1}));
+    // The baked-sh bake's counting filter runs after the geometry's: no crossing either.
+    enable_crossing_counts(es);
+    EXPECT_EQ(count_crossings(es, {0, -5 * L, 1}, {0, 0, -1}, 0.f, {}).hair, 0u);
+    EXPECT_EQ(count_crossings(es, {0, 0.5f * L, 1}, {0, 0, -1}, 0.f, {}).hair, 1u);
+    // Through the short segment itself: a hit on its surface.
+    Hit h = es.intersect({0, 0.5f * L, 1}, {0, 0, -1});
+    ASSERT_EQ(h.kind, Hit::Kind::Hair);
+    EXPECT_NEAR(h.t, 1.f - r, 1e-6f);
+}
+
+TEST(EmbreeScene, TinyCurveNormalsStillTellEntryFromExit) {
+    // Embree's curve normal is unnormalized and shrinks with the segment (|Ng|^2 = 1e-32 on
+    // a 1e-5 m segment of a 1e-6 m fibre): the exit must still face along the ray, not fall
+    // back to facing it (which made the exact reference count every exit as an entry).
+    const float r = 1e-6f;
+    Scene scene;
+    SceneAssets assets;
+    build_strand(scene, assets, {{-0.25f, 0, 0}, {0, 0, 0}, {1e-5f, 0, 0}, {0.25f, 0, 0}}, r);
+    EmbreeScene es(scene, assets);
+    enable_ftz_daz();
+    const glm::vec3 o(5e-6f, 0.3f * r, 1.f), d(0, 0, -1);
+    Hit in = es.intersect(o, d);
+    ASSERT_EQ(in.kind, Hit::Kind::Hair);
+    EXPECT_EQ(in.prim_id, 1u);
+    EXPECT_LT(glm::dot(in.ng, d), 0.f);  // entering
+    Hit out = es.intersect(o, d, std::nextafter(in.t, INFINITY));
+    ASSERT_EQ(out.kind, Hit::Kind::Hair);
+    EXPECT_GT(out.t, in.t);
+    EXPECT_GT(glm::dot(out.ng, d), 0.f);  // leaving
+}
+
+TEST(EmbreeScene, TinySceneIntersectsLikeItsUnitCopy) {
+    // A fibre of radius 0.01 along x and a perpendicular ray, at scale 1 and scaled by 1e-6.
+    // At 1e-6 Embree alone reported one hit on the axis instead of the two surface hits;
+    // traced at a power-of-two larger scale it matches the unit scene.
+    for (float k : {1.f, 1e-6f}) {
+        Scene scene;
+        SceneAssets assets;
+        build(scene, assets, {{{{-k, 0, 0}, {k, 0, 0}}}}, 0.01f * k, 4);
+        EmbreeScene es(scene, assets);
+        enable_ftz_daz();
+        const float s = es.embree_scale();
+        EXPECT_EQ(std::exp2(std::round(std::log2(s))), s) << "a power of two";
+        EXPECT_EQ(s == 1.f, k == 1.f);
+        const glm::vec3 o(0.3f * k, 0.004f * k, k), d(0, 0, -1);
+        Hit in = es.intersect(o, d);
+        ASSERT_EQ(in.kind, Hit::Kind::Hair) << "scale " << k;
+        Hit out = es.intersect(o, d, std::nextafter(in.t, INFINITY));
+        ASSERT_EQ(out.kind, Hit::Kind::Hair) << "scale " << k;
+        const float dz = 0.01f * std::sqrt(1.f - 0.4f * 0.4f);  // half chord / radius 0.01
+        EXPECT_NEAR(in.t / k, 1.f - dz, 1e-5f);
+        EXPECT_NEAR(out.t / k, 1.f + dz, 1e-5f);
+        EXPECT_NEAR(in.p.z / k, dz, 1e-5f);  // hit points come back in scene units
+        EXPECT_LT(glm::dot(in.ng, d), 0.f);
+        EXPECT_GT(glm::dot(out.ng, d), 0.f);
+        EXPECT_NEAR(in.h, 0.4f, 2e-3f);
+    }
 }
 
 TEST(EmbreeScene, SkipAppliesToOneGroomOnly) {
