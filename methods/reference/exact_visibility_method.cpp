@@ -51,6 +51,14 @@ void ExactVisibilityMethod::prepare(MethodSetup& ms) {
                  vertices_, lights_, stats_.rays, stats_.time_s, stats_.rays_per_s() * 1e-6, stats_.build_s);
 }
 
+void ExactVisibilityMethod::defer_to_pose(const Scene& scene, const SceneAssets& assets) {
+    VisibilityTable lit;
+    for (auto& g : assets.grooms) lit.vertex_count += uint32_t(g.vertex_count());
+    lit.light_count = uint32_t(frame_lights(scene, frame_).size());
+    lit.transmittance.assign(size_t(lit.vertex_count) * lit.light_count, 1.f);
+    set_table(std::move(lit), VisibilityStats{});
+}
+
 void ExactVisibilityMethod::trace_current_pose(gpu::Context& ctx, Renderer& renderer, const Scene& scene,
                                                const SceneAssets& assets, float frame) {
     const int threads = params().value("threads", 0);

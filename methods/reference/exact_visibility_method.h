@@ -40,6 +40,10 @@ public:
     // A table computed beforehand (with its stats): prepare() uploads it instead of tracing.
     void set_table(VisibilityTable table, const VisibilityStats& stats);
     const VisibilityStats& stats() const { return stats_; }
+    // For a moving scene whose pose trace_current_pose() traces once the frames have run:
+    // prepare() uploads every light fully visible instead of tracing the rest pose, which
+    // that frame's table then replaces.
+    void defer_to_pose(const Scene& scene, const SceneAssets& assets);
     // The reference of the frame `renderer` (rendering with this method) last ran: the pose it
     // left in `positions` (skinned, simulated: posed_assets) and the meshes at `frame`, traced
     // with the lights of `frame` and uploaded to its `light_visibility`. Run that frame again

@@ -140,12 +140,8 @@ void run_visibility_reference(const ReferenceArgs& a, const Scene& scene, const 
     ExactVisibilityMethod method;
     method.configure({{"threads", a.threads}});
     method.set_frame(a.frame);
-    if (moving) {  // replaced by the pose's table below
-        VisibilityTable placeholder;
-        for (auto& g : assets.grooms) placeholder.vertex_count += uint32_t(g.vertex_count());
-        placeholder.light_count = uint32_t(frame_lights(scene, a.frame).size());
-        placeholder.transmittance.assign(size_t(placeholder.vertex_count) * placeholder.light_count, 1.f);
-        method.set_table(std::move(placeholder), st);
+    if (moving) {
+        method.defer_to_pose(scene, assets);  // traced below, once the frames have run
     } else {
         method.set_table(compute_exact_visibility(scene, assets, vo, &st), st);
     }
