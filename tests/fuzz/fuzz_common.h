@@ -91,6 +91,15 @@ bool loads_or_names_file(const std::filesystem::path& file, F&& load) {
     }
 }
 
+// The groom loaders' targets: the input loads as a groom that validate() accepts again (a
+// loaded groom is whole), or fails naming the file.
+template <typename Load>
+int groom_input(const uint8_t* data, size_t size, const char* name, Load&& load) {
+    const std::filesystem::path file = write_input(data, size, name);
+    loads_or_names_file(file, [&] { load(file).validate(file.string()); });
+    return 0;
+}
+
 // Quiet logging (the loaders log warnings at debug level; nothing should print per input).
 inline void quiet() { spdlog::set_level(spdlog::level::off); }
 

@@ -8,11 +8,5 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    const auto file = strandlab::fuzz::write_input(data, size, "input.data");
-    strandlab::fuzz::loads_or_names_file(file, [&] {
-        const strandlab::Groom g = strandlab::load_groom(file);
-        // A loaded groom is whole: validate() must accept it again.
-        g.validate(file.string());
-    });
-    return 0;
+    return strandlab::fuzz::groom_input(data, size, "input.data", [](const auto& f) { return strandlab::load_groom(f); });
 }
