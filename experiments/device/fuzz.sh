@@ -14,8 +14,8 @@ mkdir -p "$OUT"
 [ -f .device/fuzz.tar.xz ] || { echo "fuzz.sh: .device/fuzz.tar.xz missing (run experiments/device/pack_fuzz.sh)" >&2; exit 2; }
 mkdir -p build-fuzz && tar xJf .device/fuzz.tar.xz -C build-fuzz
 root=/tmp/strandlab-root
-mkdir -p "$root"
-for f in .device/debs/*.deb; do dpkg -x "$f" "$root"; done
+source experiments/device/unpack.sh
+unpack_debs .device/debs/*.deb
 export LD_LIBRARY_PATH="$root/usr/lib/x86_64-linux-gnu:$root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
 if ldd build-fuzz/bin/fuzz_ply | grep -q "not found"; then
   echo "fuzz.sh: unresolved libraries:" >&2; ldd build-fuzz/bin/fuzz_ply | grep "not found" >&2; exit 1

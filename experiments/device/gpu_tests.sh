@@ -8,11 +8,14 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"
 mkdir -p "$OUT"
-for f in .gl/*.deb; do dpkg -x "$f" /; done
-ldconfig
+# The loader once (rewriting it under a running process would break that process).
+if ! ldconfig -p | grep -q libvulkan.so.1; then
+  for f in .gl/*.deb; do dpkg -x "$f" /; done
+  ldconfig
+fi
 root=/tmp/strandlab-root
-mkdir -p "$root"
-for f in .device/debs/*.deb .device/tests/*.deb; do dpkg -x "$f" "$root"; done
+source experiments/device/unpack.sh
+unpack_debs .device/debs/*.deb .device/tests/*.deb
 export LD_LIBRARY_PATH="$root/usr/lib/x86_64-linux-gnu:$root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
 export VK_LAYER_PATH="$root/usr/share/vulkan/explicit_layer.d"
 export STRANDLAB_SHADERS="$PWD/.device/full/shaders" STRANDLAB_VALIDATION=1
@@ -21,9 +24,11 @@ if [ -n "$src" ] && [ ! -e "$src" ]; then mkdir -p "$(dirname "$src")"; ln -s "$
 if ! vulkaninfo >/dev/null 2>&1 && [ -f /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json ]; then
   export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
 fi
-# A first run on an H100 lost the driver after ~44 test cases ("no Vulkan driver found":
-# vkCreateInstance -> VK_ERROR_INCOMPATIBLE_DRIVER). The NVIDIA driver opens device files
-# per instance, so the open-file limit and the test's peak count of open files are logged.
+# Two earlier runs on an H100 lost the driver after ~44 test cases ("no Vulkan driver
+# found": vkCreateInstance -> VK_ERROR_INCOMPATIBLE_DRIVER) while each Context made and
+# destroyed its own VkInstance; Contexts now share one instance per process
+# (pipeline/gpu/context.cpp). The open-file limit and each executable's peak count of open
+# files are still logged (ruled out as the cause: peak 35, limit 20,000).
 soft=$(ulimit -Sn); hard=$(ulimit -Hn)
 ulimit -n "$hard" 2>/dev/null || true
 rc=0

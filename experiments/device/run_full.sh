@@ -4,11 +4,14 @@
 # that the binary resolves every library and sees the NVIDIA device, then runs
 # `strandlab "$@"` from .device/full/ with the NVIDIA device available.
 set -euo pipefail
-for f in .gl/*.deb; do dpkg -x "$f" /; done
-ldconfig
+# The loader once (rewriting it under a running process would break that process).
+if ! ldconfig -p | grep -q libvulkan.so.1; then
+  for f in .gl/*.deb; do dpkg -x "$f" /; done
+  ldconfig
+fi
 root=/tmp/strandlab-root
-mkdir -p "$root"
-for f in .device/debs/*.deb; do dpkg -x "$f" "$root"; done
+source "$(dirname "$0")/unpack.sh"
+unpack_debs .device/debs/*.deb
 export LD_LIBRARY_PATH="$root/usr/lib/x86_64-linux-gnu:$root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
 if ldd .device/full/strandlab | grep -q "not found"; then
   echo "run_full.sh: unresolved libraries:" >&2; ldd .device/full/strandlab | grep "not found" >&2; exit 1
