@@ -16,7 +16,7 @@ std::vector<std::string> PassGraph::pass_names() const {
     return out;
 }
 
-void PassGraph::record(PassContext& pc, gpu::Timer& timer) {
+void PassGraph::record(PassContext& pc, gpu::Timer* timer) {
     std::set<std::string> written, read;
     barriers_ = 0;
     for (size_t i = 0; i < passes_.size(); ++i) {
@@ -24,15 +24,17 @@ void PassGraph::record(PassContext& pc, gpu::Timer& timer) {
         bool hazard = false;
         for (auto& in : p->inputs()) hazard |= written.count(in) > 0;
         for (auto& out : p->outputs()) hazard |= written.count(out) > 0 || read.count(out) > 0;
+        // The hazard sets ignore a timed record's extra barriers, so that both records
+        // derive the same hazards (a redundant barrier is harmless).
         if (hazard) {
-            gpu::compute_barrier(pc.cmd);
             ++barriers_;
             written.clear();
             read.clear();
         }
-        timer.begin(pc.cmd, p->name(), owners_[i]);
+        if (hazard || (timer && i > 0)) gpu::compute_barrier(pc.cmd);
+        if (timer) timer->begin(pc.cmd, p->name(), owners_[i]);
         p->record(pc);
-        timer.end(pc.cmd);
+        if (timer) timer->end(pc.cmd);
         for (auto& in : p->inputs()) read.insert(in);
         for (auto& out : p->outputs()) written.insert(out);
     }

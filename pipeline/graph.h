@@ -24,9 +24,13 @@ public:
     const std::vector<std::string>& pass_owners() const { return owners_; }
     const std::vector<PassPtr>& passes() const { return passes_; }
     // Records every pass: a barrier before a pass that touches a buffer written (or
-    // writes one read) since the last barrier, and a timestamp pair around it.
-    void record(PassContext& pc, gpu::Timer& timer);
-    // Barriers the last record() inserted (for tests of the derivation).
+    // writes one read) since the last barrier. With a timer, a timestamp pair around each
+    // pass and a barrier before every pass, so that timed passes never overlap (their times
+    // add up); without one (nullptr), only the barriers the hazards need: the frame as it
+    // runs, for the measured whole-frame time.
+    void record(PassContext& pc, gpu::Timer* timer);
+    // Barriers the hazards needed in the last record() (for tests of the derivation; the
+    // extra ones of a timed record are not counted).
     int barriers() const { return barriers_; }
     // The effects whose passes the graph holds (the scene's, plus what they require).
     std::vector<std::unique_ptr<Effect>>& effects() { return effects_; }

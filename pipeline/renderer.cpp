@@ -232,14 +232,23 @@ std::vector<gpu::PassTime> Renderer::run_frame(float frame) {
     VkCommandBuffer cmd = gpu::begin_commands(ctx_);
     timer_->reset(cmd);
     update_frame(cmd, frame);
+    PassContext pc{ctx_, cmd, *res_, setup_};
+    graph_.record(pc, timer_.get());
+    gpu::end_submit_wait(ctx_, cmd);
+    return timer_->results();
+}
+
+double Renderer::run_frame_untimed(float frame) {
+    VkCommandBuffer cmd = gpu::begin_commands(ctx_);
+    timer_->reset(cmd);
+    update_frame(cmd, frame);
     timer_->frame_begin(cmd);  // after update_frame's uploads and their barrier
     PassContext pc{ctx_, cmd, *res_, setup_};
-    graph_.record(pc, *timer_);
+    graph_.record(pc, nullptr);
     timer_->frame_end(cmd);
     gpu::end_submit_wait(ctx_, cmd);
-    auto out = timer_->results();
-    last_frame_ms_ = timer_->frame_ms();
-    return out;
+    timer_->results();
+    return timer_->frame_ms();
 }
 
 Image Renderer::read_image() {
@@ -264,12 +273,14 @@ RenderResult Renderer::render_at(float frame) {
     for (int i = 0; i < opt_.warmup_frames ||
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() < opt_.warmup_s;
          ++i)
-        run_frame(frame);
+        run_frame_untimed(frame);
+    // Each timed frame twice, back to back: once with every pass timed on its own (the
+    // per-pass medians), once as it runs (the whole-frame median).
     std::vector<std::vector<gpu::PassTime>> runs;
     std::vector<double> frames;
     for (int i = 0; i < std::max(opt_.timed_frames, 1); ++i) {
         runs.push_back(run_frame(frame));
-        frames.push_back(last_frame_ms_);
+        frames.push_back(run_frame_untimed(frame));
     }
     auto median = [](std::vector<double> v) {
         std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());

@@ -32,8 +32,8 @@ struct RenderOptions {
 struct RenderResult {
     Image image;                              // linear RGB
     std::vector<gpu::PassTime> passes;        // median per pass, in graph order
-    double frame_ms = 0;                      // sum of the pass medians
-    double gpu_frame_ms = 0;                  // median of the measured frames (one timestamp pair each)
+    double frame_ms = 0;                      // sum of the pass medians (passes timed one at a time)
+    double gpu_frame_ms = 0;                  // median of the measured frames: untimed passes, one timestamp pair
     double gpu_frame_ms_min = 0, gpu_frame_ms_max = 0;  // their spread
     std::map<std::string, uint64_t> memory;   // bytes per GPU buffer
     uint64_t segments = 0;                    // segments submitted to the rasterizer
@@ -49,8 +49,12 @@ public:
     RenderResult render();
     // The same at scene time `frame` (frame sequences: `render --frames`).
     RenderResult render_at(float frame);
-    // One frame at scene time `frame` (no readback).
+    // One frame at scene time `frame` (no readback), each pass timed on its own (a barrier
+    // between passes).
     std::vector<gpu::PassTime> run_frame(float frame);
+    // One frame as it runs untimed (only the barriers its hazards need); its measured GPU
+    // time in milliseconds (one timestamp pair around the whole frame).
+    double run_frame_untimed(float frame);
     Image read_image();
     // What atlas_alloc did to each model in the last frame: a read-back of the model table
     // (a few hundred bytes per model, one copy and wait). Only callers that report it
@@ -80,7 +84,6 @@ private:
     std::vector<uint32_t> model_groom_;     // groom index of each model slot (far to near)
     std::vector<ModelInfo> groom_models_;   // vertex ranges in groom order
     nlohmann::json effect_report_ = nlohmann::json::object();
-    double last_frame_ms_ = 0;  // the last run_frame's measured frame
 
 public:
     // What the effects reported about the last frame (e.g. LOD segment counts).

@@ -66,6 +66,7 @@ nlohmann::json run_render(const RenderRequest& req) {
     Scene scene = load_scene(req.scene, sets.scene);
     sets.options.timed_frames = req.timed_frames;
     sets.options.warmup_frames = req.warmup_frames;
+    sets.options.warmup_s = req.warmup_s;
 
     auto t0 = std::chrono::steady_clock::now();
     spdlog::info("loading assets of {}", req.scene.string());
@@ -107,7 +108,7 @@ nlohmann::json run_render(const RenderRequest& req) {
     j["pipeline"] = {{"alpha_degree", sets.options.alpha_degree},
                      {"atlas_pixels", renderer.setup().atlas_pixels},
                      {"timed_frames", sets.options.timed_frames},
-                     {"warmup_frames", sets.options.warmup_frames}};
+                     {"warmup_frames", sets.options.warmup_frames}, {"warmup_s", sets.options.warmup_s}};
     j["scene"] = {{"file", req.scene.string()}, {"name", scene.name}, {"resolution", {scene.resolution.x, scene.resolution.y}}};
     j["scene_json"] = scene.json;
     j["device"] = ctx.device_name();
@@ -150,6 +151,8 @@ void add_render_command(CLI::App& app) {
                     "or a scene key path (camera.fov_y_deg=20, resolution=256,256)");
     cmd->add_option("--frames-timed", req->timed_frames, "Frames timed (median reported)")->capture_default_str()->check(CLI::Range(1, 1000));
     cmd->add_option("--warmup", req->warmup_frames, "Warm-up frames before timing")->capture_default_str()->check(CLI::Range(0, 1000));
+    cmd->add_option("--warmup-s", req->warmup_s, "Warm-up also lasts at least this many seconds (GPU clocks rise)")
+        ->capture_default_str()->check(CLI::Range(0.0, 600.0));
     cmd->add_option("--frames", req->frames,
                     "Render frames 0..N-1 of the animation: DIR/METHOD_fNNNN.* per frame, per-frame pass times and "
                     "temporal stability in the JSON (default: the scene's `frames` when > 1)")

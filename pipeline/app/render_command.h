@@ -17,6 +17,7 @@ struct RenderRequest {
     std::vector<std::string> sets;  // key=value: method parameters, pipeline.* options, else scene keys
     int timed_frames = 5;
     int warmup_frames = 1;
+    double warmup_s = 0;  // warm-up also lasts at least this long (a GPU idle before runs at low clocks)
     int frames = 0;                 // > 0: render frames 0..frames-1 (else the scene's `frames` if > 1)
     bool validation = false;
 };

@@ -32,7 +32,10 @@ void Timer::frame_end(VkCommandBuffer cmd) {
 
 void Timer::begin(VkCommandBuffer cmd, const std::string& name, const std::string& owner) {
     if (names_.size() >= max_) fail("more than {} timed passes in one frame", max_);
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, pool_, uint32_t(2 * names_.size()));
+    // Latched once every earlier command has finished (not when the command is reached, as
+    // TOP_OF_PIPE would be): with the graph's barrier before each timed pass, the pair then
+    // spans this pass alone.
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, pool_, uint32_t(2 * names_.size()));
     names_.push_back(name);
     owners_.push_back(owner);
 }

@@ -67,6 +67,10 @@ TEST(Frame, StaticSceneRunsOnlyTheFramePasses) {
     // The graph derived barriers between dependent passes (not one per pass pair blindly).
     EXPECT_GT(run.renderer->graph().barriers(), 2);
     EXPECT_LT(run.renderer->graph().barriers(), int(expected.size()));
+    // Untimed, the frame records the same hazard barriers and measures itself as a whole.
+    const int timed_barriers = run.renderer->graph().barriers();
+    EXPECT_GT(run.renderer->run_frame_untimed(0), 0.0);
+    EXPECT_EQ(run.renderer->graph().barriers(), timed_barriers);
 }
 
 TEST(Frame, EveryKnownEffectIsImplementedAndUnknownOnesAreRefused) {
