@@ -11,7 +11,8 @@
 # --runs N stops a target after N executions if that comes before SECONDS.
 # --workers K runs K fuzzing processes per target (seeds SEED, SEED+1, ...; one shared work
 # corpus, as libFuzzer's -jobs does), JOBS processes at a time in all; the summary sums
-# their executions. --no-build runs the targets already in build-fuzz/bin (a machine with no
+# their executions. K may also be a list, "ply=6,obj=3" (targets not named get 1), to give
+# slow targets more processes. --no-build runs the targets already in build-fuzz/bin (a machine with no
 # clang, e.g. the GPU machine: experiments/device/fuzz.sh).
 # Seeds: tests/fuzz/corpus/<target>/ (read only; regenerate with make_corpus.py).
 # Work corpus (grows run to run): build-fuzz/work/corpus/<target>/ ($STRANDLAB_FUZZ_WORK instead of build-fuzz/work).
@@ -40,7 +41,7 @@ while [ $# -gt 0 ]; do
     --summary) SUMMARY=$(realpath -m "$2"); shift 2 ;;
     --targets) TARGETS=$2; shift 2 ;;
     --runs) RUNS=$2; shift 2; [[ $RUNS =~ ^[0-9]+$ ]] || usage ;;
-    --workers) WORKERS=$2; shift 2; [[ $WORKERS =~ ^[1-9][0-9]*$ ]] || usage ;;
+    --workers) WORKERS=$2; shift 2; [[ $WORKERS =~ ^([1-9][0-9]*|[a-z_0-9]+=[1-9][0-9]*(,[a-z_0-9]+=[1-9][0-9]*)*)$ ]] || usage ;;
     --no-build) BUILD=0; shift ;;
     *) usage ;;
   esac
@@ -89,6 +90,14 @@ run_one() {
   set -e
 }
 
+# Workers of one target: WORKERS, or its entry in a "t=K,..." list (1 if not named).
+workers_of() {
+  if [[ $WORKERS =~ ^[0-9]+$ ]]; then echo "$WORKERS"; return; fi
+  local e
+  for e in ${WORKERS//,/ }; do [ "${e%%=*}" = "$1" ] && { echo "${e#*=}"; return; }; done
+  echo 1
+}
+
 rm -f "$WORK"/logs/*.rc "$WORK"/logs/*.log
 for t in $TARGETS; do
   [ -x "build-fuzz/bin/fuzz_$t" ] || { echo "no fuzz target '$t'" >&2; exit 2; }
@@ -97,7 +106,7 @@ for t in $TARGETS; do
 done
 running=0
 for t in $TARGETS; do
-  for k in $(seq 0 $((WORKERS - 1))); do
+  for k in $(seq 0 $(($(workers_of "$t") - 1))); do
     run_one "$t" "$k" &
     running=$((running + 1))
     if [ $running -ge "$JOBS" ]; then wait -n; running=$((running - 1)); fi
