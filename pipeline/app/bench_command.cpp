@@ -1,10 +1,13 @@
 // `strandlab bench raster SCENE`: the raster pass of one frame, timed in one run for the
-// shipped rasterizer (flattened loop, bucket-sorted list, Morton order per workgroup), its
-// naive 2D-loop variant and the unsorted list, against a speed-of-light kernel doing the
-// same atomic writes to the same atlas addresses without the geometry (DESIGN.md,
-// "Performance measurement"). Ratios side by side.
+// shipped rasterizer (64-bit per-fragment rule, flattened loop, bucket-sorted list, Morton
+// order per workgroup) and every variant of rule (64-bit, 32-bit incremental), loop (naive 2D,
+// flattened, flattened with pixel-request stacks) and order (sorted, cull order), against a
+// speed-of-light kernel doing the same atomic writes to the same atlas addresses without the
+// geometry (DESIGN.md, "Performance measurement"). Ratios side by side, and whether each
+// variant's atlas equals the shipped one bit for bit.
 #include <algorithm>
 #include <iostream>
+#include <utility>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -121,39 +124,61 @@ void run_raster_bench(const BenchRequest& req) {
         });
     };
 
-    std::vector<Variant> variants{
-        {"flattened, sorted + Morton (shipped)", {true, true, false, 0}, "raster_list"},
-        {"flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"},
-        {"flattened, unsorted (cull order)", {true, false, false, 0}, "cull_list"},
-        {"naive 2D loop, sorted + Morton", {true, true, true, 0}, "raster_list"},
-        {"naive 2D loop, unsorted", {true, false, true, 0}, "cull_list"},
-        {"flattened, no culling (all segments)", {false, false, false, 0}, nullptr},
-    };
+    // Rule x loop x order. The shipped pass is the first row, its unsorted twin the second
+    // (the speed of light replays both orders). Every row draws the same fragments, so each
+    // atlas is compared bit for bit with the shipped one.
+    enum Loop { kFlattened, kNaive, kStack };
+    std::vector<Variant> variants;
+    for (bool rule32 : {false, true})
+        for (Loop loop : {kFlattened, kNaive, kStack})
+            for (bool sorted : {true, false}) {
+                Variant v;
+                v.v = {true, sorted, loop == kNaive, 0, rule32, loop == kStack};
+                v.list = sorted ? "raster_list" : "cull_list";
+                v.label = fmt::format("{}, {}, {}", rule32 ? "rule32" : "rule64",
+                                      loop == kFlattened ? "flattened" : loop == kNaive ? "naive 2D loop" : "flattened + stack",
+                                      sorted ? "sorted + Morton" : "unsorted (cull order)");
+                variants.push_back(v);
+            }
+    variants.push_back({"rule64, flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"});
+    variants.push_back({"rule64, flattened, no culling (all segments)", {false, false, false, 0}, nullptr});
     std::vector<double> ms;
+    std::vector<uint32_t> reference;
+    std::vector<std::pair<size_t, size_t>> mismatches;  // differing words: payload layers, coverage
     for (auto& v : variants) {
         gpu::Program prog = create_raster_program(ctx, v.v);
         ms.push_back(time_it([&](VkCommandBuffer cmd) { run_raster(v, cmd, prog); }));
         gpu::destroy_program(ctx, prog);
+        // The atlas holds the last timed run's fragments.
+        auto atlas = gpu::download<uint32_t>(ctx, res.get("atlas"));
+        atlas.resize(size_t(setup.atlas_pixels) * (shader::ATLAS_LAYERS + 1));
+        if (reference.empty()) reference = atlas;
+        size_t layer_words = size_t(setup.atlas_pixels) * shader::ATLAS_LAYERS, diff_layers = 0, diff_coverage = 0;
+        for (size_t i = 0; i < atlas.size(); ++i) (i < layer_words ? diff_layers : diff_coverage) += atlas[i] != reference[i];
+        mismatches.push_back({diff_layers, diff_coverage});
     }
     uint64_t frags_sorted = 0, frags_unsorted = 0;
     double sol_sorted = speed_of_light(variants[0], &frags_sorted);
-    double sol_unsorted = speed_of_light(variants[2], &frags_unsorted);
+    double sol_unsorted = speed_of_light(variants[1], &frags_unsorted);
     gpu::destroy_program(ctx, sol);
 
     std::cout << fmt::format("raster benchmark: {} on {} ({}x{}), {} models, {} of {} segments visible, "
                              "{} fragments, median of {} runs\n",
                              scene.name, ctx.device_name(), setup.resolution.x, setup.resolution.y, setup.models.size(),
                              visible, total, frags_sorted, req.repeat);
-    std::cout << fmt::format("{:<40} {:>10} {:>12} {:>14}\n", "variant", "ms", "vs shipped", "vs speed of light");
+    std::cout << fmt::format("{:<48} {:>10} {:>12} {:>18}  {}\n", "variant", "ms", "vs shipped", "vs speed of light",
+                             "atlas vs shipped");
     for (size_t i = 0; i < variants.size(); ++i) {
         bool unsorted = variants[i].list && std::string(variants[i].list) == "cull_list";
         double sol_ms = unsorted ? sol_unsorted : sol_sorted;
-        std::cout << fmt::format("{:<40} {:>10.3f} {:>11.2f}x {:>13.2f}x\n", variants[i].label, ms[i], ms[i] / ms[0],
-                                 ms[i] / sol_ms);
+        auto [dl, dc] = mismatches[i];
+        std::string same = dl + dc == 0 ? "identical" : fmt::format("differs: {} layer, {} coverage words", dl, dc);
+        std::cout << fmt::format("{:<48} {:>10.3f} {:>11.2f}x {:>17.2f}x  {}\n", variants[i].label, ms[i],
+                                 ms[i] / ms[0], ms[i] / sol_ms, same);
     }
-    std::cout << fmt::format("{:<40} {:>10.3f} {:>11.2f}x {:>13.2f}x\n", "speed of light (sorted order)", sol_sorted,
+    std::cout << fmt::format("{:<48} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (sorted order)", sol_sorted,
                              sol_sorted / ms[0], 1.0);
-    std::cout << fmt::format("{:<40} {:>10.3f} {:>11.2f}x {:>13.2f}x\n", "speed of light (cull order)", sol_unsorted,
+    std::cout << fmt::format("{:<48} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (cull order)", sol_unsorted,
                              sol_unsorted / ms[0], 1.0);
 }
 
@@ -163,7 +188,7 @@ void add_bench_command(CLI::App& app) {
     auto* bench = app.add_subcommand("bench", "Benchmarks: a pass against its naive variant and its speed of light");
     bench->require_subcommand(1);
     auto req = std::make_shared<BenchRequest>();
-    auto* raster = bench->add_subcommand("raster", "Raster pass variants (loops, sorting) vs a speed-of-light kernel");
+    auto* raster = bench->add_subcommand("raster", "Raster pass variants (rule, loop, request stacks, sorting) vs a speed-of-light kernel");
     raster->add_option("scene", req->scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
     raster->add_option("--device", req->device, "Vulkan device name (substring; default lavapipe)");
     raster->add_option("--set", req->sets, "Scene key path overrides (resolution=256,256)");

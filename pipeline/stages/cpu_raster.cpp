@@ -4,6 +4,7 @@
 
 #include "shared/atlas_math.h"
 #include "shared/raster_math.h"
+#include "shared/raster_rule32.h"
 
 namespace strandlab {
 
@@ -32,7 +33,6 @@ CpuAtlas cpu_raster(const CpuRasterInput& in) {
             glm::ivec2 a(c0.x >> shift, c0.y >> shift), b(c1.x >> shift, c1.y >> shift);
             int r = segment_half_width(c0.w, c1.w, shift);
             uint32_t da = uint32_t(c0.z) & 0xFFFFu, db = uint32_t(c1.z) & 0xFFFFu;
-            int64_t len = isqrt64(int64_t(b.x - a.x) * (b.x - a.x) + int64_t(b.y - a.y) * (b.y - a.y));
             // Every pixel of the model's rectangle near the segment: a plain double loop.
             const int one = 1 << SUBPIXEL_BITS;
             int pad = (r >> (8 - SUBPIXEL_BITS)) + one;
@@ -40,23 +40,35 @@ CpuAtlas cpu_raster(const CpuRasterInput& in) {
                                                 (std::min(a.y, b.y) - pad) >> SUBPIXEL_BITS), rect_lo);
             glm::ivec2 hi = glm::min(glm::ivec2((std::max(a.x, b.x) + pad) >> SUBPIXEL_BITS,
                                                 (std::max(a.y, b.y) + pad) >> SUBPIXEL_BITS), rect_hi);
-            for (int y = lo.y; y <= hi.y; ++y)
-                for (int x = lo.x; x <= hi.x; ++x) {
-                    PixelSample s = segment_pixel(a, b, da, db, r, len, x, y);
-                    if (!s.hit) continue;
-                    int fx = x << shift, fy = y << shift;
-                    if (depth16_to_view(s.depth16, m.depth_range) >= (*in.mesh_depth)[size_t(fy) * in.resolution.x + fx])
-                        continue;
-                    uint32_t p = atlas_index(m.tile_rect, m.atlas.x, glm::uvec2(x, y));
-                    out.coverage[p] += uint32_t(s.coverage * float(COVERAGE_SCALE) + 0.5f);
-                    // Keep the three smallest payloads, sorted.
-                    uint32_t payload = make_payload(s.depth16, seg);
-                    uint32_t* l = &out.layers[p];
-                    for (uint32_t k = 0; k < ATLAS_LAYERS; ++k) {
-                        uint32_t& slot = l[size_t(k) * in.atlas_pixels];
-                        if (payload < slot) std::swap(payload, slot);
-                    }
+            auto emit = [&](int x, int y, const PixelSample& s) {
+                if (!s.hit) return;
+                int fx = x << shift, fy = y << shift;
+                if (depth16_to_view(s.depth16, m.depth_range) >= (*in.mesh_depth)[size_t(fy) * in.resolution.x + fx])
+                    return;
+                uint32_t p = atlas_index(m.tile_rect, m.atlas.x, glm::uvec2(x, y));
+                out.coverage[p] += uint32_t(s.coverage * float(COVERAGE_SCALE) + 0.5f);
+                // Keep the three smallest payloads, sorted.
+                uint32_t payload = make_payload(s.depth16, seg);
+                uint32_t* l = &out.layers[p];
+                for (uint32_t k = 0; k < ATLAS_LAYERS; ++k) {
+                    uint32_t& slot = l[size_t(k) * in.atlas_pixels];
+                    if (payload < slot) std::swap(payload, slot);
                 }
+            };
+            if (hi.x < lo.x || hi.y < lo.y) continue;
+            if (in.rule32) {
+                // The edge values are stepped from the box's first pixel, column by column.
+                Rule32 rule = rule32_setup(a, b, da, db, r);
+                Edge32 col = rule32_at(rule, a, lo.x, lo.y);
+                for (int x = lo.x; x <= hi.x; ++x, col = rule32_step_x(rule, col)) {
+                    Edge32 cur = col;
+                    for (int y = lo.y; y <= hi.y; ++y, cur = rule32_step_y(rule, cur)) emit(x, y, rule32_sample(rule, cur));
+                }
+                continue;
+            }
+            int64_t len = isqrt64(int64_t(b.x - a.x) * (b.x - a.x) + int64_t(b.y - a.y) * (b.y - a.y));
+            for (int y = lo.y; y <= hi.y; ++y)
+                for (int x = lo.x; x <= hi.x; ++x) emit(x, y, segment_pixel(a, b, da, db, r, len, x, y));
         }
     }
     return out;

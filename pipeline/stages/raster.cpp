@@ -7,7 +7,8 @@
 namespace strandlab {
 
 gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
-    return gpu::create_program(ctx, "raster", {v.from_list ? 1u : 0u, v.morton ? 1u : 0u, v.naive ? 1u : 0u, v.capture});
+    return gpu::create_program(ctx, "raster", {v.from_list ? 1u : 0u, v.morton ? 1u : 0u, v.naive ? 1u : 0u, v.capture,
+                                               v.rule32 ? 1u : 0u, v.stack ? 1u : 0u});
 }
 
 void record_raster(PassContext& pc, const gpu::Program& prog, gpu::Buffer* list_buffer, gpu::Buffer& capture) {

@@ -10,6 +10,8 @@ struct RasterVariant {
     bool morton = false;     // Morton sort inside each workgroup (needs from_list)
     bool naive = false;      // the 2D loop instead of the flattened one
     uint32_t capture = 0;    // 1: record each fragment's atomic target, 2: the lanes' order
+    bool rule32 = false;     // the 32-bit incremental per-fragment rule (shaders/shared/raster_rule32.h)
+    bool stack = false;      // pixel-request stacks in shared memory (flattened loop; `naive` ignored)
 };
 
 gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v);

@@ -37,6 +37,14 @@ SL_FN int64_t isqrt64(int64_t n) {
     return s;
 }
 
+// Coverage of a pixel whose centre is d pixels from the line by the band of half width r
+// (1/256 pixel): the 1D overlap of [-1/2, 1/2] with [d - r, d + r].
+SL_FN float band_coverage(float d, int r) {
+    precise float w = float(r) * (1.0f / 256.0f);
+    precise float cov = min(0.5f, d + w) - max(-0.5f, d - w);
+    return clamp(cov, 0.0f, 1.0f);
+}
+
 // a, b: fixed-point endpoints; da, db: their 16-bit depths; r: half width in 1/256 pixel;
 // len: isqrt64(|b - a|^2) (precomputed per segment); (px, py): the pixel.
 SL_FN PixelSample segment_pixel(ivec2 a, ivec2 b, uint da, uint db, int r, int64_t len, int px, int py) {
@@ -56,9 +64,7 @@ SL_FN PixelSample segment_pixel(ivec2 a, ivec2 b, uint da, uint db, int r, int64
     // d < r + 1/2 pixel, in integers: d = cr / (len * one) pixels, r in 1/256 pixel.
     if (int64_t(256 / one) * cr >= int64_t(r + 128) * len) return s;
     precise float d = float(cr) / (float(len) * float(one));
-    precise float w = float(r) * (1.0f / 256.0f);
-    precise float cov = min(0.5f, d + w) - max(-0.5f, d - w);
-    s.coverage = clamp(cov, 0.0f, 1.0f);
+    s.coverage = band_coverage(d, r);
     s.hit = true;
     s.t = float(tn) / float(l2);
     s.depth16 = uint(int64_t(da) + (int64_t(db) - int64_t(da)) * tn / l2);

@@ -8,16 +8,24 @@
 // With culling on, the segments come from the cull pass's compacted (and bucket-sorted)
 // list through an indirect dispatch, and each workgroup sorts its segments along a Morton
 // curve in shared memory first, so that neighbouring lanes write neighbouring pixels.
-// NAIVE and CAPTURE are the benchmark's variants (`strandlab bench raster`).
+// The benchmark's variants (`strandlab bench raster`), all writing the same atlas bits:
+// NAIVE (the talk's first 2D loop), CAPTURE (fragment capture for the speed of light),
+// RULE32 (the per-fragment rule in 32-bit incremental arithmetic, shared/raster_rule32.h)
+// and STACK (the talk's pixel-request stacks in shared memory: lanes push their hits, and the
+// workgroup drains them with every lane busy, once for the depth tests and once for the
+// atomic writes).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
 #include "shared/raster_math.h"
+#include "shared/raster_rule32.h"
 #include "shared/atlas.glsl"
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint FROM_LIST = 0;  // 1: segments from `raster_list`, count in cull_state
 layout(constant_id = 1) const uint MORTON = 0;     // 1: Morton sort inside the workgroup (needs FROM_LIST)
 layout(constant_id = 2) const uint NAIVE = 0;      // 1: the 2D loop of the talk's first version
 layout(constant_id = 3) const uint CAPTURE = 0;    // 1: record each fragment's atomic target; 2: record the lane order
+layout(constant_id = 4) const uint RULE32 = 0;     // 1: the 32-bit incremental rule (0: segment_pixel per fragment)
+layout(constant_id = 5) const uint STACK = 0;      // 1: pixel-request stacks (flattened loop; NAIVE ignored)
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -31,8 +39,27 @@ layout(std430, binding = 8) buffer Capture { uvec4 capture_header; uvec2 capture
 layout(push_constant) uniform Push { uint model; uint atlas_pixels; } pc;
 
 const uint NO_SEGMENT = 0xFFFFFFFFu;
+const uint GROUP = 64u;
 shared uint s_key[64];
 shared uint s_seg[64];
+
+// The request stacks are rings: each round pushes at most one request per lane and drains a
+// full group when one is there, so fewer than 2 * GROUP requests are ever outstanding.
+const uint STACK_CAP = STACK == 1u ? 2u * GROUP : 1u;
+shared uvec4 s_depth_req[STACK_CAP];  // x: mesh depth index, y: atlas pixel, z: payload, w: depth16 | coverage << 16
+shared uvec4 s_write_req[STACK_CAP];  // x: atlas pixel, y: payload, z: coverage
+shared uint s_depth_tail, s_write_tail, s_done;
+
+// The lane's segment and where its pixel loop stands.
+ModelGpu g_m;
+uint g_seg, g_shift, g_da, g_db;
+ivec2 g_a, g_b, g_lo;
+int g_r;
+int64_t g_len;
+int g_w, g_h, g_n, g_k;  // pixel k of the n = w * h of the box, column by column (columns of h)
+int g_i, g_j;            // RULE32: column and row of pixel k
+Rule32 g_rule;           // RULE32: the segment's setup
+Edge32 g_col, g_cur;     // RULE32: the edge values at the top of column i and at pixel k
 
 uint spread_bits(uint x) {  // 16 bits -> even bits of 32
     x &= 0xFFFFu;
@@ -48,18 +75,22 @@ uint span_of(ModelGpu m, uint v) {
     return segment_span(stride, f0, (stride > 1u && (f0 & VERTEX_HAS_NEXT) != 0u) ? vertex_flags[v + 1u] : 0u);
 }
 
-void fragment(ModelGpu m, uint seg, ivec2 a, ivec2 b, uint da, uint db, int r, int64_t len, uint shift, int x, int y) {
-    PixelSample s = segment_pixel(a, b, da, db, r, len, x, y);
-    if (!s.hit) return;
-    ivec2 full = ivec2(x, y) << shift;  // the full-resolution pixel for the depth test
-    if (depth16_to_view(s.depth16, m.depth_range) >= mesh_depth[full.y * frame.screen.x + full.x]) return;
-    uint p = atlas_pixel(m, uvec2(x, y));
-    uint payload = make_payload(s.depth16, seg);
+uint mesh_index(ivec2 pix) {  // the full-resolution pixel for the depth test
+    ivec2 full = pix << g_shift;
+    return uint(full.y) * frame.screen.x + uint(full.x);
+}
+
+bool in_front(uint depth16, uint mesh) { return depth16_to_view(depth16, g_m.depth_range) < mesh_depth[mesh]; }
+
+uint coverage_fixed(float c) { return uint(c * float(COVERAGE_SCALE) + 0.5); }
+
+// Coverage add and insertion into the depth-ordered layers.
+void write_fragment(uint p, uint payload, uint cov) {
     if (CAPTURE == 1u) {
         uint i = atomicAdd(capture_header.x, 1u);
         if (i < capture_header.y) capture[i] = uvec2(p, payload);
     }
-    atomicAdd(atlas[3u * pc.atlas_pixels + p], uint(s.coverage * float(COVERAGE_SCALE) + 0.5));
+    atomicAdd(atlas[3u * pc.atlas_pixels + p], cov);
     if (payload >= atlas[2u * pc.atlas_pixels + p]) return;  // early reject (plain load)
     for (uint layer = 0u; layer < ATLAS_LAYERS; ++layer) {
         uint old = atomicMin(atlas[layer * pc.atlas_pixels + p], payload);
@@ -68,21 +99,159 @@ void fragment(ModelGpu m, uint seg, ivec2 a, ivec2 b, uint da, uint db, int r, i
     }
 }
 
+void fragment(ivec2 pix, PixelSample s) {
+    if (!s.hit || !in_front(s.depth16, mesh_index(pix))) return;
+    write_fragment(atlas_pixel(g_m, uvec2(pix)), make_payload(s.depth16, g_seg), coverage_fixed(s.coverage));
+}
+
+// Sets up the lane's segment; g_n stays 0 when it draws nothing.
+void setup_segment(uint seg) {
+    uint v = g_m.vertices.x + seg, span = span_of(g_m, v);
+    if (span == 0u) return;
+    ivec4 c0 = clip[v].data, c1 = clip[v + span].data;
+    if (((c0.z >> 16) & 1) == 0 || ((c1.z >> 16) & 1) == 0) return;
+    g_seg = seg;
+    g_shift = g_m.atlas.y;
+    g_a = c0.xy >> g_shift;
+    g_b = c1.xy >> g_shift;
+    g_r = segment_half_width(c0.w, c1.w, g_shift);
+    g_da = uint(c0.z) & 0xFFFFu;
+    g_db = uint(c1.z) & 0xFFFFu;
+    const int one = 1 << SUBPIXEL_BITS;
+    // The trapezoid's pixel bounds, clipped to the model's tiles and to the screen.
+    ivec2 rect_lo = ivec2(g_m.tile_rect.xy * ATLAS_TILE), rect_hi = ivec2((g_m.tile_rect.xy + g_m.tile_rect.zw) * ATLAS_TILE) - 1;
+    rect_hi = min(rect_hi, (ivec2(frame.screen.xy) - 1) >> g_shift);
+    int pad = (g_r >> (8 - SUBPIXEL_BITS)) + one;
+    ivec2 lo = max((min(g_a, g_b) - pad) >> SUBPIXEL_BITS, rect_lo);
+    ivec2 hi = min((max(g_a, g_b) + pad) >> SUBPIXEL_BITS, rect_hi);
+    if (hi.x < lo.x || hi.y < lo.y) return;
+    g_lo = lo;
+    g_w = hi.x - lo.x + 1;
+    g_h = hi.y - lo.y + 1;
+    g_n = g_w * g_h;
+    g_k = 0;
+    if (RULE32 == 1u) {
+        g_rule = rule32_setup(g_a, g_b, g_da, g_db, g_r);
+        g_col = rule32_at(g_rule, g_a, lo.x, lo.y);
+        g_cur = g_col;
+        g_i = 0;
+        g_j = 0;
+    } else {
+        g_len = isqrt64(int64_t(g_b.x - g_a.x) * int64_t(g_b.x - g_a.x) + int64_t(g_b.y - g_a.y) * int64_t(g_b.y - g_a.y));
+    }
+}
+
+// The flattened loop's cursor: pixel k, its sample, the step to pixel k + 1.
+ivec2 cursor_pixel() { return RULE32 == 1u ? g_lo + ivec2(g_i, g_j) : g_lo + ivec2(g_k / g_h, g_k % g_h); }
+
+PixelSample cursor_sample(ivec2 pix) {
+    if (RULE32 == 1u) return rule32_sample(g_rule, g_cur);
+    return segment_pixel(g_a, g_b, g_da, g_db, g_r, g_len, pix.x, pix.y);
+}
+
+void cursor_advance() {
+    ++g_k;
+    if (RULE32 == 0u) return;
+    if (++g_j < g_h) {
+        g_cur = rule32_step_y(g_rule, g_cur);
+    } else {
+        g_j = 0;
+        ++g_i;
+        g_col = rule32_step_x(g_rule, g_col);
+        g_cur = g_col;
+    }
+}
+
+// The talk's first version: two nested loops, column by column.
+void naive_loop() {
+    for (int i = 0; i < g_w; ++i) {
+        if (RULE32 == 1u) g_cur = g_col;
+        for (int j = 0; j < g_h; ++j) {
+            ivec2 pix = g_lo + ivec2(i, j);
+            fragment(pix, cursor_sample(pix));
+            if (RULE32 == 1u) g_cur = rule32_step_y(g_rule, g_cur);
+        }
+        if (RULE32 == 1u) g_col = rule32_step_x(g_rule, g_col);
+    }
+}
+
+void flattened_loop() {
+    for (; g_k < g_n; cursor_advance()) {
+        ivec2 pix = cursor_pixel();
+        fragment(pix, cursor_sample(pix));
+    }
+}
+
+// Pixel-request stacks. Each round, every lane with pixels left rasterizes until it has one
+// hit and pushes it (cheap, divergent work); then, when a full workgroup of requests is there
+// (or every lane is done), all lanes pop one each for the depth test (the passing ones are
+// pushed to the second stack), and likewise for the atomic writes. Counters are read only
+// between barriers, so every lane sees the same heads and the loop stays uniform.
+void stack_loop() {
+    uint lane = gl_LocalInvocationID.x;
+    if (lane == 0u) {
+        s_depth_tail = 0u;
+        s_write_tail = 0u;
+        s_done = 0u;
+    }
+    barrier();
+    uint depth_head = 0u, write_head = 0u;
+    bool done = false;
+    for (;;) {
+        if (!done) {
+            bool pushed = false;
+            while (!pushed && g_k < g_n) {
+                ivec2 pix = cursor_pixel();
+                PixelSample s = cursor_sample(pix);
+                cursor_advance();
+                if (s.hit) {
+                    uint slot = atomicAdd(s_depth_tail, 1u) % STACK_CAP;
+                    s_depth_req[slot] = uvec4(mesh_index(pix), atlas_pixel(g_m, uvec2(pix)), make_payload(s.depth16, g_seg),
+                                              s.depth16 | (coverage_fixed(s.coverage) << 16));
+                    pushed = true;
+                }
+            }
+            if (g_k >= g_n) {
+                done = true;
+                atomicAdd(s_done, 1u);
+            }
+        }
+        barrier();
+        bool all_done = s_done == GROUP;
+        uint n = s_depth_tail - depth_head;
+        uint take = (n >= GROUP || all_done) ? min(n, GROUP) : 0u;
+        if (lane < take) {
+            uvec4 q = s_depth_req[(depth_head + lane) % STACK_CAP];
+            if (in_front(q.w & 0xFFFFu, q.x)) s_write_req[atomicAdd(s_write_tail, 1u) % STACK_CAP] = uvec4(q.y, q.z, q.w >> 16, 0u);
+        }
+        depth_head += take;
+        barrier();
+        uint m = s_write_tail - write_head;
+        uint wtake = (m >= GROUP || all_done) ? min(m, GROUP) : 0u;
+        if (lane < wtake) {
+            uvec4 w = s_write_req[(write_head + lane) % STACK_CAP];
+            write_fragment(w.x, w.y, w.z);
+        }
+        write_head += wtake;
+        if (all_done && take == n && wtake == m) break;
+    }
+}
+
 void main() {
-    ModelGpu m = models[pc.model];
-    if (m.atlas.z == 0u) return;  // uniform over the dispatch
+    g_m = models[pc.model];
+    if (g_m.atlas.z == 0u) return;  // uniform over the dispatch
     uint lane = gl_LocalInvocationID.x, gid = gl_GlobalInvocationID.x;
     uint seg = NO_SEGMENT;
     if (FROM_LIST == 1u) {
-        if (gid < cull[pc.model].args.w) seg = raster_list[m.vertices.x + gid];
-    } else if (gid < m.vertices.y) {
+        if (gid < cull[pc.model].args.w) seg = raster_list[g_m.vertices.x + gid];
+    } else if (gid < g_m.vertices.y) {
         seg = gid;
     }
     if (MORTON == 1u) {
         // Key: the Morton code of the segment's midpoint pixel; empty lanes sort last.
         uint key = 0xFFFFFFFFu;
         if (seg != NO_SEGMENT) {
-            uint v = m.vertices.x + seg, span = span_of(m, v);
+            uint v = g_m.vertices.x + seg, span = span_of(g_m, v);
             ivec2 mid = clamp((clip[v].data.xy + clip[v + max(span, 1u)].data.xy) >> (SUBPIXEL_BITS + 1), ivec2(0),
                               ivec2(0xFFFF));
             key = spread_bits(uint(mid.x)) | (spread_bits(uint(mid.y)) << 1);
@@ -109,31 +278,12 @@ void main() {
     } else if (CAPTURE == 2u && gid < capture_header.y) {
         capture[gid] = uvec2(0u, seg);
     }
-    if (seg == NO_SEGMENT) return;
-    uint v = m.vertices.x + seg, span = span_of(m, v);
-    if (span == 0u) return;
-    ivec4 c0 = clip[v].data, c1 = clip[v + span].data;
-    if (((c0.z >> 16) & 1) == 0 || ((c1.z >> 16) & 1) == 0) return;
-    uint shift = m.atlas.y;
-    ivec2 a = c0.xy >> shift, b = c1.xy >> shift;
-    int r = segment_half_width(c0.w, c1.w, shift);
-    uint da = uint(c0.z) & 0xFFFFu, db = uint(c1.z) & 0xFFFFu;
-    const int one = 1 << SUBPIXEL_BITS;
-    // The trapezoid's pixel bounds, clipped to the model's tiles and to the screen.
-    ivec2 rect_lo = ivec2(m.tile_rect.xy * ATLAS_TILE), rect_hi = ivec2((m.tile_rect.xy + m.tile_rect.zw) * ATLAS_TILE) - 1;
-    rect_hi = min(rect_hi, (ivec2(frame.screen.xy) - 1) >> shift);
-    int pad = (r >> (8 - SUBPIXEL_BITS)) + one;
-    ivec2 lo = max((min(a, b) - pad) >> SUBPIXEL_BITS, rect_lo);
-    ivec2 hi = min((max(a, b) + pad) >> SUBPIXEL_BITS, rect_hi);
-    if (hi.x < lo.x || hi.y < lo.y) return;
-    int64_t len = isqrt64(int64_t(b.x - a.x) * int64_t(b.x - a.x) + int64_t(b.y - a.y) * int64_t(b.y - a.y));
-    if (NAIVE == 1u) {
-        for (int x = lo.x; x <= hi.x; ++x)
-            for (int y = lo.y; y <= hi.y; ++y) fragment(m, seg, a, b, da, db, r, len, shift, x, y);
-        return;
+    g_n = 0;
+    if (seg != NO_SEGMENT) setup_segment(seg);
+    if (STACK == 1u) {
+        stack_loop();  // every lane takes part, with or without a segment
+    } else if (g_n > 0) {
+        if (NAIVE == 1u) naive_loop();
+        else flattened_loop();
     }
-    int h = hi.y - lo.y + 1;
-    int n = (hi.x - lo.x + 1) * h;
-    // Flattened loop: column by column, top to bottom.
-    for (int k = 0; k < n; ++k) fragment(m, seg, a, b, da, db, r, len, shift, lo.x + k / h, lo.y + k % h);
 }

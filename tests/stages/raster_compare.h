@@ -10,12 +10,31 @@
 
 namespace strandlab::test {
 
-struct Comparison {
+struct AtlasComparison {
     size_t layer_mismatches = 0, layer_entries = 0;
     uint32_t max_coverage_diff = 0;
     size_t covered_pixels = 0;
+};
+
+struct Comparison : AtlasComparison {
     double max_image_diff = 0;
 };
+
+// A GPU atlas (layers, then coverage) against the CPU rasterizer's.
+inline AtlasComparison compare_atlas(const std::vector<uint32_t>& gpu_atlas, const CpuAtlas& cpu) {
+    AtlasComparison c;
+    const uint32_t ap = cpu.pixels;
+    for (size_t i = 0; i < size_t(shader::ATLAS_LAYERS) * ap; ++i) {
+        if (cpu.layers[i] != shader::PAYLOAD_EMPTY) ++c.layer_entries;
+        if (cpu.layers[i] != gpu_atlas[i]) ++c.layer_mismatches;
+    }
+    for (uint32_t p = 0; p < ap; ++p) {
+        uint32_t g = gpu_atlas[size_t(shader::ATLAS_LAYERS) * ap + p], h = cpu.coverage[p];
+        c.max_coverage_diff = std::max(c.max_coverage_diff, g > h ? g - h : h - g);
+        if (h) ++c.covered_pixels;
+    }
+    return c;
+}
 
 inline Comparison compare(FrameRun& run, uint32_t alpha_degree) {
     auto models = run.get<shader::ModelGpu>("models");
@@ -27,16 +46,7 @@ inline Comparison compare(FrameRun& run, uint32_t alpha_degree) {
     const auto& setup = run.renderer->setup();
     CpuAtlas cpu = cpu_raster({setup.resolution, setup.atlas_pixels, &models, &clip, &flags, &depth});
     Comparison c;
-    const uint32_t ap = setup.atlas_pixels;
-    for (size_t i = 0; i < size_t(shader::ATLAS_LAYERS) * ap; ++i) {
-        if (cpu.layers[i] != shader::PAYLOAD_EMPTY) ++c.layer_entries;
-        if (cpu.layers[i] != gpu_atlas[i]) ++c.layer_mismatches;
-    }
-    for (uint32_t p = 0; p < ap; ++p) {
-        uint32_t g = gpu_atlas[size_t(shader::ATLAS_LAYERS) * ap + p], h = cpu.coverage[p];
-        c.max_coverage_diff = std::max(c.max_coverage_diff, g > h ? g - h : h - g);
-        if (h) ++c.covered_pixels;
-    }
+    static_cast<AtlasComparison&>(c) = compare_atlas(gpu_atlas, cpu);
     auto shaded = run.get<glm::vec4>("shaded");
     auto mesh_color = run.get<glm::vec4>("mesh_color");
     Image cimg = cpu_compose({setup.resolution, alpha_degree, &models, &clip, &shaded, &mesh_color, &cpu, &flags});

@@ -1,0 +1,117 @@
+// Every variant of the raster pass (rule64 / rule32, naive / flattened / request stacks,
+// with and without the cull pass's sorted list) writes the same atlas bits as the shipped
+// pass on the same frame, and the 32-bit rule's GPU atlas matches its CPU twin.
+#include "raster_compare.h"
+
+#include "pipeline/stages/raster.h"
+
+using namespace strandlab;
+using strandlab::test::FrameRun;
+using strandlab::test::scene_path;
+
+namespace {
+
+// Clears the atlas and runs one raster variant over the frame's inputs.
+std::vector<uint32_t> raster_with(FrameRun& run, const RasterVariant& v, const char* list) {
+    auto& ctx = *run.ctx;
+    Resources& res = run.renderer->resources();
+    const FrameSetup& setup = run.renderer->setup();
+    gpu::Buffer unused = gpu::create_buffer(ctx, 16, "raster_unused");
+    gpu::Program prog = create_raster_program(ctx, v);
+    VkCommandBuffer cmd = gpu::begin_commands(ctx);
+    auto& atlas = res.get("atlas");
+    VkDeviceSize layers = VkDeviceSize(setup.atlas_pixels) * 4 * shader::ATLAS_LAYERS;
+    vkCmdFillBuffer(cmd, atlas.buffer, 0, layers, shader::PAYLOAD_EMPTY);
+    vkCmdFillBuffer(cmd, atlas.buffer, layers, VkDeviceSize(setup.atlas_pixels) * 4, 0u);
+    gpu::compute_barrier(cmd);
+    PassContext pc{ctx, cmd, res, setup};
+    record_raster(pc, prog, list ? &res.get(list) : nullptr, unused);
+    gpu::end_submit_wait(ctx, cmd);
+    gpu::destroy_program(ctx, prog);
+    gpu::destroy_buffer(ctx, unused);
+    auto out = run.get<uint32_t>("atlas");
+    out.resize(size_t(setup.atlas_pixels) * (shader::ATLAS_LAYERS + 1));
+    return out;
+}
+
+size_t differing(const std::vector<uint32_t>& x, const std::vector<uint32_t>& y) {
+    size_t n = 0;
+    for (size_t i = 0; i < x.size(); ++i) n += x[i] != y[i];
+    return n;
+}
+
+size_t filled(const std::vector<uint32_t>& atlas, uint32_t pixels) {
+    size_t n = 0;
+    for (uint32_t p = 0; p < pixels; ++p) n += atlas[p] != shader::PAYLOAD_EMPTY;
+    return n;
+}
+
+struct Named {
+    const char* name;
+    RasterVariant v;
+};
+
+// rule x loop for a given list mode.
+std::vector<Named> variants(bool from_list, bool morton) {
+    std::vector<Named> out;
+    for (bool rule32 : {false, true}) {
+        out.push_back({rule32 ? "rule32 flattened" : "rule64 flattened", {from_list, morton, false, 0, rule32, false}});
+        out.push_back({rule32 ? "rule32 naive" : "rule64 naive", {from_list, morton, true, 0, rule32, false}});
+        out.push_back({rule32 ? "rule32 stack" : "rule64 stack", {from_list, morton, false, 0, rule32, true}});
+    }
+    return out;
+}
+
+void expect_all_identical(FrameRun& run, bool from_list, const char* list, size_t min_filled) {
+    // The frame's own atlas (the shipped pass) is the reference.
+    auto reference = run.get<uint32_t>("atlas");
+    reference.resize(size_t(run.renderer->setup().atlas_pixels) * (shader::ATLAS_LAYERS + 1));
+    EXPECT_GT(filled(reference, run.renderer->setup().atlas_pixels), min_filled);
+    for (bool morton : {false, true}) {
+        if (morton && !from_list) continue;
+        for (const Named& n : variants(from_list, morton)) {
+            auto atlas = raster_with(run, n.v, list);
+            EXPECT_EQ(differing(atlas, reference), 0u) << n.name << (morton ? " (Morton)" : "");
+        }
+    }
+}
+
+}  // namespace
+
+TEST(RasterVariants, AllSegmentsSameAtlasBits) {
+    FrameRun run(scene_path("small.json"), {"resolution=192,160"});
+    expect_all_identical(run, false, nullptr, 3000);
+}
+
+TEST(RasterVariants, SortedListSameAtlasBits) {
+    FrameRun run(scene_path("small.json"), {"resolution=192,160", "effects=[\"occlusion-culling\"]"});
+    expect_all_identical(run, true, "raster_list", 3000);
+}
+
+TEST(RasterVariants, DownscaledAtlasSameAtlasBits) {
+    RenderOptions opt;
+    opt.atlas_tiles = 12;
+    FrameRun run(scene_path("small.json"), {"resolution=256,256"}, opt);
+    ASSERT_GE(run.get<shader::ModelGpu>("models")[0].atlas.y, 1u) << "expected a downscale shift";
+    expect_all_identical(run, false, nullptr, 500);
+}
+
+TEST(RasterVariants, Rule32MatchesItsCpuTwin) {
+    // Close and far cameras too: extreme segment lengths and depth slopes.
+    for (const char* pos : {"camera.position=[0.0,1.45,1.0]", "camera.position=[0.0,1.55,0.25]",
+                            "camera.position=[0.0,1.5,12.0]"}) {
+        FrameRun run(scene_path("small.json"), {"resolution=160,128", pos});
+        auto gpu_atlas = raster_with(run, {false, false, false, 0, true, false}, nullptr);
+        auto models = run.get<shader::ModelGpu>("models");
+        models.resize(run.renderer->setup().models.size());
+        auto clip = run.get<shader::ClipVertex>("clip_vertices");
+        auto flags = run.get<uint32_t>("vertex_flags");
+        auto depth = run.get<float>("mesh_depth");
+        const auto& setup = run.renderer->setup();
+        CpuAtlas cpu = cpu_raster({setup.resolution, setup.atlas_pixels, &models, &clip, &flags, &depth, true});
+        test::AtlasComparison c = test::compare_atlas(gpu_atlas, cpu);
+        EXPECT_GT(c.layer_entries, 20u) << pos;
+        EXPECT_EQ(c.layer_mismatches, 0u) << pos;
+        EXPECT_LE(c.max_coverage_diff, test::kCoverageTolerance) << pos;
+    }
+}
