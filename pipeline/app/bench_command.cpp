@@ -127,16 +127,17 @@ void run_raster_bench(const BenchRequest& req) {
     // Rule x loop x order. The shipped pass is the first row, its unsorted twin the second
     // (the speed of light replays both orders). Every row draws the same fragments, so each
     // atlas is compared bit for bit with the shipped one.
-    enum Loop { kFlattened, kNaive, kStack };
+    enum Loop { kFlattened, kNaive, kGroupStack, kWaveStack };
+    const char* loop_names[] = {"flattened", "naive 2D loop", "flattened + workgroup stack", "flattened + subgroup stack"};
     std::vector<Variant> variants;
     for (bool rule32 : {false, true})
-        for (Loop loop : {kFlattened, kNaive, kStack})
+        for (Loop loop : {kFlattened, kNaive, kGroupStack, kWaveStack})
             for (bool sorted : {true, false}) {
                 Variant v;
-                v.v = {true, sorted, loop == kNaive, 0, rule32, loop == kStack};
+                uint32_t stack = loop == kGroupStack ? kStackWorkgroup : loop == kWaveStack ? kStackSubgroup : 0;
+                v.v = {true, sorted, loop == kNaive, 0, rule32, stack};
                 v.list = sorted ? "raster_list" : "cull_list";
-                v.label = fmt::format("{}, {}, {}", rule32 ? "rule32" : "rule64",
-                                      loop == kFlattened ? "flattened" : loop == kNaive ? "naive 2D loop" : "flattened + stack",
+                v.label = fmt::format("{}, {}, {}", rule32 ? "rule32" : "rule64", loop_names[loop],
                                       sorted ? "sorted + Morton" : "unsorted (cull order)");
                 variants.push_back(v);
             }
@@ -166,19 +167,19 @@ void run_raster_bench(const BenchRequest& req) {
                              "{} fragments, median of {} runs\n",
                              scene.name, ctx.device_name(), setup.resolution.x, setup.resolution.y, setup.models.size(),
                              visible, total, frags_sorted, req.repeat);
-    std::cout << fmt::format("{:<48} {:>10} {:>12} {:>18}  {}\n", "variant", "ms", "vs shipped", "vs speed of light",
+    std::cout << fmt::format("{:<58} {:>10} {:>12} {:>18}  {}\n", "variant", "ms", "vs shipped", "vs speed of light",
                              "atlas vs shipped");
     for (size_t i = 0; i < variants.size(); ++i) {
         bool unsorted = variants[i].list && std::string(variants[i].list) == "cull_list";
         double sol_ms = unsorted ? sol_unsorted : sol_sorted;
         auto [dl, dc] = mismatches[i];
         std::string same = dl + dc == 0 ? "identical" : fmt::format("differs: {} layer, {} coverage words", dl, dc);
-        std::cout << fmt::format("{:<48} {:>10.3f} {:>11.2f}x {:>17.2f}x  {}\n", variants[i].label, ms[i],
+        std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x  {}\n", variants[i].label, ms[i],
                                  ms[i] / ms[0], ms[i] / sol_ms, same);
     }
-    std::cout << fmt::format("{:<48} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (sorted order)", sol_sorted,
+    std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (sorted order)", sol_sorted,
                              sol_sorted / ms[0], 1.0);
-    std::cout << fmt::format("{:<48} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (cull order)", sol_unsorted,
+    std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (cull order)", sol_unsorted,
                              sol_unsorted / ms[0], 1.0);
 }
 

@@ -2,13 +2,18 @@
 // (shaders/stages/raster.comp.glsl; CPU twin in cpu_raster.cpp).
 #include "pipeline/stages/raster.h"
 
+#include "pipeline/core/error.h"
 #include "pipeline/stages/stages.h"
 
 namespace strandlab {
 
 gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
+    if (v.stack > kStackSubgroup) fail("raster variant: stack must be 0, 1 (workgroup) or 2 (subgroup), not {}", v.stack);
+    // The 64-lane workgroup's stacks are split evenly between its subgroups.
+    if (v.stack == kStackSubgroup && (ctx.subgroup_size == 0 || 64 % ctx.subgroup_size != 0))
+        fail("raster variant: per-subgroup stacks need a subgroup size dividing 64 (this device: {})", ctx.subgroup_size);
     return gpu::create_program(ctx, "raster", {v.from_list ? 1u : 0u, v.morton ? 1u : 0u, v.naive ? 1u : 0u, v.capture,
-                                               v.rule32 ? 1u : 0u, v.stack ? 1u : 0u});
+                                               v.rule32 ? 1u : 0u, v.stack});
 }
 
 void record_raster(PassContext& pc, const gpu::Program& prog, gpu::Buffer* list_buffer, gpu::Buffer& capture) {

@@ -5,13 +5,16 @@
 
 namespace strandlab {
 
+constexpr uint32_t kStackWorkgroup = 1, kStackSubgroup = 2;
+
 struct RasterVariant {
     bool from_list = false;  // segments from the cull pass's `raster_list` (indirect dispatch)
     bool morton = false;     // Morton sort inside each workgroup (needs from_list)
     bool naive = false;      // the 2D loop instead of the flattened one
     uint32_t capture = 0;    // 1: record each fragment's atomic target, 2: the lanes' order
     bool rule32 = false;     // the 32-bit incremental per-fragment rule (shaders/shared/raster_rule32.h)
-    bool stack = false;      // pixel-request stacks in shared memory (flattened loop; `naive` ignored)
+    uint32_t stack = 0;      // pixel-request stacks in shared memory (flattened loop; `naive` ignored):
+                             // kStackWorkgroup or kStackSubgroup (the talk's: one per wave)
 };
 
 gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v);

@@ -12,9 +12,12 @@
 // NAIVE (the talk's first 2D loop), CAPTURE (fragment capture for the speed of light),
 // RULE32 (the per-fragment rule in 32-bit incremental arithmetic, shared/raster_rule32.h)
 // and STACK (the talk's pixel-request stacks in shared memory: lanes push their hits, and the
-// workgroup drains them with every lane busy, once for the depth tests and once for the
-// atomic writes).
+// workgroup, or each subgroup, drains them with every lane busy, once for the depth tests and
+// once for the atomic writes).
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_vote : require
 #include "shared/common.glsl"
 #include "shared/raster_math.h"
 #include "shared/raster_rule32.h"
@@ -25,7 +28,8 @@ layout(constant_id = 1) const uint MORTON = 0;     // 1: Morton sort inside the 
 layout(constant_id = 2) const uint NAIVE = 0;      // 1: the 2D loop of the talk's first version
 layout(constant_id = 3) const uint CAPTURE = 0;    // 1: record each fragment's atomic target; 2: record the lane order
 layout(constant_id = 4) const uint RULE32 = 0;     // 1: the 32-bit incremental rule (0: segment_pixel per fragment)
-layout(constant_id = 5) const uint STACK = 0;      // 1: pixel-request stacks (flattened loop; NAIVE ignored)
+layout(constant_id = 5) const uint STACK = 0;      // pixel-request stacks (flattened loop; NAIVE ignored):
+                                                   // 1: one per workgroup, 2: one per subgroup (the talk's)
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -43,9 +47,9 @@ const uint GROUP = 64u;
 shared uint s_key[64];
 shared uint s_seg[64];
 
-// The request stacks are rings: each round pushes at most one request per lane and drains a
-// full group when one is there, so fewer than 2 * GROUP requests are ever outstanding.
-const uint STACK_CAP = STACK == 1u ? 2u * GROUP : 1u;
+// Each round pushes at most one request per lane and drains a full group (workgroup or
+// subgroup) when one is there, so fewer than twice the group's lanes are ever outstanding.
+const uint STACK_CAP = STACK != 0u ? 2u * GROUP : 1u;
 shared uvec4 s_depth_req[STACK_CAP];  // x: mesh depth index, y: atlas pixel, z: payload, w: depth16 | coverage << 16
 shared uvec4 s_write_req[STACK_CAP];  // x: atlas pixel, y: payload, z: coverage
 shared uint s_depth_tail, s_write_tail, s_done;
@@ -237,6 +241,60 @@ void stack_loop() {
     }
 }
 
+// The talk's version: each subgroup owns 2 x its lanes of the stacks and pushes with ballots,
+// so only subgroup barriers are needed (no workgroup barrier). Entries are popped from the
+// top; the counts are subgroup-uniform registers.
+void subgroup_stack_loop() {
+    uint sg = gl_SubgroupSize, lane = gl_SubgroupInvocationID, base = gl_SubgroupID * 2u * sg;
+    uint depth_n = 0u, write_n = 0u;
+    bool done = false;
+    for (;;) {
+        bool has = false;
+        ivec2 pix;
+        PixelSample s;
+        while (!done && !has) {
+            if (g_k >= g_n) {
+                done = true;
+                break;
+            }
+            pix = cursor_pixel();
+            s = cursor_sample(pix);
+            cursor_advance();
+            has = s.hit;
+        }
+        uvec4 ballot = subgroupBallot(has);
+        if (has)
+            s_depth_req[base + depth_n + subgroupBallotExclusiveBitCount(ballot)] =
+                uvec4(mesh_index(pix), atlas_pixel(g_m, uvec2(pix)), make_payload(s.depth16, g_seg),
+                      s.depth16 | (coverage_fixed(s.coverage) << 16));
+        depth_n += subgroupBallotBitCount(ballot);
+        bool all_done = subgroupAll(done);
+        subgroupMemoryBarrierShared();
+        subgroupBarrier();
+        uint take = (depth_n >= sg || all_done) ? min(depth_n, sg) : 0u;
+        bool pass = false;
+        uvec4 q = uvec4(0u);
+        if (lane < take) {
+            q = s_depth_req[base + depth_n - take + lane];
+            pass = in_front(q.w & 0xFFFFu, q.x);
+        }
+        depth_n -= take;
+        ballot = subgroupBallot(pass);
+        if (pass) s_write_req[base + write_n + subgroupBallotExclusiveBitCount(ballot)] = uvec4(q.y, q.z, q.w >> 16, 0u);
+        write_n += subgroupBallotBitCount(ballot);
+        subgroupMemoryBarrierShared();
+        subgroupBarrier();
+        uint wtake = (write_n >= sg || all_done) ? min(write_n, sg) : 0u;
+        if (lane < wtake) {
+            uvec4 w = s_write_req[base + write_n - wtake + lane];
+            write_fragment(w.x, w.y, w.z);
+        }
+        write_n -= wtake;
+        if (all_done && depth_n == 0u && write_n == 0u) break;
+        subgroupBarrier();  // the pops are read before the next round pushes over them
+    }
+}
+
 void main() {
     g_m = models[pc.model];
     if (g_m.atlas.z == 0u) return;  // uniform over the dispatch
@@ -279,9 +337,12 @@ void main() {
         capture[gid] = uvec2(0u, seg);
     }
     g_n = 0;
+    g_k = 0;
     if (seg != NO_SEGMENT) setup_segment(seg);
     if (STACK == 1u) {
         stack_loop();  // every lane takes part, with or without a segment
+    } else if (STACK == 2u) {
+        subgroup_stack_loop();
     } else if (g_n > 0) {
         if (NAIVE == 1u) naive_loop();
         else flattened_loop();

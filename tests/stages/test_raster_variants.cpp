@@ -1,6 +1,7 @@
-// Every variant of the raster pass (rule64 / rule32, naive / flattened / request stacks,
-// with and without the cull pass's sorted list) writes the same atlas bits as the shipped
-// pass on the same frame, and the 32-bit rule's GPU atlas matches its CPU twin.
+// Every variant of the raster pass (rule64 / rule32, naive / flattened / request stacks per
+// workgroup or per subgroup, with and without the cull pass's sorted list) writes the same
+// atlas bits as the shipped pass on the same frame, and the 32-bit rule's GPU atlas matches
+// its CPU twin.
 #include "raster_compare.h"
 
 #include "pipeline/stages/raster.h"
@@ -55,9 +56,12 @@ struct Named {
 std::vector<Named> variants(bool from_list, bool morton) {
     std::vector<Named> out;
     for (bool rule32 : {false, true}) {
-        out.push_back({rule32 ? "rule32 flattened" : "rule64 flattened", {from_list, morton, false, 0, rule32, false}});
-        out.push_back({rule32 ? "rule32 naive" : "rule64 naive", {from_list, morton, true, 0, rule32, false}});
-        out.push_back({rule32 ? "rule32 stack" : "rule64 stack", {from_list, morton, false, 0, rule32, true}});
+        out.push_back({rule32 ? "rule32 flattened" : "rule64 flattened", {from_list, morton, false, 0, rule32, 0}});
+        out.push_back({rule32 ? "rule32 naive" : "rule64 naive", {from_list, morton, true, 0, rule32, 0}});
+        out.push_back({rule32 ? "rule32 workgroup stack" : "rule64 workgroup stack",
+                       {from_list, morton, false, 0, rule32, kStackWorkgroup}});
+        out.push_back({rule32 ? "rule32 subgroup stack" : "rule64 subgroup stack",
+                       {from_list, morton, false, 0, rule32, kStackSubgroup}});
     }
     return out;
 }
@@ -101,7 +105,7 @@ TEST(RasterVariants, Rule32MatchesItsCpuTwin) {
     for (const char* pos : {"camera.position=[0.0,1.45,1.0]", "camera.position=[0.0,1.55,0.25]",
                             "camera.position=[0.0,1.5,12.0]"}) {
         FrameRun run(scene_path("small.json"), {"resolution=160,128", pos});
-        auto gpu_atlas = raster_with(run, {false, false, false, 0, true, false}, nullptr);
+        auto gpu_atlas = raster_with(run, {false, false, false, 0, true, 0}, nullptr);
         auto models = run.get<shader::ModelGpu>("models");
         models.resize(run.renderer->setup().models.size());
         auto clip = run.get<shader::ClipVertex>("clip_vertices");
