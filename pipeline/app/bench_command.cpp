@@ -10,6 +10,7 @@
 #include <utility>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "pipeline/app/commands.h"
@@ -30,6 +31,7 @@ struct BenchRequest {
     int repeat = 7;
     float frame = 0.f;
     uint32_t atlas_tiles = 0;
+    std::vector<std::string> only;  // keep the variants whose label contains one of these
 };
 
 struct Variant {
@@ -143,6 +145,19 @@ void run_raster_bench(const BenchRequest& req) {
             }
     variants.push_back({"rule64, flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"});
     variants.push_back({"rule64, flattened, no culling (all segments)", {false, false, false, 0}, nullptr});
+    if (!req.only.empty()) {
+        // The first two rows stay: the reference atlas and both speed-of-light orders.
+        auto keep = [&](const Variant& v) {
+            for (const auto& o : req.only)
+                if (v.label.find(o) != std::string::npos) return true;
+            return false;
+        };
+        if (std::none_of(variants.begin(), variants.end(), keep))
+            fail("bench raster: --only {} matches no variant (labels look like 'rule32, flattened + subgroup stack, "
+                 "sorted + Morton')", fmt::join(req.only, ", "));
+        variants.erase(std::remove_if(variants.begin() + 2, variants.end(), [&](const Variant& v) { return !keep(v); }),
+                       variants.end());
+    }
     std::vector<double> ms;
     std::vector<uint32_t> reference;
     std::vector<std::pair<size_t, size_t>> mismatches;  // differing words: payload layers, coverage
@@ -196,6 +211,9 @@ void add_bench_command(CLI::App& app) {
     raster->add_option("--repeat", req->repeat, "Timed runs per variant (median)")->capture_default_str()->check(CLI::Range(1, 1000));
     raster->add_option("--frame", req->frame, "Scene frame")->capture_default_str();
     raster->add_option("--atlas-tiles", req->atlas_tiles, "Atlas capacity in tiles (0: the whole screen)");
+    raster->add_option("--only", req->only,
+                       "Time only the variants whose label contains one of these (e.g. rule32 'subgroup stack'); "
+                       "the shipped pass and its unsorted twin always run");
     raster->callback([req] { run_raster_bench(*req); });
 }
 
