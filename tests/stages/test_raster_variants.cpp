@@ -5,6 +5,8 @@
 #include "raster_compare.h"
 
 #include "pipeline/stages/raster.h"
+#include "shared/atlas_math.h"
+#include "shared/raster_rule32.h"
 
 using namespace strandlab;
 using strandlab::test::FrameRun;
@@ -100,11 +102,34 @@ TEST(RasterVariants, DownscaledAtlasSameAtlasBits) {
     expect_all_identical(run, false, nullptr, 500);
 }
 
+// Segments drawn with shifted edge functions (s > 0: longer than about 1,700 px).
+size_t shifted_segments(const std::vector<shader::ModelGpu>& models, const std::vector<shader::ClipVertex>& clip,
+                        const std::vector<uint32_t>& flags) {
+    size_t n = 0;
+    for (const auto& m : models)
+        for (uint32_t v = m.vertices.x; v < m.vertices.x + m.vertices.y; ++v) {
+            uint32_t stride = std::max(m.draw.x, 1u), f0 = flags[v];
+            uint32_t span = shader::segment_span(stride, f0, (stride > 1 && (f0 & shader::VERTEX_HAS_NEXT)) ? flags[v + 1] : 0u);
+            if (span == 0) continue;
+            const glm::ivec4 &c0 = clip[v].data, &c1 = clip[v + span].data;
+            int r = shader::segment_half_width(c0.w, c1.w, m.atlas.y);
+            glm::ivec2 a(c0.x >> m.atlas.y, c0.y >> m.atlas.y), b(c1.x >> m.atlas.y, c1.y >> m.atlas.y);
+            n += shader::rule32_setup(a, b, 0, 0, r).shift > 0;
+        }
+    return n;
+}
+
 TEST(RasterVariants, Rule32MatchesItsCpuTwin) {
-    // Close and far cameras too: extreme segment lengths and depth slopes.
-    for (const char* pos : {"camera.position=[0.0,1.45,1.0]", "camera.position=[0.0,1.55,0.25]",
-                            "camera.position=[0.0,1.5,12.0]"}) {
-        FrameRun run(scene_path("small.json"), {"resolution=160,128", pos});
+    // Close and far cameras, and a 0.05 degree field of view on the hair's silhouette, whose
+    // segments are thousands of pixels long (the shifted edge functions run on the GPU).
+    const std::vector<std::vector<std::string>> views{{"camera.position=[0.0,1.45,1.0]"},
+                                                      {"camera.position=[0.0,1.55,0.25]"},
+                                                      {"camera.position=[0.0,1.5,12.0]"},
+                                                      {"camera.fov_y_deg=0.05", "camera.target=[0.05,1.58,0.0]"}};
+    for (const auto& view : views) {
+        std::vector<std::string> sets{"resolution=160,128"};
+        sets.insert(sets.end(), view.begin(), view.end());
+        FrameRun run(scene_path("small.json"), sets);
         auto gpu_atlas = raster_with(run, {false, false, false, 0, true, 0}, nullptr);
         auto models = run.get<shader::ModelGpu>("models");
         models.resize(run.renderer->setup().models.size());
@@ -114,8 +139,11 @@ TEST(RasterVariants, Rule32MatchesItsCpuTwin) {
         const auto& setup = run.renderer->setup();
         CpuAtlas cpu = cpu_raster({setup.resolution, setup.atlas_pixels, &models, &clip, &flags, &depth, true});
         test::AtlasComparison c = test::compare_atlas(gpu_atlas, cpu);
-        EXPECT_GT(c.layer_entries, 20u) << pos;
-        EXPECT_EQ(c.layer_mismatches, 0u) << pos;
-        EXPECT_LE(c.max_coverage_diff, test::kCoverageTolerance) << pos;
+        size_t shifted = shifted_segments(models, clip, flags);
+        std::printf("%s: %zu layer entries, %zu segments with s > 0\n", view.back().c_str(), c.layer_entries, shifted);
+        EXPECT_GT(c.layer_entries, 20u) << view.back();
+        EXPECT_EQ(c.layer_mismatches, 0u) << view.back();
+        EXPECT_LE(c.max_coverage_diff, test::kCoverageTolerance) << view.back();
+        if (view.size() > 1) EXPECT_GT(shifted, 500u) << "the long-segment case lost its long segments";
     }
 }
