@@ -43,7 +43,7 @@ layout(std430, binding = 8) buffer Capture { uvec4 capture_header; uvec2 capture
 layout(push_constant) uniform Push { uint model; uint atlas_pixels; } pc;
 
 const uint NO_SEGMENT = 0xFFFFFFFFu;
-const uint GROUP = 64u;
+const uint GROUP = gl_WorkGroupSize.x;
 shared uint s_key[64];
 shared uint s_seg[64];
 
