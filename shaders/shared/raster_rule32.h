@@ -12,8 +12,8 @@
 // Exactness. The rule is segment_pixel's applied to the segment (a, a + (e' << s)), with
 // e' = round(e / 2^s) and s >= 0 the smallest shift that keeps every value the loop meets
 // below 2^30 in magnitude. s = 0 (the two rules agree on every sample) unless the segment is
-// longer than about 1,700 px (2,048 px along an axis) or very thick (a radius of hundreds of
-// pixels); then its far end moves by less than 2^s / 32 px. NVIDIA GPUs emulate 64-bit
+// longer than about 1,700 px (2,048 px along an axis; about 800 px at the 4,096 px radius
+// cap); then its far end moves by at most 2^s / 32 px per axis. NVIDIA GPUs emulate 64-bit
 // integer products and divisions, which segment_pixel does for every fragment.
 #ifndef STRANDLAB_RASTER_RULE32_H
 #define STRANDLAB_RASTER_RULE32_H
