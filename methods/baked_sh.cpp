@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "methods/baked_sh_rebake.h"
 #include "pipeline/core/error.h"
 
 namespace strandlab {
@@ -152,6 +153,10 @@ BakedShSettings baked_sh_settings(const nlohmann::json& p) {
     } else {
         s.order = uint32_t(integer("order", 1, kBakedShMaxOrder));
     }
+    s.rebake_budget = uint32_t(integer("rebake_budget", 0, int64_t(1) << 31));
+    if (s.rebake_budget > 0 && s.basis != shader::BAKED_BASIS_SH)
+        fail("method 'baked-sh': parameter 'rebake_budget' = {} re-bakes the sh basis only (basis is {})",
+             s.rebake_budget, basis);
     return s;
 }
 
@@ -193,6 +198,9 @@ std::vector<MethodParam> BakedShMethod::parameters() const {
                             "parallel-transported along the strand under simulation; the identity on a static "
                             "scene), \"root\" with the skinned root only, \"world\" stays where the bake was made "
                             "(bake)"},
+        {"rebake_budget", 0, "vertices re-baked on the GPU per frame against the current segments (round-robin; "
+                             "the others keep their last bake), by the bake's rules; more than the vertex count "
+                             "re-bakes all of them every frame; 0 = off; basis sh only"},
     };
 }
 
@@ -256,18 +264,34 @@ void BakedShMethod::prepare(MethodSetup& ms) {
         ms.res.create("baked_sh_frames", frame_bytes_);
         frame_bytes_ += strand_bytes;
     }
+
+    rebake_budget_ = uint32_t(std::min<uint64_t>(s.rebake_budget, vertices));
+    rebake_bytes_ = 0;
+    if (rebake_budget_ > 0) {
+        // A file's basis may differ from the parameters' (its basis is used): check it too.
+        if (baked_.basis != shader::BAKED_BASIS_SH)
+            fail_file(file.empty() ? ms.scene.path.string() : file,
+                      "parameter 'rebake_budget' re-bakes the sh basis only; the bake is {}",
+                      baked_basis_description(baked_));
+        rebake_grid_ = prepare_rebake_grid(ms);
+        rebake_bytes_ = rebake_grid_bytes(rebake_grid_);
+    }
 }
 
 std::vector<PassPtr> BakedShMethod::passes(gpu::Context& ctx) {
     std::vector<PassPtr> p;
     if (baked_.frame != 0)
         p.push_back(std::make_unique<BakedShFramesPass>(ctx, baked_.frame, uint32_t(frames_.strands.size())));
+    if (rebake_budget_ > 0) {
+        p.push_back(make_rebake_grid_pass(ctx, rebake_grid_));
+        p.push_back(make_rebake_pass(ctx, baked_, rebake_budget_, uint32_t(baked_.vertex_count()), baked_.frame != 0));
+    }
     p.push_back(std::make_unique<BakedShVisibilityPass>(ctx, baked_, baked_.frame != 0));
     return p;
 }
 
 nlohmann::json BakedShMethod::report() const {
-    return {{"offline_s", offline_s_},
+    nlohmann::json out = {{"offline_s", offline_s_},
             {"source", source_},
             {"bake_s", baked_.bake_s},
             {"baked", {{"basis", baked_basis_name(baked_.basis)}, {"basis_description", baked_basis_description(baked_)},
@@ -277,7 +301,7 @@ nlohmann::json BakedShMethod::report() const {
                        {"mesh_crossings", baked_.mesh_crossings}, {"seed", baked_.seed},
                        {"frame", baked_sh_frame_description(baked_.frame)}, {"frame_flags", baked_.frame},
                        {"scene_hash", baked_.scene_hash}}},
-            {"memory_bytes", sh_bytes_ + visibility_bytes_ + frame_bytes_},
+            {"memory_bytes", sh_bytes_ + visibility_bytes_ + frame_bytes_ + rebake_bytes_},
             {"frame_bytes", frame_bytes_},
             {"bytes_per_vertex", baked_.bytes_per_vertex()},
             {"notes", baked_.basis == shader::BAKED_BASIS_ZONAL
@@ -289,6 +313,10 @@ nlohmann::json BakedShMethod::report() const {
                             "bake put them; baked on the unreduced groom (LOD keeps the removed strands' shadows)"
                           : "directions in each vertex's strand frame, turned into its current frame at lookup (pass "
                             "baked_sh_frames); baked on the unreduced groom (LOD keeps the removed strands' shadows)"}};
+    if (rebake_budget_ > 0)
+        out["rebake"] = {{"budget", rebake_budget_}, {"bytes", rebake_bytes_}, {"grid_res", shader::REBAKE_GRID_RES},
+                         {"reference_capacity", rebake_grid_.capacity}};
+    return out;
 }
 
 }  // namespace strandlab

@@ -18,6 +18,11 @@
 //    without a frame (`frame` is ignored), and cannot tell the head side from the outside.
 // A parameter the chosen basis does not read must keep its default (else a clear error).
 //
+// Parameter `rebake_budget` (methods/baked_sh_rebake.h; the talk's future work, "dynamic
+// recalculation"): vertices re-baked on the GPU per frame against the current segments,
+// round-robin, the others keeping their last bake; 0 (default) is off and the method is
+// exactly the shipped one. Basis sh only.
+//
 // Parameter `frame` (methods/baked_sh_frame.h; sh and sg): "strand" (default) bakes each vertex's
 // function in a frame that moves with its strand (the skinned root TBN, parallel-transported
 // along the strand under simulation) and turns the light direction into the vertex's current
@@ -31,6 +36,7 @@
 
 #include "methods/baked_sh_file.h"
 #include "methods/baked_sh_frame.h"
+#include "methods/baked_sh_rebake_grid.h"
 #include "methods/visibility_method.h"
 
 namespace strandlab {
@@ -56,6 +62,8 @@ struct BakedShSettings {
     uint32_t window = shader::BAKED_WINDOW_NONE;
     uint32_t lobes = 8;
     float sharpness = 4.f;
+    // Off by default: with it off nothing of the method changes (the regression goldens).
+    uint32_t rebake_budget = 0;
 };
 BakedShSettings baked_sh_settings(const nlohmann::json& params);
 // The FRAME_* flags a bake with `s` uses in `scene`: baked_sh_frame_flags of s.frame, except
@@ -92,7 +100,9 @@ private:
     std::string source_;     // file name or "in-process bake"
     StrandFrameTable frames_;  // frames_.flags == baked_.frame; the table only when it is not 0
     double offline_s_ = 0;   // this run: bake or load time
-    uint64_t sh_bytes_ = 0, visibility_bytes_ = 0, frame_bytes_ = 0;
+    uint64_t sh_bytes_ = 0, visibility_bytes_ = 0, frame_bytes_ = 0, rebake_bytes_ = 0;
+    uint32_t rebake_budget_ = 0;  // clamped to the vertex count
+    RebakeGridSizes rebake_grid_;
 };
 
 }  // namespace strandlab

@@ -74,6 +74,15 @@ void sh_basis(uint32_t order, const glm::vec3& d, float* y) {
     y[8] = 0.546274215f * (d.x * d.x - d.y * d.y);
 }
 
+float sh_window_factor(uint32_t window, uint32_t order, uint32_t l) {
+    using namespace shader;
+    if (window == BAKED_WINDOW_NONE || l == 0) return 1.f;
+    const double x = M_PI * double(l) / double(order);
+    if (window == BAKED_WINDOW_HANNING) return float(0.5 * (1.0 + std::cos(x)));
+    if (window == BAKED_WINDOW_LANCZOS) return float(std::sin(x) / x);
+    fail("sh_window_factor: unknown window {}", window);
+}
+
 float sh_eval_clamped(uint32_t order, const float* c, const glm::vec3& d) {
     float y[kBakedShMaxOrder * kBakedShMaxOrder];
     sh_basis(order, d, y);

@@ -71,6 +71,11 @@ struct BakedSh {
 // (l,m) = (0,0), (1,-1), (1,0), (1,1), (2,-2), (2,-1), (2,0), (2,1), (2,2).
 // The GPU pass evaluates the same polynomials (shaders/methods/baked_sh_visibility.comp.glsl).
 void sh_basis(uint32_t order, const glm::vec3& d, float* y);
+// Sloan, "Stupid Spherical Harmonics (SH) Tricks" (GDC 2008), windowing against ringing:
+// band l of an order-N expansion is scaled by Hanning (1 + cos(pi l / N)) / 2 or Lanczos
+// sinc(l / N) = sin(pi l / N) / (pi l / N); the window's width is N, the first band not kept,
+// so band 0 keeps 1 and the factors fall towards the truncation. No window: 1.
+float sh_window_factor(uint32_t window, uint32_t order, uint32_t l);
 // Clamped reconstruction: max(0, sum c_k Y_k(d)) (negative ringing lobes are cut).
 float sh_eval_clamped(uint32_t order, const float* c, const glm::vec3& d);
 // The GPU lookup's n for vertex v of `b` on the CPU: max(0, baked_eval) of its half-float

@@ -10,14 +10,6 @@ namespace strandlab {
 
 using namespace shader;
 
-float sh_window_factor(uint32_t window, uint32_t order, uint32_t l) {
-    if (window == BAKED_WINDOW_NONE || l == 0) return 1.f;
-    const double x = M_PI * double(l) / double(order);
-    if (window == BAKED_WINDOW_HANNING) return float(0.5 * (1.0 + std::cos(x)));
-    if (window == BAKED_WINDOW_LANCZOS) return float(std::sin(x) / x);
-    fail("sh_window_factor: unknown window {}", window);
-}
-
 BakedBasisFit::BakedBasisFit(const BakedShSettings& s)
     : s_(s), count_(baked_coeff_count(s.basis, s.basis == BAKED_BASIS_SG ? s.lobes : s.order)) {
     if (s.basis == BAKED_BASIS_SG) gram_inverse_ = sg_gram_inverse(s.lobes, s.sharpness, "method 'baked-sh'");

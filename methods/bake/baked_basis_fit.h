@@ -19,11 +19,7 @@
 
 namespace strandlab {
 
-// Sloan, "Stupid Spherical Harmonics (SH) Tricks" (GDC 2008), windowing against ringing:
-// band l of an order-N expansion is scaled by Hanning (1 + cos(pi l / N)) / 2 or Lanczos
-// sinc(l / N) = sin(pi l / N) / (pi l / N); the window's width is N, the first band not kept,
-// so band 0 keeps 1 and the factors fall towards the truncation. No window: 1.
-float sh_window_factor(uint32_t window, uint32_t order, uint32_t l);
+// sh_window_factor (the SH windows) is declared in methods/baked_sh_file.h: the GPU re-bake uses it too.
 
 class BakedBasisFit {
 public:

@@ -5,10 +5,14 @@
 // `positions` (skinned, simulated) and the meshes at that frame, traced with Embree
 // (posed_assets). With --rebake (default) a bake of each frame's own pose is added: what a
 // bake could do if it were redone every frame, so the two rest bakes' error splits into the
-// bake's own error and what the motion adds. Writes DIR/SCENE.csv (one row per frame) and
-// DIR/summary.json; experiments/figures/plot_baked_motion.py draws them.
+// bake's own error and what the motion adds. With --rebake-budget N (repeatable) the strand
+// bake is also rendered with the GPU re-bake of N vertices per frame (parameter rebake_budget,
+// methods/baked_sh_rebake.h; issue 10, item 3), and every series' per-frame GPU time of the
+// re-bake and of the lookup is kept. Writes DIR/SCENE.csv (one row per frame) and
+// DIR/summary.json; experiments/figures/plot_baked_motion.py and plot_dynamic_rebake.py draw them.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -48,6 +52,8 @@ struct BakedMotionArgs {
     uint32_t rays = 32;
     uint32_t order = 2;
     bool rebake = true;
+    std::vector<uint32_t> budgets;  // GPU re-bake series, vertices per frame
+    uint32_t warmup = 2;            // frames left out of the timing medians
     uint32_t threads = 0;
     std::string device;
     std::string command_line;
@@ -107,7 +113,16 @@ struct Series {
     std::unique_ptr<BakedShMethod> method;
     std::unique_ptr<Renderer> renderer;
     double sum_mae = 0;
+    uint32_t budget = 0;  // GPU re-bake series only
+    std::vector<double> rebake_ms, lookup_ms;  // per frame: passes baked_sh_rebake_grid + baked_sh_rebake; baked_sh_visibility
 };
+
+double median_after(const std::vector<double>& v, uint32_t skip) {
+    if (v.size() <= skip) return std::nan("");
+    std::vector<double> w(v.begin() + skip, v.end());
+    std::nth_element(w.begin(), w.begin() + long(w.size() / 2), w.end());
+    return w[w.size() / 2];
+}
 
 nlohmann::json run_scene(const BakedMotionArgs& a, const fs::path& file, const fs::path& work) {
     Scene scene = load_scene(file, a.sets);
@@ -147,6 +162,17 @@ nlohmann::json run_scene(const BakedMotionArgs& a, const fs::path& file, const f
         e.renderer = std::make_unique<Renderer>(ctx, scene, assets, *e.method, ro);
         series.push_back(std::move(e));
     }
+    // The GPU re-bake starts from the strand frame's rest bake.
+    for (uint32_t budget : a.budgets) {
+        Series e{fmt::format("rebake{}", budget), BakedShFrame::Strand, baked_sh_frame_flags(scene, BakedShFrame::Strand),
+                 std::make_unique<BakedShMethod>(), nullptr, 0};
+        e.budget = budget;
+        e.method->configure({{"file", (work / (scene.name + "-strand.bsh")).string()},
+                             {"frame", "strand"},
+                             {"rebake_budget", budget}});
+        e.renderer = std::make_unique<Renderer>(ctx, scene, assets, *e.method, ro);
+        series.push_back(std::move(e));
+    }
     spdlog::info("{}: {} vertices, {} rest bakes ({} rays, order {}) in {:.1f} s; {} frames", scene.name, nv,
                  series.size(), s.rays, s.order, bake_s, frames);
     const uint32_t stride = series[0].renderer->setup().visibility_stride;
@@ -160,10 +186,15 @@ nlohmann::json run_scene(const BakedMotionArgs& a, const fs::path& file, const f
     std::ofstream csv(csv_path);
     if (!csv) fail_file(csv_path.string(), "cannot write");
     // A series that is another on this scene has empty cells (summary.json: same_as).
-    const std::vector<std::string> all{"world", "strand", "root", "rebaked"};
+    std::vector<std::string> all{"world", "strand", "root", "rebaked"};
+    for (auto& e : series)
+        if (e.budget) all.push_back(e.name);
     csv << "scene,frame,mean_displacement_m,max_displacement_m";
     for (const char* stat : {"mae", "p95", "bias"})
         for (auto& n : all) csv << "," << stat << "_" << n;
+    for (auto& e : series) csv << ",lookup_ms_" << e.name;
+    for (auto& e : series)
+        if (e.budget) csv << ",rebake_ms_" << e.name;
     csv << ",pairs,exact_s,rebake_s,positions_mismatch_m\n";
     nlohmann::json rows = nlohmann::json::array();
     double sum_rebaked = 0;
@@ -172,7 +203,15 @@ nlohmann::json run_scene(const BakedMotionArgs& a, const fs::path& file, const f
     std::cout << (a.rebake ? fmt::format(" {:>11}", "MAE rebaked") : std::string()) << "\n";
     for (uint32_t f = 0; f < frames; ++f) {
         const float frame = float(f);
-        for (auto& e : series) e.renderer->run_frame(frame);
+        for (auto& e : series) {
+            double rebake_ms = 0, lookup_ms = 0;
+            for (const gpu::PassTime& t : e.renderer->run_frame(frame)) {
+                if (t.name == "baked_sh_rebake_grid" || t.name == "baked_sh_rebake") rebake_ms += t.ms;
+                if (t.name == "baked_sh_visibility") lookup_ms += t.ms;
+            }
+            e.rebake_ms.push_back(rebake_ms);
+            e.lookup_ms.push_back(lookup_ms);
+        }
         const auto pos = gpu::download<glm::vec4>(ctx, series[0].renderer->resources().get("positions"));
         // Every renderer runs the same effects from the same state: one pose, which the exact
         // reference is traced in (checked).
@@ -216,6 +255,9 @@ nlohmann::json run_scene(const BakedMotionArgs& a, const fs::path& file, const f
                 csv << ",";
                 if (it != err.end()) csv << fmt::format("{:.6f}", stat == 0 ? it->second.mae : stat == 1 ? it->second.p95 : it->second.bias);
             }
+        for (auto& e : series) csv << fmt::format(",{:.5f}", e.lookup_ms.back());
+        for (auto& e : series)
+            if (e.budget) csv << fmt::format(",{:.5f}", e.rebake_ms.back());
         csv << fmt::format(",{},{:.3f},{:.3f},{:.3g}\n", err.begin()->second.pairs, vs.build_s + vs.time_s, rebake_s,
                            mismatch);
         std::cout << fmt::format("{:>6} {:>11.2f}", f, 1e3 * moved);
@@ -248,7 +290,24 @@ nlohmann::json run_scene(const BakedMotionArgs& a, const fs::path& file, const f
     for (auto& e : series) {
         out["frame_flags"][e.name] = baked_sh_frame_description(e.flags);
         out["mean_mae"][e.name] = e.sum_mae / n;
+        // GPU times: the median over the frames after the warm-up ones.
+        out["lookup_ms"][e.name] = median_after(e.lookup_ms, a.warmup);
+        if (e.budget) {
+            const shader::RebakeGridGpu g = read_rebake_grid(ctx, e.renderer->resources());
+            out["rebake"][e.name] = {{"budget", e.budget},
+                                     {"budget_fraction", double(e.budget) / double(std::max<uint64_t>(nv, 1))},
+                                     {"rebake_ms", median_after(e.rebake_ms, a.warmup)},
+                                     {"lookup_ms", median_after(e.lookup_ms, a.warmup)},
+                                     {"ratio", median_after(e.rebake_ms, a.warmup) / median_after(e.lookup_ms, a.warmup)},
+                                     {"grid_references_last_frame", g.refs.x},
+                                     {"reference_capacity", g.refs.y},
+                                     {"frames_skipped_overflow", g.refs.z},
+                                     {"frames_rebaked", g.refs.w}};
+            if (g.refs.z) spdlog::warn("{}: {} frame(s) of {} skipped their re-bake: the grid's references overflowed",
+                                       scene.name, g.refs.z, e.name);
+        }
     }
+    out["timing_warmup_frames"] = a.warmup;
     if (a.rebake) out["mean_mae"]["rebaked"] = sum_rebaked / n;
     out["rows"] = rows;
     return out;
@@ -265,6 +324,7 @@ void run(const BakedMotionArgs& a) {
                               {"rays", a.rays},
                               {"order", a.order},
                               {"rebake", a.rebake},
+                              {"rebake_budgets", a.budgets},
                               {"sets", a.sets},
                               {"threads", a.threads ? int(a.threads) : tbb::this_task_arena::max_concurrency()},
                               {"measure", "per-vertex transmittance MAE over (vertex, shadow-casting light) pairs of "
@@ -301,6 +361,10 @@ void add_baked_motion_command(CLI::App& app) {
     cmd->add_option("--rays", a->rays, "Bake rays per vertex")->capture_default_str()->check(CLI::Range(1, 65536));
     cmd->add_option("--order", a->order, "SH order")->capture_default_str()->check(CLI::Range(1, 3));
     cmd->add_flag("!--no-rebake", a->rebake, "Skip the bake of every frame's own pose (the lower bound)");
+    cmd->add_option("--rebake-budget", a->budgets,
+                    "Also render the strand bake with the GPU re-bake of N vertices per frame (repeatable)")
+        ->check(CLI::Range(1u, 1u << 31));
+    cmd->add_option("--timing-warmup", a->warmup, "Frames left out of the GPU time medians")->capture_default_str();
     cmd->add_option("--threads", a->threads, "CPU threads for the bakes and exact traces (0: all)");
     cmd->add_option("--device", a->device, "Vulkan device name (substring; default lavapipe)");
     cmd->callback([a] {
@@ -311,6 +375,7 @@ void add_baked_motion_command(CLI::App& app) {
         if (a->frames) a->command_line += fmt::format(" --frames {}", a->frames);
         a->command_line += fmt::format(" --rays {} --order {}", a->rays, a->order);
         if (!a->rebake) a->command_line += " --no-rebake";
+        for (uint32_t b : a->budgets) a->command_line += fmt::format(" --rebake-budget {}", b);
         run(*a);
     });
 }

@@ -1,0 +1,81 @@
+#include "methods/baked_sh_rebake.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/core/error.h"
+
+namespace strandlab {
+
+namespace {
+
+struct Push {
+    uint32_t first, count, vertices, rays;
+    uint32_t order, seed_lo, seed_hi, pad;
+    float miss_bias, mesh_crossings, window1, window2;
+};
+
+class RebakePass : public Pass {
+public:
+    RebakePass(gpu::Context& ctx, const BakedSh& b, uint32_t budget, uint32_t vertices, bool local_frame)
+        : ctx_(ctx),
+          local_frame_(local_frame),
+          vertices_(vertices),
+          budget_(std::min(budget, vertices)),
+          prog_(gpu::create_program(ctx, "baked_rebake_trace", {local_frame ? 1u : 0u})) {
+        push_.vertices = vertices;
+        push_.rays = b.rays;
+        push_.order = b.order;
+        push_.seed_lo = uint32_t(b.seed);
+        push_.seed_hi = uint32_t(b.seed >> 32);
+        push_.miss_bias = b.miss_bias;
+        push_.mesh_crossings = b.mesh_crossings;
+        push_.window1 = sh_window_factor(b.window, b.order, 1);
+        push_.window2 = sh_window_factor(b.window, b.order, 2);
+    }
+    ~RebakePass() override { gpu::destroy_program(ctx_, prog_); }
+    std::string name() const override { return "baked_sh_rebake"; }
+    std::vector<std::string> inputs() const override {
+        std::vector<std::string> in{"positions",         "vertex_flags",      "mesh_positions",    "mesh_indices",
+                                    "baked_rebake_grid", "baked_rebake_cells", "baked_rebake_refs", "baked_rebake_strand"};
+        if (local_frame_) in.push_back("baked_sh_frames");
+        return in;
+    }
+    std::vector<std::string> outputs() const override { return {"baked_sh", "baked_rebake_grid"}; }
+    void record(PassContext& pc) override {
+        auto& r = pc.res;
+        if (budget_ == 0 || vertices_ == 0) return;
+        Push p = push_;
+        p.first = next_;
+        p.count = budget_;
+        next_ = uint32_t((uint64_t(next_) + budget_) % vertices_);
+        // Workgroups loop over the vertices beyond the device's dispatch limit.
+        const uint32_t groups = std::min(budget_, ctx_.props.limits.maxComputeWorkGroupCount[0]);
+        gpu::dispatch_push(ctx_, pc.cmd, prog_,
+                           {&r.get("positions"), &r.get("vertex_flags"), &r.get("mesh_positions"), &r.get("mesh_indices"),
+                            &r.get("baked_rebake_grid"), &r.get("baked_rebake_cells"), &r.get("baked_rebake_refs"),
+                            &r.get("baked_rebake_strand"), &r.get(local_frame_ ? "baked_sh_frames" : "baked_rebake_strand"),
+                            &r.get("baked_sh")},
+                           p, groups);
+    }
+
+private:
+    gpu::Context& ctx_;
+    bool local_frame_;
+    uint32_t vertices_, budget_, next_ = 0;
+    Push push_{};
+    gpu::Program prog_;
+};
+
+}  // namespace
+
+PassPtr make_rebake_pass(gpu::Context& ctx, const BakedSh& b, uint32_t budget, uint32_t vertices, bool local_frame) {
+    if (b.basis != shader::BAKED_BASIS_SH)
+        fail("method 'baked-sh': rebake_budget re-bakes the sh basis only; this bake is {}",
+             baked_basis_description(b));
+    if (b.order < 1 || b.order > shader::BAKED_SH_MAX_ORDER || b.rays == 0)
+        fail("method 'baked-sh': rebake_budget: the bake's order {} / rays {} cannot be re-baked", b.order, b.rays);
+    return std::make_unique<RebakePass>(ctx, b, budget, vertices, local_frame);
+}
+
+}  // namespace strandlab
