@@ -75,11 +75,16 @@ private:
 
 RebakeGridSizes prepare_rebake_grid(MethodSetup& ms) {
     RebakeGridSizes s;
-    std::vector<uint32_t> strand;
-    uint32_t next = 0;
+    // Per vertex, its strand as (first global vertex, segments): the trace skips the ray's
+    // own strand by index, without a read per reference.
+    std::vector<glm::uvec2> strand;
+    uint32_t base = 0;
     for (const Groom& g : ms.assets.grooms) {
-        for (size_t k = 0; k < g.strand_count(); ++k, ++next)
-            for (uint32_t v = g.strand_offsets[k]; v < g.strand_offsets[k + 1]; ++v) strand.push_back(next);
+        for (size_t k = 0; k < g.strand_count(); ++k) {
+            const glm::uvec2 own(base + g.strand_offsets[k], std::max<uint32_t>(g.strand_size(k), 1) - 1);
+            for (uint32_t v = g.strand_offsets[k]; v < g.strand_offsets[k + 1]; ++v) strand.push_back(own);
+        }
+        base += uint32_t(g.vertex_count());
     }
     for (const Mesh& m : ms.assets.meshes) s.mesh_vertices += uint32_t(m.positions.size());
     s.vertices = uint32_t(strand.size());
@@ -103,13 +108,13 @@ RebakeGridSizes prepare_rebake_grid(MethodSetup& ms) {
     gpu::upload(ms.gpu, ms.res.create("baked_rebake_grid", sizeof(RebakeGridGpu)), &header, sizeof(header));
     ms.res.create("baked_rebake_cells", kCellWords * 4);
     ms.res.create("baked_rebake_refs", s.capacity * 4);
-    if (strand.empty()) strand.push_back(0);
-    gpu::upload(ms.gpu, ms.res.create("baked_rebake_strand", strand.size() * 4), strand);
+    if (strand.empty()) strand.push_back(glm::uvec2(0));
+    gpu::upload(ms.gpu, ms.res.create("baked_rebake_strand", strand.size() * 8), strand);
     return s;
 }
 
 uint64_t rebake_grid_bytes(const RebakeGridSizes& s) {
-    return sizeof(RebakeGridGpu) + kCellWords * 4 + s.capacity * 4 + std::max<uint64_t>(s.vertices, 1) * 4;
+    return sizeof(RebakeGridGpu) + kCellWords * 4 + s.capacity * 4 + std::max<uint64_t>(s.vertices, 1) * 8;
 }
 
 PassPtr make_rebake_grid_pass(gpu::Context& ctx, const RebakeGridSizes& s) {

@@ -29,7 +29,7 @@ struct RebakeGridSizes {
     uint64_t capacity = 0;  // references
 };
 
-// Creates the grid's buffers (and `baked_rebake_strand`: the global strand of every vertex)
+// Creates the grid's buffers (and `baked_rebake_strand`: per vertex its strand's first vertex and segment count)
 // for the scene in `ms`; returns their sizes. Throws (naming the method) when the grid or
 // the reference buffer does not fit the device.
 RebakeGridSizes prepare_rebake_grid(MethodSetup& ms);

@@ -23,7 +23,7 @@ layout(std430, binding = 3) readonly buffer MeshIdx { uint mesh_indices[]; };
 layout(std430, binding = 4) buffer Grid { RebakeGridGpu grid; };
 layout(std430, binding = 5) readonly buffer Cells { uint cells[]; };
 layout(std430, binding = 6) readonly buffer Refs { uint refs[]; };
-layout(std430, binding = 7) readonly buffer Strand { uint vertex_strand[]; };
+layout(std430, binding = 7) readonly buffer Strand { uvec2 vertex_strand[]; };  // per vertex: its strand's first vertex, segment count
 layout(std430, binding = 8) readonly buffer Frames { uvec2 frames[]; };  // LOCAL_FRAME only
 layout(std430, binding = 9) buffer Coeffs { uint coeffs[]; };  // half floats, two per uint, low half first
 layout(push_constant) uniform Push {
@@ -91,10 +91,24 @@ float triangle_hit(vec3 o, vec3 d, uint t) {
     return h > 0.0 ? h : INF;
 }
 
+// Whether the ray's entry into segment s lies in [t0, t1) (and t > 0) and starts a run: a run
+// of consecutive segments of one strand entered before `cutoff` is one crossing, counted at
+// its first segment.
+bool hair_entry(vec3 o, vec3 d, uint s, float t0, float t1, float cutoff) {
+    float t = segment_entry(o, d, s);
+    if (!(t > 0.0 && t >= t0 && t < t1)) return false;
+    if ((vertex_flags[s] & VERTEX_HAS_PREV) != 0u) {
+        float tp = segment_entry(o, d, s - 1u);
+        if (tp > 0.0 && tp < cutoff) return false;
+    }
+    return true;
+}
+
 // What one ray sees, as the bake's ray_value: crossings (+ mesh_crossings on a mesh hit), or
 // -miss_bias. Walks the grid cell by cell (Amanatides and Woo 1987); a hit is taken in the
 // cell whose t-range holds it, so a reference listed in several cells counts once.
-float trace_ray(RebakeLayout l, vec3 o, vec3 d, uint strand, float clearance) {
+float trace_ray(RebakeLayout l, vec3 o, vec3 d, uvec2 own, float clearance) {
+    // own: the ray's strand as (first segment, segment count); ref - own.x < own.y is one of them.
     vec3 rel = (o - l.lo) / l.cell;
     ivec3 c = clamp(ivec3(floor(rel)), ivec3(0), l.dims - 1);
     ivec3 stp;
@@ -120,26 +134,28 @@ float trace_ray(RebakeLayout l, vec3 o, vec3 d, uint strand, float clearance) {
         float t1 = min(tmax.x, min(tmax.y, tmax.z));
         uint cell = rebake_cell_index(l, c);
         uint begin = cells[REBAKE_MAX_CELLS + cell], end = cells[REBAKE_MAX_CELLS + cell + 1u];
-        // The mesh first: hair entries count only before the first mesh hit.
+        // One walk over the cell's list counts the hair entries in its t-range and finds its
+        // nearest mesh hit; only a cell with a mesh hit (the last one) is walked again, to
+        // count just the entries before that hit.
+        uint in_cell = 0u;
         for (uint k = begin; k < end; ++k) {
             uint ref = refs[k];
-            if ((ref & REBAKE_REF_TRIANGLE) == 0u) continue;
-            float t = triangle_hit(o, d, ref & ~REBAKE_REF_TRIANGLE);
-            if (t > clearance && t >= t0 && t < t1) tmesh = min(tmesh, t);
-        }
-        float tend = min(t1, tmesh);
-        for (uint k = begin; k < end; ++k) {
-            uint s = refs[k];
-            if ((s & REBAKE_REF_TRIANGLE) != 0u || vertex_strand[s] == strand) continue;
-            float t = segment_entry(o, d, s);
-            if (!(t > 0.0 && t >= t0 && t < tend)) continue;
-            // A run of consecutive segments of one strand is one crossing: count its first.
-            if ((vertex_flags[s] & VERTEX_HAS_PREV) != 0u) {
-                float tp = segment_entry(o, d, s - 1u);
-                if (tp > 0.0 && tp < tmesh) continue;
+            if ((ref & REBAKE_REF_TRIANGLE) != 0u) {
+                float t = triangle_hit(o, d, ref & ~REBAKE_REF_TRIANGLE);
+                if (t > clearance && t >= t0 && t < t1) tmesh = min(tmesh, t);
+            } else if (ref - own.x >= own.y && hair_entry(o, d, ref, t0, t1, INF)) {
+                ++in_cell;
             }
-            ++hair;
         }
+        if (tmesh < INF) {
+            in_cell = 0u;
+            for (uint k = begin; k < end; ++k) {
+                uint ref = refs[k];
+                if ((ref & REBAKE_REF_TRIANGLE) == 0u && ref - own.x >= own.y && hair_entry(o, d, ref, t0, tmesh, tmesh))
+                    ++in_cell;
+            }
+        }
+        hair += in_cell;
         if (tmesh < INF) break;
         int a = tmax.x < tmax.y ? (tmax.x < tmax.z ? 0 : 2) : (tmax.y < tmax.z ? 1 : 2);
         c[a] += stp[a];
@@ -193,7 +209,7 @@ void main() {
     for (uint j = gl_WorkGroupID.x; j < pc.count; j += gl_NumWorkGroups.x) {
         uint v = (pc.first + j) % pc.vertices;
         vec4 p = positions[v];
-        uint strand = vertex_strand[v];
+        uvec2 own = vertex_strand[v];
         vec4 q = quat_identity();
         if (LOCAL_FRAME == 1u) {
             uvec2 f = frames[v];
@@ -204,7 +220,7 @@ void main() {
         for (uint i = lid; i < pc.rays; i += 32u) {
             vec3 dl = rebake_direction(i, pc.rays, uint64_t(v), seed);
             vec3 dw = LOCAL_FRAME == 1u ? quat_rotate(q, dl) : dl;
-            float f = trace_ray(l, p.xyz, dw, strand, p.w);
+            float f = trace_ray(l, p.xyz, dw, own, p.w);
             float y[9];
             sh_basis(pc.order, dl, y);
             for (uint k = 0u; k < 9u; ++k) c[k] += weight * f * y[k];
