@@ -173,8 +173,8 @@ nlohmann::json run_scene(const BakedMotionArgs& a, const fs::path& file, const f
         e.renderer = std::make_unique<Renderer>(ctx, scene, assets, *e.method, ro);
         series.push_back(std::move(e));
     }
-    spdlog::info("{}: {} vertices, {} rest bakes ({} rays, order {}) in {:.1f} s; {} frames", scene.name, nv,
-                 series.size(), s.rays, s.order, bake_s, frames);
+    spdlog::info("{}: {} vertices, {} rest bakes ({} rays, order {}) in {:.1f} s, {} re-bake budget(s); {} frames",
+                 scene.name, nv, series.size() - a.budgets.size(), s.rays, s.order, bake_s, a.budgets.size(), frames);
     const uint32_t stride = series[0].renderer->setup().visibility_stride;
     const auto lights = frame_lights(scene, 0.f);
     std::vector<bool> shadow;
