@@ -50,7 +50,7 @@ def read_scene(folder, entry, keys):
     for i, r in enumerate(rows, start=2):
         for c in need:
             v = r[c].strip()
-            out[c].append(None if v == "" and c.startswith("mae_") else (number(path, i, c, v) if v else None))
+            out[c].append(None if v == "" and c.startswith("mae_") else number(path, i, c, v))
     return out
 
 

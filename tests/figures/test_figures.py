@@ -23,6 +23,7 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 PLOT = REPO / "experiments" / "figures" / "plot_accuracy.py"
 SUMMARIZE = REPO / "experiments" / "summarize.py"
 PLOT_MOTION = REPO / "experiments" / "figures" / "plot_baked_motion.py"
+PLOT_REBAKE = REPO / "experiments" / "figures" / "plot_dynamic_rebake.py"
 sys.path.insert(0, str(PLOT.parent))
 
 try:
@@ -463,6 +464,66 @@ class MotionPlot(unittest.TestCase):
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("summary.json", p.stderr)
         self.assertFalse((self.tmp / "plots" / "baked_motion.png").exists())
+
+
+def make_rebake_results(folder):
+    """A synthetic `strandlab baked-motion --rebake-budget 10 --rebake-budget 40 --no-rebake`
+    folder: one wind scene of 100 vertices, 4 frames, and the re-bake timings."""
+    names = ["world", "strand", "root", "rebaked", "rebake10", "rebake40"]
+    header = ["scene", "frame", "mean_displacement_m", "max_displacement_m"] + \
+        [f"{st}_{n}" for st in ("mae", "p95", "bias") for n in names] + ["pairs"]
+    rows = []
+    for f in range(4):
+        r = {k: "" for k in header}
+        r.update(scene="synthetic-wind", frame=f, mean_displacement_m=0.01 * f, max_displacement_m=0.02 * f,
+                 mae_world=0.2, mae_strand=0.18, mae_rebake10=0.17, mae_rebake40=0.1 + 0.01 * f, pairs=100)
+        rows.append(r)
+    with open(folder / "synthetic-wind.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=header)
+        w.writeheader()
+        w.writerows(rows)
+    timing = {f"rebake{b}": {"budget": b, "budget_fraction": b / 100, "ratio": r, "frames_skipped_overflow": 0}
+              for b, r in ((10, 2.5), (40, 9.0))}
+    scene = {"scene": "synthetic-wind", "effects": ["wind"], "vertices": 100, "csv": "synthetic-wind.csv",
+             "device": DEVICE, "rebake": timing}
+    (folder / "summary.json").write_text(json.dumps({"rays": 32, "order": 2, "rebake": False,
+                                                     "rebake_budgets": [10, 40], "scenes": [scene]}))
+
+
+class DynamicRebakePlot(unittest.TestCase):
+    def setUp(self):
+        self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="strandlab-figures-rebake-"))
+        make_rebake_results(self.tmp)
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def test_plot_and_table(self):
+        p = run(PLOT_REBAKE, self.tmp)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue((self.tmp / "plots" / "dynamic_rebake.png").is_file())
+        # rebake40: 0.1 + 0.01 f over f = 0..3 = 0.115; no CPU per-frame column (--no-rebake).
+        self.assertIn("| `synthetic-wind` | 0.2000 | 0.1800 | 0.1700 | 0.1150 |", p.stdout)
+        self.assertNotIn("CPU bake per frame", p.stdout)
+        self.assertIn("| `synthetic-wind` | 40 | 40.00% | 9.0x | 0 |", p.stdout)
+
+    def test_bad_input_names_the_file(self):
+        lines = read_csv(self.tmp / "synthetic-wind.csv")
+        lines[2]["mae_rebake10"] = "nan"
+        with open(self.tmp / "synthetic-wind.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(lines[0].keys()))
+            w.writeheader()
+            w.writerows(lines)
+        p = run(PLOT_REBAKE, self.tmp)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertNotIn("Traceback", p.stderr)
+        self.assertIn("synthetic-wind.csv line 4", p.stderr)
+        summary = json.loads((self.tmp / "summary.json").read_text())
+        del summary["rebake_budgets"]
+        (self.tmp / "summary.json").write_text(json.dumps(summary))
+        p = run(PLOT_REBAKE, self.tmp)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("--rebake-budget", p.stderr)
 
 
 if __name__ == "__main__":
