@@ -1,19 +1,23 @@
 #!/usr/bin/env bash
 # On the GPU machine (carry .gl/ and .device/ from pack_full.sh): baked-sh's dynamic re-bake
 # (issue 10, item 3; results/dynamic-rebake/) at full scale: `strandlab baked-motion` on wind and
-# strong-wind with their own 8,192 strands (204,800 vertices), the world and strand rest bakes
+# strong-wind with their own 8,192 strands (204,800 vertices), frames 0-11 as on lavapipe, the
+# world and strand rest bakes
 # and the GPU re-bake at 1/64, 1/16, 1/4 and all of the vertices per frame, each frame against
-# the exact visibility of its pose traced on this machine's cores; GPU times of the re-bake and
+# the exact visibility of its pose traced on this machine's cores, GPU times of the re-bake and
 # the lookup per frame. Writes into $OUT: summary.json, SCENE.csv, log.txt and the figure.
-# Knobs: SCENES (default "wind strong-wind"), STRANDS (8192), FRAMES (24), RAYS (32),
+# Knobs: SCENES (default "wind strong-wind"), STRANDS (8192), FRAMES (12), RAYS (32),
 # CPU_REBAKE=1 adds the CPU bake of every frame's pose (the lower bound; slow at this size),
-# LIMIT (seconds, default 540: below the device call's 600, so what was measured is packed).
+# LIMIT (seconds, default 540: below the device call's 600, so what was measured is packed;
+# the CSVs are written frame by frame, summary.json only at the end). The exact trace is most
+# of the time (on lavapipe's machine, 6-8 s per frame on 2 threads at 2,048 strands); for all
+# 24 frames run one scene per call: SCENES=wind FRAMES=24 OUT=... then SCENES=strong-wind.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"
 SCENES="${SCENES:-wind strong-wind}"
 STRANDS="${STRANDS:-8192}"
-FRAMES="${FRAMES:-24}"
+FRAMES="${FRAMES:-12}"
 RAYS="${RAYS:-32}"
 mkdir -p "$OUT"
 gpu=$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)

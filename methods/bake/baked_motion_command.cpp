@@ -260,6 +260,7 @@ nlohmann::json run_scene(const BakedMotionArgs& a, const fs::path& file, const f
             if (e.budget) csv << fmt::format(",{:.5f}", e.rebake_ms.back());
         csv << fmt::format(",{},{:.3f},{:.3f},{:.3g}\n", err.begin()->second.pairs, vs.build_s + vs.time_s, rebake_s,
                            mismatch);
+        csv.flush();  // a run cut short (a device time limit) keeps the frames it measured
         std::cout << fmt::format("{:>6} {:>11.2f}", f, 1e3 * moved);
         for (auto& e : series) std::cout << fmt::format(" {:>11.4f}", err[e.name].mae);
         std::cout << (a.rebake ? fmt::format(" {:>11.4f}", err["rebaked"].mae) : std::string()) << "\n" << std::flush;
