@@ -5,6 +5,7 @@
 #include "pipeline/effects/culling.h"
 #include "pipeline/effects/lod.h"
 #include "pipeline/effects/motion_vectors.h"
+#include "pipeline/effects/shadow_maps.h"
 #include "pipeline/effects/simulation.h"
 #include "pipeline/effects/skin_shadows.h"
 #include "pipeline/effects/skinning.h"
@@ -24,6 +25,7 @@ static std::map<std::string, EffectFactory>& effect_registry() {
         {"skinning", [] { return std::make_unique<SkinningEffect>(); }},
         {"motion-vectors", [] { return std::make_unique<MotionVectorsEffect>(); }},
         {"skin-shadows", [] { return std::make_unique<SkinShadowsEffect>(); }},
+        {"shadow-maps", [] { return std::make_unique<ShadowMapsEffect>(); }},
     };
     return r;
 }

@@ -122,7 +122,8 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
                     }
     add_all(before_shade);
     bool skin_shadows = std::any_of(effects.begin(), effects.end(), [](auto& e) { return e->name() == "skin-shadows"; });
-    g.add(make_mesh_shade_pass(ctx, skin_shadows));
+    bool shadow_maps = std::any_of(effects.begin(), effects.end(), [](auto& e) { return e->name() == "shadow-maps"; });
+    g.add(make_mesh_shade_pass(ctx, skin_shadows, shadow_maps));
     add_all(after_transform);
     g.add(make_atlas_alloc_pass(ctx));
     // With a culling effect the rasterizer draws the cull pass's (sorted) visible list.

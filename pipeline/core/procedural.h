@@ -16,6 +16,16 @@ struct HeadShape {
 
 Mesh make_procedural_head(const HeadShape& shape = {}, int rings = 48, int sectors = 64);
 
+// A floor: the unit square [-0.5, 0.5]^2 in the XZ plane (normal +Y), split into
+// `cells` x `cells` quads so that the mesh rasterizer, which drops a triangle with a vertex
+// behind the camera (no near clipping), loses only the cells there.
+Mesh make_procedural_plane(int cells = 32);
+
+// Shoulders for the procedural head: a flattened ellipsoid (radii 0.2, 0.09, 0.12 m) whose
+// top lies at the head's neck bottom when placed at the head's transform (its centre is
+// 0.27 m below the head centre), so hair hanging from the head falls onto it.
+Mesh make_procedural_shoulders(int rings = 32, int sectors = 64);
+
 // Strands rooted on the scalp of the procedural head (head space). Styles: straight, wavy,
 // curly, fur (short, dense, stiff). Strands come out in random order. Throws on an unknown
 // style or impossible counts.

@@ -49,7 +49,7 @@ bool Scene::has_effect(const std::string& e) const {
 const std::vector<std::string>& known_effects() {
     static const std::vector<std::string> effects = {
         "simulation", "wind", "skinning", "lod", "occlusion-culling",
-        "hat-culling", "motion-vectors", "skin-shadows"};
+        "hat-culling", "motion-vectors", "skin-shadows", "shadow-maps"};
     return effects;
 }
 
@@ -351,7 +351,9 @@ MeshDesc parse_mesh(const Node& n, size_t i, const std::filesystem::path& base) 
     if (n.has("procedural") == n.has("file")) n.error("needs exactly one of \"procedural\" and \"file\"");
     if (n.has("procedural")) {
         m.procedural = n["procedural"].string();
-        if (m.procedural != "head") n["procedural"].error(fmt::format("unknown procedural mesh '{}' (known: head)", m.procedural));
+        if (m.procedural != "head" && m.procedural != "plane" && m.procedural != "shoulders")
+            n["procedural"].error(
+                fmt::format("unknown procedural mesh '{}' (known: head, plane, shoulders)", m.procedural));
     } else {
         m.file = resolve(n["file"], base);
     }
@@ -408,6 +410,36 @@ Hat parse_hat(const Node& n) {
     if (n.has("sphere_radius")) h.sphere_radius = n["sphere_radius"].non_negative();
     if (n.has("worn")) h.worn = n["worn"].animated<float>([](const Node& v) { return v.number_in(0.f, 1.f, false, false); });
     return h;
+}
+
+ShadowMapSettings parse_shadow_maps(const Node& n, const std::filesystem::path& base) {
+    n.keys({"resolution", "pcf_radius", "normal_offset", "hair", "proxy_voxel", "proxy_dilate", "proxies"});
+    ShadowMapSettings s;
+    if (n.has("resolution")) s.resolution = uint32_t(n["resolution"].integer(16, 8192));
+    if (n.has("pcf_radius")) s.pcf_radius = uint32_t(n["pcf_radius"].integer(0, 4));
+    if (n.has("normal_offset")) s.normal_offset = n["normal_offset"].number_in(0.f, 16.f, false, false);
+    if (n.has("hair")) {
+        s.hair = n["hair"].string();
+        if (s.hair != "proxy" && s.hair != "none")
+            n["hair"].error(fmt::format("unknown hair caster '{}' (known: proxy, none)", s.hair));
+    }
+    if (n.has("proxy_voxel")) s.proxy_voxel = n["proxy_voxel"].positive();
+    if (n.has("proxy_dilate")) s.proxy_dilate = uint32_t(n["proxy_dilate"].integer(0, 8));
+    if (n.has("proxies")) {
+        Node ps = n["proxies"];
+        ps.array();
+        for (size_t i = 0; i < ps.j.size(); ++i) {
+            Node p = ps[i];
+            p.keys({"groom", "file", "transform"});
+            if (!p.has("groom") || !p.has("file")) p.error("needs \"groom\" and \"file\"");
+            ShadowProxyDesc d;
+            d.groom = p["groom"].string();
+            d.file = resolve(p["file"], base);
+            if (p.has("transform")) d.transform = parse_transform(p["transform"]);
+            s.proxies.push_back(std::move(d));
+        }
+    }
+    return s;
 }
 
 // Splits "a.b[2].c" into components: keys (strings) and indices.
@@ -532,7 +564,7 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
     const std::filesystem::path base = where.has_parent_path() ? where.parent_path() : std::filesystem::path(".");
     Node root{doc, "", file};
     root.keys({"name", "units", "resolution", "frames", "camera", "meshes", "grooms", "lights", "effects", "simulation",
-               "wind", "motion_vectors", "lod", "hat"});
+               "wind", "motion_vectors", "lod", "hat", "shadow_maps"});
 
     s.name = root.has("name") ? root["name"].string() : where.stem().string();
     if (root.has("units")) {
@@ -614,6 +646,19 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
     if (root.has("lod")) s.lod = parse_lod(root["lod"]);
     if (root.has("hat")) s.hat = parse_hat(root["hat"]);
     if (s.has_effect("hat-culling") && !s.hat) root.error("effect 'hat-culling' needs a \"hat\" object");
+    if (root.has("shadow_maps")) {
+        Node sm = root["shadow_maps"];
+        if (!s.has_effect("shadow-maps")) sm.error("is given but the effects list has no 'shadow-maps'");
+        s.shadow_maps = parse_shadow_maps(sm, base);
+        std::set<std::string> proxied;
+        for (size_t i = 0; i < s.shadow_maps.proxies.size(); ++i) {
+            const std::string& g = s.shadow_maps.proxies[i].groom;
+            Node key = sm["proxies"][i]["groom"];
+            if (std::none_of(s.grooms.begin(), s.grooms.end(), [&](const GroomDesc& d) { return d.name == g; }))
+                key.error(fmt::format("names groom '{}', which the scene does not have", g));
+            if (!proxied.insert(g).second) key.error(fmt::format("groom '{}' already has a proxy", g));
+        }
+    }
     for (size_t i = 0; i < s.meshes.size(); ++i)
         if (s.meshes[i].animation && !s.has_effect("skinning"))
             root["meshes"][i]["animation"].error("animates the mesh, but without the 'skinning' effect the hair would not follow: add it");

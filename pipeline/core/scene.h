@@ -67,7 +67,7 @@ struct MeshAnimation {
 struct MeshDesc {
     std::string name;
     std::optional<MeshAnimation> animation;
-    std::string procedural;               // "head" or empty
+    std::string procedural;               // "head", "plane" (a floor), "shoulders", or empty
     std::filesystem::path file;           // resolved against the scene's folder
     Transform transform;
     glm::vec3 albedo{0.55f, 0.42f, 0.36f};
@@ -165,6 +165,27 @@ struct Hat {
     Animated<float> worn{1.f};
 };
 
+// A sculpted shadow proxy (the talk's "very simple sculpted shadow proxy with inverted
+// faces, that we draw into shadow maps"): a closed mesh with outward-facing triangles that
+// stands in for a groom in the shadow maps, replacing the one generated from its strands.
+struct ShadowProxyDesc {
+    std::string groom;             // the groom it stands for (a name in `grooms`)
+    std::filesystem::path file;    // .obj (.ply in the full binary), resolved against the scene's folder
+    Transform transform;           // applied to the file's vertices
+};
+
+// `shadow_maps` (effect `shadow-maps`; SCENE.md): one depth map per shadow-casting directional
+// light, cast into by the meshes and by each groom's shadow proxy, read with PCF by mesh_shade.
+struct ShadowMapSettings {
+    uint32_t resolution = 1024;    // texels per side of each map
+    uint32_t pcf_radius = 1;       // (2r+1)^2 nearest-texel taps
+    float normal_offset = 1.5f;    // receiver offset along its normal, in texels (acne)
+    std::string hair = "proxy";    // "proxy": grooms cast through their proxies; "none": meshes only
+    float proxy_voxel = 0.01f;     // voxel edge of the generated proxies (scene units)
+    uint32_t proxy_dilate = 1;     // voxels the strands' envelope is grown by
+    std::vector<ShadowProxyDesc> proxies;  // sculpted proxies replacing generated ones
+};
+
 struct Scene {
     std::filesystem::path path;    // the scene file, for messages and relative paths
     std::string name;
@@ -181,6 +202,7 @@ struct Scene {
     MotionVectorParams motion_vectors;
     LodSettings lod;               // key `lod` (optional)
     std::optional<Hat> hat;        // key `hat` (optional; needed by hat-culling)
+    ShadowMapSettings shadow_maps; // key `shadow_maps` (optional; only with the shadow-maps effect)
     nlohmann::json json;           // the document after overrides (recorded in outputs)
 
     bool has_effect(const std::string& e) const;

@@ -35,6 +35,10 @@ SceneAssets load_assets(const Scene& scene) {
         Mesh m;
         if (d.procedural == "head") {
             m = make_procedural_head();
+        } else if (d.procedural == "plane") {
+            m = make_procedural_plane();
+        } else if (d.procedural == "shoulders") {
+            m = make_procedural_shoulders();
         } else {
             require_file(scene, d.file, key + ".file");
             m = load_mesh(d.file);

@@ -11,8 +11,9 @@ PassPtr make_clear_pass();                                   // resets the atlas
 PassPtr make_transform_pass(gpu::Context& ctx);              // clip-space cache + model screen bounds
 PassPtr make_mesh_raster_pass(gpu::Context& ctx);            // meshes into the 64-bit visibility buffer
 // Mesh radiance and depth; with skin_shadows, times the per-pixel hair shadows, AO (and SO)
-// of the skin-shadows effect (buffer `skin_shadow`, pipeline/effects/skin_shadows.h).
-PassPtr make_mesh_shade_pass(gpu::Context& ctx, bool skin_shadows = false);
+// of the skin-shadows effect (buffer `skin_shadow`, pipeline/effects/skin_shadows.h); with
+// shadow_maps, times the shadow-maps effect's lookups (pipeline/effects/shadow_maps.h).
+PassPtr make_mesh_shade_pass(gpu::Context& ctx, bool skin_shadows = false, bool shadow_maps = false);
 PassPtr make_atlas_alloc_pass(gpu::Context& ctx);            // atlas tiles per model (downscaled on overflow)
 // Segments into the visibility atlas: all of each model's, or (from_list) the visible ones
 // the cull pass listed, Morton-sorted per workgroup.

@@ -6,10 +6,14 @@
 // shadow factor per pixel and shadow-casting light and its ambient occlusion (on the
 // environment term of shadow-casting environments) from `skin_shadow`. Off, this is the
 // original shading exactly.
+// SHADOW_MAPS (the shadow-maps effect, pipeline/effects/shadow_maps.h): each shadow-casting
+// light with a shadow map is scaled by its PCF lookup (meshes, and the hair's proxies on
+// receivers that take them). Off, likewise the original shading exactly.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
 #include "shared/mesh_surface.glsl"
 #include "shared/lights.glsl"
+#include "shared/shadow_map.h"
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
@@ -24,6 +28,11 @@ layout(std430, binding = 7) writeonly buffer Depth { float mesh_depth[]; };
 // then packUnorm2x16(ambient occlusion, specular occlusion).
 layout(std430, binding = 8) readonly buffer SkinShadow { uint skin_shadow[]; };
 layout(constant_id = 0) const bool SKIN_SHADOWS = false;
+layout(std430, binding = 9) readonly buffer ShadowFrame { ShadowFrameGpu shadow_frame[]; };
+layout(std430, binding = 10) readonly buffer ShadowDepth { uint shadow_depth[]; };
+layout(std430, binding = 11) readonly buffer ShadowReceiver { uint shadow_receiver[]; };  // per triangle
+layout(constant_id = 1) const bool SHADOW_MAPS = false;
+#include "shared/shadow_lookup.glsl"
 
 void main() {
     uvec2 pix = gl_GlobalInvocationID.xy;
@@ -61,11 +70,16 @@ void main() {
     for (uint l = 0; l < frame.lights.x; ++l) {
         LightSample ls = sample_light(frame.light[l], pos);
         if (ls.is_environment) continue;  // already integrated analytically above
-        if (SKIN_SHADOWS && ls.shadows)
-            radiance += albedo / PI * ls.irradiance * max(dot(n, ls.wi), 0.0) *
-                        unpackUnorm4x8(skin_shadow[base + l / 4u])[l % 4u];
-        else
-            radiance += albedo / PI * ls.irradiance * max(dot(n, ls.wi), 0.0);
+        vec3 term = albedo / PI * ls.irradiance * max(dot(n, ls.wi), 0.0);
+        if (SKIN_SHADOWS && ls.shadows) term *= unpackUnorm4x8(skin_shadow[base + l / 4u])[l % 4u];
+        if (SHADOW_MAPS && ls.shadows) {
+            uint map = shadow_frame[0].light_map[l / 4u][l % 4u];
+            float c = dot(n, ls.wi);
+            if (map > 0u && c > 0.0)
+                term *= shadow_factor(shadow_frame[0].map[map - 1u], map - 1u, pos, n, c,
+                                      (shadow_receiver[t] & SHADOW_RECEIVES_HAIR) != 0u);
+        }
+        radiance += term;
     }
     mesh_color[i] = vec4(radiance, 1.0);
     mesh_depth[i] = uintBitsToFloat(vis.y);

@@ -370,5 +370,5 @@ TEST(Scene, LightAtAndTransforms) {
     EXPECT_NEAR(q.x, 1.f, 1e-6f);
     EXPECT_NEAR(q.y, 0.f, 1e-6f);
     EXPECT_NEAR(q.z, 0.f, 1e-6f);
-    EXPECT_EQ(known_effects().size(), 8u);
+    EXPECT_EQ(known_effects().size(), 9u);
 }
