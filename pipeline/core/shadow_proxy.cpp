@@ -16,13 +16,14 @@ Mesh make_shadow_proxy(const Groom& g, float voxel, uint32_t dilate, ShadowProxy
     // One empty voxel of padding beyond the dilation on every side, so the outside is connected.
     const uint32_t pad = dilate + 1;
     const float longest = std::max({b.extent().x, b.extent().y, b.extent().z});
-    voxel = std::max(voxel, longest / float(kShadowProxyMaxAxis - 2 * pad - 1));
+    voxel = std::max(voxel, longest / float(kShadowProxyMaxAxis - 2 * pad - 2));
     const glm::vec3 origin = b.lo - float(pad) * voxel;
-    glm::uvec3 n = glm::uvec3(glm::floor(b.extent() / voxel)) + 1u + 2u * pad;
+    glm::uvec3 n = glm::uvec3(glm::ceil(b.extent() / voxel)) + 1u + 2u * pad;
     auto at = [&](uint32_t x, uint32_t y, uint32_t z) { return (size_t(z) * n.y + y) * n.x + x; };
     std::vector<uint8_t> occ(size_t(n.x) * n.y * n.z, 0);
+    // Clamped to the interior (float rounding near the bounds' high side), so the padding stays empty.
     auto mark = [&](const glm::vec3& p) {
-        glm::uvec3 c = glm::uvec3(glm::clamp(glm::floor((p - origin) / voxel), glm::vec3(0.f), glm::vec3(n - 1u)));
+        glm::uvec3 c = glm::uvec3(glm::clamp(glm::floor((p - origin) / voxel), glm::vec3(float(pad)), glm::vec3(n - 1u - pad)));
         occ[at(c.x, c.y, c.z)] = 1;
     };
     // Points along each segment at most half a voxel apart: no voxel a segment crosses is missed

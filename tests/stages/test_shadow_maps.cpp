@@ -120,11 +120,11 @@ TEST(ShadowMaps, SphereOverPlaneShadowsTheAnalyticRegion) {
     int shadowed = 0, lit_px = 0, uncertain = 0;
     for (int y = 0; y < s.resolution.y; ++y)
         for (int x = 0; x < s.resolution.x; ++x) {
-            // The analytic answer at the pixel's centre and corners: where they disagree the
-            // boundary passes within the pixel, and either answer is within a pixel.
+            // The analytic answer at the pixel's centre and its 8 neighbours' centres: where
+            // they disagree the boundary passes within a pixel, and either answer is within a pixel.
             int c = classify(x + 0.5f, y + 0.5f);
             bool certain = c >= 0;
-            for (int k = 0; k < 4 && certain; ++k) certain = classify(float(x + (k & 1)), float(y + (k >> 1))) == c;
+            for (int k = 0; k < 9 && certain; ++k) certain = classify(x + 0.5f + float(k % 3 - 1), y + 0.5f + float(k / 3 - 1)) == c;
             if (!certain) {
                 uncertain += c >= 0;
                 continue;
