@@ -58,8 +58,10 @@ double closed_volume(const Mesh& m) {
         volume += glm::dot(p[0], glm::cross(p[1], p[2])) / 6.0;
     }
     for (const auto& [e, n] : edges) {
-        EXPECT_EQ(n, edges[{e.second, e.first}]) << "an edge is open or used twice the same way";
-        if (n != edges[{e.second, e.first}]) break;
+        auto back = edges.find({e.second, e.first});
+        const int reverse = back == edges.end() ? 0 : back->second;
+        EXPECT_EQ(n, reverse) << "an edge is open or used twice the same way";
+        if (n != reverse) break;
     }
     return volume;
 }
