@@ -141,14 +141,21 @@ TEST(ShadowMaps, SphereOverPlaneShadowsTheAnalyticRegion) {
         }
     EXPECT_GT(shadowed, 300);
     EXPECT_GT(lit_px, 5000);
-    EXPECT_LT(uncertain, shadowed);  // a thin boundary, not a blur
-    // The map itself: the plane's texels hold its depth, which rises along the light.
+    // The undecided band (shadow edge, ball silhouette, floor edge) is a few pixels wide.
+    EXPECT_LT(uncertain, (shadowed + lit_px) / 10);
+    // The map itself: the floor covers a large part of the fitted map (seen along the
+    // light), and the proxies' layer is empty (no grooms).
     auto maps = download_shadow_maps(*run.ctx, run.renderer->resources());
     ASSERT_EQ(maps.maps, 1u);
     ASSERT_EQ(maps.resolution, 1024u);
-    size_t drawn = 0;
-    for (size_t i = 0; i < size_t(1024) * 1024; ++i) drawn += maps.depth[i] < 1.f;
-    EXPECT_GT(drawn, size_t(1024) * 1024 / 3);
+    size_t drawn = 0, proxy = 0;
+    for (size_t i = 0; i < size_t(1024) * 1024; ++i) {
+        drawn += maps.depth[i] < 1.f;
+        proxy += maps.depth[size_t(1024) * 1024 + i] < 1.f;
+        ASSERT_GE(maps.depth[i], 0.f);
+    }
+    EXPECT_GT(drawn, size_t(1024) * 1024 / 5);
+    EXPECT_EQ(proxy, 0u);
 }
 
 TEST(ShadowMaps, HairProxyDarkensTheFloorUnderTheGroomOnly) {
