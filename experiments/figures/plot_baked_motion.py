@@ -18,6 +18,8 @@ import math
 import pathlib
 import sys
 
+from motion_axes import decorate_motion_axes
+
 SERIES = [  # csv suffix, label, colour, line style
     ("world", "rest bake, frame=world", "#d62728", "-"),
     ("strand", "rest bake, frame=strand", "#1f77b4", "-"),
@@ -98,18 +100,7 @@ def main():
                 label += f" (= {', '.join(also)})"
             ax.plot(d["frame"], [math.nan if y is None else y for y in ys], style, color=colour, label=label, lw=1.6)
         ax.set_title(f"{entry['scene']} ({', '.join(entry.get('effects', []))})", fontsize=10)
-        ax.set_xlabel("frame")
-        ax.set_ylabel("transmittance MAE vs exact (same frame)")
-        ax.set_ylim(bottom=0)
-        ax.grid(alpha=0.3)
-        twin = ax.twinx()
-        twin.fill_between(d["frame"], [1e3 * m for m in d["mean_displacement_m"]], color="#ff7f0e", alpha=0.12, lw=0)
-        twin.set_ylabel("mean hair displacement from rest (mm)", color="#c05000", fontsize=8)
-        twin.set_ylim(bottom=0)
-        twin.tick_params(axis="y", labelsize=7, colors="#c05000")
-        ax.set_zorder(twin.get_zorder() + 1)
-        ax.patch.set_visible(False)
-        ax.legend(fontsize=7, loc="lower right")
+        decorate_motion_axes(ax, d, 7)
     device = next((s.get("device") for s in scenes if s.get("device")), "?")
     fig.suptitle(f"baked-sh under motion: {summary.get('rays', '?')} rays, order {summary.get('order', '?')}, "
                  f"{device}", fontsize=10)

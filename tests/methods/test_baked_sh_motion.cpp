@@ -18,6 +18,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/skin_binding.h"
 #include "pipeline/renderer.h"
+#include "visibility_agreement.h"
 
 namespace strandlab {
 namespace {
@@ -180,34 +181,8 @@ std::vector<uint32_t> render_with_file(const Scene& scene, const SceneAssets& as
     return render_frames(scene, assets, m, {time}).visibility;
 }
 
-struct Agreement {
-    int max_steps = 0;        // largest |difference|, in 1/255 steps
-    double within_one = 0;    // fraction of (vertex, shadow-casting light) pairs within 1/255
-    double mae = 0;
-    uint64_t pairs = 0;
-};
-
-Agreement compare(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b, const Scene& scene, float time) {
-    const auto lights = frame_lights(scene, time);
-    const uint32_t stride = (uint32_t(lights.size()) + 3) / 4;
-    std::vector<bool> shadow;
-    for (auto& l : lights) shadow.push_back(l.radiance_shadows.w != 0.f);
-    EXPECT_EQ(a.size(), b.size());
-    Agreement g;
-    uint64_t within = 0;
-    for (size_t v = 0; v < a.size() / stride; ++v)
-        for (uint32_t l = 0; l < lights.size(); ++l) {
-            if (!shadow[l]) continue;
-            const int x = int((a[v * stride + l / 4] >> (8 * (l % 4))) & 255u);
-            const int y = int((b[v * stride + l / 4] >> (8 * (l % 4))) & 255u);
-            g.max_steps = std::max(g.max_steps, std::abs(x - y));
-            within += std::abs(x - y) <= 1;
-            ++g.pairs;
-        }
-    g.within_one = double(within) / double(std::max<uint64_t>(g.pairs, 1));
-    g.mae = transmittance_error(a, b, uint32_t(a.size() / stride), stride, shadow).mae;
-    return g;
-}
+using test::Agreement;
+using test::compare_visibility;
 
 // The head (and with it, through the skinning's CPU twin, the hair) in the pose of `time`.
 SceneAssets posed_assets(const Scene& scene, const SceneAssets& rest, float time) {
@@ -248,7 +223,7 @@ TEST(BakedShMotion, RestBakeOnAHeadTurnedBy90DegreesMatchesABakeInThatPose) {
     const auto truth = render_with_file(scene, rest, pose_bake, "pose.bsh", 1.f);
     const auto turned = render_with_file(scene, rest, rest_bake, "rest-strand.bsh", 1.f);
     const auto world = render_with_file(scene, rest, world_bake, "rest-world.bsh", 1.f);
-    const Agreement strand = compare(turned, truth, scene, 1.f), fixed = compare(world, truth, scene, 1.f);
+    const Agreement strand = compare_visibility(turned, truth, scene, 1.f), fixed = compare_visibility(world, truth, scene, 1.f);
     // The pose bake traces the rest bake's rays turned with the head, so the two see the same
     // crossings except on a ray or two that graze a fibre or the scalp, which float rounding of
     // the posed positions (skinned, ~1e-7 m) sends the other way; a ray that flips between a

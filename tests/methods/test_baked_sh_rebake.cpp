@@ -18,6 +18,7 @@
 #include "pipeline/core/skin_binding.h"
 #include "pipeline/renderer.h"
 #include "shaders/methods/baked_rebake.h"
+#include "visibility_agreement.h"
 
 namespace strandlab {
 namespace {
@@ -67,33 +68,8 @@ RebakeRun render(const Scene& scene, const SceneAssets& assets, const std::strin
     return out;
 }
 
-struct Agreement {
-    int max_steps = 0;
-    double within_one = 0, mae = 0;
-    uint64_t pairs = 0;
-};
-
-Agreement compare(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b, const Scene& scene, float time) {
-    const auto lights = frame_lights(scene, time);
-    const uint32_t stride = (uint32_t(lights.size()) + 3) / 4;
-    std::vector<bool> shadow;
-    for (auto& l : lights) shadow.push_back(l.radiance_shadows.w != 0.f);
-    EXPECT_EQ(a.size(), b.size());
-    Agreement g;
-    uint64_t within = 0;
-    for (size_t v = 0; v < a.size() / stride; ++v)
-        for (uint32_t l = 0; l < lights.size(); ++l) {
-            if (!shadow[l]) continue;
-            const int x = int((a[v * stride + l / 4] >> (8 * (l % 4))) & 255u);
-            const int y = int((b[v * stride + l / 4] >> (8 * (l % 4))) & 255u);
-            g.max_steps = std::max(g.max_steps, std::abs(x - y));
-            within += std::abs(x - y) <= 1;
-            ++g.pairs;
-        }
-    g.within_one = double(within) / double(std::max<uint64_t>(g.pairs, 1));
-    g.mae = transmittance_error(a, b, uint32_t(a.size() / stride), stride, shadow).mae;
-    return g;
-}
+using test::Agreement;
+using test::compare_visibility;
 
 std::vector<std::string> small_static() { return {"resolution=64,64", "grooms[0].procedural.strands=256"}; }
 
@@ -129,7 +105,7 @@ TEST(BakedShRebake, FullBudgetOnAStaticPoseAgreesWithTheOfflineBake) {
         exact += same;
     }
     c0_mae /= nv;
-    const Agreement g = compare(gpu.visibility, offline.visibility, scene, 0.f);
+    const Agreement g = compare_visibility(gpu.visibility, offline.visibility, scene, 0.f);
     std::printf("[ measured ] GPU re-bake vs Embree bake, %u vertices x 32 rays (%u grid references): %.3f%% of the "
                 "vertices with every coefficient within half-float rounding, c0 MAE %.5f (max %.3f); "
                 "transmittance %.4f%% of %llu pairs within 1/255, max %d/255, MAE %.6f\n",
@@ -207,7 +183,7 @@ TEST(BakedShRebake, StrandFrameRebakeOfATurnedHeadAgreesWithABakeInThatPose) {
     const RebakeRun truth = render(scene, rest, pose_file.string(), "world", 0, {1.f});
     // The rest bake (root frame) with every vertex re-baked in the turned pose.
     const RebakeRun rebaked = render(scene, rest, rest_file.string(), "strand", nv, {1.f});
-    const Agreement g = compare(rebaked.visibility, truth.visibility, scene, 1.f);
+    const Agreement g = compare_visibility(rebaked.visibility, truth.visibility, scene, 1.f);
     std::printf("[ measured ] 60 deg turn, strand-frame re-bake vs a bake in the pose: %.4f%% of %llu pairs within "
                 "1/255, max %d/255, MAE %.6f\n",
                 100.0 * g.within_one, (unsigned long long)g.pairs, g.max_steps, g.mae);
