@@ -9,6 +9,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/hair_material.h"
+#include "pipeline/composition.h"
 #include "pipeline/dual_scattering_table.h"
 
 namespace strandlab {
@@ -49,6 +50,14 @@ std::vector<LightGpu> frame_lights(const Scene& scene, float frame, glm::vec3* e
                   ENV_DIRECTIONS, MAX_LIGHTS);
     return out;
 }
+
+namespace {
+// vkCmdUpdateBuffer takes at most 65536 bytes a call (a multiple of 4).
+void update_buffer(VkCommandBuffer cmd, gpu::Buffer& dst, const void* data, size_t bytes) {
+    for (size_t off = 0; off < bytes; off += 65536)
+        vkCmdUpdateBuffer(cmd, dst.buffer, off, std::min<size_t>(65536, bytes - off), static_cast<const char*>(data) + off);
+}
+}  // namespace
 
 Renderer::Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& assets, VisibilityMethod& method,
                    const RenderOptions& opt)
@@ -149,6 +158,13 @@ void Renderer::upload_static() {
     res_->create("mesh_color", pixels * 16);
     res_->create("mesh_depth", pixels * 4);
     res_->create("out_color", pixels * 16);
+    res_->create("out_depth", pixels * 4);  // composed view depth: meshes, then hair where it is dense enough
+    // The compose pass's items (a header, then hair models and transparent objects) and the
+    // transparents' quads, rewritten each frame (billboards face the camera).
+    size_t quads = 0;
+    for (const TransparentDesc& t : scene_.transparents) quads += t.type == TransparentDesc::Type::Glass ? 1 : t.count;
+    res_->create("compose_items", (1 + assets_.grooms.size() + scene_.transparents.size()) * 16);
+    res_->create("transparents", std::max<size_t>(quads, 1) * sizeof(TransparentGpu));
     res_->create("atlas", size_t(setup_.atlas_pixels) * 4 * (ATLAS_LAYERS + 1));
     res_->create("frame", sizeof(FrameGpu));
     res_->create("models", std::max<size_t>(setup_.models.size(), 1) * sizeof(ModelGpu));
@@ -180,17 +196,32 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
     f.environment = glm::vec4(env, 0.f);
     f.lights = glm::uvec4(n, setup_.triangle_count, 0, 0);
 
-    // Models far to near (composition order), each with the depth range of its bounds for
-    // the 10-bit renormalized depth.
-    std::vector<std::pair<float, uint32_t>> order;
+    // Composition order (pipeline/composition.h): hair models and transparents back to
+    // front. Model slots follow the hair's order; each model gets the depth range of its
+    // bounds for the 10-bit renormalized depth.
+    std::vector<HairSortKey> hair_keys;
     for (uint32_t g = 0; g < assets_.grooms.size(); ++g)
-        order.push_back({glm::length(assets_.grooms[g].bounds().center() - cam.eye), g});
-    std::sort(order.begin(), order.end(), [](auto& a, auto& b) { return a.first > b.first; });
-    models_.assign(order.size(), ModelGpu{});
-    model_groom_.clear();
-    std::vector<ModelInfo> infos;
-    for (uint32_t slot = 0; slot < order.size(); ++slot) {
-        uint32_t g = order[slot].second;
+        hair_keys.push_back({glm::length(assets_.grooms[g].bounds().center() - cam.eye), scene_.grooms[g].facial,
+                             scene_.grooms[g].attach_to});
+    FrameTransparents transparents = frame_transparents(scene_, cam, setup_.resolution);
+    std::vector<ComposeEntry> order = composition_order(hair_keys, transparents.objects, scene_.composition);
+    std::vector<uint32_t> slot_of(assets_.grooms.size(), 0);
+    std::vector<glm::uvec4> items{glm::uvec4(uint32_t(order.size()), glm::floatBitsToUint(scene_.composition.hair_depth_alpha), 0u, 0u)};
+    uint32_t slots = 0;
+    for (const ComposeEntry& e : order) {
+        if (e.hair) {
+            slot_of[e.index] = slots;
+            items.push_back(glm::uvec4(COMPOSE_HAIR, slots++, 0u, 0u));
+        } else {
+            const TransparentObject& o = transparents.objects[e.index];
+            items.push_back(glm::uvec4(COMPOSE_TRANSPARENT, o.first, o.count, 0u));
+        }
+    }
+    models_.assign(assets_.grooms.size(), ModelGpu{});
+    model_groom_.assign(assets_.grooms.size(), 0u);
+    std::vector<ModelInfo> infos(assets_.grooms.size());
+    for (uint32_t g = 0; g < assets_.grooms.size(); ++g) {
+        const uint32_t slot = slot_of[g];
         const ModelInfo& mi = groom_models_[g];
         Bounds b = assets_.grooms[g].bounds();
         float zmin = 1e30f, zmax = -1e30f;
@@ -216,8 +247,8 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
         m.bounds_hi = glm::vec4(b.hi, 0.f);
         m.lod = glm::vec4(1.f, 0.f, 0.f, 0.f);   // full strand count, radius as authored
         m.draw = glm::uvec4(1u, 0u, 0u, 0u);     // every vertex
-        infos.push_back(mi);
-        model_groom_.push_back(g);
+        infos[slot] = mi;
+        model_groom_[slot] = g;
     }
     setup_.models = infos;  // in slot (composition) order
     FrameUpdate fu{frame, scene_, assets_, f, models_, model_groom_, setup_, effect_report_};
@@ -225,6 +256,10 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
     vkCmdUpdateBuffer(cmd, res_->get("frame").buffer, 0, sizeof(FrameGpu), &f);
     if (!models_.empty())
         vkCmdUpdateBuffer(cmd, res_->get("models").buffer, 0, models_.size() * sizeof(ModelGpu), models_.data());
+    update_buffer(cmd, res_->get("compose_items"), items.data(), items.size() * sizeof(glm::uvec4));
+    if (!transparents.quads.empty())
+        update_buffer(cmd, res_->get("transparents"), transparents.quads.data(),
+                      transparents.quads.size() * sizeof(TransparentGpu));
     gpu::compute_barrier(cmd);
 }
 

@@ -1,5 +1,6 @@
 #include "methods/reference/path_tracer.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "methods/reference/sampling.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/progress.h"
+#include "pipeline/composition.h"
 
 namespace strandlab {
 
@@ -95,7 +97,9 @@ private:
 
 class Integrator {
 public:
-    Integrator(const EmbreeScene& es, const Scene& scene, const PathTracerOptions& opt) : es_(es), opt_(opt) {
+    Integrator(const EmbreeScene& es, const Scene& scene, const PathTracerOptions& opt,
+               std::vector<shader::TransparentGpu> layers)
+        : es_(es), opt_(opt), layers_(std::move(layers)) {
         for (const GroomDesc& g : scene.grooms) {
             const HairMaterial& m = g.material;
             HairBsdfParams p;
@@ -123,6 +127,7 @@ public:
         for (uint32_t depth = 0;; ++depth) {
             Hit hit = es_.intersect(o, d, 0.f, std::numeric_limits<float>::infinity(), skip);
             (depth == 0 ? counts.camera : counts.bounce)++;
+            if (!layers_.empty()) throughput *= through_layers(o, d, hit.t, throughput, L);
             if (!hit.hit()) {
                 if (has_env_) L += throughput * env_ * (depth == 0 ? 1.f : power_heuristic(bsdf_pdf, kUniformSpherePdf));
                 break;
@@ -153,6 +158,27 @@ public:
     }
 
 private:
+    // The transparent layers (scene `transparents`) on the ray before tmax, front to back,
+    // as the compositor blends them (exactly ordered here, unlike its object sort, and with
+    // no soft fade): adds what they show to L and returns the fraction they let through.
+    // They are seen by every path segment but cast no shadows, as in the real-time frame.
+    float through_layers(const glm::vec3& o, const glm::vec3& d, float tmax, const glm::vec3& throughput,
+                         glm::vec3& L) const {
+        std::vector<std::pair<float, uint32_t>> hits;
+        for (uint32_t i = 0; i < layers_.size(); ++i) {
+            shader::QuadHit h = shader::quad_hit(layers_[i], o, d);
+            if (h.t > 0.f && h.t < tmax && h.alpha > 0.f) hits.push_back({h.t, i});
+        }
+        std::sort(hits.begin(), hits.end());
+        float T = 1.f;
+        for (auto& [t, i] : hits) {
+            float a = shader::quad_hit(layers_[i], o, d).alpha;
+            L += throughput * (T * a) * glm::vec3(layers_[i].color);
+            T *= 1.f - a;
+        }
+        return T;
+    }
+
     glm::vec3 direct_light(const Surface& surf, const glm::vec3& p, const glm::vec3& wo, Rng& rng,
                            RayCounts& counts) const {
         glm::vec3 L(0.f);
@@ -199,6 +225,7 @@ private:
     std::vector<LightAt> delta_;
     glm::vec3 env_{0.f};
     bool has_env_ = false;
+    std::vector<shader::TransparentGpu> layers_;
 };
 
 }  // namespace
@@ -223,7 +250,7 @@ Image render_path_traced(const EmbreeScene& es, const Scene& scene, const SceneA
     if (res.x <= 0 || res.y <= 0) fail_file(where, "path tracer: resolution {}x{} is empty", res.x, res.y);
 
     const CameraMatrices cam = camera_matrices(scene, opt.frame);
-    const Integrator integrator(es, scene, opt);
+    const Integrator integrator(es, scene, opt, frame_transparents(scene, cam, glm::uvec2(res)).quads);
     Image img(res.x, res.y, 3);
     const int tiles_x = (res.x + kTile - 1) / kTile, tiles_y = (res.y + kTile - 1) / kTile;
     std::atomic<uint64_t> camera{0}, bounce{0}, shadow{0};

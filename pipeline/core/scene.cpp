@@ -371,7 +371,7 @@ MeshDesc parse_mesh(const Node& n, size_t i, const std::filesystem::path& base) 
 }
 
 GroomDesc parse_groom(const Node& n, size_t i, const std::filesystem::path& base) {
-    n.keys({"name", "attach_to", "procedural", "file", "scale", "transform", "followers", "material"});
+    n.keys({"name", "attach_to", "procedural", "file", "scale", "transform", "followers", "material", "facial"});
     GroomDesc g;
     g.name = n.has("name") ? n["name"].string() : fmt::format("groom{}", i);
     if (g.name.empty()) n["name"].error("must not be empty");
@@ -383,6 +383,8 @@ GroomDesc parse_groom(const Node& n, size_t i, const std::filesystem::path& base
     if (n.has("transform")) g.transform = parse_transform(n["transform"]);
     if (n.has("followers")) g.followers = parse_followers(n["followers"]);
     if (n.has("material")) g.material = parse_hair_material(n["material"]);
+    g.facial = g.procedural && (g.procedural->style == "beard" || g.procedural->style == "eyebrows");
+    if (n.has("facial")) g.facial = n["facial"].boolean();
     return g;
 }
 
@@ -440,6 +442,50 @@ ShadowMapSettings parse_shadow_maps(const Node& n, const std::filesystem::path& 
         }
     }
     return s;
+}
+
+TransparentDesc parse_transparent(const Node& n, size_t i) {
+    n.keys({"name", "type", "color", "opacity", "sort_bias", "center", "size", "rotate_deg", "extent", "count", "radius",
+            "softness", "seed"});
+    TransparentDesc t;
+    t.name = n.has("name") ? n["name"].string() : fmt::format("transparent{}", i);
+    if (t.name.empty()) n["name"].error("must not be empty");
+    if (!n.has("type")) n.error("needs \"type\": \"glass\" or \"particles\"");
+    const std::string type = n["type"].string();
+    if (type == "glass") t.type = TransparentDesc::Type::Glass;
+    else if (type == "particles") t.type = TransparentDesc::Type::Particles;
+    else n["type"].error(fmt::format("unknown transparent type '{}' (known: glass, particles)", type));
+    const bool glass = t.type == TransparentDesc::Type::Glass;
+    for (const char* k : {"size", "rotate_deg"})
+        if (!glass && n.has(k)) n[k].error("is a glass key; this transparent is particles");
+    for (const char* k : {"extent", "count", "radius", "softness", "seed"})
+        if (glass && n.has(k)) n[k].error("is a particles key; this transparent is glass");
+    if (!n.has("center")) n.error("needs \"center\"");
+    t.center = n["center"].vec3();
+    if (n.has("color")) t.color = n["color"].vec3_non_negative();
+    if (n.has("opacity")) t.opacity = n["opacity"].number_in(0.f, 1.f, false, false);
+    if (n.has("sort_bias")) t.sort_bias = n["sort_bias"].number();
+    if (n.has("size")) {
+        Node sz = n["size"];
+        if (!sz.j.is_array() || sz.j.size() != 2) sz.error(fmt::format("must be [width, height] (got {})", sz.j.dump()));
+        t.size = {sz[size_t(0)].positive(), sz[size_t(1)].positive()};
+    }
+    if (n.has("rotate_deg")) t.rotate_deg = n["rotate_deg"].vec3();
+    if (n.has("extent")) t.extent = n["extent"].vec3_non_negative();
+    if (n.has("count")) t.count = uint32_t(n["count"].integer(1, 4096));
+    if (n.has("radius")) t.radius = n["radius"].positive();
+    if (n.has("softness")) t.softness = n["softness"].non_negative();
+    if (n.has("seed")) t.seed = n["seed"].integer(0, UINT64_MAX);
+    return t;
+}
+
+CompositionSettings parse_composition(const Node& n) {
+    n.keys({"hair_bias", "facial_first", "hair_depth_alpha"});
+    CompositionSettings c;
+    if (n.has("hair_bias")) c.hair_bias = n["hair_bias"].number();
+    if (n.has("facial_first")) c.facial_first = n["facial_first"].boolean();
+    if (n.has("hair_depth_alpha")) c.hair_depth_alpha = n["hair_depth_alpha"].number_in(0.f, 1.f, true, false);
+    return c;
 }
 
 // Splits "a.b[2].c" into components: keys (strings) and indices.
@@ -564,7 +610,7 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
     const std::filesystem::path base = where.has_parent_path() ? where.parent_path() : std::filesystem::path(".");
     Node root{doc, "", file};
     root.keys({"name", "units", "resolution", "frames", "camera", "meshes", "grooms", "lights", "effects", "simulation",
-               "wind", "motion_vectors", "lod", "hat", "shadow_maps"});
+               "wind", "motion_vectors", "lod", "hat", "shadow_maps", "transparents", "composition"});
 
     s.name = root.has("name") ? root["name"].string() : where.stem().string();
     if (root.has("units")) {
@@ -659,6 +705,21 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
             if (!proxied.insert(g).second) key.error(fmt::format("groom '{}' already has a proxy", g));
         }
     }
+    if (root.has("transparents")) {
+        Node ts = root["transparents"];
+        ts.array();
+        std::set<std::string> names;
+        uint64_t quads = 0;
+        for (size_t i = 0; i < ts.j.size(); ++i) {
+            s.transparents.push_back(parse_transparent(ts[i], i));
+            const TransparentDesc& t = s.transparents.back();
+            if (!names.insert(t.name).second) ts[i].error(fmt::format("duplicate transparent name '{}'", t.name));
+            quads += t.type == TransparentDesc::Type::Glass ? 1 : t.count;
+        }
+        // Every quad is tested by every pixel its screen bounds cover; keep that bounded.
+        if (quads > 16384) ts.error(fmt::format("{} quads (glass panes plus particles) exceed the 16384 allowed", quads));
+    }
+    if (root.has("composition")) s.composition = parse_composition(root["composition"]);
     for (size_t i = 0; i < s.meshes.size(); ++i)
         if (s.meshes[i].animation && !s.has_effect("skinning"))
             root["meshes"][i]["animation"].error("animates the mesh, but without the 'skinning' effect the hair would not follow: add it");

@@ -116,6 +116,9 @@ struct GroomDesc {
     Transform transform;                       // applied after scale
     Followers followers;
     HairMaterial material;
+    // Facial hair (beard, eyebrows) is composed before the head hair of the same character
+    // (`composition.facial_first`). Default: true for the procedural beard and eyebrows styles.
+    bool facial = false;
 };
 
 // `simulation` (SCENE.md): parameters of the DFTL hair simulation (Mueller et al. 2012).
@@ -186,6 +189,41 @@ struct ShadowMapSettings {
     std::vector<ShadowProxyDesc> proxies;  // sculpted proxies replacing generated ones
 };
 
+// A transparent object besides hair (key `transparents`; issue 11, the talk's "Composition"):
+// a glass pane or a particle system, drawn with the hair models in one back-to-front pass.
+// Both are unlit: each shows `color` with coverage `opacity` (a thin emissive, absorbing
+// layer); they cast no shadows and the hair's lighting does not see them. The path tracer
+// renders the same layers on every path segment (methods/reference/path_tracer.cpp).
+struct TransparentDesc {
+    enum class Type { Glass, Particles };
+    std::string name;
+    Type type = Type::Glass;
+    glm::vec3 color{1.f};
+    float opacity = 0.5f;          // in [0, 1]
+    float sort_bias = 0.f;         // metres added to its sort distance (positive: drawn earlier)
+    // Glass: a rectangle of `size` in its local XY plane around `center`, turned by rotate_deg.
+    glm::vec3 center{0.f};
+    glm::vec2 size{1.f};
+    glm::vec3 rotate_deg{0.f};
+    // Particles: `count` camera-facing disks of `radius` at uniform random points of the box
+    // center +- extent (from `seed`), opacity falling off to the rim; soft-blended over what
+    // lies within `softness` metres behind them (0: a hard depth test).
+    glm::vec3 extent{0.1f};
+    uint32_t count = 32;
+    float radius = 0.03f;
+    float softness = 0.05f;
+    uint64_t seed = 1;
+};
+
+// `composition` (SCENE.md): the talk's sorting heuristics for hair among transparents.
+struct CompositionSettings {
+    // Metres added to every hair model's sort distance: the talk biases hair by half a metre
+    // so that soft particles near the hair are drawn after it and fade against its depth.
+    float hair_bias = 0.5f;
+    bool facial_first = true;       // facial hair before the head hair of the same character
+    float hair_depth_alpha = 0.5f;  // hair writes its depth where its alpha reaches this
+};
+
 struct Scene {
     std::filesystem::path path;    // the scene file, for messages and relative paths
     std::string name;
@@ -203,6 +241,8 @@ struct Scene {
     LodSettings lod;               // key `lod` (optional)
     std::optional<Hat> hat;        // key `hat` (optional; needed by hat-culling)
     ShadowMapSettings shadow_maps; // key `shadow_maps` (optional; only with the shadow-maps effect)
+    std::vector<TransparentDesc> transparents;  // key `transparents` (optional)
+    CompositionSettings composition;            // key `composition` (optional)
     nlohmann::json json;           // the document after overrides (recorded in outputs)
 
     bool has_effect(const std::string& e) const;

@@ -1,4 +1,4 @@
-// compose: hair models over the meshes from the visibility atlas
+// compose: hair models and transparents over the meshes, back to front
 // (shaders/stages/compose.comp.glsl; CPU twin in cpu_compose.cpp).
 #include "pipeline/stages/stages.h"
 
@@ -10,14 +10,16 @@ public:
     ~ComposePass() override { gpu::destroy_program(ctx_, prog_); }
     std::string name() const override { return "compose"; }
     std::vector<std::string> inputs() const override {
-        return {"frame", "models", "clip_vertices", "shaded", "atlas", "mesh_color", "vertex_flags"};
+        return {"frame",      "models",       "clip_vertices", "shaded",       "atlas",
+                "mesh_color", "vertex_flags", "mesh_depth",    "compose_items", "transparents"};
     }
-    std::vector<std::string> outputs() const override { return {"out_color"}; }
+    std::vector<std::string> outputs() const override { return {"out_color", "out_depth"}; }
     void record(PassContext& pc) override {
         auto& r = pc.res;
         gpu::dispatch_push(ctx_, pc.cmd, prog_,
                       {&r.get("frame"), &r.get("models"), &r.get("clip_vertices"), &r.get("shaded"), &r.get("atlas"),
-                       &r.get("mesh_color"), &r.get("out_color"), &r.get("vertex_flags")},
+                       &r.get("mesh_color"), &r.get("out_color"), &r.get("vertex_flags"), &r.get("mesh_depth"),
+                       &r.get("compose_items"), &r.get("transparents"), &r.get("out_depth")},
                       pc.setup.atlas_pixels, gpu::groups_for(pc.setup.resolution.x, 8),
                       gpu::groups_for(pc.setup.resolution.y, 8));
     }

@@ -5,6 +5,7 @@
 
 #include "pipeline/core/image.h"
 #include "pipeline/stages/cpu_raster.h"
+#include "shared/transparent_math.h"
 
 namespace strandlab {
 
@@ -17,6 +18,13 @@ struct CpuComposeInput {
     const std::vector<glm::vec4>* mesh_color;
     const CpuAtlas* atlas;
     const std::vector<uint32_t>* vertex_flags;  // segment ends under the LOD vertex stride
+    // The compose items as the renderer wrote them (buffer compose_items; nullptr: the models in
+    // slot order, over the meshes only) and what transparent items need.
+    const std::vector<glm::uvec4>* items = nullptr;
+    const std::vector<shader::TransparentGpu>* transparents = nullptr;
+    const shader::FrameGpu* frame = nullptr;
+    const std::vector<float>* mesh_depth = nullptr;
+    std::vector<float>* out_depth = nullptr;  // if given: the composed depth, as the GPU's out_depth
 };
 
 Image cpu_compose(const CpuComposeInput& in);

@@ -1,12 +1,16 @@
 #version 460
-// compose: each hair model over the meshes, back to front (models are ordered far to near
-// by the CPU), from its space in the visibility atlas; downscaled models are sampled
-// stochastically (Poisson disk, shared/compose_math.h).
+// compose: the transparent pass of the talk ("Composition"). Over the meshes, back to front
+// in the CPU's order (pipeline/composition.h): each hair model as a screen quad (its atlas
+// rectangle) from its space in the visibility atlas, downscaled models sampled
+// stochastically (Poisson disk, shared/compose_math.h); glass panes and particle billboards
+// (shared/transparent_math.h), particles soft-blended against the depth so far. Hair writes
+// its depth where it is dense enough, so particles drawn after it fade against it.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
 #include "shared/raster_math.h"
 #include "shared/atlas.glsl"
 #include "shared/compose_math.h"
+#include "shared/transparent_math.h"
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(constant_id = 0) const uint ALPHA_DEGREE = 2;
 
@@ -18,6 +22,10 @@ layout(std430, binding = 4) readonly buffer Atlas { uint atlas[]; };
 layout(std430, binding = 5) readonly buffer MeshColor { vec4 mesh_color[]; };
 layout(std430, binding = 6) writeonly buffer Out { vec4 out_color[]; };
 layout(std430, binding = 7) readonly buffer Flags { uint vertex_flags[]; };
+layout(std430, binding = 8) readonly buffer MeshDepth { float mesh_depth[]; };
+layout(std430, binding = 9) readonly buffer Items { uvec4 items[]; };
+layout(std430, binding = 10) readonly buffer Transparents { TransparentGpu quads[]; };
+layout(std430, binding = 11) writeonly buffer OutDepth { float out_depth[]; };
 layout(push_constant) uniform Push { uint atlas_pixels; } pc;
 
 void main() {
@@ -25,8 +33,25 @@ void main() {
     if (any(greaterThanEqual(pix, frame.screen.xy))) return;
     uint idx = pix.y * frame.screen.x + pix.x;
     vec3 color = mesh_color[idx].xyz;
-    for (uint mi = 0; mi < frame.screen.w; ++mi) {
-        ModelGpu m = models[mi];
+    float depth = mesh_depth[idx];
+    const vec3 eye = frame.eye_focal.xyz;
+    const vec3 dir = screen_ray(frame.inv_view_proj, eye, vec2(pix) + 0.5, vec2(frame.screen.xy));
+    const float hair_depth_alpha = uintBitsToFloat(items[0].y);
+    for (uint it = 1u; it <= items[0].x; ++it) {
+        uvec4 item = items[it];
+        if (item.x == COMPOSE_TRANSPARENT) {
+            for (uint q = item.y; q < item.y + item.z; ++q) {
+                TransparentGpu tq = quads[q];
+                if (any(lessThan(ivec2(pix), tq.screen.xy)) || any(greaterThan(ivec2(pix), tq.screen.zw))) continue;
+                QuadHit h = quad_hit(tq, eye, dir);
+                if (h.t < 0.0) continue;
+                float z = -(frame.view * vec4(eye + h.t * dir, 1.0)).z;
+                float a = h.alpha * soft_fade(depth, z, tq.axis_u.w);
+                color = a * tq.color.xyz + (1.0 - a) * color;
+            }
+            continue;
+        }
+        ModelGpu m = models[item.y];
         if (m.atlas.z == 0u) continue;
         uint shift = m.atlas.y;
         uvec2 t = (pix >> shift) / ATLAS_TILE;
@@ -38,7 +63,7 @@ void main() {
         if (additive == 0u && atlas[p] == PAYLOAD_EMPTY) continue;
         vec4 cov = vec4(0.0);
         vec3 rad[3] = {vec3(0.0), vec3(0.0), vec3(0.0)};
-        uint n = 0u;
+        uint n = 0u, near16 = 0u;
         for (uint k = 0u; k < ATLAS_LAYERS; ++k) {
             uint payload = atlas[k * pc.atlas_pixels + p];
             if (payload == PAYLOAD_EMPTY) break;
@@ -49,12 +74,15 @@ void main() {
             int r = segment_half_width(c0.w, c1.w, shift);
             int64_t len = isqrt64(int64_t(b.x - a.x) * int64_t(b.x - a.x) + int64_t(b.y - a.y) * int64_t(b.y - a.y));
             PixelSample s = segment_pixel(a, b, uint(c0.z) & 0xFFFFu, uint(c1.z) & 0xFFFFu, r, len, int(mp.x), int(mp.y));
+            if (n == 0u) near16 = s.depth16;
             cov[n] = s.coverage;
             rad[n] = mix(shaded[v].xyz, shaded[v + span].xyz, s.t);
             ++n;
         }
         vec4 hair = compose_pixel(n, cov, rad[0], rad[1], rad[2], float(additive) / float(COVERAGE_SCALE), ALPHA_DEGREE);
         color = hair.xyz + (1.0 - hair.w) * color;
+        if (n > 0u && hair.w >= hair_depth_alpha) depth = min(depth, depth16_to_view(near16, m.depth_range));
     }
     out_color[idx] = vec4(color, 1.0);
+    out_depth[idx] = depth;
 }

@@ -49,7 +49,12 @@ inline Comparison compare(FrameRun& run, uint32_t alpha_degree) {
     static_cast<AtlasComparison&>(c) = compare_atlas(gpu_atlas, cpu);
     auto shaded = run.get<glm::vec4>("shaded");
     auto mesh_color = run.get<glm::vec4>("mesh_color");
-    Image cimg = cpu_compose({setup.resolution, alpha_degree, &models, &clip, &shaded, &mesh_color, &cpu, &flags});
+    auto items = run.get<glm::uvec4>("compose_items");
+    auto quads = run.get<shader::TransparentGpu>("transparents");
+    auto frame = run.get<shader::FrameGpu>("frame");
+    CpuComposeInput ci{setup.resolution, alpha_degree, &models, &clip, &shaded, &mesh_color, &cpu, &flags};
+    ci.items = &items, ci.transparents = &quads, ci.frame = &frame[0], ci.mesh_depth = &depth;
+    Image cimg = cpu_compose(ci);
     Image gimg = run.renderer->read_image();
     for (size_t i = 0; i < gimg.data.size(); ++i)
         c.max_image_diff = std::max(c.max_image_diff,
