@@ -26,10 +26,17 @@ Mesh make_procedural_plane(int cells = 32);
 // 0.27 m below the head centre), so hair hanging from the head falls onto it.
 Mesh make_procedural_shoulders(int rings = 32, int sectors = 64);
 
-// Strands rooted on the scalp of the procedural head (head space). Styles: straight, wavy,
-// curly, fur (short, dense, stiff). Strands come out in random order. Throws on an unknown
-// style or impossible counts.
+// Strands rooted on the procedural head (head space). Styles: straight, wavy, curly, fur
+// (short, dense, stiff) on the scalp; beard (short curls on the jaw, chin, lower cheeks and
+// upper lip, falling down the face) and eyebrows (two mirrored arcs of very short hairs lying
+// on the brow, pointing outward) on the face, never where the scalp styles grow. Strands
+// come out in random order. Throws on an unknown style or impossible counts.
 Groom make_procedural_groom(const ProceduralGroom& p, const HeadShape& shape = {});
+
+// The styles make_procedural_groom knows, for the scene parser: whether `name` is one, and
+// all of them as "straight, wavy, ...".
+bool is_procedural_style(const std::string& name);
+std::string procedural_style_names();
 
 // Follower strands interpolated around guide strands (TressFX): per guide, `per_guide`
 // followers whose offset from the guide grows from a small value at the root to `radius`

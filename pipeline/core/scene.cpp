@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/procedural.h"
 
 namespace strandlab {
 
@@ -274,8 +275,8 @@ ProceduralGroom parse_procedural_groom(const Node& n) {
     ProceduralGroom p;
     if (n.has("style")) {
         p.style = n["style"].string();
-        if (p.style != "straight" && p.style != "wavy" && p.style != "curly" && p.style != "fur")
-            n["style"].error(fmt::format("unknown procedural style '{}' (known: straight, wavy, curly, fur)", p.style));
+        if (!is_procedural_style(p.style))
+            n["style"].error(fmt::format("unknown procedural style '{}' (known: {})", p.style, procedural_style_names()));
     }
     if (n.has("strands")) p.strands = uint32_t(n["strands"].integer(1, 1u << 24));
     if (n.has("segments")) p.segments = uint32_t(n["segments"].integer(1, 255));

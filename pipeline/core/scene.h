@@ -94,7 +94,7 @@ struct HairMaterial {
 };
 
 struct ProceduralGroom {
-    std::string style = "straight";  // straight, wavy, curly, fur
+    std::string style = "straight";  // straight, wavy, curly, fur, beard, eyebrows
     uint32_t strands = 4096;
     uint32_t segments = 16;
     float length = 0.2f;

@@ -233,6 +233,19 @@ TEST(Scene, StructuralErrors) {
     expect_error_with([](json& d) { d["camera"]["position"] = {{"keys", {{0, 1, 2}}}}; }, "camera.position.keys[0]");
 }
 
+TEST(Scene, ProceduralStyles) {
+    // Every style the generator knows parses (the facial ones included); an unknown one is
+    // rejected with the list.
+    for (const char* style : {"straight", "wavy", "curly", "fur", "beard", "eyebrows"}) {
+        json d = base_doc();
+        d["grooms"][0]["procedural"]["style"] = style;
+        EXPECT_EQ(error_of(d), "") << style;
+    }
+    json d = base_doc();
+    d["grooms"][0]["procedural"]["style"] = "moustache";
+    EXPECT_NE(error_of(d).find("(known: straight, wavy, curly, fur, beard, eyebrows)"), std::string::npos) << error_of(d);
+}
+
 TEST(Scene, Overrides) {
     Scene s = parse_scene(base_doc(), kWhere,
                           {"resolution=256,256", "camera.fov_y_deg=20", "lights[0].intensity=2",
