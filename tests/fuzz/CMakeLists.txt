@@ -17,6 +17,7 @@ set(san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-p
 add_library(strandlab_fuzz_lib STATIC
   ${PROJECT_SOURCE_DIR}/pipeline/core/groom.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/core/mesh.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/core/procedural_groom.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/core/scene.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/io/groom_dispatch.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/io/hair_format.cpp
