@@ -261,6 +261,30 @@ TEST_F(PlyTest, FuzzFindingsAreClearErrors) {
     expect_file_error([&] { load_ply(tail); }, tail, "values after the last element ('7' ...)");
     const auto big_list = write("big_list.ply", header + "0 1 0\n3 0 1 2\n256 2 1 0\n");
     expect_file_error([&] { load_ply(big_list); }, big_list, "list size '256' in element 'face' is not a count");
+    // Found by the 16-core fuzz run (results/fuzz/): names that assimp splits differently
+    // ("4294967295face", ":ertex") and asked for 17.9 GB for, and a vertex element without
+    // x, y, z that assimp read past (SEGV in libassimp 5.2.5).
+    const std::string props = "property float x\nproperty float y\nproperty float z\n";
+    const auto digit = write("digit.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 0\n" + props +
+                                              "element 4294967295face 6\nproperty list uchar int vertex_indices\nend_header\n");
+    expect_file_error([&] { load_ply(digit); }, digit, "element name '4294967295face' is not a name");
+    const auto colon = write("colon.ply", "ply\nformat binary_little_endian 1.0\nelement :ertex 8\n" + props + "end_header\n");
+    expect_file_error([&] { load_ply(colon); }, colon, "element name ':ertex' is not a name");
+    const auto xes = write("xes.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float xes\n"
+                                      "end_header\n" + std::string(4, '\0'));
+    expect_file_error([&] { load_ply(xes); }, xes, "no element 'vertex' with scalar properties x, y and z");
+    const auto zint = write("zint.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                        "property float zint\nend_header\n0 0 0\n");
+    expect_file_error([&] { load_ply(zint); }, zint, "no element 'vertex' with scalar properties x, y and z");
+    const auto dup = write("dup.ply", "ply\nformat ascii 1.0\nelement vertex 1\n" + props +
+                                      "property float x\nend_header\n0 0 0 0\n");
+    expect_file_error([&] { load_ply(dup); }, dup, "element 'vertex' declares property 'x' twice");
+    const auto odd_name = write("odd_name.ply", "ply\nformat ascii 1.0\nelement vertex 1\n" + props +
+                                                "property float n:x\nend_header\n0 0 0 0\n");
+    expect_file_error([&] { load_ply(odd_name); }, odd_name, "property name 'n:x' is not a name");
+    // The findings themselves, byte for byte (tests/data/fuzz-findings/ply/).
+    for (const auto& f : std::filesystem::directory_iterator(std::string(STRANDLAB_SOURCE_DIR) + "/tests/data/fuzz-findings/ply"))
+        expect_file_error([&] { load_ply(f.path()); }, f.path(), "cannot read PLY");
     // Numbers in every form the check accepts still load.
     const auto forms = write("forms.ply", header + "+0 1e0 -0.0\n3 0 1 2\n3 2 1 0\n");
     EXPECT_EQ(load_ply(forms).triangle_count(), 2u);

@@ -28,6 +28,7 @@ namespace {
 // walked here first (header counts against the bytes or tokens actually present, and every
 // ASCII value a number).
 struct PlyProperty {
+    std::string name;
     int size = 0;       // scalar size, or the list's item size
     int count_size = 0; // > 0 for a list: the size of its count
 };
@@ -45,6 +46,16 @@ int ply_type_size(const std::string& t) {
     return 0;
 }
 
+// Element and property names as PLY writers spell them. assimp reads a name only up to where
+// its own tokenizer stops, so "4294967295face" or ":ertex" would be split differently here
+// and there (fuzzing found allocations of 17.9 GB from such headers).
+bool is_ply_name(const std::string& n) {
+    if (n.empty() || !(std::isalpha(static_cast<unsigned char>(n[0])) || n[0] == '_')) return false;
+    return std::all_of(n.begin(), n.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    });
+}
+
 void check_ply_body(const std::string& file) {
     std::ifstream in(file, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -55,6 +66,9 @@ void check_ply_body(const std::string& file) {
     if (!std::getline(header, line) || line.rfind("ply", 0) != 0) fail_file(file, "cannot read PLY: no 'ply' signature");
     while (std::getline(header, line)) {
         if (!line.empty() && line.back() == '\r') line.pop_back();
+        for (unsigned char c : line)
+            if ((c < 0x20 && c != '\t') || c >= 0x7f)
+                fail_file(file, "cannot read PLY: the header holds a control or non-ASCII byte (0x{:02x})", unsigned(c));
         std::istringstream words(line);
         std::string key;
         words >> key;
@@ -64,6 +78,7 @@ void check_ply_body(const std::string& file) {
             PlyElement e;
             std::string extra;
             if (!(words >> e.name >> e.count) || (words >> extra)) fail_file(file, "cannot read PLY: bad line '{}'", line);
+            if (!is_ply_name(e.name)) fail_file(file, "cannot read PLY: element name '{}' is not a name", e.name);
             // assimp sizes an element's storage from its first declaration and fills it from
             // every one of that name: a second `element vertex` wrote past the end of its
             // buffer (valgrind: invalid write in libassimp; ASan saw its heap corrupted).
@@ -87,6 +102,11 @@ void check_ply_body(const std::string& file) {
             }
             // One name and nothing after it: assimp and this walk must agree on the layout.
             if (!(words >> name) || (words >> extra)) fail_file(file, "cannot read PLY: bad line '{}'", line);
+            if (!is_ply_name(name)) fail_file(file, "cannot read PLY: property name '{}' is not a name", name);
+            for (const PlyProperty& q : elements.back().properties)
+                if (q.name == name)
+                    fail_file(file, "cannot read PLY: element '{}' declares property '{}' twice", elements.back().name, name);
+            p.name = name;
             elements.back().properties.push_back(p);
         } else if (key == "end_header") {
             body = size_t(header.tellg());
@@ -96,11 +116,17 @@ void check_ply_body(const std::string& file) {
             // NULs in its header took over 13 s under the fuzzer): refuse them here.
             fail_file(file, "cannot read PLY: unknown header line '{}'", line.substr(0, 40));
         }
-        for (unsigned char c : line)
-            if ((c < 0x20 && c != '\t') || c >= 0x7f)
-                fail_file(file, "cannot read PLY: the header holds a control or non-ASCII byte (0x{:02x})", unsigned(c));
     }
     if (body == std::string::npos) fail_file(file, "cannot read PLY: the header has no end_header");
+    // A vertex element without scalar x, y and z made assimp read past its vertex storage
+    // (fuzzing: SEGV in libassimp 5.2.5 on an element whose only property was "xes").
+    const auto vertex = std::find_if(elements.begin(), elements.end(), [](const PlyElement& e) { return e.name == "vertex"; });
+    for (const char* axis : {"x", "y", "z"}) {
+        const bool has = vertex != elements.end() &&
+                         std::any_of(vertex->properties.begin(), vertex->properties.end(),
+                                     [&](const PlyProperty& q) { return q.name == axis && q.count_size == 0; });
+        if (!has) fail_file(file, "cannot read PLY: no element 'vertex' with scalar properties x, y and z");
+    }
     const bool ascii = format == "ascii";
     const bool big = format == "binary_big_endian";
     if (!ascii && !big && format != "binary_little_endian")
