@@ -1,10 +1,11 @@
 // `strandlab bench raster SCENE`: the raster pass of one frame, timed in one run for the
-// shipped rasterizer (64-bit per-fragment rule, flattened loop, bucket-sorted list, Morton
-// order per workgroup) and every variant of rule (64-bit, 32-bit incremental), loop (naive 2D,
+// talk's rasterizer (64-bit per-fragment rule, flattened loop, bucket-sorted list, Morton
+// order per workgroup; the first row, the raster pass's default until the H200 measurement
+// chose the 32-bit rule in the naive loop, pipeline/stages/raster.h) and every variant of rule (64-bit, 32-bit incremental), loop (naive 2D,
 // flattened, flattened with pixel-request stacks) and order (sorted, cull order), against a
 // speed-of-light kernel doing the same atomic writes to the same atlas addresses without the
 // geometry (DESIGN.md, "Performance measurement"). Ratios side by side, and whether each
-// variant's atlas equals the shipped one bit for bit.
+// variant's atlas equals the first row's bit for bit.
 #include <algorithm>
 #include <iostream>
 #include <utility>
@@ -126,9 +127,9 @@ void run_raster_bench(const BenchRequest& req) {
         });
     };
 
-    // Rule x loop x order. The shipped pass is the first row, its unsorted twin the second
+    // Rule x loop x order. The talk's pass is the first row, its unsorted twin the second
     // (the speed of light replays both orders). Every row draws the same fragments, so each
-    // atlas is compared bit for bit with the shipped one.
+    // atlas is compared bit for bit with the first row's.
     enum Loop { kFlattened, kNaive, kGroupStack, kWaveStack };
     const char* loop_names[] = {"flattened", "naive 2D loop", "flattened + workgroup stack", "flattened + subgroup stack"};
     std::vector<Variant> variants;
@@ -182,8 +183,8 @@ void run_raster_bench(const BenchRequest& req) {
                              "{} fragments, median of {} runs\n",
                              scene.name, ctx.device_name(), setup.resolution.x, setup.resolution.y, setup.models.size(),
                              visible, total, frags_sorted, req.repeat);
-    std::cout << fmt::format("{:<58} {:>10} {:>12} {:>18}  {}\n", "variant", "ms", "vs shipped", "vs speed of light",
-                             "atlas vs shipped");
+    std::cout << fmt::format("{:<58} {:>10} {:>12} {:>18}  {}\n", "variant", "ms", "vs first row", "vs speed of light",
+                             "atlas vs first row");
     for (size_t i = 0; i < variants.size(); ++i) {
         bool unsorted = variants[i].list && std::string(variants[i].list) == "cull_list";
         double sol_ms = unsorted ? sol_unsorted : sol_sorted;
@@ -213,7 +214,7 @@ void add_bench_command(CLI::App& app) {
     raster->add_option("--atlas-tiles", req->atlas_tiles, "Atlas capacity in tiles (0: the whole screen)");
     raster->add_option("--only", req->only,
                        "Time only the variants whose label contains one of these (e.g. rule32 'subgroup stack'); "
-                       "the shipped pass and its unsorted twin always run");
+                       "the first row (the talk's pass) and its unsorted twin always run");
     raster->callback([req] { run_raster_bench(*req); });
 }
 

@@ -37,7 +37,7 @@ namespace {
 class RasterPass : public Pass {
 public:
     RasterPass(gpu::Context& ctx, bool from_list)
-        : ctx_(ctx), from_list_(from_list), prog_(create_raster_program(ctx, {from_list, from_list, false, 0})),
+        : ctx_(ctx), from_list_(from_list), prog_(create_raster_program(ctx, shipped_raster_variant(from_list))),
           unused_(gpu::create_buffer(ctx, 16, "raster_unused")) {}
     ~RasterPass() override {
         gpu::destroy_program(ctx_, prog_);

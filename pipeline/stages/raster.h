@@ -17,6 +17,23 @@ struct RasterVariant {
                              // kStackWorkgroup or kStackSubgroup (the talk's: one per wave)
 };
 
+// The raster pass's own variant: the 32-bit rule in the naive 2D loop, over the cull pass's
+// sorted list when there is one. Chosen on the NVIDIA H200 (results/perf/h200-2026-12-19/):
+// 0.46x the talk's 64-bit flattened loop on hero, 0.49x on sintel, 0.76x on the crowd, with
+// the same atlas bit for bit; the talk's flattening and pixel-request stacks were slower there.
+// The compositor recomputes a fragment's coverage with the 64-bit rule, which the 32-bit one
+// equals below ~1,700 px of segment length (tests/stages/test_raster_rule32.cpp).
+constexpr bool kRasterRule32 = true;
+constexpr bool kRasterNaive = true;
+inline RasterVariant shipped_raster_variant(bool from_list) {
+    RasterVariant v;
+    v.from_list = from_list;
+    v.morton = from_list;
+    v.naive = kRasterNaive;
+    v.rule32 = kRasterRule32;
+    return v;
+}
+
 gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v);
 
 // Every model's dispatch. `capture` is bound at binding 8 (any buffer when not capturing).

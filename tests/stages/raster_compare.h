@@ -7,6 +7,7 @@
 #include "frame_fixture.h"
 #include "pipeline/stages/cpu_compose.h"
 #include "pipeline/stages/cpu_raster.h"
+#include "pipeline/stages/raster.h"
 
 namespace strandlab::test {
 
@@ -44,7 +45,7 @@ inline Comparison compare(FrameRun& run, uint32_t alpha_degree) {
     auto depth = run.get<float>("mesh_depth");
     auto gpu_atlas = run.get<uint32_t>("atlas");
     const auto& setup = run.renderer->setup();
-    CpuAtlas cpu = cpu_raster({setup.resolution, setup.atlas_pixels, &models, &clip, &flags, &depth});
+    CpuAtlas cpu = cpu_raster({setup.resolution, setup.atlas_pixels, &models, &clip, &flags, &depth, kRasterRule32});
     Comparison c;
     static_cast<AtlasComparison&>(c) = compare_atlas(gpu_atlas, cpu);
     auto shaded = run.get<glm::vec4>("shaded");
