@@ -24,6 +24,7 @@ PLOT = REPO / "experiments" / "figures" / "plot_accuracy.py"
 SUMMARIZE = REPO / "experiments" / "summarize.py"
 PLOT_MOTION = REPO / "experiments" / "figures" / "plot_baked_motion.py"
 PLOT_REBAKE = REPO / "experiments" / "figures" / "plot_dynamic_rebake.py"
+PLOT_SCALING = REPO / "experiments" / "figures" / "plot_scaling.py"
 sys.path.insert(0, str(PLOT.parent))
 
 try:
@@ -524,6 +525,55 @@ class DynamicRebakePlot(unittest.TestCase):
         p = run(PLOT_REBAKE, self.tmp)
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("--rebake-budget", p.stderr)
+
+
+def render_json(path, device, segments, resolution, frame_ms, raster_ms):
+    path.write_text(json.dumps({
+        "device": device, "segments": segments, "gpu_frame_ms": frame_ms,
+        "scene_json": {"resolution": list(resolution)},
+        "passes": [{"name": "transform", "ms": 0.1, "owner": "pipeline"},
+                   {"name": "raster", "ms": raster_ms, "owner": "pipeline"}]}))
+
+
+class ScalingPlot(unittest.TestCase):
+    """plot_scaling.py on synthetic render JSONs whose times follow known power laws."""
+
+    def setUp(self):
+        self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="strandlab-scaling-"))
+        self.addCleanup(shutil.rmtree, self.tmp, ignore_errors=True)
+
+    def run_plot(self, *args):
+        return subprocess.run([sys.executable, str(PLOT_SCALING), *map(str, args)], capture_output=True, text=True)
+
+    def test_fits_the_exponents_it_was_given(self):
+        for n in (250000, 500000, 1000000, 2000000):  # frame ~ n^0.8, raster ~ n^1.1
+            render_json(self.tmp / f"cap-{n}.json", "synthetic GPU", n, (1920, 1080), 3e-5 * n ** 0.8, 2e-7 * n ** 1.1)
+        for w, h in ((1280, 720), (1920, 1080), (3840, 2160)):  # frame ~ px^0.5, raster ~ px^0.25
+            px = w * h
+            render_json(self.tmp / f"res-{w}x{h}.json", "synthetic GPU", 2097152, (w, h), 2e-3 * px ** 0.5, 5e-2 * px ** 0.25)
+        p = self.run_plot(self.tmp)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("| segments | fitted exponent | 0.80 | 1.10 |", p.stdout)
+        self.assertIn("| resolution | fitted exponent | 0.50 | 0.25 |", p.stdout)
+        self.assertIn("| resolution | 3840x2160 |", p.stdout)
+        self.assertTrue((self.tmp / "scaling.png").stat().st_size > 10000)
+
+    def test_bad_input_names_the_file(self):
+        (self.tmp / "cap-1.json").write_text("{not json")
+        render_json(self.tmp / "cap-2.json", "synthetic GPU", 2, (64, 64), 1.0, 1.0)
+        p = self.run_plot(self.tmp)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("cap-1.json", p.stderr)
+        p = self.run_plot(self.tmp / "absent")
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("no such folder", p.stderr)
+
+    def test_one_device_only(self):
+        render_json(self.tmp / "res-64x64.json", "GPU A", 10, (64, 64), 1.0, 1.0)
+        render_json(self.tmp / "res-128x128.json", "GPU B", 10, (128, 128), 2.0, 1.0)
+        p = self.run_plot(self.tmp)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("different devices", p.stderr)
 
 
 if __name__ == "__main__":
