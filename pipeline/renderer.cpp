@@ -208,7 +208,12 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
     std::vector<uint32_t> slot_of(assets_.grooms.size(), 0);
     std::vector<glm::uvec4> items{glm::uvec4(uint32_t(order.size()), glm::floatBitsToUint(scene_.composition.hair_depth_alpha), 0u, 0u)};
     uint32_t slots = 0;
+    composition_report_ = nlohmann::json::array();
     for (const ComposeEntry& e : order) {
+        const bool glass = !e.hair && scene_.transparents[e.index].type == TransparentDesc::Type::Glass;
+        composition_report_.push_back({{"kind", e.hair ? "hair" : glass ? "glass" : "particles"},
+                                       {"name", e.hair ? scene_.grooms[e.index].name : scene_.transparents[e.index].name},
+                                       {"sort_distance", e.key}});
         if (e.hair) {
             slot_of[e.index] = slots;
             items.push_back(glm::uvec4(COMPOSE_HAIR, slots++, 0u, 0u));

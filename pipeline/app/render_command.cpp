@@ -125,6 +125,9 @@ nlohmann::json run_render(const RenderRequest& req) {
     j["asset_load_s"] = load_s;
     j["method_report"] = method->report();
     j["effects"] = {{"ran", renderer.graph().effect_names()}, {"report", renderer.effect_report()}};
+    j["composition"] = {{"order", renderer.composition_report()},
+                        {"hair_bias", scene.composition.hair_bias},
+                        {"facial_first", scene.composition.facial_first}};
 
     std::map<std::string, std::string> attrs{{"method", req.method}, {"device", ctx.device_name()}, {"scene", scene.name}};
     auto linear = write_linear_image(stem, r.image, attrs);

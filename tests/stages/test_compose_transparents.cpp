@@ -27,6 +27,18 @@ TEST(ComposeTransparents, GpuFollowsTheCpuCompositor) {
     auto c = strandlab::test::compare(run, 2);
     EXPECT_EQ(c.layer_mismatches, 0u);
     EXPECT_LT(c.max_image_diff, 1e-4);
+    // The report names what was drawn, back to front: the hair (about 1 m away, sorted 0.5 m
+    // farther), the pane 1.3 m away (no sort_bias), the smoke around the head.
+    const auto& order = run.renderer->composition_report();
+    ASSERT_EQ(order.size(), 3u);
+    EXPECT_EQ(order[0]["name"], "hair");
+    EXPECT_EQ(order[0]["kind"], "hair");
+    EXPECT_EQ(order[1]["name"], "back");
+    EXPECT_EQ(order[1]["kind"], "glass");
+    EXPECT_EQ(order[2]["name"], "smoke");
+    EXPECT_EQ(order[2]["kind"], "particles");
+    for (size_t i = 1; i < order.size(); ++i)
+        EXPECT_GE(order[i - 1]["sort_distance"].get<float>(), order[i]["sort_distance"].get<float>());
 }
 
 TEST(ComposeTransparents, PaneInFrontBlendsTheWholeFrame) {
