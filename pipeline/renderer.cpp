@@ -162,7 +162,7 @@ void Renderer::upload_static() {
     // The compose pass's items (a header, then hair models and transparent objects) and the
     // transparents' quads, rewritten each frame (billboards face the camera).
     size_t quads = 0;
-    for (const TransparentDesc& t : scene_.transparents) quads += t.type == TransparentDesc::Type::Glass ? 1 : t.count;
+    for (const TransparentDesc& t : scene_.transparents) quads += t.quad_count();
     res_->create("compose_items", (1 + assets_.grooms.size() + scene_.transparents.size()) * 16);
     res_->create("transparents", std::max<size_t>(quads, 1) * sizeof(TransparentGpu));
     res_->create("atlas", size_t(setup_.atlas_pixels) * 4 * (ATLAS_LAYERS + 1));
@@ -208,12 +208,8 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
     std::vector<uint32_t> slot_of(assets_.grooms.size(), 0);
     std::vector<glm::uvec4> items{glm::uvec4(uint32_t(order.size()), glm::floatBitsToUint(scene_.composition.hair_depth_alpha), 0u, 0u)};
     uint32_t slots = 0;
-    composition_report_ = nlohmann::json::array();
+    compose_order_ = order;  // for composition_report(), built only when asked
     for (const ComposeEntry& e : order) {
-        const bool glass = !e.hair && scene_.transparents[e.index].type == TransparentDesc::Type::Glass;
-        composition_report_.push_back({{"kind", e.hair ? "hair" : glass ? "glass" : "particles"},
-                                       {"name", e.hair ? scene_.grooms[e.index].name : scene_.transparents[e.index].name},
-                                       {"sort_distance", e.key}});
         if (e.hair) {
             slot_of[e.index] = slots;
             items.push_back(glm::uvec4(COMPOSE_HAIR, slots++, 0u, 0u));
@@ -266,6 +262,17 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
         update_buffer(cmd, res_->get("transparents"), transparents.quads.data(),
                       transparents.quads.size() * sizeof(TransparentGpu));
     gpu::compute_barrier(cmd);
+}
+
+nlohmann::json Renderer::composition_report() const {
+    nlohmann::json out = nlohmann::json::array();
+    for (const ComposeEntry& e : compose_order_) {
+        const bool glass = !e.hair && scene_.transparents[e.index].type == TransparentDesc::Type::Glass;
+        out.push_back({{"kind", e.hair ? "hair" : glass ? "glass" : "particles"},
+                       {"name", e.hair ? scene_.grooms[e.index].name : scene_.transparents[e.index].name},
+                       {"sort_distance", e.key}});
+    }
+    return out;
 }
 
 std::vector<gpu::PassTime> Renderer::run_frame(float frame) {

@@ -11,6 +11,7 @@
 
 #include "methods/visibility_method.h"
 #include "pipeline/atlas_report.h"
+#include "pipeline/composition.h"
 #include "pipeline/core/image.h"
 #include "pipeline/graph.h"
 #include "shared/gpu_types.h"
@@ -84,14 +85,14 @@ private:
     std::vector<uint32_t> model_groom_;     // groom index of each model slot (far to near)
     std::vector<ModelInfo> groom_models_;   // vertex ranges in groom order
     nlohmann::json effect_report_ = nlohmann::json::object();
-    nlohmann::json composition_report_ = nlohmann::json::array();
+    std::vector<ComposeEntry> compose_order_;  // the last frame's composition order
 
 public:
     // What the effects reported about the last frame (e.g. LOD segment counts).
     const nlohmann::json& effect_report() const { return effect_report_; }
     // The last frame's composition order, back to front: kind, name and sort distance of each
     // hair model and transparent object (render JSON `composition`).
-    const nlohmann::json& composition_report() const { return composition_report_; }
+    nlohmann::json composition_report() const;
 };
 
 // The lights as the shading passes see them (frame.light[]): scene lights in order, a

@@ -164,17 +164,20 @@ private:
     // They are seen by every path segment but cast no shadows, as in the real-time frame.
     float through_layers(const glm::vec3& o, const glm::vec3& d, float tmax, const glm::vec3& throughput,
                          glm::vec3& L) const {
-        std::vector<std::pair<float, uint32_t>> hits;
+        // One buffer per thread: this runs for every path segment.
+        thread_local std::vector<std::pair<shader::QuadHit, uint32_t>> hits;
+        hits.clear();
         for (uint32_t i = 0; i < layers_.size(); ++i) {
             shader::QuadHit h = shader::quad_hit(layers_[i], o, d);
-            if (h.t > 0.f && h.t < tmax && h.alpha > 0.f) hits.push_back({h.t, i});
+            if (h.t > 0.f && h.t < tmax && h.alpha > 0.f) hits.push_back({h, i});
         }
-        std::sort(hits.begin(), hits.end());
+        std::sort(hits.begin(), hits.end(), [](const auto& a, const auto& b) {
+            return a.first.t < b.first.t || (a.first.t == b.first.t && a.second < b.second);
+        });
         float T = 1.f;
-        for (auto& [t, i] : hits) {
-            float a = shader::quad_hit(layers_[i], o, d).alpha;
-            L += throughput * (T * a) * glm::vec3(layers_[i].color);
-            T *= 1.f - a;
+        for (const auto& [h, i] : hits) {
+            L += throughput * (T * h.alpha) * glm::vec3(layers_[i].color);
+            T *= 1.f - h.alpha;
         }
         return T;
     }

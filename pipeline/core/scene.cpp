@@ -715,7 +715,7 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
             s.transparents.push_back(parse_transparent(ts[i], i));
             const TransparentDesc& t = s.transparents.back();
             if (!names.insert(t.name).second) ts[i].error(fmt::format("duplicate transparent name '{}'", t.name));
-            quads += t.type == TransparentDesc::Type::Glass ? 1 : t.count;
+            quads += t.quad_count();
         }
         // Every quad is tested by every pixel its screen bounds cover; keep that bounded.
         if (quads > 16384) ts.error(fmt::format("{} quads (glass panes plus particles) exceed the 16384 allowed", quads));

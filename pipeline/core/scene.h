@@ -213,6 +213,8 @@ struct TransparentDesc {
     float radius = 0.03f;
     float softness = 0.05f;
     uint64_t seed = 1;
+
+    uint32_t quad_count() const { return type == Type::Glass ? 1u : count; }  // quads it draws
 };
 
 // `composition` (SCENE.md): the talk's sorting heuristics for hair among transparents.

@@ -7,6 +7,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/scene.h"
+#include "scene_error.h"
 
 using namespace strandlab;
 using nlohmann::json;
@@ -41,14 +42,8 @@ json base_doc() {
 })");
 }
 
-// The message of the Error that parsing throws, or "" if it parses.
 std::string error_of(const json& doc, const std::vector<std::string>& overrides = {}) {
-    try {
-        parse_scene(doc, kWhere, overrides);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
+    return test::scene_error(doc, kWhere, overrides);
 }
 
 // The error must start with the file and mention the key path.

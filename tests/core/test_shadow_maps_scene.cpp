@@ -9,6 +9,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/procedural.h"
 #include "pipeline/core/scene.h"
+#include "scene_error.h"
 #include "pipeline/core/shadow_proxy.h"
 
 using namespace strandlab;
@@ -30,14 +31,7 @@ json doc() {
 })");
 }
 
-std::string error_of(const json& d) {
-    try {
-        parse_scene(d, kWhere);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
+std::string error_of(const json& d) { return test::scene_error(d, kWhere); }
 
 void expect_error(const json& d, const std::string& key) {
     std::string msg = error_of(d);

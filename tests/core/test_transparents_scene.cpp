@@ -4,6 +4,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/scene.h"
+#include "scene_error.h"
 
 using namespace strandlab;
 using nlohmann::json;
@@ -12,6 +13,8 @@ namespace {
 
 const char* kWhere = "scenes/transparent_test.json";
 
+// Three grooms for the `facial` flag: head hair (false by default), eyebrows (true by their
+// style) and "stubble", a straight-style groom that a scene declares facial explicitly.
 json doc() {
     return json::parse(R"({
   "meshes": [ { "name": "head", "procedural": "head" } ],
@@ -27,14 +30,7 @@ json doc() {
 })");
 }
 
-std::string error_of(const json& d) {
-    try {
-        parse_scene(d, kWhere);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
+std::string error_of(const json& d) { return test::scene_error(d, kWhere); }
 
 }  // namespace
 
