@@ -7,6 +7,7 @@
 
 #include "methods/baked_sh_rebake.h"
 #include "pipeline/core/error.h"
+#include "pipeline/stages/vertex_list.h"
 
 namespace strandlab {
 
@@ -75,6 +76,7 @@ public:
         std::vector<std::string> in{"frame", "models", "positions", "baked_sh"};
         if (local_frame_) in.push_back("baked_sh_frames");
         if (zonal_) in.push_back("vertex_flags");
+        add_vertex_list_inputs(in);
         return in;
     }
     std::vector<std::string> outputs() const override { return {"light_visibility"}; }
@@ -82,12 +84,11 @@ public:
         auto& r = pc.res;
         // Bindings a variant does not read are filled with any buffer.
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
-            gpu::dispatch_push(ctx_, pc.cmd, prog_,
-                               {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("baked_sh"),
-                                &r.get("light_visibility"), &r.get(local_frame_ ? "baked_sh_frames" : "baked_sh"),
-                                &r.get(zonal_ ? "vertex_flags" : "baked_sh")},
-                               Push{m, size_, sharpness_},
-                               gpu::groups_for(pc.setup.models[m].vertex_count, prog_.local_size[0]));
+            dispatch_listed(pc, prog_,
+                            {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("baked_sh"),
+                             &r.get("light_visibility"), &r.get(local_frame_ ? "baked_sh_frames" : "baked_sh"),
+                             &r.get(zonal_ ? "vertex_flags" : "baked_sh")},
+                            Push{m, size_, sharpness_}, m);
     }
 
 private:

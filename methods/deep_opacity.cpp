@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "pipeline/core/error.h"
+#include "pipeline/stages/vertex_list.h"
 #include "pipeline/gpu/buffer.h"
 #include "pipeline/renderer.h"
 
@@ -116,7 +117,9 @@ public:
     }
     std::string name() const override { return "dom_lookup"; }
     std::vector<std::string> inputs() const override {
-        return {"models", "dom_lights", "positions", "dom_depth", "dom_mesh_depth", "dom_layers"};
+        std::vector<std::string> in{"models", "dom_lights", "positions", "dom_depth", "dom_mesh_depth", "dom_layers"};
+        add_vertex_list_inputs(in);
+        return in;
     }
     std::vector<std::string> outputs() const override { return {"light_visibility"}; }
     void record(PassContext& pc) override {
@@ -124,10 +127,10 @@ public:
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
             DomPush push = cfg_.push;
             push.extra.x = m;
-            dispatch_items(ctx_, pc.cmd, progs_[0],
-                           {&r.get("models"), &r.get("dom_lights"), &r.get("positions"), &r.get("dom_depth"),
-                            &r.get("dom_mesh_depth"), &r.get("dom_layers"), &r.get("light_visibility")},
-                           push, pc.setup.models[m].vertex_count);
+            dispatch_listed(pc, progs_[0],
+                            {&r.get("models"), &r.get("dom_lights"), &r.get("positions"), &r.get("dom_depth"),
+                             &r.get("dom_mesh_depth"), &r.get("dom_layers"), &r.get("light_visibility")},
+                            push, m);
         }
     }
 };

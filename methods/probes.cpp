@@ -4,6 +4,7 @@
 
 #include "methods/sg_gram.h"
 #include "pipeline/core/error.h"
+#include "pipeline/stages/vertex_list.h"
 
 namespace strandlab {
 
@@ -177,7 +178,9 @@ public:
     ~LookupPass() override { gpu::destroy_program(ctx_, prog_); }
     std::string name() const override { return "probes_lookup"; }
     std::vector<std::string> inputs() const override {
-        return {"frame", "models", "positions", "probe_vertex", "vertex_probe", "probe_coeffs"};
+        std::vector<std::string> in{"frame", "models", "positions", "probe_vertex", "vertex_probe", "probe_coeffs"};
+        add_vertex_list_inputs(in);
+        return in;
     }
     std::vector<std::string> outputs() const override { return {"light_visibility"}; }
     void record(PassContext& pc) override {
@@ -185,10 +188,10 @@ public:
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
             if (pc.setup.models[m].vertex_count == 0) continue;
             struct { uint32_t model, probe_total; float sharpness; } push{m, probes_, sharpness_};
-            gpu::dispatch_push(ctx_, pc.cmd, prog_,
-                               {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("probe_vertex"),
-                                &r.get("vertex_probe"), &r.get("probe_coeffs"), &r.get("light_visibility")},
-                               push, gpu::groups_for(pc.setup.models[m].vertex_count, prog_.local_size[0]));
+            dispatch_listed(pc, prog_,
+                            {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("probe_vertex"),
+                             &r.get("vertex_probe"), &r.get("probe_coeffs"), &r.get("light_visibility")},
+                            push, m);
         }
     }
 

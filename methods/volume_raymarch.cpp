@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "pipeline/stages/vertex_list.h"
 
 namespace strandlab {
 
@@ -42,17 +43,19 @@ public:
     ~RaymarchPass() override { gpu::destroy_program(ctx_, prog_); }
     std::string name() const override { return "volume_raymarch"; }
     std::vector<std::string> inputs() const override {
-        return {"frame", "models", "positions", "density_grids", "density"};
+        std::vector<std::string> in{"frame", "models", "positions", "density_grids", "density"};
+        add_vertex_list_inputs(in);
+        return in;
     }
     std::vector<std::string> outputs() const override { return {"light_visibility"}; }
     void record(PassContext& pc) override {
         auto& r = pc.res;
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
             struct { uint32_t model; float start_offset; } push{m, offset_};
-            gpu::dispatch_push(ctx_, pc.cmd, prog_,
-                               {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("density_grids"),
-                                &r.get("density"), &r.get("light_visibility")},
-                               push, gpu::groups_for(pc.setup.models[m].vertex_count, prog_.local_size[0]));
+            dispatch_listed(pc, prog_,
+                            {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("density_grids"),
+                             &r.get("density"), &r.get("light_visibility")},
+                            push, m);
         }
     }
 

@@ -7,6 +7,7 @@
 #include "methods/visibility_method.h"
 #include "pipeline/core/error.h"
 #include "pipeline/stages/stages.h"
+#include "pipeline/stages/vertex_list.h"
 
 namespace strandlab {
 
@@ -131,6 +132,10 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
     // With a culling effect the rasterizer draws the cull pass's (sorted) visible list.
     bool culled = std::any_of(effects.begin(), effects.end(), [](auto& e) { return e->name() == "culling"; });
     g.add(make_raster_pass(ctx, culled));
+    // What shade and the methods' per-vertex passes run on: the visible vertices.
+    g.add(make_vertex_list_pass(ctx, opt.every_vertex ? shader::VERTEX_LIST_ALL
+                                     : culled         ? shader::VERTEX_LIST_VISIBLE
+                                                      : shader::VERTEX_LIST_DRAWN));
     add_all(method_passes);
     g.add(make_shade_pass(ctx, method.provides_visibility()));
     g.add(make_compose_pass(ctx, opt.alpha_degree));

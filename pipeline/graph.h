@@ -46,6 +46,7 @@ private:
 
 struct GraphOptions {
     uint32_t alpha_degree = 2;  // 2 (quadratic, shipped) or 5
+    bool every_vertex = false;  // the vertex list holds every vertex (RenderOptions::every_vertex)
 };
 
 // The passes the scene's effects and the method need, and nothing else. Throws for an

@@ -11,6 +11,7 @@
 #include "pipeline/core/hair_material.h"
 #include "pipeline/composition.h"
 #include "pipeline/dual_scattering_table.h"
+#include "pipeline/stages/vertex_list.h"
 
 namespace strandlab {
 
@@ -95,7 +96,7 @@ Renderer::Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& ass
     MethodSetup ms{ctx, *res_, scene, assets, setup_};
     method_.prepare(ms);
     if (!res_->has("light_visibility")) res_->create("light_visibility", 16);
-    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree}, std::move(effects));
+    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree, opt.every_vertex}, std::move(effects));
     setup_.resolution = glm::uvec2(scene.resolution);
 }
 
@@ -133,6 +134,7 @@ void Renderer::upload_static() {
     gpu::upload(ctx_, res_->create("vertex_flags", nv * 4), flags);
     res_->create("clip_vertices", nv * 16);
     res_->create("shaded", nv * 16);
+    create_vertex_list_buffers(*res_, setup_);
 
     // Meshes: one triangle list.
     std::vector<glm::vec4> mp, mn, alb;

@@ -28,6 +28,9 @@ struct RenderOptions {
     double warmup_s = 0;
     int timed_frames = 5;        // median over these
     float frame = 0.f;           // scene time (frame number) rendered
+    // Shade and the methods' per-vertex passes run on every vertex of the drawn prefix, not
+    // only on the visible ones (per-vertex metrics read every vertex's transmittance).
+    bool every_vertex = false;
 };
 
 struct RenderResult {

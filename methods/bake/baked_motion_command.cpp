@@ -137,6 +137,7 @@ nlohmann::json run_scene(const BakedMotionArgs& a, const fs::path& file, const f
     for (auto& g : assets.grooms) nv += g.vertex_count();
     gpu::Context ctx({a.device, false});
     RenderOptions ro;
+    ro.every_vertex = true;  // the per-vertex error reads every vertex
 
     // world, strand (root + transport), root alone; a frame that resolves to the flags of an
     // earlier one on this scene (root is world without skinning) is that series, not run twice.

@@ -313,6 +313,7 @@ size_t run_experiment(const ExperimentOptions& opt) {
                 ro.timed_frames = timed;
                 ro.warmup_frames = warmup;
                 ro.warmup_s = warmup_s;
+                ro.every_vertex = true;  // the per-vertex error reads every vertex
                 spdlog::info("[{}/{}] {}: {} {}", rows + 1, total_rows, label, name, params_label(params));
                 Renderer r(ctx, scene, assets, *method, ro);
                 RenderResult res = r.render();

@@ -45,7 +45,12 @@ SplitSets split_sets(const std::vector<std::string>& sets, const VisibilityMetho
                 fail("--set {}: expected a non-negative integer below 2^32", key);
             if (opt == "alpha_degree") out.options.alpha_degree = v.get<uint32_t>();
             else if (opt == "atlas_tiles") out.options.atlas_tiles = v.get<uint32_t>();
-            else fail("--set {}: unknown pipeline option (known: pipeline.alpha_degree, pipeline.atlas_tiles)", key);
+            else if (opt == "every_vertex" && v.get<uint64_t>() <= 1) out.options.every_vertex = v.get<uint64_t>() == 1;
+            else if (opt == "every_vertex") fail("--set {}: expected 0 or 1", key);
+            else
+                fail("--set {}: unknown pipeline option (known: pipeline.alpha_degree, pipeline.atlas_tiles, "
+                     "pipeline.every_vertex)",
+                     key);
             continue;
         }
         std::string pkey = key.rfind("method.", 0) == 0 ? key.substr(7) : key;
@@ -106,6 +111,7 @@ nlohmann::json run_render(const RenderRequest& req) {
     j["description"] = method->description();
     j["parameters"] = method->params();
     j["pipeline"] = {{"alpha_degree", sets.options.alpha_degree},
+                     {"every_vertex", sets.options.every_vertex},
                      {"atlas_pixels", renderer.setup().atlas_pixels},
                      {"timed_frames", sets.options.timed_frames},
                      {"warmup_frames", sets.options.warmup_frames}, {"warmup_s", sets.options.warmup_s}};
@@ -150,7 +156,7 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--out", req->out_dir, "Output folder")->required();
     cmd->add_option("--device", req->device, "Vulkan device name (substring; default lavapipe)");
     cmd->add_option("--set", req->sets,
-                    "key=value: a method parameter (or method.KEY), pipeline.alpha_degree / pipeline.atlas_tiles, "
+                    "key=value: a method parameter (or method.KEY), pipeline.alpha_degree / pipeline.atlas_tiles / pipeline.every_vertex, "
                     "or a scene key path (camera.fov_y_deg=20, resolution=256,256)");
     cmd->add_option("--frames-timed", req->timed_frames, "Frames timed (median reported)")->capture_default_str()->check(CLI::Range(1, 1000));
     cmd->add_option("--warmup", req->warmup_frames, "Warm-up frames before timing")->capture_default_str()->check(CLI::Range(0, 1000));

@@ -110,14 +110,14 @@ void destroy_program(Context& ctx, Program& p) {
     p = Program{};
 }
 
-void dispatch_bytes(Context& ctx, VkCommandBuffer cmd, const Program& p, std::initializer_list<const Buffer*> buffers,
-                    const void* push, size_t push_bytes, uint32_t gx, uint32_t gy, uint32_t gz) {
-    if (buffers.size() != p.bindings)
-        fail("program '{}' has {} bindings but {} buffers were given", p.name, p.bindings, buffers.size());
+void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buffer* const* buffers, size_t count,
+                  const void* push, size_t push_bytes) {
+    if (count != p.bindings)
+        fail("program '{}' has {} bindings but {} buffers were given", p.name, p.bindings, count);
     std::vector<VkDescriptorBufferInfo> infos;
-    infos.reserve(buffers.size());
-    for (const Buffer* b : buffers) infos.push_back({b->buffer, 0, VK_WHOLE_SIZE});
-    std::vector<VkWriteDescriptorSet> writes(buffers.size());
+    infos.reserve(count);
+    for (size_t i = 0; i < count; ++i) infos.push_back({buffers[i]->buffer, 0, VK_WHOLE_SIZE});
+    std::vector<VkWriteDescriptorSet> writes(count);
     for (uint32_t i = 0; i < writes.size(); ++i) {
         writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         writes[i].dstBinding = i;
@@ -133,6 +133,11 @@ void dispatch_bytes(Context& ctx, VkCommandBuffer cmd, const Program& p, std::in
         std::memcpy(block, push, push_bytes);
         vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, kPushConstantBytes, block);
     }
+}
+
+void dispatch_bytes(Context& ctx, VkCommandBuffer cmd, const Program& p, std::initializer_list<const Buffer*> buffers,
+                    const void* push, size_t push_bytes, uint32_t gx, uint32_t gy, uint32_t gz) {
+    bind_program(ctx, cmd, p, buffers.begin(), buffers.size(), push, push_bytes);
     if (gx && gy && gz) vkCmdDispatch(cmd, gx, gy, gz);
 }
 

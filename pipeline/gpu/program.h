@@ -30,6 +30,10 @@ std::string shader_dir();
 Program create_program(Context& ctx, const std::string& name, const std::vector<uint32_t>& spec = {});
 void destroy_program(Context& ctx, Program& p);
 
+// Binds the program, its buffers (in binding order) and push constants (for a dispatch the
+// caller records, such as vkCmdDispatchIndirect).
+void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buffer* const* buffers, size_t count,
+                  const void* push, size_t push_bytes);
 // Bindings (in binding order) and push constants, then vkCmdDispatch(groups).
 void dispatch_bytes(Context& ctx, VkCommandBuffer cmd, const Program& p, std::initializer_list<const Buffer*> buffers,
                     const void* push, size_t push_bytes, uint32_t gx, uint32_t gy = 1, uint32_t gz = 1);

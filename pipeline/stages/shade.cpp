@@ -1,6 +1,7 @@
 // shade: per-vertex Marschner shading with the back end's light visibility
 // (shaders/stages/shade.comp.glsl).
 #include "pipeline/stages/stages.h"
+#include "pipeline/stages/vertex_list.h"
 
 namespace strandlab {
 namespace {
@@ -13,16 +14,17 @@ public:
     std::vector<std::string> inputs() const override {
         std::vector<std::string> in{"frame", "models", "positions", "vertex_flags", "dual_scattering"};
         if (vis_) in.push_back("light_visibility");
+        add_vertex_list_inputs(in);
         return in;
     }
     std::vector<std::string> outputs() const override { return {"shaded"}; }
     void record(PassContext& pc) override {
         auto& r = pc.res;
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
-            gpu::dispatch_push(ctx_, pc.cmd, prog_,
-                          {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("vertex_flags"),
-                           &r.get("light_visibility"), &r.get("shaded"), &r.get("dual_scattering")},
-                          m, gpu::groups_for(pc.setup.models[m].vertex_count, prog_.local_size[0]));
+            dispatch_listed(pc, prog_,
+                            {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("vertex_flags"),
+                             &r.get("light_visibility"), &r.get("shaded"), &r.get("dual_scattering")},
+                            m, m);
     }
 
 private:

@@ -15,7 +15,9 @@
 #include "shared/lights.glsl"
 #include "methods/strand_frame.h"
 #include "methods/baked_basis.h"
-layout(local_size_x = 128) in;
+#define VERTEX_LIST_BINDING 7
+#include "shared/vertex_list.glsl"
+layout(local_size_x = VERTEX_LIST_GROUP) in;  // over the vertex list
 layout(constant_id = 0) const uint LOCAL_FRAME = 0;  // 1: the bake's frame is not world (BakedSh::frame != 0)
 layout(constant_id = 1) const uint BASIS = 0;        // BAKED_BASIS_*
 
@@ -36,8 +38,8 @@ float coeff(uint i) {
 
 void main() {
     ModelGpu m = models[pc.model];
-    uint i = gl_GlobalInvocationID.x;
-    if (i >= m.vertices.y) return;
+    uint i;
+    if (!listed_vertex(pc.model, m.vertices.x, i)) return;
     uint v = m.vertices.x + i;
     uint count = baked_coeff_count(BASIS, pc.size);
     float c[BAKED_MAX_COEFFS];

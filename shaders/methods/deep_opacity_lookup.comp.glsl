@@ -8,7 +8,9 @@
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
 #include "methods/deep_opacity_common.glsl"
-layout(local_size_x = 64) in;
+#define VERTEX_LIST_BINDING 7
+#include "shared/vertex_list.glsl"
+layout(local_size_x = VERTEX_LIST_GROUP) in;  // over the vertex list
 
 layout(std430, binding = 0) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 1) readonly buffer Lights { DomLight dom_lights[]; };
@@ -57,8 +59,8 @@ float light_transmittance(uint map, vec3 p, float t_fibre) {
 
 void main() {
     ModelGpu m = models[pc.extra.x];
-    uint i = DOM_ITEM;
-    if (i >= m.vertices.y) return;
+    uint i;
+    if (!listed_vertex(pc.extra.x, m.vertices.x, i)) return;
     uint v = m.vertices.x + i;
     vec3 p = positions[v].xyz;
     uint stride = m.vertices.z, lights = pc.extra.y;

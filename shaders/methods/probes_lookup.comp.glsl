@@ -7,7 +7,9 @@
 #include "shared/common.glsl"
 #include "shared/lights.glsl"
 #include "methods/probes_basis.h"
-layout(local_size_x = 128) in;
+#define VERTEX_LIST_BINDING 7
+#include "shared/vertex_list.glsl"
+layout(local_size_x = VERTEX_LIST_GROUP) in;  // over the vertex list
 layout(constant_id = 0) const uint BASIS = 0;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
@@ -21,8 +23,8 @@ layout(push_constant) uniform Push { uint model; uint probe_total; float sharpne
 
 void main() {
     ModelGpu m = models[pc.model];
-    uint i = gl_GlobalInvocationID.x;
-    if (i >= m.vertices.y) return;
+    uint i;
+    if (!listed_vertex(pc.model, m.vertices.x, i)) return;
     uint v = m.vertices.x + i;
     // Probe k sits at or before v on the same strand; the next probe of the strand sits at
     // or after it (every strand's last vertex is a probe), so w > 0 only within the strand.

@@ -10,7 +10,9 @@
 #include "shared/common.glsl"
 #include "shared/lights.glsl"
 #include "methods/density_grid.h"
-layout(local_size_x = 64) in;
+#define VERTEX_LIST_BINDING 6
+#include "shared/vertex_list.glsl"
+layout(local_size_x = VERTEX_LIST_GROUP) in;  // over the vertex list
 layout(constant_id = 0) const uint STEPS = 32;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
@@ -42,8 +44,8 @@ float transmittance_towards(vec3 p, vec3 wi, float light_distance) {
 
 void main() {
     ModelGpu m = models[pc.model];
-    uint i = gl_GlobalInvocationID.x;
-    if (i >= m.vertices.y) return;
+    uint i;
+    if (!listed_vertex(pc.model, m.vertices.x, i)) return;
     uint v = m.vertices.x + i;
     vec3 p = positions[v].xyz;
     uint stride = m.vertices.z;

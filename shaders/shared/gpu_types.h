@@ -25,6 +25,13 @@ SL_CONST uint VERTEX_ODD = 4u;          // odd index inside its strand (every-ot
 // Culling and sorting (stages/cull.comp.glsl, sort_*.comp.glsl).
 SL_CONST uint OCCLUSION_BLOCK = 16;     // the occlusion depth is the mesh depth downscaled 16x (max per block)
 SL_CONST uint SORT_BUCKET = 32;         // screen bucket side of the counting sort, pixels (never downscaled)
+// The vertex list (pipeline/stages/vertex_list.h): shade and the methods' per-vertex passes
+// run over the listed vertices only, in groups of VERTEX_LIST_GROUP lanes (indirect dispatch;
+// 128 keeps a model of 2^22 vertices within the 65535 groups every device dispatches).
+SL_CONST uint VERTEX_LIST_GROUP = 128;
+SL_CONST uint VERTEX_LIST_ALL = 0u;      // every vertex of the drawn prefix (per-vertex metrics)
+SL_CONST uint VERTEX_LIST_DRAWN = 1u;    // endpoints of drawn segments of drawn models (LOD stride)
+SL_CONST uint VERTEX_LIST_VISIBLE = 2u;  // endpoints of the segments that survived culling
 SL_CONST uint CULL_FRUSTUM = 1u;        // FrameGpu.cull.x flags
 SL_CONST uint CULL_OCCLUSION = 2u;
 SL_CONST uint CULL_HAT = 4u;            // the hat is worn this frame

@@ -15,6 +15,7 @@
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_vote : require
 #include "shared/raster_math.h"
+#include "shared/vertex_list.glsl"
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint OCCLUSION = 0;
 layout(constant_id = 1) const uint HAT = 0;
@@ -84,7 +85,7 @@ void main() {
 
     // Visibility bits: one atomicOr per subgroup and 32-bit word (one word per subgroup of
     // up to 32 lanes: the model's bits start at a word boundary).
-    uint word = m.vertices.x / 32u + m.vertices.w + seg / 32u;
+    uint word = segment_visible_word(m.vertices, seg);
     bool pending = visible;
     while (subgroupAny(pending)) {
         uint w = subgroupMin(pending ? word : 0xFFFFFFFFu);

@@ -1,6 +1,6 @@
 #version 460
 // shade: per-vertex Marschner shading of every light (strand-space shading, the talk).
-// Light visibility comes from the selected back end as 8-bit transmittance per vertex and
+// It runs on the vertex list (shared/vertex_list.glsl). Light visibility comes from the selected back end as 8-bit transmittance per vertex and
 // light (USE_VISIBILITY = 1) or is 1 (unshadowed). Lights that cast no shadows follow the
 // talk's rule: their transmission lobes (TT, TRT) are switched off. A model with dual
 // scattering (ModelGpu::shadow.y) adds multiple scattering to the shadow-casting lights
@@ -9,7 +9,9 @@
 #include "shared/common.glsl"
 #include "shared/lights.glsl"
 #include "shared/dual_scattering.h"
-layout(local_size_x = 128) in;
+#define VERTEX_LIST_BINDING 7
+#include "shared/vertex_list.glsl"
+layout(local_size_x = VERTEX_LIST_GROUP) in;
 layout(constant_id = 0) const uint USE_VISIBILITY = 0;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
@@ -23,12 +25,11 @@ layout(push_constant) uniform Push { uint model; } pc;
 
 void main() {
     ModelGpu m = models[pc.model];
-    uint i = gl_GlobalInvocationID.x;
-    if (i >= m.vertices.y) return;
+    // The listed vertices only: those of visible segments (the LOD stride and culling).
+    uint i;
+    if (!listed_vertex(pc.model, m.vertices.x, i)) return;
     uint v = m.vertices.x + i;
     uint f = vertex_flags[v];
-    // LOD every-other-vertex: odd vertices inside a strand are not drawn, so not shaded.
-    if (m.draw.x > 1u && (f & VERTEX_ODD) != 0u && (f & VERTEX_HAS_NEXT) != 0u) return;
     vec3 p = positions[v].xyz;
     vec3 next = (f & VERTEX_HAS_NEXT) != 0u ? positions[v + 1].xyz : p;
     vec3 prev = (f & VERTEX_HAS_PREV) != 0u ? positions[v - 1].xyz : p;

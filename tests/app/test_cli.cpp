@@ -75,7 +75,7 @@ TEST(Cli, RenderWritesReportWithEveryPassTimed) {
         EXPECT_GE(p["ms"].get<double>(), 0.0);
         sum += p["ms"].get<double>();
     }
-    EXPECT_EQ(disk["passes"].size(), 8u);
+    EXPECT_EQ(disk["passes"].size(), 9u);  // the frame passes of a static scene, vertex_list among them
     EXPECT_NEAR(disk["frame_ms"].get<double>(), sum, 1e-6);
     EXPECT_GT(disk["memory"]["atlas"].get<uint64_t>(), 0u);
     EXPECT_EQ(disk["segments"].get<uint64_t>(), 2048u * 16u);

@@ -45,7 +45,7 @@ TEST(Cull, OcclusionIsExactAgainstTheCpuRasterizer) {
     FrameRun run(scene_path("small.json"), {"resolution=320,320", "effects=[\"occlusion-culling\"]"});
     auto names = run.renderer->graph().pass_names();
     std::vector<std::string> expected{"clear", "transform", "mesh_raster", "mesh_shade", "depth_downsample", "cull",
-                                      "sort", "atlas_alloc", "raster", "shade", "compose"};
+                                      "sort", "atlas_alloc", "raster", "vertex_list", "shade", "compose"};
     EXPECT_EQ(names, expected);
     Visible v = read_visible(run);
     uint64_t visible = v.models[0].args.w, total = all_segments(run);

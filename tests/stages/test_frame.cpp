@@ -56,7 +56,7 @@ TEST(Frame, SmallSceneIsFiniteAndPlausible) {
 TEST(Frame, StaticSceneRunsOnlyTheFramePasses) {
     FrameRun run(scene_path("small.json"), {"resolution=64,64"});
     std::vector<std::string> expected{"clear", "transform", "mesh_raster", "mesh_shade", "atlas_alloc", "raster",
-                                      "shade", "compose"};
+                                      "vertex_list", "shade", "compose"};
     EXPECT_EQ(run.renderer->graph().pass_names(), expected);
     auto times = run.renderer->run_frame(0);
     ASSERT_EQ(times.size(), expected.size());
