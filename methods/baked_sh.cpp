@@ -8,6 +8,7 @@
 #include "methods/baked_sh_rebake.h"
 #include "pipeline/core/error.h"
 #include "pipeline/stages/vertex_list.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
@@ -17,11 +18,6 @@ BakedShBaker& baker() {
     static BakedShBaker b;
     return b;
 }
-
-struct Push {
-    uint32_t model, size;  // size: order (sh, zonal) or lobes (sg)
-    float sharpness;       // sg only
-};
 
 // The current frame of every vertex (shaders/methods/baked_sh_frames.comp.glsl), one
 // invocation per strand, from the current `positions` and, with FRAME_ROOT_SKIN, the
@@ -49,7 +45,7 @@ public:
         gpu::dispatch_push(ctx_, pc.cmd, prog_,
                            {&r.get("baked_sh_strands"), &r.get("positions"), root("skin_roots"), root("mesh_positions"),
                             root("mesh_rest_positions"), root("mesh_indices"), &r.get("baked_sh_frames")},
-                           strands_, gpu::groups_for(strands_, prog_.local_size[0]));
+                           shader::BakedShFramesPush{strands_}, gpu::groups_for(strands_, prog_.local_size[0]));
     }
 
 private:
@@ -88,7 +84,7 @@ public:
                             {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("baked_sh"),
                              &r.get("light_visibility"), &r.get(local_frame_ ? "baked_sh_frames" : "baked_sh"),
                              &r.get(zonal_ ? "vertex_flags" : "baked_sh")},
-                            Push{m, size_, sharpness_}, m);
+                            shader::BakedShVisibilityPush{m, size_, sharpness_}, m);
     }
 
 private:

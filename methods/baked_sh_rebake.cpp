@@ -4,16 +4,11 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
 namespace {
-
-struct Push {
-    uint32_t first, count, vertices, rays;
-    uint32_t order, seed_lo, seed_hi, pad;
-    float miss_bias, mesh_crossings, window1, window2;
-};
 
 class RebakePass : public Pass {
 public:
@@ -45,7 +40,7 @@ public:
     void record(PassContext& pc) override {
         auto& r = pc.res;
         if (budget_ == 0 || vertices_ == 0) return;
-        Push p = push_;
+        shader::RebakeTracePush p = push_;
         p.first = next_;
         p.count = budget_;
         next_ = uint32_t((uint64_t(next_) + budget_) % vertices_);
@@ -63,7 +58,7 @@ private:
     gpu::Context& ctx_;
     bool local_frame_;
     uint32_t vertices_, budget_, next_ = 0;
-    Push push_{};
+    shader::RebakeTracePush push_{};
     gpu::Program prog_;
 };
 

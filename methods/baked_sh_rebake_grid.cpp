@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "pipeline/core/error.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
@@ -44,11 +45,11 @@ public:
         vkCmdFillBuffer(pc.cmd, grid.buffer, 32, 4, 0u);
         vkCmdFillBuffer(pc.cmd, cells.buffer, 0, uint64_t(REBAKE_MAX_CELLS) * 4, 0u);
         gpu::compute_barrier(pc.cmd);
-        struct { uint32_t vertices, mesh_vertices; } bp{s_.vertices, s_.mesh_vertices};
+        RebakeBoundsPush bp{s_.vertices, s_.mesh_vertices};
         gpu::dispatch_push(ctx_, pc.cmd, bounds_, {&r.get("positions"), &r.get("mesh_positions"), &grid}, bp,
                            gpu::groups_for(uint64_t(s_.vertices) + s_.mesh_vertices, bounds_.local_size[0]));
         gpu::compute_barrier(pc.cmd);
-        struct { uint32_t vertices, triangles; } ip{s_.vertices, s_.triangles};
+        RebakeItemsPush ip{s_.vertices, s_.triangles};
         const uint32_t items = gpu::groups_for(uint64_t(s_.vertices) + s_.triangles, count_.local_size[0]);
         gpu::dispatch_push(ctx_, pc.cmd, count_,
                            {&r.get("positions"), &r.get("vertex_flags"), &r.get("mesh_positions"), &r.get("mesh_indices"),
@@ -56,7 +57,7 @@ public:
                            ip, items);
         for (uint32_t phase = 0; phase < 3; ++phase) {
             gpu::compute_barrier(pc.cmd);
-            gpu::dispatch_push(ctx_, pc.cmd, scan_, {&cells}, phase, phase == 1 ? 1u : REBAKE_SCAN_BLOCKS);
+            gpu::dispatch_push(ctx_, pc.cmd, scan_, {&cells}, RebakeScanPush{phase}, phase == 1 ? 1u : REBAKE_SCAN_BLOCKS);
         }
         gpu::compute_barrier(pc.cmd);
         gpu::dispatch_push(ctx_, pc.cmd, scatter_,

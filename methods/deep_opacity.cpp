@@ -9,28 +9,21 @@
 #include "pipeline/stages/vertex_list.h"
 #include "pipeline/gpu/buffer.h"
 #include "pipeline/renderer.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
 namespace {
 
-constexpr uint32_t kNoMap = 0xFFFFFFFFu;
 constexpr uint32_t kEmptyDepth = 0xFFFFFFFFu;  // above every depth key: no hair, no mesh
 constexpr VkDeviceSize kDomLightBytes = 96;    // DomLight in shaders/methods/deep_opacity_common.glsl
 constexpr uint32_t kMaxGroups = 65535;         // per dispatch dimension (the guaranteed minimum)
 
-// Same layout as the push block of shaders/methods/deep_opacity_common.glsl.
-struct DomPush {
-    glm::uvec4 dims{0};      // map size, layers, maps, items
-    glm::uvec4 extra{0};     // model, light count
-    glm::vec4 knobs{0.f};    // layer spacing fraction, mesh bias in texels
-    glm::uvec4 map_of_light[4];
-};
-static_assert(sizeof(DomPush) <= gpu::kPushConstantBytes);
+using shader::DomPush;
 
 // What the passes need, copied into each (they may outlive a reconfigured method).
 struct DomConfig {
-    DomPush push;
+    DomPush push{};
     uint32_t vertices = 0, triangles = 0;
 };
 
@@ -156,7 +149,7 @@ std::vector<uint32_t> deep_opacity_light_maps(const std::vector<shader::LightGpu
     for (auto& l : lights) {
         bool env = (uint32_t(l.direction_type.w) & shader::LIGHT_ENV_FLAG) != 0;
         bool shadows = l.radiance_shadows.w > 0.5f;
-        out.push_back(shadows && (environment || !env) ? next++ : kNoMap);
+        out.push_back(shadows && (environment || !env) ? next++ : shader::DOM_NO_MAP);
     }
     return out;
 }
@@ -195,7 +188,7 @@ void DeepOpacityMethod::prepare(MethodSetup& ms) {
     auto lights = frame_lights(ms.scene, 0.f);
     map_of_light_ = deep_opacity_light_maps(lights, params_.at("environment").get<bool>());
     uint32_t maps = 0;
-    for (uint32_t m : map_of_light_) maps += m != kNoMap;
+    for (uint32_t m : map_of_light_) maps += m != shader::DOM_NO_MAP;
     auto map_size = params_.at("map_size").get<uint32_t>();
     auto layers = params_.at("layers").get<uint32_t>();
     memory_ = deep_opacity_memory(map_size, layers, maps);
@@ -235,7 +228,7 @@ std::vector<PassPtr> DeepOpacityMethod::passes(gpu::Context& ctx) {
     cfg.push.dims = glm::uvec4(memory_.map_size, memory_.layers, memory_.maps, 0);
     cfg.push.extra = glm::uvec4(0, lights_, 0, 0);
     cfg.push.knobs = glm::vec4(params_.at("layer_spacing").get<float>(), params_.at("mesh_bias").get<float>(), 0, 0);
-    for (uint32_t l = 0; l < 16; ++l) cfg.push.map_of_light[l / 4][l % 4] = l < map_of_light_.size() ? map_of_light_[l] : kNoMap;
+    for (uint32_t l = 0; l < 16; ++l) cfg.push.map_of_light[l / 4][l % 4] = l < map_of_light_.size() ? map_of_light_[l] : shader::DOM_NO_MAP;
     cfg.vertices = vertices_;
     cfg.triangles = triangles_;
     std::vector<PassPtr> out;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
@@ -82,12 +83,13 @@ public:
             gpu::dispatch_push(ctx_, pc.cmd, splat_,
                                {&r.get("models"), &r.get("positions"), &r.get("vertex_flags"), &r.get("density_grids"),
                                 &density},
-                               m, gpu::groups_for(pc.setup.models[m].vertex_count, splat_.local_size[0]));
+                               shader::ModelPush{m}, gpu::groups_for(pc.setup.models[m].vertex_count, splat_.local_size[0]));
         gpu::compute_barrier(pc.cmd);
         for (uint32_t g = 0; g < grids_.size(); ++g) {
             uint64_t n = uint64_t(grids_[g].dims_offset.x) * grids_[g].dims_offset.y * grids_[g].dims_offset.z;
             uint32_t groups = std::min<uint32_t>(gpu::groups_for(n, resolve_.local_size[0]), 4096);
-            gpu::dispatch_push(ctx_, pc.cmd, resolve_, {&r.get("density_grids"), &density}, g, groups);
+            gpu::dispatch_push(ctx_, pc.cmd, resolve_, {&r.get("density_grids"), &density},
+                               shader::DensityResolvePush{g}, groups);
         }
     }
 

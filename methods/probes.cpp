@@ -5,6 +5,7 @@
 #include "methods/sg_gram.h"
 #include "pipeline/core/error.h"
 #include "pipeline/stages/vertex_list.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
@@ -134,14 +135,9 @@ void ProbesMethod::prepare(MethodSetup& s) {
 }
 
 namespace {
-struct TracePush {
-    uint32_t first_probe, probe_count, seed;
-    float sharpness, start_offset;
-};
-
 class TracePass : public Pass {
 public:
-    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, TracePush push)
+    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, ProbesTracePush push)
         : ctx_(ctx), push_(push), prog_(gpu::create_program(ctx, "probes_trace", {rays, steps, basis})) {}
     ~TracePass() override { gpu::destroy_program(ctx_, prog_); }
     std::string name() const override { return "probes_trace"; }
@@ -154,7 +150,7 @@ public:
         // Chunks within the 65535 work groups every device dispatches along x.
         const uint32_t chunk = 65535u * prog_.local_size[0];
         for (uint32_t first = 0; first < push_.probe_count; first += chunk) {
-            TracePush p = push_;
+            ProbesTracePush p = push_;
             p.first_probe = first;
             p.probe_count = std::min(chunk, push_.probe_count - first);
             gpu::dispatch_push(ctx_, pc.cmd, prog_,
@@ -167,7 +163,7 @@ public:
 
 private:
     gpu::Context& ctx_;
-    TracePush push_;
+    ProbesTracePush push_;
     gpu::Program prog_;
 };
 
@@ -187,7 +183,7 @@ public:
         auto& r = pc.res;
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
             if (pc.setup.models[m].vertex_count == 0) continue;
-            struct { uint32_t model, probe_total; float sharpness; } push{m, probes_, sharpness_};
+            ProbesLookupPush push{m, probes_, sharpness_};
             dispatch_listed(pc, prog_,
                             {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("probe_vertex"),
                              &r.get("vertex_probe"), &r.get("probe_coeffs"), &r.get("light_visibility")},
@@ -205,7 +201,7 @@ private:
 
 std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
     float sharpness = params_["sharpness"].get<float>();
-    TracePush push{0, probe_count_, params_["seed"].get<uint32_t>(), sharpness, params_["start_offset"].get<float>()};
+    ProbesTracePush push{0, probe_count_, params_["seed"].get<uint32_t>(), sharpness, params_["start_offset"].get<float>()};
     std::vector<PassPtr> p;
     p.push_back(volume_.make_pass(ctx));
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),

@@ -4,6 +4,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/stages/vertex_list.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
@@ -51,7 +52,7 @@ public:
     void record(PassContext& pc) override {
         auto& r = pc.res;
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
-            struct { uint32_t model; float start_offset; } push{m, offset_};
+            shader::RaymarchPush push{m, offset_};
             dispatch_listed(pc, prog_,
                             {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("density_grids"),
                              &r.get("density"), &r.get("light_visibility")},

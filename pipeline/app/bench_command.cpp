@@ -20,6 +20,7 @@
 #include "pipeline/gpu/timer.h"
 #include "pipeline/renderer.h"
 #include "pipeline/stages/raster.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
@@ -121,7 +122,7 @@ void run_raster_bench(const BenchRequest& req) {
         uint32_t n = std::min(header[0], capacity);
         if (header[0] > capacity)
             spdlog::warn("{} fragments, the capture holds {}: speed of light covers that share", header[0], capacity);
-        struct { uint32_t atlas_pixels, count; } push{setup.atlas_pixels, n};
+        shader::RasterSolPush push{setup.atlas_pixels, n};
         return time_it([&](VkCommandBuffer c) {
             gpu::dispatch_push(ctx, c, sol, {&capture, &res.get("atlas")}, push, gpu::groups_for(n, sol.local_size[0]));
         });

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
@@ -30,7 +31,7 @@ public:
 
 private:
     gpu::Context& ctx_;
-    struct { float start_offset, ao_distance; } push_;
+    shader::SkinShadowsPush push_;
     gpu::Program prog_;
 };
 }  // namespace

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <cstring>
 
 #include "pipeline/core/error.h"
@@ -26,16 +27,102 @@ std::string shader_dir() {
 #endif
 }
 
+namespace {
+
+// The module's types, constants and layout decorations: enough to size the push-constant block.
+struct SpirvTypes {
+    struct Member {
+        bool has_offset = false, row_major = false;
+        uint32_t offset = 0, matrix_stride = 0;
+    };
+    std::map<uint32_t, std::pair<uint32_t, std::vector<uint32_t>>> types;  // id -> opcode, words after the id
+    std::map<uint32_t, uint32_t> constants, array_stride;
+    std::map<std::pair<uint32_t, uint32_t>, Member> members;  // (struct, member index)
+};
+
+// Bytes of a block member of type `id`: a struct's extent is its largest member offset plus
+// that member's size (no trailing padding: what a C++ twin's sizeof gives with glm's 4-byte alignment).
+uint32_t type_bytes(const SpirvTypes& t, uint32_t id, const SpirvTypes::Member& layout, int depth,
+                    const std::string& where) {
+    auto it = t.types.find(id);
+    if (it == t.types.end() || depth > 16) fail_file(where, "push-constant block: cannot size type %{}", id);
+    const auto& [op, a] = it->second;
+    auto need = [&](size_t n) {
+        if (a.size() < n) fail_file(where, "push-constant block: truncated type %{}", id);
+    };
+    switch (op) {
+    case 21:  // OpTypeInt
+    case 22:  // OpTypeFloat
+        need(1);
+        return a[0] / 8;
+    case 23:  // OpTypeVector
+        need(2);
+        return a[1] * type_bytes(t, a[0], layout, depth + 1, where);
+    case 24: {  // OpTypeMatrix: columns (rows when row-major) of MatrixStride bytes
+        need(2);
+        auto col = t.types.find(a[0]);
+        if (layout.matrix_stride == 0 || col == t.types.end() || col->second.second.size() < 2)
+            fail_file(where, "push-constant block: matrix type %{} without a MatrixStride", id);
+        return (layout.row_major ? col->second.second[1] : a[1]) * layout.matrix_stride;
+    }
+    case 28: {  // OpTypeArray
+        need(2);
+        auto len = t.constants.find(a[1]);
+        if (len == t.constants.end()) fail_file(where, "push-constant block: array %{} has no constant length", id);
+        auto stride = t.array_stride.find(id);
+        uint32_t s = stride != t.array_stride.end() ? stride->second : type_bytes(t, a[0], layout, depth + 1, where);
+        return len->second * s;
+    }
+    case 30: {  // OpTypeStruct
+        uint32_t end = 0;
+        for (uint32_t m = 0; m < a.size(); ++m) {
+            auto mi = t.members.find({id, m});
+            if (mi == t.members.end() || !mi->second.has_offset)
+                fail_file(where, "push-constant block: member {} of struct %{} has no Offset", m, id);
+            end = std::max(end, mi->second.offset + type_bytes(t, a[m], mi->second, depth + 1, where));
+        }
+        return end;
+    }
+    }
+    fail_file(where, "push-constant block: cannot size type %{} (opcode {})", id, op);
+}
+
+}  // namespace
+
 SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where) {
     if (w.size() < 5 || w[0] != 0x07230203u) fail_file(where, "not a SPIR-V module (bad magic number)");
     SpirvInfo info;
     std::map<uint32_t, uint32_t> binding, set;
+    SpirvTypes types;
+    std::map<uint32_t, uint32_t> pointee;  // OpTypePointer id -> pointed-to type
+    std::set<uint32_t> blocks;             // Block-decorated structs
+    std::vector<uint32_t> push_pointers;   // types of the PushConstant variables
     for (size_t i = 5; i < w.size();) {
         uint32_t op = w[i] & 0xffffu, len = w[i] >> 16;
         if (len == 0 || i + len > w.size()) fail_file(where, "truncated SPIR-V instruction at word {}", i);
-        if (op == 71 /*OpDecorate*/ && len >= 4) {
-            if (w[i + 2] == 33 /*Binding*/) binding[w[i + 1]] = w[i + 3];
-            if (w[i + 2] == 34 /*DescriptorSet*/) set[w[i + 1]] = w[i + 3];
+        if (op == 71 /*OpDecorate*/ && len >= 3) {
+            if (w[i + 2] == 2 /*Block*/) blocks.insert(w[i + 1]);
+            if (len >= 4) {
+                if (w[i + 2] == 33 /*Binding*/) binding[w[i + 1]] = w[i + 3];
+                if (w[i + 2] == 34 /*DescriptorSet*/) set[w[i + 1]] = w[i + 3];
+                if (w[i + 2] == 6 /*ArrayStride*/) types.array_stride[w[i + 1]] = w[i + 3];
+            }
+        } else if (op == 72 /*OpMemberDecorate*/ && len >= 4) {
+            auto& m = types.members[{w[i + 1], w[i + 2]}];
+            if (w[i + 3] == 4 /*RowMajor*/) m.row_major = true;
+            if (len >= 5 && w[i + 3] == 35 /*Offset*/) {
+                m.has_offset = true;
+                m.offset = w[i + 4];
+            }
+            if (len >= 5 && w[i + 3] == 7 /*MatrixStride*/) m.matrix_stride = w[i + 4];
+        } else if (op >= 20 && op <= 30 && len >= 2) {  // OpTypeBool .. OpTypeStruct
+            types.types[w[i + 1]] = {op, std::vector<uint32_t>(w.begin() + i + 2, w.begin() + i + len)};
+        } else if (op == 32 /*OpTypePointer*/ && len >= 4) {
+            pointee[w[i + 1]] = w[i + 3];
+        } else if (op == 43 /*OpConstant*/ && len >= 4) {
+            types.constants[w[i + 2]] = w[i + 3];
+        } else if (op == 59 /*OpVariable*/ && len >= 4 && w[i + 3] == 9 /*PushConstant*/) {
+            push_pointers.push_back(w[i + 1]);
         } else if (op == 16 /*OpExecutionMode*/ && len >= 6 && w[i + 2] == 17 /*LocalSize*/) {
             for (int k = 0; k < 3; ++k) info.local_size[k] = w[i + 3 + k];
         }
@@ -49,6 +136,12 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
     std::sort(info.bindings.begin(), info.bindings.end());
     for (size_t i = 0; i < info.bindings.size(); ++i)
         if (info.bindings[i] != i) fail_file(where, "bindings must be 0..n-1 without gaps");
+    for (uint32_t ptr : push_pointers) {
+        auto block = pointee.find(ptr);
+        if (block == pointee.end() || !blocks.count(block->second))
+            fail_file(where, "the push-constant variable is not a Block-decorated struct");
+        info.push_bytes = std::max(info.push_bytes, type_bytes(types, block->second, {}, 0, where));
+    }
     return info;
 }
 
@@ -66,6 +159,9 @@ Program create_program(Context& ctx, const std::string& name, const std::vector<
     Program p;
     p.name = name;
     p.bindings = uint32_t(info.bindings.size());
+    p.push_bytes = info.push_bytes;
+    if (p.push_bytes > kPushConstantBytes)
+        fail_file(path, "push-constant block of {} bytes; at most {} are supported", p.push_bytes, kPushConstantBytes);
     std::copy(info.local_size, info.local_size + 3, p.local_size);
     VkShaderModuleCreateInfo mi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     mi.codeSize = bytes;
@@ -114,6 +210,10 @@ void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buf
                   const void* push, size_t push_bytes) {
     if (count != p.bindings)
         fail("program '{}' has {} bindings but {} buffers were given", p.name, p.bindings, count);
+    if (push_bytes != p.push_bytes)
+        fail("program '{}' declares {} bytes of push constants but {} were given (the C++ and GLSL push structs "
+             "differ: share one from shaders/shared/push_constants.h)",
+             p.name, p.push_bytes, push_bytes);
     std::vector<VkDescriptorBufferInfo> infos;
     infos.reserve(count);
     for (size_t i = 0; i < count; ++i) infos.push_back({buffers[i]->buffer, 0, VK_WHOLE_SIZE});

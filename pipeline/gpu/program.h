@@ -21,6 +21,7 @@ struct Program {
     VkPipeline pipeline = VK_NULL_HANDLE;
     uint32_t bindings = 0;
     uint32_t local_size[3] = {1, 1, 1};
+    uint32_t push_bytes = 0;  // size of the push-constant block (0: none); a dispatch must push exactly this
 };
 
 // Folder holding the .spv files: $STRANDLAB_SHADERS, else <executable dir>/shaders, else the build's.
@@ -31,7 +32,7 @@ Program create_program(Context& ctx, const std::string& name, const std::vector<
 void destroy_program(Context& ctx, Program& p);
 
 // Binds the program, its buffers (in binding order) and push constants (for a dispatch the
-// caller records, such as vkCmdDispatchIndirect).
+// caller records, such as vkCmdDispatchIndirect). Fails unless push_bytes == p.push_bytes.
 void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buffer* const* buffers, size_t count,
                   const void* push, size_t push_bytes);
 // Bindings (in binding order) and push constants, then vkCmdDispatch(groups).
@@ -51,10 +52,12 @@ void dispatch_push(Context& ctx, VkCommandBuffer cmd, const Program& p, std::ini
 
 inline uint32_t groups_for(uint64_t items, uint32_t group) { return uint32_t((items + group - 1) / group); }
 
-// SPIR-V reflection (exposed for tests): binding numbers of set 0 and the local size.
+// SPIR-V reflection (exposed for tests): binding numbers of set 0, the local size and the
+// push-constant block's size (its largest member offset plus that member's size; 0: none).
 struct SpirvInfo {
     std::vector<uint32_t> bindings;
     uint32_t local_size[3] = {1, 1, 1};
+    uint32_t push_bytes = 0;
 };
 SpirvInfo reflect_spirv(const std::vector<uint32_t>& words, const std::string& where);
 

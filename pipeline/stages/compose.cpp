@@ -1,6 +1,7 @@
 // compose: hair models and transparents over the meshes, back to front
 // (shaders/stages/compose.comp.glsl; CPU twin in cpu_compose.cpp).
 #include "pipeline/stages/stages.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 namespace {
@@ -20,7 +21,7 @@ public:
                       {&r.get("frame"), &r.get("models"), &r.get("clip_vertices"), &r.get("shaded"), &r.get("atlas"),
                        &r.get("mesh_color"), &r.get("out_color"), &r.get("vertex_flags"), &r.get("mesh_depth"),
                        &r.get("compose_items"), &r.get("transparents"), &r.get("out_depth")},
-                      pc.setup.atlas_pixels, gpu::groups_for(pc.setup.resolution.x, 8),
+                      shader::ComposePush{pc.setup.atlas_pixels}, gpu::groups_for(pc.setup.resolution.x, 8),
                       gpu::groups_for(pc.setup.resolution.y, 8));
     }
 

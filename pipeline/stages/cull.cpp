@@ -4,6 +4,7 @@
 
 #include "pipeline/stages/raster.h"
 #include "shared/gpu_types.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
@@ -83,7 +84,7 @@ public:
                                {&r.get("frame"), &r.get("models"), &r.get("clip_vertices"), &r.get("vertex_flags"),
                                 &r.get("positions"), &r.get("occ_depth"), &r.get("cull_state"), &r.get("segment_visible"),
                                 &r.get("cull_list"), &r.get("segment_bucket"), &r.get("sort_hist")},
-                               m, gpu::groups_for(pc.setup.models[m].vertex_count, cull_.local_size[0]));
+                               shader::ModelPush{m}, gpu::groups_for(pc.setup.models[m].vertex_count, cull_.local_size[0]));
         gpu::compute_barrier(pc.cmd);
         gpu::dispatch(ctx_, pc.cmd, finalize_, {&r.get("frame"), &r.get("models"), &r.get("cull_state")},
                       gpu::groups_for(pc.setup.models.size(), 64));

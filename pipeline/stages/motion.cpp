@@ -1,6 +1,7 @@
 // motion: per-pixel motion vectors of the hair from the previous frame's vertex cache, then
 // this frame's cache (shaders/stages/motion.comp.glsl, motion_store.comp.glsl).
 #include "pipeline/effects/motion_vectors.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 namespace {
@@ -23,17 +24,13 @@ public:
     void record(PassContext& pc) override {
         auto& r = pc.res;
         uint32_t half = vertices_ * words_;
-        struct {
-            uint32_t atlas_pixels, prev_offset, has_prev;
-        } mp{pc.setup.atlas_pixels, (1u - state_->write_half) * half, state_->has_prev};
+        shader::MotionPush mp{pc.setup.atlas_pixels, (1u - state_->write_half) * half, state_->has_prev};
         gpu::dispatch_push(ctx_, pc.cmd, motion_,
                            {&r.get("frame"), &r.get("models"), &r.get("atlas"), &r.get("positions"),
                             &r.get("motion_cache"), &r.get("motion")},
                            mp, gpu::groups_for(pc.setup.resolution.x, 8), gpu::groups_for(pc.setup.resolution.y, 8));
         gpu::compute_barrier(pc.cmd);
-        struct {
-            uint32_t vertices, dst_offset;
-        } sp{vertices_, state_->write_half * half};
+        shader::MotionStorePush sp{vertices_, state_->write_half * half};
         gpu::dispatch_push(ctx_, pc.cmd, store_, {&r.get("frame"), &r.get("positions"), &r.get("motion_cache")}, sp,
                            gpu::groups_for(vertices_, store_.local_size[0]));
     }

@@ -4,6 +4,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/stages/stages.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
@@ -23,7 +24,7 @@ void record_raster(PassContext& pc, const gpu::Program& prog, gpu::Buffer* list_
     gpu::Buffer& state = from_list ? r.get("cull_state") : capture;
     gpu::Buffer& list = from_list ? *list_buffer : capture;
     for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
-        struct { uint32_t model, atlas_pixels; } push{m, pc.setup.atlas_pixels};
+        shader::RasterPush push{m, pc.setup.atlas_pixels};
         uint32_t groups = from_list ? 0 : gpu::groups_for(pc.setup.models[m].vertex_count, prog.local_size[0]);
         gpu::dispatch_push(pc.gpu, pc.cmd, prog,
                            {&r.get("frame"), &r.get("models"), &r.get("clip_vertices"), &r.get("vertex_flags"),

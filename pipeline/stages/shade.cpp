@@ -2,6 +2,7 @@
 // (shaders/stages/shade.comp.glsl).
 #include "pipeline/stages/stages.h"
 #include "pipeline/stages/vertex_list.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 namespace {
@@ -24,7 +25,7 @@ public:
             dispatch_listed(pc, prog_,
                             {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("vertex_flags"),
                              &r.get("light_visibility"), &r.get("shaded"), &r.get("dual_scattering")},
-                            m, m);
+                            shader::ModelPush{m}, m);
     }
 
 private:

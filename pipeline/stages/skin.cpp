@@ -1,5 +1,6 @@
 // skin: world positions from the current head triangles (shaders/stages/skin.comp.glsl).
 #include "pipeline/effects/skinning.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 namespace {
@@ -18,9 +19,7 @@ public:
     std::vector<std::string> outputs() const override { return {"positions"}; }
     void record(PassContext& pc) override {
         auto& r = pc.res;
-        struct {
-            uint32_t vertices, sim_offset;
-        } push{vertices_, vertices_};  // the simulation's result is the second half of sim_pos
+        shader::SkinPush push{vertices_, vertices_};  // the simulation's result is the second half of sim_pos
         gpu::dispatch_push(ctx_, pc.cmd, prog_,
                            {&r.get("skin_roots"), &r.get("skin_vertex_strand"), &r.get("skin_local"),
                             &r.get("mesh_positions"), &r.get("mesh_rest_positions"), &r.get("mesh_indices"),

@@ -4,6 +4,7 @@
 // (shaders/stages/sort_scan.comp.glsl, sort_scatter.comp.glsl)
 #include "pipeline/stages/cull.h"
 #include "pipeline/stages/raster.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 namespace {
@@ -30,7 +31,7 @@ public:
             gpu::dispatch_push(ctx_, pc.cmd, scatter_,
                                {&r.get("frame"), &r.get("models"), &r.get("cull_state"), &r.get("cull_list"),
                                 &r.get("segment_bucket"), &r.get("sort_cursor"), &r.get("raster_list")},
-                               m, 0);
+                               shader::ModelPush{m}, 0);
             // The visible count's dispatch (64 lanes) is the rasterizer's too.
             vkCmdDispatchIndirect(pc.cmd, r.get("cull_state").buffer, cull_args_offset(m));
         }

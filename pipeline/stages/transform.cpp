@@ -1,5 +1,6 @@
 // transform: clip-space positions cached per vertex (shaders/stages/transform.comp.glsl).
 #include "pipeline/stages/stages.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 namespace {
@@ -14,7 +15,7 @@ public:
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
             gpu::dispatch_push(ctx_, pc.cmd, prog_,
                           {&pc.res.get("frame"), &pc.res.get("models"), &pc.res.get("positions"), &pc.res.get("clip_vertices")},
-                          m, gpu::groups_for(pc.setup.models[m].vertex_count, prog_.local_size[0]));
+                          shader::ModelPush{m}, gpu::groups_for(pc.setup.models[m].vertex_count, prog_.local_size[0]));
     }
 
 private:

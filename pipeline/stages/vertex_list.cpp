@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "pipeline/core/error.h"
+#include "shared/push_constants.h"
 
 namespace strandlab {
 
@@ -57,7 +58,8 @@ public:
         gpu::Buffer& bits = r.get(mode_ == shader::VERTEX_LIST_VISIBLE ? "segment_visible" : "vertex_flags");
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
             gpu::dispatch_push(ctx_, pc.cmd, prog_,
-                               {&r.get("models"), &r.get("vertex_flags"), &bits, &r.get("vertex_list"), &args}, m,
+                               {&r.get("models"), &r.get("vertex_flags"), &bits, &r.get("vertex_list"), &args},
+                               shader::ModelPush{m},
                                gpu::groups_for(pc.setup.models[m].vertex_count, prog_.local_size[0]));
     }
 

@@ -5,13 +5,14 @@
 // to empty bounds before). The grid is laid out from them (baked_rebake_grid.glsl).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "methods/baked_rebake_grid.glsl"
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 1) readonly buffer MeshPos { vec4 mesh_positions[]; };
 layout(std430, binding = 2) buffer Grid { RebakeGridGpu grid; };
-layout(push_constant) uniform Push { uint vertices; uint mesh_vertices; } pc;
+layout(push_constant) uniform Push { RebakeBoundsPush pc; };
 
 shared vec3 s_lo[64];
 shared vec3 s_hi[64];

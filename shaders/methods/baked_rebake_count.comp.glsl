@@ -5,6 +5,7 @@
 // vertex (those without a next vertex add nothing), then every triangle.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "methods/baked_rebake_grid.glsl"
 layout(local_size_x = 64) in;
 
@@ -14,7 +15,7 @@ layout(std430, binding = 2) readonly buffer MeshPos { vec4 mesh_positions[]; };
 layout(std430, binding = 3) readonly buffer MeshIdx { uint mesh_indices[]; };
 layout(std430, binding = 4) buffer Grid { RebakeGridGpu grid; };
 layout(std430, binding = 5) buffer Cells { uint cells[]; };  // count[REBAKE_MAX_CELLS], start[.. + 1], blocks
-layout(push_constant) uniform Push { uint vertices; uint triangles; } pc;
+layout(push_constant) uniform Push { RebakeItemsPush pc; };
 
 #include "methods/baked_rebake_items.glsl"
 

@@ -8,11 +8,12 @@
 //           thread writes start[REBAKE_MAX_CELLS] = the total.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "methods/baked_rebake.h"
 layout(local_size_x = 256) in;
 
 layout(std430, binding = 0) buffer Cells { uint cells[]; };  // count[MAX_CELLS], start[MAX_CELLS + 1], blocks[SCAN_BLOCKS]
-layout(push_constant) uniform Push { uint phase; } pc;
+layout(push_constant) uniform Push { RebakeScanPush pc; };
 
 const uint START = REBAKE_MAX_CELLS;
 const uint BLOCKS = 2u * REBAKE_MAX_CELLS + 1u;

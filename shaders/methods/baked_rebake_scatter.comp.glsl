@@ -6,6 +6,7 @@
 // the frame and says so in the header).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "methods/baked_rebake_grid.glsl"
 layout(local_size_x = 64) in;
 
@@ -16,7 +17,7 @@ layout(std430, binding = 3) readonly buffer MeshIdx { uint mesh_indices[]; };
 layout(std430, binding = 4) readonly buffer Grid { RebakeGridGpu grid; };
 layout(std430, binding = 5) buffer Cells { uint cells[]; };
 layout(std430, binding = 6) writeonly buffer Refs { uint refs[]; };
-layout(push_constant) uniform Push { uint vertices; uint triangles; } pc;
+layout(push_constant) uniform Push { RebakeItemsPush pc; };
 
 #include "methods/baked_rebake_items.glsl"
 

@@ -11,6 +11,7 @@
 // One workgroup of 32 per vertex, the rays spread over its threads.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "methods/baked_rebake_grid.glsl"
 #include "methods/strand_frame.h"
 layout(local_size_x = 32) in;
@@ -26,11 +27,7 @@ layout(std430, binding = 6) readonly buffer Refs { uint refs[]; };
 layout(std430, binding = 7) readonly buffer Strand { uvec2 vertex_strand[]; };  // per vertex: its strand's first vertex, segment count
 layout(std430, binding = 8) readonly buffer Frames { uvec2 frames[]; };  // LOCAL_FRAME only
 layout(std430, binding = 9) buffer Coeffs { uint coeffs[]; };  // half floats, two per uint, low half first
-layout(push_constant) uniform Push {
-    uint first, count, vertices, rays;
-    uint order, seed_lo, seed_hi, pad;
-    float miss_bias, mesh_crossings, window1, window2;  // window: SH band 1 and 2 factors
-} pc;
+layout(push_constant) uniform Push { RebakeTracePush pc; };
 
 const float INF = 3.0e38;
 

@@ -5,6 +5,7 @@
 // the root. Output `baked_sh_frames`: per vertex a unit quaternion as 4 x snorm16 (2 uint).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "shared/skin_frame.glsl"
 #include "methods/strand_frame.h"
 layout(local_size_x = 64) in;
@@ -18,7 +19,7 @@ layout(std430, binding = 3) readonly buffer MeshPos { vec4 mesh_positions[]; };
 layout(std430, binding = 4) readonly buffer MeshRest { vec4 mesh_rest[]; };
 layout(std430, binding = 5) readonly buffer MeshIdx { uint mesh_indices[]; };
 layout(std430, binding = 6) writeonly buffer Frames { uvec2 frames[]; };
-layout(push_constant) uniform Push { uint strands; } pc;
+layout(push_constant) uniform Push { BakedShFramesPush pc; };
 
 uvec2 pack_frame(vec4 q) { return uvec2(packSnorm2x16(q.xy), packSnorm2x16(q.zw)); }
 

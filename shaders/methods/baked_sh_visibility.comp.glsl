@@ -12,6 +12,7 @@
 // order 3) per vertex.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "shared/lights.glsl"
 #include "methods/strand_frame.h"
 #include "methods/baked_basis.h"
@@ -29,7 +30,7 @@ layout(std430, binding = 4) writeonly buffer Visibility { uint light_visibility[
 layout(std430, binding = 5) readonly buffer Frames { uvec2 frames[]; };  // baked_sh_frames (LOCAL_FRAME only)
 layout(std430, binding = 6) readonly buffer Flags { uint vertex_flags[]; };  // zonal only
 // size: the order (sh, zonal) or the lobe count (sg); sharpness: sg only.
-layout(push_constant) uniform Push { uint model; uint size; float sharpness; } pc;
+layout(push_constant) uniform Push { BakedShVisibilityPush pc; };
 
 float coeff(uint i) {
     vec2 h = unpackHalf2x16(coeffs[i >> 1]);

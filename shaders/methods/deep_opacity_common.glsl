@@ -5,15 +5,9 @@
 #ifndef STRANDLAB_DEEP_OPACITY_COMMON
 #define STRANDLAB_DEEP_OPACITY_COMMON
 
-// Same layout as DomPush in methods/deep_opacity.cpp.
-layout(push_constant) uniform Push {
-    uvec4 dims;               // x: map size N, y: layers, z: maps, w: items of this dispatch
-    uvec4 extra;              // x: model (lookup), y: light count
-    vec4 knobs;               // x: layer spacing (fraction of the depth extent), y: mesh bias (texels)
-    uvec4 map_of_light[4];    // map index of light l (16 entries), DOM_NO_MAP when unshadowed
-} pc;
+#include "shared/push_constants.h"
+layout(push_constant) uniform Push { DomPush pc; };
 
-const uint DOM_NO_MAP = 0xFFFFFFFFu;
 const uint DOM_EMPTY_DEPTH = 0xFFFFFFFFu;   // no hair (or no mesh) in the texel: above every key
 const float DOM_CROSSING_SCALE = 65536.0;   // fixed point of the accumulated crossings
 const uint DOM_MAX_SAMPLES = 256u;          // per segment and map

@@ -3,12 +3,13 @@
 // (projected area per unit volume, 1 / scene unit), in place, for one grid.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "methods/density_grid.h"
 layout(local_size_x = 256) in;
 
 layout(std430, binding = 0) readonly buffer Grids { DensityGridGpu grids[]; };
 layout(std430, binding = 1) buffer Density { uint density[]; };
-layout(push_constant) uniform Push { uint grid; } pc;
+layout(push_constant) uniform Push { DensityResolvePush pc; };
 
 void main() {
     DensityGridGpu g = grids[pc.grid];

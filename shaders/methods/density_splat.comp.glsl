@@ -5,6 +5,7 @@
 // as fixed point (DENSITY_FIXED_SCALE); density_resolve turns them into floats.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "methods/density_grid.h"
 layout(local_size_x = 128) in;
 
@@ -13,7 +14,7 @@ layout(std430, binding = 1) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 2) readonly buffer Flags { uint vertex_flags[]; };
 layout(std430, binding = 3) readonly buffer Grids { DensityGridGpu grids[]; };
 layout(std430, binding = 4) buffer Density { uint density[]; };
-layout(push_constant) uniform Push { uint model; } pc;
+layout(push_constant) uniform Push { ModelPush pc; };
 
 void deposit(DensityGridGpu g, ivec3 c, float amount) {
     if (any(lessThan(c, ivec3(0))) || any(greaterThanEqual(c, ivec3(g.dims_offset.xyz)))) return;  // outside: dropped

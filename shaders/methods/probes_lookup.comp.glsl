@@ -5,6 +5,7 @@
 // one lookup serves every light. Output: light_visibility, 4 x unorm8 per uint.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "shared/lights.glsl"
 #include "methods/probes_basis.h"
 #define VERTEX_LIST_BINDING 7
@@ -19,7 +20,7 @@ layout(std430, binding = 3) readonly buffer ProbeVertex { uint probe_vertex[]; }
 layout(std430, binding = 4) readonly buffer VertexProbe { uint vertex_probe[]; };
 layout(std430, binding = 5) readonly buffer Coeffs { float probe_coeffs[]; };
 layout(std430, binding = 6) writeonly buffer Visibility { uint light_visibility[]; };
-layout(push_constant) uniform Push { uint model; uint probe_total; float sharpness; } pc;
+layout(push_constant) uniform Push { ProbesLookupPush pc; };
 
 void main() {
     ModelGpu m = models[pc.model];

@@ -10,6 +10,7 @@
 // encode it into spherical harmonic or spherical gaussian".
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "methods/density_grid.h"
 #include "methods/probes_basis.h"
 layout(local_size_x = 64) in;
@@ -26,7 +27,7 @@ layout(std430, binding = 5) readonly buffer ProbeVertex { uint probe_vertex[]; }
 layout(std430, binding = 6) readonly buffer GramInverse { float gram_inverse[]; };  // 9x9, row-major (sg)
 layout(std430, binding = 7) writeonly buffer Coeffs { float probe_coeffs[]; };
 #include "methods/density_sample.glsl"
-layout(push_constant) uniform Push { uint first_probe; uint probe_count; uint seed; float sharpness; float start_offset; } pc;
+layout(push_constant) uniform Push { ProbesTracePush pc; };
 
 // Transmittance from p along wi out of every grid; `jitter` in [0, 1) places the samples.
 float transmittance_along(vec3 p, vec3 wi, float jitter) {

@@ -8,6 +8,7 @@
 // midpoints (no jitter); a march stops early once its result rounds to 0 in 8 bits. Output: light_visibility, 4 x unorm8 per uint.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "shared/lights.glsl"
 #include "methods/density_grid.h"
 #define VERTEX_LIST_BINDING 6
@@ -22,7 +23,7 @@ layout(std430, binding = 3) readonly buffer Grids { DensityGridGpu grids[]; };
 layout(std430, binding = 4) readonly buffer Density { float density[]; };
 layout(std430, binding = 5) writeonly buffer Visibility { uint light_visibility[]; };
 #include "methods/density_sample.glsl"
-layout(push_constant) uniform Push { uint model; float start_offset; } pc;
+layout(push_constant) uniform Push { RaymarchPush pc; };
 
 float transmittance_towards(vec3 p, vec3 wi, float light_distance) {
     float T = 1.0;

@@ -7,6 +7,7 @@
 // its depth where it is dense enough, so particles drawn after it fade against it.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "shared/raster_math.h"
 #include "shared/atlas.glsl"
 #include "shared/compose_math.h"
@@ -26,7 +27,7 @@ layout(std430, binding = 8) readonly buffer MeshDepth { float mesh_depth[]; };
 layout(std430, binding = 9) readonly buffer Items { uvec4 items[]; };
 layout(std430, binding = 10) readonly buffer Transparents { TransparentGpu quads[]; };
 layout(std430, binding = 11) writeonly buffer OutDepth { float out_depth[]; };
-layout(push_constant) uniform Push { uint atlas_pixels; } pc;
+layout(push_constant) uniform Push { ComposePush pc; };
 
 void main() {
     uvec2 pix = gl_GlobalInvocationID.xy;

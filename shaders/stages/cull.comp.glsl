@@ -10,6 +10,7 @@
 // hat test is the exception by design (it removes hair that would poke through the hat).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
@@ -32,7 +33,7 @@ layout(std430, binding = 7) buffer Visible { uint segment_visible[]; };
 layout(std430, binding = 8) writeonly buffer List { uint cull_list[]; };
 layout(std430, binding = 9) writeonly buffer Bucket { uint segment_bucket[]; };
 layout(std430, binding = 10) buffer Hist { uint sort_hist[]; };
-layout(push_constant) uniform Push { uint model; } pc;
+layout(push_constant) uniform Push { ModelPush pc; };
 
 const uint MAX_OCCLUSION_BLOCKS = 64;  // larger footprints skip the occlusion test (kept)
 

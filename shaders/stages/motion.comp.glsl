@@ -6,6 +6,7 @@
 // (global index), w t in [0, 1]; w = -1 where no hair.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "shared/atlas.glsl"
 #include "stages/motion_common.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -17,7 +18,7 @@ layout(std430, binding = 2) readonly buffer Atlas { uint atlas[]; };
 layout(std430, binding = 3) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 4) readonly buffer Cache { uint cache[]; };
 layout(std430, binding = 5) writeonly buffer Motion { vec4 motion[]; };
-layout(push_constant) uniform Push { uint atlas_pixels; uint prev_offset; uint has_prev; } pc;
+layout(push_constant) uniform Push { MotionPush pc; };
 
 vec2 previous(uint v, vec2 current) {
     if (pc.has_prev == 0u) return current;

@@ -3,6 +3,7 @@
 // compressed to 2 x 16 bits (FULL_PRECISION = 0) or kept as 2 x float32.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "stages/motion_common.glsl"
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const uint FULL_PRECISION = 0;
@@ -10,7 +11,7 @@ layout(constant_id = 0) const uint FULL_PRECISION = 0;
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 2) writeonly buffer Cache { uint cache[]; };
-layout(push_constant) uniform Push { uint vertices; uint dst_offset; } pc;
+layout(push_constant) uniform Push { MotionStorePush pc; };
 
 void main() {
     uint v = gl_GlobalInvocationID.x;

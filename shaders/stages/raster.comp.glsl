@@ -19,6 +19,7 @@
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_vote : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "shared/raster_math.h"
 #include "shared/raster_rule32.h"
 #include "shared/atlas.glsl"
@@ -40,7 +41,7 @@ layout(std430, binding = 5) buffer Atlas { uint atlas[]; };  // layers 0..2, the
 layout(std430, binding = 6) readonly buffer CullState { uvec4 cull_globals; CullModelGpu cull[]; };
 layout(std430, binding = 7) readonly buffer List { uint raster_list[]; };
 layout(std430, binding = 8) buffer Capture { uvec4 capture_header; uvec2 capture[]; };  // x: count, y: capacity
-layout(push_constant) uniform Push { uint model; uint atlas_pixels; } pc;
+layout(push_constant) uniform Push { RasterPush pc; };
 
 const uint NO_SEGMENT = 0xFFFFFFFFu;
 const uint GROUP = gl_WorkGroupSize.x;

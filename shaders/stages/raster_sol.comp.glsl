@@ -4,11 +4,12 @@
 // layer insertion), in the captured order, without any geometry.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Capture { uvec4 capture_header; uvec2 capture[]; };
 layout(std430, binding = 1) buffer Atlas { uint atlas[]; };
-layout(push_constant) uniform Push { uint atlas_pixels; uint count; } pc;
+layout(push_constant) uniform Push { RasterSolPush pc; };
 
 void main() {
     uint i = gl_GlobalInvocationID.x;

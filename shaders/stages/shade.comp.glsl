@@ -7,6 +7,7 @@
 // from the crossings its transmittance stands for (shared/dual_scattering.h).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "shared/lights.glsl"
 #include "shared/dual_scattering.h"
 #define VERTEX_LIST_BINDING 7
@@ -21,7 +22,7 @@ layout(std430, binding = 3) readonly buffer Flags { uint vertex_flags[]; };
 layout(std430, binding = 4) readonly buffer Visibility { uint light_visibility[]; };  // 4 x unorm8 per uint
 layout(std430, binding = 5) writeonly buffer Shaded { vec4 shaded[]; };
 layout(std430, binding = 6) readonly buffer DualScattering { DualScatteringBin ds_table[]; };  // DS_BINS per groom
-layout(push_constant) uniform Push { uint model; } pc;
+layout(push_constant) uniform Push { ModelPush pc; };
 
 void main() {
     ModelGpu m = models[pc.model];

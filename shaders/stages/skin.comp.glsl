@@ -6,6 +6,7 @@
 // C++ twin: pipeline/core/skin_binding.cpp (root_frame, skin_positions).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "shared/skin_frame.glsl"
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const uint FROM_SIMULATION = 0;
@@ -18,7 +19,7 @@ layout(std430, binding = 4) readonly buffer MeshRest { vec4 mesh_rest[]; };
 layout(std430, binding = 5) readonly buffer MeshIdx { uint mesh_indices[]; };
 layout(std430, binding = 6) readonly buffer SimPos { vec4 sim_pos[]; };
 layout(std430, binding = 7) buffer Positions { vec4 positions[]; };
-layout(push_constant) uniform Push { uint vertices; uint sim_offset; } pc;
+layout(push_constant) uniform Push { SkinPush pc; };
 
 void main() {
     uint v = gl_GlobalInvocationID.x;

@@ -15,6 +15,7 @@
 // (as light_visibility), then packUnorm2x16(AO, SO).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #include "shared/mesh_surface.glsl"
 #include "shared/lights.glsl"
 #include "methods/density_grid.h"
@@ -33,7 +34,7 @@ layout(std430, binding = 6) readonly buffer Grids { DensityGridGpu grids[]; };
 layout(std430, binding = 7) readonly buffer Density { float density[]; };
 layout(std430, binding = 8) writeonly buffer SkinShadow { uint skin_shadow[]; };
 #include "methods/density_sample.glsl"
-layout(push_constant) uniform Push { float start_offset; float ao_distance; } pc;
+layout(push_constant) uniform Push { SkinShadowsPush pc; };
 
 // Transmittance along p + t w, t in [start_offset voxels, t_max], through every groom's grid.
 float transmittance(vec3 p, vec3 w, float t_max, uint steps) {

@@ -3,6 +3,7 @@
 // a bucket is arbitrary, the rasterizer's Morton sort refines it per workgroup).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
@@ -12,7 +13,7 @@ layout(std430, binding = 3) readonly buffer List { uint cull_list[]; };
 layout(std430, binding = 4) readonly buffer Bucket { uint segment_bucket[]; };
 layout(std430, binding = 5) buffer Cursor { uint sort_cursor[]; };
 layout(std430, binding = 6) writeonly buffer Sorted { uint raster_list[]; };
-layout(push_constant) uniform Push { uint model; } pc;
+layout(push_constant) uniform Push { ModelPush pc; };
 
 void main() {
     uint i = gl_GlobalInvocationID.x;

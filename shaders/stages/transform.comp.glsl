@@ -3,6 +3,7 @@
 // the model's screen bounds (one atomic per subgroup).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "shared/raster_math.h"
 layout(local_size_x = 256) in;
@@ -11,7 +12,7 @@ layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };  // xyz, radius
 layout(std430, binding = 3) writeonly buffer Clip { ClipVertex clip[]; };
-layout(push_constant) uniform Push { uint model; } pc;
+layout(push_constant) uniform Push { ModelPush pc; };
 
 void main() {
     ModelGpu m = models[pc.model];

@@ -7,6 +7,7 @@
 // per subgroup reserves its slots; the list's order varies, its set does not.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
+#include "shared/push_constants.h"
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #include "shared/raster_math.h"
@@ -19,7 +20,7 @@ layout(std430, binding = 1) readonly buffer Flags { uint vertex_flags[]; };
 layout(std430, binding = 2) readonly buffer Visible { uint segment_visible[]; };  // VISIBLE only
 layout(std430, binding = 3) writeonly buffer List { uint vertex_list[]; };
 layout(std430, binding = 4) buffer Args { uvec4 vertex_list_args[]; };
-layout(push_constant) uniform Push { uint model; } pc;
+layout(push_constant) uniform Push { ModelPush pc; };
 
 // Whether model-local vertex s starts a listed segment, and the vertex that segment ends at.
 bool starts_segment(ModelGpu m, uint s, uint stride, out uint end) {
