@@ -317,7 +317,7 @@ MeshAnimation parse_mesh_animation(const Node& n) {
 
 SimulationParams parse_simulation(const Node& n, const std::filesystem::path& base) {
     n.keys({"substeps", "damping", "air_drag", "gravity", "frame_rate", "collision_margin", "sdf_resolution",
-            "density_resolution", "sdf_file"});
+            "density_resolution", "sdf_file", "workgroup_memory"});
     SimulationParams p;
     if (n.has("substeps")) p.substeps = uint32_t(n["substeps"].integer(1, 64));
     if (n.has("damping")) p.damping = n["damping"].number_in(0.f, 1.f, false, false);
@@ -331,6 +331,7 @@ SimulationParams parse_simulation(const Node& n, const std::filesystem::path& ba
         if (p.density_resolution == 1) n["density_resolution"].error("must be 0 (no grid) or in [2, 256]");
     }
     if (n.has("sdf_file")) p.sdf_file = resolve(n["sdf_file"], base);
+    if (n.has("workgroup_memory")) p.workgroup_memory = n["workgroup_memory"].boolean();
     return p;
 }
 

@@ -132,6 +132,9 @@ struct SimulationParams {
     uint32_t sdf_resolution = 64;   // voxels along the longest axis of the SDF grid
     uint32_t density_resolution = 64;  // voxel density grid output (0: none)
     std::filesystem::path sdf_file;  // a baked dense SDF (`strandlab bake-sdf`); empty: build at load
+    // Substeps in workgroup memory (the same result; false runs them in global memory, as
+    // before, for comparison).
+    bool workgroup_memory = true;
 };
 
 // `wind` (SCENE.md; needs the `wind` effect): an acceleration field on the hair.

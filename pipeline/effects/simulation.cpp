@@ -48,6 +48,9 @@ void SimulationEffect::prepare(EffectSetup& s) {
         reach_.push_back(longest);
     }
     strands_ = uint32_t(ranges.size());
+    longest_strand_ = 0;
+    for (auto& r : ranges) longest_strand_ = std::max(longest_strand_, r.y);
+    workgroup_memory_ = s.scene.simulation.workgroup_memory;
     vertices_ = uint32_t(rest.size());
     std::vector<glm::vec4> pos(2 * size_t(vertices_)), vel(2 * size_t(vertices_), glm::vec4(0.f));
     for (size_t v = 0; v < vertices_; ++v) pos[v] = pos[v + vertices_] = glm::vec4(glm::vec3(rest[v]), 0.f);
@@ -98,7 +101,7 @@ void SimulationEffect::prepare(EffectSetup& s) {
 
 std::vector<PassPtr> SimulationEffect::passes(gpu::Context& ctx, PassSlot slot) {
     std::vector<PassPtr> out;
-    if (slot == PassSlot::BeforeTransform) out.push_back(make_simulate_pass(ctx, strands_, !skinning_));
+    if (slot == PassSlot::BeforeTransform) out.push_back(make_simulate_pass(ctx, strands_, !skinning_, longest_strand_, workgroup_memory_));
     // The density grid after skinning (world space). If the visibility method prepared its
     // own density volume (it re-created the buffers), its pass provides the grid: not twice.
     if (slot == PassSlot::AfterTransform && density_ && res_->get("density_grids").buffer == density_grids_)

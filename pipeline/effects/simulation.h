@@ -15,7 +15,9 @@
 
 namespace strandlab {
 
-PassPtr make_simulate_pass(gpu::Context& ctx, uint32_t strands, bool writes_positions);
+// `longest`: the most vertices of a simulated strand (sizes the workgroup memory).
+PassPtr make_simulate_pass(gpu::Context& ctx, uint32_t strands, bool writes_positions, uint32_t longest,
+                           bool workgroup_memory);
 
 class SimulationEffect : public Effect {
 public:
@@ -32,6 +34,8 @@ private:
     const Scene* scene_ = nullptr;
     int collision_mesh_ = -1;
     uint32_t strands_ = 0, vertices_ = 0;
+    uint32_t longest_strand_ = 0;  // vertices of the longest simulated strand
+    bool workgroup_memory_ = true;
     bool skinning_ = false;
     DenseSdf sdf_;
     std::unique_ptr<DensityVolume> density_;

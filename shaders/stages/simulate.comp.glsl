@@ -1,6 +1,10 @@
 #version 460
 // simulate: Mueller et al. 2012, "Fast Simulation of Inextensible Hair and Fur" (DFTL).
-// One invocation per strand; the root is pinned to its rest position in head space.
+// One invocation per strand; the root is pinned to its rest position in head space. The
+// substeps run in workgroup memory (STAGED, issue 9 item 4): each lane copies its strand's
+// state in once per frame and out once, so the sequential follow-the-leader chain waits on
+// shared-memory latency, not on global memory, for every vertex of every substep. A strand
+// longer than LANE_CAP vertices runs in global memory (the same arithmetic, same result).
 // Per substep: predict p = x + dt v + dt^2 a (gravity, wind, air drag); follow the leader
 // p_i <- p_{i-1} + L_i (p_i - p_{i-1}) / |p_i - p_{i-1}|, with the head SDF pushing p_i
 // out (then projected back on the length sphere); its correction is d_i = p_i(after) - p_i(before);
@@ -9,7 +13,9 @@
 #extension GL_GOOGLE_include_directive : require
 #include "shared/common.glsl"
 #include "stages/effect_types.h"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = 0) in;             // strands per workgroup (simulate.cpp picks them)
+layout(constant_id = 1) const uint LANE_CAP = 1;  // vertices per lane in workgroup memory
+layout(constant_id = 2) const uint STAGED = 0;    // 1: substeps in workgroup memory
 
 layout(std430, binding = 0) readonly buffer Params { SimParamsGpu prm; };
 layout(std430, binding = 1) readonly buffer Ranges { uvec2 ranges[]; };    // first vertex, count
@@ -18,6 +24,34 @@ layout(std430, binding = 3) readonly buffer Sdf { float sdf[]; };
 layout(std430, binding = 4) buffer SimPos { vec4 sim_pos[]; };             // 2 halves (ping-pong)
 layout(std430, binding = 5) buffer SimVel { vec4 sim_vel[]; };
 layout(std430, binding = 6) buffer Positions { vec4 positions[]; };        // world (xyz), radius (w)
+
+// A lane's strand: position and rest length (w) as vec4, velocity as three floats (28 bytes
+// a vertex keeps 32 strands of 33 vertices within 32 KiB).
+shared vec4 s_p[gl_WorkGroupSize.x * LANE_CAP];
+shared float s_v[gl_WorkGroupSize.x * LANE_CAP * 3u];
+
+// The state of vertex i of the lane's strand this frame: in workgroup memory when staged,
+// else the frame's half of sim_pos / sim_vel (g = dst + first + i).
+struct Strand { bool staged; uint base; uint g; };
+vec3 get_x(Strand st, uint i) { return st.staged ? s_p[st.base + i].xyz : sim_pos[st.g + i].xyz; }
+vec3 get_v(Strand st, uint i) {
+    uint k = 3u * (st.base + i);
+    return st.staged ? vec3(s_v[k], s_v[k + 1u], s_v[k + 2u]) : sim_vel[st.g + i].xyz;
+}
+void set_x(Strand st, uint i, vec3 x) {
+    if (st.staged) s_p[st.base + i].xyz = x;
+    else sim_pos[st.g + i] = vec4(x, 0.0);
+}
+void set_v(Strand st, uint i, vec3 v) {
+    uint k = 3u * (st.base + i);
+    if (st.staged) {
+        s_v[k] = v.x;
+        s_v[k + 1u] = v.y;
+        s_v[k + 2u] = v.z;
+    } else {
+        sim_vel[st.g + i] = vec4(v, 0.0);
+    }
+}
 
 float sdf_at(ivec3 i) {
     ivec3 d = ivec3(prm.sdf_dims.xyz);
@@ -67,63 +101,71 @@ vec3 gust(vec3 p, float t) {
 
 void main() {
     uint s = gl_GlobalInvocationID.x;
-    if (s >= prm.counts.x) return;
+    if (s >= prm.counts.x) return;  // no barriers below: each lane owns its slice
     uint first = ranges[s].x, n = ranges[s].y;
     uint nv = prm.counts.y;
     // State halves: [0, nv) committed at the previous frame, [nv, 2 nv) this frame's result.
     // A new frame first commits the last result; a repeated frame re-runs from the same
     // committed state, so warm-up and timing repeats give identical results.
     uint dst = nv;
+    Strand st = Strand(STAGED == 1u && n <= LANE_CAP, gl_LocalInvocationID.x * LANE_CAP, dst + first);
     float dt = prm.gravity_dt.w;
     float damping = prm.wind_time.z;
     float drag = exp(-prm.wind_time.w * dt);
     mat3 rot = mat3(prm.frame_change);
     for (uint i = 0; i < n; ++i) {
+        uint src = prm.counts.w == 1u ? dst + first + i : first + i;
+        vec3 x = sim_pos[src].xyz, v = sim_vel[src].xyz;
         if (prm.counts.w == 1u) {
-            sim_pos[first + i] = sim_pos[dst + first + i];
-            sim_vel[first + i] = sim_vel[dst + first + i];
+            sim_pos[first + i] = vec4(x, 0.0);
+            sim_vel[first + i] = vec4(v, 0.0);
         }
         // The head joint's frame change: the hair keeps its world position and velocity
         // while head space moves under it.
-        vec3 x = sim_pos[first + i].xyz, v = sim_vel[first + i].xyz;
         if (prm.flags.y == 1u) {
             x = (prm.frame_change * vec4(x, 1.0)).xyz;
             v = rot * v;
         }
-        sim_pos[dst + first + i] = vec4(x, 0.0);
-        sim_vel[dst + first + i] = vec4(v, 0.0);
+        if (st.staged) s_p[st.base + i].w = rest[first + i].w;
+        set_x(st, i, x);
+        set_v(st, i, v);
     }
     for (uint step = 0; step < prm.counts.z; ++step) {
         float t = prm.wind_time.y + float(step) * dt;
         vec3 root = rest[first].xyz;
-        sim_pos[dst + first] = vec4(root, 0.0);
-        sim_vel[dst + first] = vec4(0.0);
+        set_x(st, 0u, root);
+        set_v(st, 0u, vec3(0.0));
         vec3 prev_p = root;          // p_{i-1} after the constraint
         vec3 prev_x = root;          // x_{i-1} before the step
         for (uint i = 1; i < n; ++i) {
-            uint v = dst + first + i;
-            vec3 x = sim_pos[v].xyz;
-            vec3 vel = sim_vel[v].xyz * drag;
+            vec3 x = get_x(st, i);
+            vec3 vel = get_v(st, i) * drag;
             vec3 a = prm.gravity_dt.xyz + prm.wind.xyz * (1.0 + prm.wind.w * gust(x, t).x) +
                      length(prm.wind.xyz) * prm.wind.w * gust(x.zxy, t);
             vec3 p = x + dt * vel + dt * dt * a;
-            float len = rest[first + i].w;
+            float len = st.staged ? s_p[st.base + i].w : rest[first + i].w;
             vec3 q = prev_p + len * safe_dir(p - prev_p);
             q = collide(q);
             q = prev_p + len * safe_dir(q - prev_p);
             vec3 d = q - p;  // d_i
             // Velocity of vertex i-1 (now that d_i is known); the root keeps zero.
-            if (i > 1) sim_vel[v - 1] = vec4((prev_p - prev_x) / dt - damping * d / dt, 0.0);
-            sim_pos[v - 1] = vec4(prev_p, 0.0);
+            if (i > 1) set_v(st, i - 1u, (prev_p - prev_x) / dt - damping * d / dt);
+            set_x(st, i - 1u, prev_p);
             prev_x = x;
             prev_p = q;
             if (i == n - 1) {
-                sim_vel[v] = vec4((q - x) / dt, 0.0);
-                sim_pos[v] = vec4(q, 0.0);
+                set_v(st, i, (q - x) / dt);
+                set_x(st, i, q);
             }
         }
-        sim_pos[dst + first] = vec4(root, 0.0);
+        set_x(st, 0u, root);
     }
-    if (prm.flags.x == 1u)
-        for (uint i = 0; i < n; ++i) positions[first + i].xyz = sim_pos[dst + first + i].xyz;
+    for (uint i = 0; i < n; ++i) {
+        vec3 x = get_x(st, i);
+        if (st.staged) {
+            sim_pos[dst + first + i] = vec4(x, 0.0);
+            sim_vel[dst + first + i] = vec4(get_v(st, i), 0.0);
+        }
+        if (prm.flags.x == 1u) positions[first + i].xyz = x;
+    }
 }

@@ -143,3 +143,29 @@ TEST(Simulation, SceneParametersAreValidated) {
     bad([](auto& j) { j["effects"] = {"wind"}; j["wind"] = {{"strength", -1}}; }, "wind.strength");
     bad([](auto& j) { j["effects"] = {"wind"}; j["wind"] = {{"direction", {0, 0, 0}}}; }, "wind.direction");
 }
+
+TEST(Simulation, WorkgroupMemoryGivesTheGlobalMemoryResult) {
+    // The substeps in workgroup memory (the default) against the same solver in global
+    // memory, with wind gusts and, with 64 segments, fewer strands per workgroup (32 of 65
+    // vertices exceed lavapipe's 32 KiB).
+    for (int segments : {16, 64}) {
+        auto scene = [&](bool wg) {
+            return sim_scene(fmt::format("sim_wg_{}_{}", segments, wg), [&](nlohmann::json& j) {
+                j["grooms"][0]["procedural"]["segments"] = segments;
+                j["effects"] = {"simulation", "wind"};
+                j["wind"] = {{"direction", {1.0, 0.0, 0.3}}, {"strength", 3.0}, {"turbulence", 0.6}};
+                j["simulation"]["workgroup_memory"] = wg;
+            });
+        };
+        FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
+        auto pa = simulate(a, 6), pb = simulate(b, 6);
+        ASSERT_EQ(pa.size(), pb.size());
+        double diff = 0, moved = 0;
+        for (size_t i = 0; i < pa.size(); ++i) diff = std::max<double>(diff, glm::length(pa[i] - pb[i]));
+        auto first = a.get<glm::vec4>("sim_rest");
+        for (size_t i = 0; i < pa.size(); ++i) moved = std::max<double>(moved, glm::length(pa[i] - glm::vec3(first[i])));
+        std::printf("%d segments: max difference %.3g m, max motion %.3g m\n", segments, diff, moved);
+        EXPECT_GT(moved, 1e-3) << "the hair should move";
+        EXPECT_LE(diff, 1e-6) << segments << " segments";
+    }
+}
