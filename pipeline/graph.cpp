@@ -107,6 +107,14 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
     Owned before_shade = collect(PassSlot::BeforeMeshShade), after_transform = collect(PassSlot::AfterTransform),
           method_passes;
     for (auto& p : method.passes(ctx)) method_passes.emplace_back(std::move(p), "method");
+    // The pipeline passes' variants follow the buffers the frame's passes produce, not the
+    // names of the effects that asked for them.
+    std::set<std::string> produced;
+    for (auto& p : g.passes())
+        for (auto& o : p->outputs()) produced.insert(o);
+    for (auto* list : {&before_shade, &after_transform, &method_passes})
+        for (auto& [p, owner] : *list)
+            for (auto& o : p->outputs()) produced.insert(o);
     // A BeforeMeshShade pass (skin shadows) may read a buffer that no pass so far wrote and
     // that a later pass builds for its own use (the density volume of the volume-raymarch or
     // probes method, or of the simulation): that pass moves ahead, so the frame builds it once.
@@ -124,13 +132,11 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
                         g.add(std::move(q), owner);
                     }
     add_all(before_shade);
-    bool skin_shadows = std::any_of(effects.begin(), effects.end(), [](auto& e) { return e->name() == "skin-shadows"; });
-    bool shadow_maps = std::any_of(effects.begin(), effects.end(), [](auto& e) { return e->name() == "shadow-maps"; });
-    g.add(make_mesh_shade_pass(ctx, skin_shadows, shadow_maps));
+    g.add(make_mesh_shade_pass(ctx, produced.count("skin_shadow") > 0, produced.count("shadow_depth") > 0));
     add_all(after_transform);
     g.add(make_atlas_alloc_pass(ctx));
-    // With a culling effect the rasterizer draws the cull pass's (sorted) visible list.
-    bool culled = std::any_of(effects.begin(), effects.end(), [](auto& e) { return e->name() == "culling"; });
+    // When a pass sorts the visible segments (culling), the rasterizer draws that list.
+    bool culled = produced.count("raster_list") > 0;
     g.add(make_raster_pass(ctx, culled));
     // What shade and the methods' per-vertex passes run on: the visible vertices.
     g.add(make_vertex_list_pass(ctx, opt.every_vertex ? shader::VERTEX_LIST_ALL
