@@ -127,6 +127,16 @@ nlohmann::json run_render(const RenderRequest& req) {
     for (auto& [k, v] : r.memory) total += v;
     j["memory_total_bytes"] = total;
     j["segments"] = r.segments;
+    {
+        // What shade and the method's per-vertex pass ran on in the last frame (the vertex list).
+        auto args = gpu::download<glm::uvec4>(ctx, renderer.resources().get("vertex_list_args"));
+        uint64_t listed = 0, drawn = 0;
+        for (size_t m = 0; m < renderer.setup().models.size() && m < args.size(); ++m) {
+            listed += args[m].w;
+            drawn += renderer.setup().models[m].vertex_count;
+        }
+        j["shaded_vertices"] = {{"listed", listed}, {"of", drawn}, {"every_vertex", sets.options.every_vertex}};
+    }
     j["atlas"] = atlas.json();
     j["asset_load_s"] = load_s;
     j["method_report"] = method->report();

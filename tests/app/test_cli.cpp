@@ -79,6 +79,9 @@ TEST(Cli, RenderWritesReportWithEveryPassTimed) {
     EXPECT_NEAR(disk["frame_ms"].get<double>(), sum, 1e-6);
     EXPECT_GT(disk["memory"]["atlas"].get<uint64_t>(), 0u);
     EXPECT_EQ(disk["segments"].get<uint64_t>(), 2048u * 16u);
+    // Every strand's vertices end a drawn segment: all of them are listed for shading.
+    EXPECT_EQ(disk["shaded_vertices"]["listed"].get<uint64_t>(), 2048u * 17u);
+    EXPECT_EQ(disk["shaded_vertices"]["of"].get<uint64_t>(), 2048u * 17u);
     EXPECT_FALSE(disk["device"].get<std::string>().empty());
     fs::remove_all(dir);
 }
