@@ -9,17 +9,17 @@
 #include "pipeline/stages/vertex_list.h"
 #include "pipeline/gpu/buffer.h"
 #include "pipeline/renderer.h"
+#include "shared/deep_opacity_types.h"
 #include "shared/push_constants.h"
 
 namespace strandlab {
 
 namespace {
 
-constexpr uint32_t kEmptyDepth = 0xFFFFFFFFu;  // above every depth key: no hair, no mesh
-constexpr VkDeviceSize kDomLightBytes = 96;    // DomLight in shaders/methods/deep_opacity_common.glsl
 constexpr uint32_t kMaxGroups = 65535;         // per dispatch dimension (the guaranteed minimum)
 
 using shader::DomPush;
+static_assert(sizeof(shader::DomLight) == 96, "DomLight: six vec4, as std430 lays them out");
 
 // What the passes need, copied into each (they may outlive a reconfigured method).
 struct DomConfig {
@@ -65,8 +65,8 @@ public:
     std::vector<std::string> outputs() const override { return {"dom_lights", "dom_depth", "dom_mesh_depth", "dom_layers"}; }
     void record(PassContext& pc) override {
         auto& r = pc.res;
-        vkCmdFillBuffer(pc.cmd, r.get("dom_depth").buffer, 0, VK_WHOLE_SIZE, kEmptyDepth);
-        vkCmdFillBuffer(pc.cmd, r.get("dom_mesh_depth").buffer, 0, VK_WHOLE_SIZE, kEmptyDepth);
+        vkCmdFillBuffer(pc.cmd, r.get("dom_depth").buffer, 0, VK_WHOLE_SIZE, shader::DOM_EMPTY_DEPTH);
+        vkCmdFillBuffer(pc.cmd, r.get("dom_mesh_depth").buffer, 0, VK_WHOLE_SIZE, shader::DOM_EMPTY_DEPTH);
         vkCmdFillBuffer(pc.cmd, r.get("dom_layers").buffer, 0, VK_WHOLE_SIZE, 0u);
         uint32_t maps = cfg_.push.dims.z;
         gpu::dispatch_push(ctx_, pc.cmd, progs_[0], {&r.get("frame"), &r.get("models"), &r.get("dom_lights")}, cfg_.push,
@@ -214,7 +214,7 @@ void DeepOpacityMethod::prepare(MethodSetup& ms) {
     visibility_bytes_ = std::max<uint64_t>(uint64_t(vertices_) * ms.setup.visibility_stride * 4, 16);
     ms.res.create("light_visibility", visibility_bytes_);
     uint32_t alloc_maps = std::max(maps, 1u);  // keep every buffer bindable when no light casts shadows
-    ms.res.create("dom_lights", alloc_maps * kDomLightBytes);
+    ms.res.create("dom_lights", alloc_maps * sizeof(shader::DomLight));
     ms.res.create("dom_depth", uint64_t(map_size) * map_size * alloc_maps * 4);
     ms.res.create("dom_mesh_depth", uint64_t(map_size) * map_size * alloc_maps * 4);
     ms.res.create("dom_layers", uint64_t(map_size) * map_size * alloc_maps * layers * 4);
@@ -241,7 +241,7 @@ std::vector<PassPtr> DeepOpacityMethod::passes(gpu::Context& ctx) {
 }
 
 nlohmann::json DeepOpacityMethod::report() const {
-    uint64_t lights_bytes = std::max(memory_.maps, 1u) * kDomLightBytes;
+    uint64_t lights_bytes = std::max(memory_.maps, 1u) * sizeof(shader::DomLight);
     return {{"offline_s", 0.0},
             {"map_memory_bytes", memory_.total()},
             {"map_memory_mib", mib(memory_.total())},

@@ -6,21 +6,11 @@
 #define STRANDLAB_DEEP_OPACITY_COMMON
 
 #include "shared/push_constants.h"
+#include "shared/deep_opacity_types.h"  // DomLight, DOM_EMPTY_DEPTH
 layout(push_constant) uniform Push { DomPush pc; };
 
-const uint DOM_EMPTY_DEPTH = 0xFFFFFFFFu;   // no hair (or no mesh) in the texel: above every key
 const float DOM_CROSSING_SCALE = 65536.0;   // fixed point of the accumulated crossings
 const uint DOM_MAX_SAMPLES = 256u;          // per segment and map
-
-// The light frame of one map, rewritten every frame by deep_opacity_setup (96 bytes).
-struct DomLight {
-    vec4 origin_kind;   // xyz: origin (ortho: bounds centre; perspective: light position); w: 1 = perspective
-    vec4 axis_u;        // xyz: right; w: lowest u (ortho: world units; perspective: tangent)
-    vec4 axis_v;        // xyz: up; w: lowest v
-    vec4 axis_w;        // xyz: direction the light travels (the map's depth axis); w: depth offset
-    vec4 scale;         // x, y: texels per unit of u, v; z: depth extent of the groom; w: layer spacing (world)
-    vec4 pad;
-};
 
 // Item index of a dispatch whose x groups overflow into z (the host splits counts beyond
 // 65535 groups: see dispatch_items in methods/deep_opacity.cpp).
