@@ -132,9 +132,10 @@ struct SimulationParams {
     uint32_t sdf_resolution = 64;   // voxels along the longest axis of the SDF grid
     uint32_t density_resolution = 64;  // voxel density grid output (0: none)
     std::filesystem::path sdf_file;  // a baked dense SDF (`strandlab bake-sdf`); empty: build at load
-    // Substeps in workgroup memory (the same result; false runs them in global memory, as
-    // before, for comparison).
-    bool workgroup_memory = true;
+    // Substeps in workgroup memory (the same result). Off by default: on an H200 it is 1.8x
+    // faster for head_turn's 8,192 strands but 2.8x slower for hero's 65,536 (29.6 KB per
+    // 32-strand workgroup limits occupancy; results/perf/h200-2026-12-20/).
+    bool workgroup_memory = false;
 };
 
 // `wind` (SCENE.md; needs the `wind` effect): an acceleration field on the hair.

@@ -1,7 +1,8 @@
 #version 460
 // simulate: Mueller et al. 2012, "Fast Simulation of Inextensible Hair and Fur" (DFTL).
 // One invocation per strand; the root is pinned to its rest position in head space. The
-// substeps run in workgroup memory (STAGED, issue 9 item 4): each lane copies its strand's
+// substeps may run in workgroup memory (STAGED, issue 9 item 4; off by default, see
+// SimulationParams::workgroup_memory): each lane copies its strand's
 // state in once per frame and out once, so the sequential follow-the-leader chain waits on
 // shared-memory latency, not on global memory, for every vertex of every substep. A strand
 // longer than LANE_CAP vertices runs in global memory (the same arithmetic, same result).

@@ -145,7 +145,7 @@ TEST(Simulation, SceneParametersAreValidated) {
 }
 
 TEST(Simulation, WorkgroupMemoryGivesTheGlobalMemoryResult) {
-    // The substeps in workgroup memory (the default) against the same solver in global
+    // The substeps in workgroup memory against the same solver in global
     // memory, with wind gusts and, with 64 segments, fewer strands per workgroup (32 of 65
     // vertices exceed lavapipe's 32 KiB).
     for (int segments : {16, 64}) {
