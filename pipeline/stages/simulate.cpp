@@ -15,9 +15,9 @@ constexpr uint32_t kBytesPerVertex = 28;
 // when even one strand does not.
 std::vector<uint32_t> simulate_spec(const gpu::Context& ctx, uint32_t longest, bool workgroup_memory) {
     const uint32_t limit = ctx.props.limits.maxComputeSharedMemorySize;
-    uint32_t lanes = 32;
-    while (lanes > 1 && uint64_t(lanes) * longest * kBytesPerVertex > limit) lanes /= 2;
     if (!workgroup_memory || longest == 0 || uint64_t(longest) * kBytesPerVertex > limit) return {64u, 1u, 0u};
+    uint32_t lanes = 32;
+    while (uint64_t(lanes) * longest * kBytesPerVertex > limit) lanes /= 2;  // ends at 1 at the latest
     return {lanes, longest, 1u};
 }
 

@@ -38,9 +38,7 @@ namespace {
 class VertexListPass : public Pass {
 public:
     VertexListPass(gpu::Context& ctx, uint32_t mode)
-        : ctx_(ctx), mode_(mode), prog_(gpu::create_program(ctx, "vertex_list", {mode})) {
-        if (mode > shader::VERTEX_LIST_VISIBLE) fail("vertex list mode {} is not 0, 1 or 2", mode);
-    }
+        : ctx_(ctx), mode_(checked(mode)), prog_(gpu::create_program(ctx, "vertex_list", {mode})) {}
     ~VertexListPass() override { gpu::destroy_program(ctx_, prog_); }
     std::string name() const override { return "vertex_list"; }
     std::vector<std::string> inputs() const override {
@@ -64,6 +62,10 @@ public:
     }
 
 private:
+    static uint32_t checked(uint32_t mode) {
+        if (mode > shader::VERTEX_LIST_VISIBLE) fail("vertex list mode {} is not 0, 1 or 2", mode);
+        return mode;
+    }
     gpu::Context& ctx_;
     uint32_t mode_;
     gpu::Program prog_;

@@ -14,7 +14,7 @@ namespace {
 const char* kWhere = "scenes/transparent_test.json";
 
 // Three grooms for the `facial` flag: head hair (false by default), eyebrows (true by their
-// style) and "stubble", a straight-style groom that a scene declares facial explicitly.
+// style), and a straight-style groom named "stubble" that the scene marks facial itself.
 json doc() {
     return json::parse(R"({
   "meshes": [ { "name": "head", "procedural": "head" } ],
