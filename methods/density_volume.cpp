@@ -42,13 +42,21 @@ void DensityVolume::prepare(MethodSetup& s, uint32_t resolution) {
     grids_.clear();
     groom_names_.clear();
     voxels_ = 0;
+    atlas_extent_ = {1, 1, 0};
     for (auto& groom : s.assets.grooms) {
         // Same bounds as the renderer's ModelGpu bounds_lo/hi.
         DensityGridGpu g = density_grid_layout(groom.bounds(), resolution, uint32_t(voxels_));
         voxels_ += uint64_t(g.dims_offset.x) * g.dims_offset.y * g.dims_offset.z;
+        // Stacked along z in the atlas, one slice of zeros after the previous grid.
+        if (!grids_.empty()) atlas_extent_.depth += 1;
+        g.atlas_origin = glm::uvec4(0, 0, atlas_extent_.depth, 0);
+        atlas_extent_.width = std::max(atlas_extent_.width, g.dims_offset.x);
+        atlas_extent_.height = std::max(atlas_extent_.height, g.dims_offset.y);
+        atlas_extent_.depth += g.dims_offset.z;
         grids_.push_back(g);
         groom_names_.push_back(groom.name);
     }
+    atlas_extent_.depth = std::max(atlas_extent_.depth, 1u);
     uint64_t limit = s.gpu.props.limits.maxStorageBufferRange;
     if (voxels_ * 4 > limit)
         fail("density volume: {} grids of {} voxels in all need {} MiB, more than the device's largest storage "
@@ -98,9 +106,47 @@ private:
     std::vector<DensityGridGpu> grids_;
     gpu::Program splat_, resolve_;
 };
+
+// Copies the resolved grids into the atlas image (a transfer, no shader: the texel layout
+// is the buffer's, x fastest).
+class DensityAtlasPass : public Pass {
+public:
+    explicit DensityAtlasPass(std::vector<DensityGridGpu> grids) : grids_(std::move(grids)) {}
+    std::string name() const override { return "density_atlas"; }
+    std::vector<std::string> inputs() const override { return {"density"}; }
+    std::vector<std::string> outputs() const override { return {"density_atlas"}; }
+    void record(PassContext& pc) override {
+        std::vector<VkBufferImageCopy> regions;
+        for (auto& g : grids_) {
+            VkBufferImageCopy c{};
+            c.bufferOffset = VkDeviceSize(g.dims_offset.w) * 4;
+            c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            c.imageOffset = {int32_t(g.atlas_origin.x), int32_t(g.atlas_origin.y), int32_t(g.atlas_origin.z)};
+            c.imageExtent = {g.dims_offset.x, g.dims_offset.y, g.dims_offset.z};
+            regions.push_back(c);
+        }
+        gpu::copy_buffer_to_image(pc.cmd, pc.res.get("density"), pc.res.get("density_atlas"), regions);
+    }
+
+private:
+    std::vector<DensityGridGpu> grids_;
+};
 }  // namespace
 
 PassPtr DensityVolume::make_pass(gpu::Context& ctx) const { return std::make_unique<DensityPass>(ctx, grids_); }
+
+void DensityVolume::create_atlas(MethodSetup& s) const {
+    if (!gpu::linear_filter_supported(s.gpu, VK_FORMAT_R32_SFLOAT))
+        fail("density atlas: this device cannot filter 32-bit float images linearly; use density_image=false");
+    const uint32_t limit = s.gpu.props.limits.maxImageDimension3D;
+    if (atlas_extent_.width > limit || atlas_extent_.height > limit || atlas_extent_.depth > limit)
+        fail("density atlas: {} grids stacked to {}x{}x{} voxels exceed this device's 3D image limit of {} per side; "
+             "lower grid_resolution or use density_image=false",
+             grids_.size(), atlas_extent_.width, atlas_extent_.height, atlas_extent_.depth, limit);
+    s.res.create_image3d("density_atlas", atlas_extent_, VK_FORMAT_R32_SFLOAT, 4);
+}
+
+PassPtr DensityVolume::make_atlas_pass() const { return std::make_unique<DensityAtlasPass>(grids_); }
 
 nlohmann::json DensityVolume::report() const {
     nlohmann::json grids = nlohmann::json::array();

@@ -37,6 +37,13 @@ public:
     void prepare(MethodSetup& s, uint32_t resolution);
     // The per-frame pass `density`: clear, splat every segment, resolve to float.
     PassPtr make_pass(gpu::Context& ctx) const;
+    // The 3D image `density_atlas` (R32_SFLOAT) that holds every grid at its atlas_origin,
+    // for the texture unit's trilinear filter; after prepare(). Throws naming the limit if
+    // the device cannot filter R32_SFLOAT linearly or the stack exceeds maxImageDimension3D.
+    void create_atlas(MethodSetup& s) const;
+    // The per-frame pass `density_atlas`: copies each grid of `density` into the atlas.
+    PassPtr make_atlas_pass() const;
+    VkExtent3D atlas_extent() const { return atlas_extent_; }
 
     const std::vector<shader::DensityGridGpu>& grids() const { return grids_; }
     uint64_t voxels() const { return voxels_; }
@@ -53,6 +60,7 @@ private:
     std::vector<shader::DensityGridGpu> grids_;
     std::vector<std::string> groom_names_;
     uint64_t voxels_ = 0;
+    VkExtent3D atlas_extent_{1, 1, 1};
 };
 
 // The message strandlab-rt gives when a VDB file is asked for.

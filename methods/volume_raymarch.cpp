@@ -12,6 +12,10 @@ std::vector<MethodParam> VolumeRaymarchMethod::parameters() const {
     return {{"grid_resolution", 128, "voxels along each groom's longest axis (2..256; 256^3 floats = 64 MiB)"},
             {"steps", 32, "samples per grid crossed, evenly spaced from start_offset to the grid exit (or the light)"},
             {"start_offset", 0.0, "voxels skipped from the vertex before sampling (limits self-occlusion; 0 was best on the training scenes)"},
+            {"density_image", false, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
+                                     "trilinear filter instead of interpolating 8 buffer reads per sample"},
+            {"early_stop", true, "stop a march once its transmittance rounds to 0 in 8 bits"},
+            {"share_directions", true, "lights whose shadow rays coincide (one direction, or one position) march once"},
             {"dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)"}};
 }
 
@@ -28,6 +32,7 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     if (!vdb.empty() && !density_vdb_writer()) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
 
     volume_.prepare(s, uint32_t(res));
+    if (params_["density_image"].get<bool>()) volume_.create_atlas(s);
     uint64_t vertices = 0;
     for (auto& m : s.setup.models) vertices += m.vertex_count;
     visibility_bytes_ = std::max<uint64_t>(vertices * s.setup.visibility_stride * 4, 4);
@@ -39,12 +44,16 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
 namespace {
 class RaymarchPass : public Pass {
 public:
-    RaymarchPass(gpu::Context& ctx, uint32_t steps, float start_offset)
-        : ctx_(ctx), offset_(start_offset), prog_(gpu::create_program(ctx, "volume_raymarch_lights", {steps})) {}
+    RaymarchPass(gpu::Context& ctx, uint32_t steps, float start_offset, bool atlas, bool early_stop, bool share)
+        : ctx_(ctx),
+          offset_(start_offset),
+          density_(atlas ? "density_atlas" : "density"),
+          prog_(gpu::create_program(ctx, atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
+                                    {steps, uint32_t(early_stop), uint32_t(share)})) {}
     ~RaymarchPass() override { gpu::destroy_program(ctx_, prog_); }
     std::string name() const override { return "volume_raymarch"; }
     std::vector<std::string> inputs() const override {
-        std::vector<std::string> in{"frame", "models", "positions", "density_grids", "density"};
+        std::vector<std::string> in{"frame", "models", "positions", "density_grids", density_};
         add_vertex_list_inputs(in);
         return in;
     }
@@ -55,7 +64,7 @@ public:
             shader::RaymarchPush push{m, offset_};
             dispatch_listed(pc, prog_,
                             {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("density_grids"),
-                             &r.get("density"), &r.get("light_visibility")},
+                             &r.get(density_), &r.get("light_visibility")},
                             push, m);
         }
     }
@@ -63,15 +72,19 @@ public:
 private:
     gpu::Context& ctx_;
     float offset_;
+    std::string density_;  // the buffer or its atlas image
     gpu::Program prog_;
 };
 }  // namespace
 
 std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     std::vector<PassPtr> p;
+    const bool atlas = params_["density_image"].get<bool>();
     p.push_back(volume_.make_pass(ctx));
-    p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
-                                               params_["start_offset"].get<float>()));
+    if (atlas) p.push_back(volume_.make_atlas_pass());
+    p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(), params_["start_offset"].get<float>(),
+                                               atlas, params_["early_stop"].get<bool>(),
+                                               params_["share_directions"].get<bool>()));
     return p;
 }
 
@@ -86,8 +99,15 @@ nlohmann::json VolumeRaymarchMethod::report() const {
     j["memory_bytes"] = {{"density", volume_.voxels() * 4},
                          {"density_grids", volume_.grids().size() * sizeof(shader::DensityGridGpu)},
                          {"light_visibility", visibility_bytes_}};
+    if (params_["density_image"].get<bool>()) {
+        const VkExtent3D e = volume_.atlas_extent();
+        j["memory_bytes"]["density_atlas"] = uint64_t(e.width) * e.height * e.depth * 4;
+        j["density_atlas"] = {e.width, e.height, e.depth};
+    }
     j["volume"] = volume_.report();
-    j["per_frame"] = {"density (clear, splat, resolve)", "volume_raymarch"};
+    j["per_frame"] = params_["density_image"].get<bool>()
+                         ? nlohmann::json{"density (clear, splat, resolve)", "density_atlas (copy)", "volume_raymarch"}
+                         : nlohmann::json{"density (clear, splat, resolve)", "volume_raymarch"};
     j["notes"] = "hair only: the head mesh does not enter the volume and casts no shadow; each groom's grid "
                  "the ray crosses contributes t_groom^tau; step = (grid exit or light - start) / steps, no jitter";
     if (!vdb_written_.empty()) j["vdb_file"] = vdb_written_;

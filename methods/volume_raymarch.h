@@ -10,6 +10,11 @@
 //   steps         int    32   samples per grid crossed; step = (exit - start) / steps, the
 //                             exit being where the ray leaves the grid or reaches a point/spot light
 //   start_offset  float  0.0  voxels skipped from the vertex (0 was best on the training scenes)
+//   density_image bool   false  sample a 3D image copy of the volume (`density_atlas`) with the
+//                             texture unit's trilinear filter instead of 8 buffer reads per sample
+//   early_stop    bool   true  stop a march once its result rounds to 0 in 8 bits
+//   share_directions bool true lights with the same shadow rays (one direction, or one
+//                             position) march once
 //   dump_vdb      string ""   write the density grids of the last frame to this OpenVDB file
 //                             (full `strandlab` binary only)
 #pragma once

@@ -40,13 +40,113 @@ Buffer create_buffer(Context& ctx, VkDeviceSize size, const std::string& name, M
 }
 
 void destroy_buffer(Context& ctx, Buffer& b) {
+    if (b.sampler) vkDestroySampler(ctx.device, b.sampler, nullptr);
+    if (b.view) vkDestroyImageView(ctx.device, b.view, nullptr);
+    if (b.image) vkDestroyImage(ctx.device, b.image, nullptr);
     if (b.buffer) vkDestroyBuffer(ctx.device, b.buffer, nullptr);
     if (b.memory) vkFreeMemory(ctx.device, b.memory, nullptr);
     b = Buffer{};
 }
 
+namespace {
+void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkImageLayout to, VkPipelineStageFlags src_stage,
+                   VkAccessFlags src_access, VkPipelineStageFlags dst_stage, VkAccessFlags dst_access) {
+    VkImageMemoryBarrier ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    ib.srcAccessMask = src_access;
+    ib.dstAccessMask = dst_access;
+    ib.oldLayout = from;
+    ib.newLayout = to;
+    ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    ib.image = image;
+    ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 0, nullptr, 0, nullptr, 1, &ib);
+}
+}  // namespace
+
+bool linear_filter_supported(const Context& ctx, VkFormat format) {
+    VkFormatProperties fp;
+    vkGetPhysicalDeviceFormatProperties(ctx.physical, format, &fp);
+    const VkFormatFeatureFlags want = VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT |
+                                      VK_FORMAT_FEATURE_TRANSFER_DST_BIT | VK_FORMAT_FEATURE_TRANSFER_SRC_BIT;
+    return (fp.optimalTilingFeatures & want) == want;
+}
+
+Buffer create_image3d(Context& ctx, VkExtent3D extent, VkFormat format, uint32_t texel_bytes, const std::string& name) {
+    const uint32_t limit = ctx.props.limits.maxImageDimension3D;
+    if (extent.width == 0 || extent.height == 0 || extent.depth == 0 || extent.width > limit ||
+        extent.height > limit || extent.depth > limit)
+        fail("image '{}' of {}x{}x{} texels: each side must be 1..{} (this device's maxImageDimension3D)", name,
+             extent.width, extent.height, extent.depth, limit);
+    if (!linear_filter_supported(ctx, format))
+        fail("image '{}': this device cannot filter format {} linearly", name, int(format));
+    Buffer b;
+    b.name = name;
+    b.extent = extent;
+    b.size = VkDeviceSize(extent.width) * extent.height * extent.depth * texel_bytes;
+    VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    ii.imageType = VK_IMAGE_TYPE_3D;
+    ii.format = format;
+    ii.extent = extent;
+    ii.mipLevels = 1;
+    ii.arrayLayers = 1;
+    ii.samples = VK_SAMPLE_COUNT_1_BIT;
+    ii.tiling = VK_IMAGE_TILING_OPTIMAL;
+    ii.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    VK_CHECK(vkCreateImage(ctx.device, &ii, nullptr, &b.image));
+    VkMemoryRequirements req;
+    vkGetImageMemoryRequirements(ctx.device, b.image, &req);
+    uint32_t type = find_memory(ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    if (type == UINT32_MAX) fail("no suitable memory type for image '{}'", name);
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = type;
+    VK_CHECK(vkAllocateMemory(ctx.device, &ai, nullptr, &b.memory));
+    VK_CHECK(vkBindImageMemory(ctx.device, b.image, b.memory, 0));
+    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    vi.image = b.image;
+    vi.viewType = VK_IMAGE_VIEW_TYPE_3D;
+    vi.format = format;
+    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    VK_CHECK(vkCreateImageView(ctx.device, &vi, nullptr, &b.view));
+    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+    si.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
+    si.maxLod = 0.f;
+    VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &b.sampler));
+    // Cleared once (texels no copy writes, the padding between grids, read 0), then at rest
+    // for sampling.
+    submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
+        image_barrier(cmd, b.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                      VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+        VkClearColorValue zero{};
+        vkCmdClearColorImage(cmd, b.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &vi.subresourceRange);
+        image_barrier(cmd, b.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                      VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_SHADER_READ_BIT);
+    });
+    return b;
+}
+
+void copy_buffer_to_image(VkCommandBuffer cmd, const Buffer& src, const Buffer& dst,
+                          const std::vector<VkBufferImageCopy>& regions) {
+    if (!src.buffer || !dst.image) fail("internal: copy from '{}' to '{}' needs a buffer and an image", src.name, dst.name);
+    // After the previous frame's sampling (write after read), before this frame's.
+    image_barrier(cmd, dst.image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+    if (!regions.empty())
+        vkCmdCopyBufferToImage(cmd, src.buffer, dst.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(regions.size()),
+                               regions.data());
+    image_barrier(cmd, dst.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                  VK_ACCESS_SHADER_READ_BIT);
+}
+
 void upload(Context& ctx, Buffer& dst, const void* data, size_t bytes, size_t offset) {
     if (bytes == 0) return;
+    if (!dst.buffer) fail("internal: upload into '{}', which is not a buffer", dst.name);
     if (offset + bytes > dst.size) fail("upload of {} bytes overflows buffer '{}' ({} bytes)", bytes, dst.name, dst.size);
     Buffer staging = create_buffer(ctx, bytes, dst.name + ".staging", Memory::Staging);
     std::memcpy(staging.mapped, data, bytes);
@@ -59,6 +159,7 @@ void upload(Context& ctx, Buffer& dst, const void* data, size_t bytes, size_t of
 
 void download(Context& ctx, const Buffer& src, void* data, size_t bytes, size_t offset) {
     if (bytes == 0) return;
+    if (!src.buffer) fail("internal: download from '{}', which is not a buffer", src.name);
     if (offset + bytes > src.size) fail("download of {} bytes overflows buffer '{}'", bytes, src.name);
     Buffer staging = create_buffer(ctx, bytes, src.name + ".staging", Memory::Staging);
     submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
@@ -70,6 +171,7 @@ void download(Context& ctx, const Buffer& src, void* data, size_t bytes, size_t 
 }
 
 void fill(Context& ctx, Buffer& dst, uint32_t value) {
+    if (!dst.buffer) fail("internal: fill of '{}', which is not a buffer", dst.name);
     submit_and_wait(ctx, [&](VkCommandBuffer cmd) { vkCmdFillBuffer(cmd, dst.buffer, 0, VK_WHOLE_SIZE, value); });
 }
 

@@ -1,5 +1,7 @@
 // Storage buffers in device-local memory; uploads and readbacks go through a staging
 // buffer (host-visible memory would turn every atomic into a bus transaction on a GPU).
+// A named resource may instead be a sampled 3D image (the density volume's hardware
+// trilinear filtering): it travels through the same registry and graph under its name.
 #pragma once
 #include <cstddef>
 #include <string>
@@ -15,12 +17,31 @@ struct Buffer {
     VkDeviceSize size = 0;
     void* mapped = nullptr;   // only for staging buffers
     std::string name;
+    // A sampled 3D image instead of a buffer (create_image3d; `buffer` is null): a program
+    // binds it as a combined image sampler. It rests in SHADER_READ_ONLY_OPTIMAL;
+    // copy_buffer_to_image moves it to TRANSFER_DST_OPTIMAL and back around its copies.
+    VkImage image = VK_NULL_HANDLE;
+    VkImageView view = VK_NULL_HANDLE;
+    VkSampler sampler = VK_NULL_HANDLE;
+    VkExtent3D extent{0, 0, 0};
 };
 
 enum class Memory { DeviceLocal, Staging };
 
 Buffer create_buffer(Context& ctx, VkDeviceSize size, const std::string& name, Memory mem = Memory::DeviceLocal);
-void destroy_buffer(Context& ctx, Buffer& b);
+void destroy_buffer(Context& ctx, Buffer& b);  // also destroys an image
+
+// Whether `format` can be sampled with linear filtering from an optimally tiled image.
+bool linear_filter_supported(const Context& ctx, VkFormat format);
+// A device-local 3D image of one-channel `format` (sampled, transfer source and destination),
+// cleared to 0, with a sampler that filters linearly and reads transparent black outside it.
+// Throws if the extent exceeds maxImageDimension3D or the format cannot be filtered linearly.
+Buffer create_image3d(Context& ctx, VkExtent3D extent, VkFormat format, uint32_t texel_bytes, const std::string& name);
+// Copies tightly packed texels from `src` into boxes of `dst` (each region's bufferOffset,
+// imageOffset and imageExtent), between the layout transitions that order them after
+// earlier compute reads and before later ones (texels outside the boxes are kept).
+void copy_buffer_to_image(VkCommandBuffer cmd, const Buffer& src, const Buffer& dst,
+                          const std::vector<VkBufferImageCopy>& regions);
 
 void upload(Context& ctx, Buffer& dst, const void* data, size_t bytes, size_t offset = 0);
 void download(Context& ctx, const Buffer& src, void* data, size_t bytes, size_t offset = 0);

@@ -97,6 +97,7 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
     std::map<uint32_t, uint32_t> pointee;  // OpTypePointer id -> pointed-to type
     std::set<uint32_t> blocks;             // Block-decorated structs
     std::vector<uint32_t> push_pointers;   // types of the PushConstant variables
+    std::map<uint32_t, uint32_t> variable_type;  // OpVariable id -> its pointer type
     for (size_t i = 5; i < w.size();) {
         uint32_t op = w[i] & 0xffffu, len = w[i] >> 16;
         if (len == 0 || i + len > w.size()) fail_file(where, "truncated SPIR-V instruction at word {}", i);
@@ -121,19 +122,37 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
             pointee[w[i + 1]] = w[i + 3];
         } else if (op == 43 /*OpConstant*/ && len >= 4) {
             types.constants[w[i + 2]] = w[i + 3];
-        } else if (op == 59 /*OpVariable*/ && len >= 4 && w[i + 3] == 9 /*PushConstant*/) {
-            push_pointers.push_back(w[i + 1]);
+        } else if (op == 59 /*OpVariable*/ && len >= 4) {
+            if (w[i + 3] == 9 /*PushConstant*/) push_pointers.push_back(w[i + 1]);
+            variable_type[w[i + 2]] = w[i + 1];
         } else if (op == 16 /*OpExecutionMode*/ && len >= 6 && w[i + 2] == 17 /*LocalSize*/) {
             for (int k = 0; k < 3; ++k) info.local_size[k] = w[i + 3 + k];
         }
         i += len;
     }
+    std::map<uint32_t, VkDescriptorType> type_of;  // binding -> descriptor type
     for (auto [id, b] : binding) {
         auto s = set.find(id);
         if (s != set.end() && s->second != 0) fail_file(where, "descriptor set {} used; only set 0 is supported", s->second);
         info.bindings.push_back(b);
+        // A UniformConstant pointer to OpTypeSampledImage is a combined image sampler; any
+        // other image or sampler kind (or an array of them) is refused, buffers are storage buffers.
+        VkDescriptorType t = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        auto var = variable_type.find(id);
+        auto pt = var == variable_type.end() ? pointee.end() : pointee.find(var->second);
+        auto ty = pt == pointee.end() ? types.types.end() : types.types.find(pt->second);
+        if (ty != types.types.end()) {
+            const uint32_t op = ty->second.first;
+            if (op == 27 /*OpTypeSampledImage*/) t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+            else if (op == 25 /*OpTypeImage*/ || op == 26 /*OpTypeSampler*/ || op == 28 /*OpTypeArray*/ ||
+                     op == 29 /*OpTypeRuntimeArray*/)
+                fail_file(where, "binding {} is a separate image, sampler or an array of them; only storage buffers and "
+                                 "single combined image samplers are supported", b);
+        }
+        type_of[b] = t;
     }
     std::sort(info.bindings.begin(), info.bindings.end());
+    for (uint32_t b : info.bindings) info.types.push_back(type_of[b]);
     for (size_t i = 0; i < info.bindings.size(); ++i)
         if (info.bindings[i] != i) fail_file(where, "bindings must be 0..n-1 without gaps");
     for (uint32_t ptr : push_pointers) {
@@ -159,6 +178,7 @@ Program create_program(Context& ctx, const std::string& name, const std::vector<
     Program p;
     p.name = name;
     p.bindings = uint32_t(info.bindings.size());
+    p.binding_types = info.types;
     p.push_bytes = info.push_bytes;
     if (p.push_bytes > kPushConstantBytes)
         fail_file(path, "push-constant block of {} bytes; at most {} are supported", p.push_bytes, kPushConstantBytes);
@@ -170,7 +190,7 @@ Program create_program(Context& ctx, const std::string& name, const std::vector<
 
     std::vector<VkDescriptorSetLayoutBinding> lb(p.bindings);
     for (uint32_t i = 0; i < p.bindings; ++i)
-        lb[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+        lb[i] = {i, p.binding_types[i], 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
     VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     li.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
     li.bindingCount = p.bindings;
@@ -214,16 +234,25 @@ void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buf
         fail("program '{}' declares {} bytes of push constants but {} were given (the C++ and GLSL push structs "
              "differ: share one from shaders/shared/push_constants.h)",
              p.name, p.push_bytes, push_bytes);
-    std::vector<VkDescriptorBufferInfo> infos;
-    infos.reserve(count);
-    for (size_t i = 0; i < count; ++i) infos.push_back({buffers[i]->buffer, 0, VK_WHOLE_SIZE});
+    std::vector<VkDescriptorBufferInfo> infos(count);
+    std::vector<VkDescriptorImageInfo> images(count);
     std::vector<VkWriteDescriptorSet> writes(count);
     for (uint32_t i = 0; i < writes.size(); ++i) {
         writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         writes[i].dstBinding = i;
         writes[i].descriptorCount = 1;
-        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        writes[i].pBufferInfo = &infos[i];
+        writes[i].descriptorType = p.binding_types[i];
+        const bool sampled = p.binding_types[i] == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        if (sampled != (buffers[i]->image != VK_NULL_HANDLE))
+            fail("program '{}' binding {} {} but '{}' is {}", p.name, i, sampled ? "samples an image" : "is a buffer",
+                 buffers[i]->name, buffers[i]->image ? "an image" : "a buffer");
+        if (sampled) {
+            images[i] = {buffers[i]->sampler, buffers[i]->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+            writes[i].pImageInfo = &images[i];
+        } else {
+            infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
+            writes[i].pBufferInfo = &infos[i];
+        }
     }
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     if (!writes.empty())

@@ -1,6 +1,6 @@
 // A compute program from the build's SPIR-V. Its descriptor layout is read from the
-// SPIR-V (every binding of set 0 is a storage buffer), so it is never written twice;
-// buffers are bound with push descriptors, so a dispatch is one call.
+// SPIR-V (each binding of set 0 is a storage buffer or a combined image sampler), so it is
+// never written twice; resources are bound with push descriptors, so a dispatch is one call.
 #pragma once
 #include <initializer_list>
 #include <string>
@@ -20,6 +20,7 @@ struct Program {
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkPipeline pipeline = VK_NULL_HANDLE;
     uint32_t bindings = 0;
+    std::vector<VkDescriptorType> binding_types;  // per binding: storage buffer or combined image sampler
     uint32_t local_size[3] = {1, 1, 1};
     uint32_t push_bytes = 0;  // size of the push-constant block (0: none); a dispatch must push exactly this
 };
@@ -31,7 +32,7 @@ std::string shader_dir();
 Program create_program(Context& ctx, const std::string& name, const std::vector<uint32_t>& spec = {});
 void destroy_program(Context& ctx, Program& p);
 
-// Binds the program, its buffers (in binding order) and push constants (for a dispatch the
+// Binds the program, its buffers (in binding order; an image where the program samples one) and push constants (for a dispatch the
 // caller records, such as vkCmdDispatchIndirect). Fails unless push_bytes == p.push_bytes.
 void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buffer* const* buffers, size_t count,
                   const void* push, size_t push_bytes);
@@ -52,10 +53,12 @@ void dispatch_push(Context& ctx, VkCommandBuffer cmd, const Program& p, std::ini
 
 inline uint32_t groups_for(uint64_t items, uint32_t group) { return uint32_t((items + group - 1) / group); }
 
-// SPIR-V reflection (exposed for tests): binding numbers of set 0, the local size and the
-// push-constant block's size (its largest member offset plus that member's size; 0: none).
+// SPIR-V reflection (exposed for tests): binding numbers of set 0 and their descriptor
+// types, the local size and the push-constant block's size (its largest member offset plus
+// that member's size; 0: none).
 struct SpirvInfo {
     std::vector<uint32_t> bindings;
+    std::vector<VkDescriptorType> types;  // parallel to bindings
     uint32_t local_size[3] = {1, 1, 1};
     uint32_t push_bytes = 0;
 };

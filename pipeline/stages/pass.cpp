@@ -14,6 +14,13 @@ gpu::Buffer& Resources::create(const std::string& name, VkDeviceSize bytes) {
     return buffers_[name] = gpu::create_buffer(ctx_, bytes, name);
 }
 
+gpu::Buffer& Resources::create_image3d(const std::string& name, VkExtent3D extent, VkFormat format,
+                                       uint32_t texel_bytes) {
+    auto it = buffers_.find(name);
+    if (it != buffers_.end()) gpu::destroy_buffer(ctx_, it->second);
+    return buffers_[name] = gpu::create_image3d(ctx_, extent, format, texel_bytes, name);
+}
+
 gpu::Buffer& Resources::get(const std::string& name) {
     auto it = buffers_.find(name);
     if (it == buffers_.end()) fail("internal: buffer '{}' was never created", name);

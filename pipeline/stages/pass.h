@@ -28,12 +28,14 @@ struct FrameSetup {
     std::vector<ModelInfo> models;
 };
 
-// Named GPU buffers of a renderer.
+// Named GPU buffers (and sampled images) of a renderer.
 class Resources {
 public:
     explicit Resources(gpu::Context& ctx) : ctx_(ctx) {}
     ~Resources();
     gpu::Buffer& create(const std::string& name, VkDeviceSize bytes);
+    // A sampled 3D image under `name` (gpu::create_image3d), replacing any resource of that name.
+    gpu::Buffer& create_image3d(const std::string& name, VkExtent3D extent, VkFormat format, uint32_t texel_bytes);
     gpu::Buffer& get(const std::string& name);
     bool has(const std::string& name) const { return buffers_.count(name) != 0; }
     std::map<std::string, VkDeviceSize> sizes() const;

@@ -4,6 +4,9 @@
 // Voxel (i, j, k) of grid g is density[offset + i + nx * (j + ny * k)]; its centre is at
 // origin + (ijk + 0.5) * voxel. The value is fibre projected area per unit volume (1 /
 // scene unit), so integrating it along a ray gives the expected number of fibre crossings.
+// volume-raymarch may also copy the grids into one 3D image, `density_atlas`, for the
+// texture unit's trilinear filter: stacked along z with a slice of zeros between grids
+// (so filtering never blends two grids), narrower grids padded with zeros.
 #ifndef STRANDLAB_DENSITY_GRID_H
 #define STRANDLAB_DENSITY_GRID_H
 #include "shared/prelude.h"
@@ -19,6 +22,7 @@ SL_CONST float DENSITY_FIXED_SCALE = 262144.0;
 struct DensityGridGpu {
     vec4 origin_voxel;   // xyz: world position of the corner of voxel (0,0,0); w: voxel size
     uvec4 dims_offset;   // xyz: voxels per axis; w: first voxel of the grid in `density`
+    uvec4 atlas_origin;  // xyz: texel of voxel (0,0,0) in the `density_atlas` 3D image; w: unused
 };
 
 SL_NAMESPACE_END

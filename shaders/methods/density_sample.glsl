@@ -1,10 +1,21 @@
 // Reading the density volume (shaders/methods/density_grid.h) from GLSL: trilinear samples
 // and the interval of a ray over which they can be non-zero. Include after declaring
 //   layout(std430, binding = N) readonly buffer Density { float density[]; };
+// or, with DENSITY_ATLAS defined, the volume's 3D image (each grid at its atlas_origin):
+//   layout(binding = N) uniform sampler3D density_atlas;
 #ifndef STRANDLAB_DENSITY_SAMPLE_GLSL
 #define STRANDLAB_DENSITY_SAMPLE_GLSL
 #include "methods/density_grid.h"
 
+#ifdef DENSITY_ATLAS
+// The texture unit's trilinear filter (8 bits of sub-texel weight on most GPUs). Texels no
+// grid owns are 0 and the border is transparent black, so outside a grid's outermost
+// centres' neighbours this is 0 as the buffer's version is.
+float density_sample(DensityGridGpu g, vec3 p) {
+    vec3 u = (p - g.origin_voxel.xyz) / g.origin_voxel.w;  // voxel centres at integer + 0.5, as texel centres
+    return textureLod(density_atlas, (vec3(g.atlas_origin.xyz) + u) / vec3(textureSize(density_atlas, 0)), 0.0).r;
+}
+#else
 float density_voxel(DensityGridGpu g, ivec3 c) {
     if (any(lessThan(c, ivec3(0))) || any(greaterThanEqual(c, ivec3(g.dims_offset.xyz)))) return 0.0;
     uvec3 u = uvec3(c);
@@ -23,6 +34,7 @@ float density_sample(DensityGridGpu g, vec3 p) {
     float c11 = mix(density_voxel(g, c + ivec3(0, 1, 1)), density_voxel(g, c + ivec3(1, 1, 1)), f.x);
     return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
 }
+#endif
 
 // [t0, t1] of the ray o + t d (t >= 0) inside the box where samples can be non-zero: the
 // grid's box grown by half a voxel, so a march across it integrates every voxel's full

@@ -367,3 +367,90 @@ TEST(VolumeRaymarch, DumpVdbWritesTheFramesDensity) {
     EXPECT_EQ(back[0].values, expected[0].values);
     std::filesystem::remove(file);
 }
+
+namespace {
+// Per light byte differences of two light_visibility buffers: the largest and the mean.
+std::pair<int, double> byte_difference(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b) {
+    EXPECT_EQ(a.size(), b.size());
+    int worst = 0;
+    double sum = 0;
+    for (size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+        for (int k = 0; k < 4; ++k) {
+            int d = std::abs(int((a[i] >> (8 * k)) & 255u) - int((b[i] >> (8 * k)) & 255u));
+            worst = std::max(worst, d);
+            sum += d;
+        }
+    return {worst, sum / (4.0 * std::max<size_t>(a.size(), 1))};
+}
+}  // namespace
+
+// Issue 9 item 5: the density in a 3D image, filtered by the texture unit. Two grooms, so
+// the second grid's place in the atlas (after a slice of zeros) is exercised too: a wrong
+// origin or a filter blending the grids would move whole shadows, not a few bytes.
+TEST(VolumeRaymarch, DensityImageMatchesTheBufferWithinTheFiltersPrecision) {
+    Scene scene = load_scene(scene_path("small-overflow.json"), {"resolution=64,64"});
+    SceneAssets assets = load_assets(scene);
+    ASSERT_EQ(assets.grooms.size(), 2u);
+    std::vector<uint32_t> vis[2];
+    for (int image = 0; image < 2; ++image) {
+        MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 48}, {"density_image", image == 1}});
+        vis[image] = run.get<uint32_t>("light_visibility");
+        auto report = run.method->report();
+        EXPECT_EQ(report["memory_bytes"].contains("density_atlas"), image == 1);
+        if (image) {
+            // Stacked along z: both grids' depths plus the zero slice between them.
+            const auto& g = run.volume().grids();
+            EXPECT_EQ(g[1].atlas_origin.z, g[0].dims_offset.z + 1);
+            EXPECT_EQ(report["density_atlas"][2].get<uint32_t>(), g[0].dims_offset.z + 1 + g[1].dims_offset.z);
+        }
+    }
+    auto [worst, mean] = byte_difference(vis[0], vis[1]);
+    // Hardware trilinear weights have 8 fractional bits on most GPUs (lavapipe: exact).
+    EXPECT_LE(worst, 4) << "largest byte difference";
+    EXPECT_LT(mean, 0.25) << "mean byte difference";
+    double lit = 0;
+    for (uint32_t x : vis[0]) lit += (x & 255u) / 255.0;
+    EXPECT_LT(lit / vis[0].size(), 0.97) << "the scene has shadows to compare";
+}
+
+// Early stop only skips samples once the result already rounds to 0 in 8 bits: the bytes
+// are the same with and without it, on a slab thick enough that many marches end early.
+TEST(VolumeRaymarch, EarlyStopLeavesEveryByteAsItWas) {
+    Slab s(80, {directional({0, -1, 0}), directional({0.3f, -1, 0.2f})});
+    std::vector<uint32_t> vis[2];
+    for (int stop = 0; stop < 2; ++stop) {
+        MethodRun run(s.scene, s.assets, "volume-raymarch", {{"grid_resolution", 64}, {"early_stop", stop == 1}});
+        vis[stop] = run.get<uint32_t>("light_visibility");
+    }
+    EXPECT_EQ(vis[0], vis[1]);
+    size_t black = 0;
+    for (uint32_t x : vis[1]) black += (x & 255u) == 0u;
+    EXPECT_GT(black, vis[1].size() / 5) << "the slab must stop many marches";
+}
+
+// Lights whose shadow rays coincide march once: the copies (in the same group of four and
+// in a later group, read back from the buffer) equal their source byte for byte, and the
+// whole buffer equals marching every light.
+TEST(VolumeRaymarch, LightsSharingADirectionMarchOnceWithTheSameResult) {
+    const Light a = directional({0.2f, -1, 0.1f}), p = point({0.03f, 1.7f, 0.02f}), b = directional({-0.5f, -1, 0});
+    Light a_dimmer = a;
+    a_dimmer.intensity = 0.25f;
+    Slab s(6, {a, p, b, a_dimmer, p, b});
+    std::vector<uint32_t> vis[2];
+    uint32_t stride = 0;
+    for (int share = 0; share < 2; ++share) {
+        MethodRun run(s.scene, s.assets, "volume-raymarch", {{"grid_resolution", 64}, {"share_directions", share == 1}});
+        vis[share] = run.get<uint32_t>("light_visibility");
+        stride = run.renderer->setup().visibility_stride;
+    }
+    ASSERT_EQ(stride, 2u);
+    EXPECT_EQ(vis[0], vis[1]);
+    const uint32_t nv = uint32_t(s.assets.grooms[0].vertex_count());
+    int differ = 0;
+    for (uint32_t v = 0; v < nv; ++v) {
+        for (uint32_t l = 0; l < 3; ++l)
+            ASSERT_EQ(visibility(vis[1], stride, v, l + 3), visibility(vis[1], stride, v, l)) << "vertex " << v;
+        differ += visibility(vis[1], stride, v, 0) != visibility(vis[1], stride, v, 2);
+    }
+    EXPECT_GT(differ, 0) << "the two directions must give different shadows";
+}

@@ -1,6 +1,7 @@
 // Push constants (issue 12 item 2): every shader's block is a struct of
 // shaders/shared/push_constants.h, the size reflected from its SPIR-V equals the C++ sizeof,
-// and a dispatch pushing any other size is refused before anything is recorded.
+// and a dispatch pushing any other size is refused before anything is recorded. Also the
+// reflected descriptor types (storage buffer or combined image sampler).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -54,6 +55,7 @@ TEST(PushConstants, ReflectedSizeOfEveryBlockIsItsSharedStructsSize) {
         {"skin_shadows", sizeof(SkinShadowsPush)},
         {"density_resolve", sizeof(DensityResolvePush)},
         {"volume_raymarch_lights", sizeof(RaymarchPush)},
+        {"volume_raymarch_atlas", sizeof(RaymarchPush)},
         {"probes_trace", sizeof(ProbesTracePush)},
         {"probes_lookup", sizeof(ProbesLookupPush)},
         {"baked_sh_frames", sizeof(BakedShFramesPush)},
@@ -107,5 +109,42 @@ TEST(PushConstants, AWrongSizeIsRefusedNamingTheProgramAndBothSizes) {
     gpu::destroy_buffer(ctx, b);
     gpu::destroy_program(ctx, transform);
     gpu::destroy_program(ctx, alloc);
+    EXPECT_EQ(ctx.validation_messages.load(), 0);
+}
+
+// The descriptor types come from the SPIR-V too: the density atlas is a combined image
+// sampler in the atlas variant of the ray-march and a storage buffer in the buffer variant,
+// and binding either to the other kind of resource is refused naming both.
+TEST(Descriptors, ReflectedTypesAndABufferForASamplerIsRefused) {
+    const gpu::SpirvInfo a = reflect("volume_raymarch_atlas"), b = reflect("volume_raymarch_lights");
+    ASSERT_EQ(a.types.size(), 8u);  // 6 and 7: the vertex list
+    ASSERT_EQ(b.types.size(), 8u);
+    for (uint32_t i = 0; i < 8; ++i) {
+        EXPECT_EQ(a.types[i], i == 4 ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) << i;
+        EXPECT_EQ(b.types[i], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) << i;
+    }
+    gpu::Context ctx({"", true});
+    gpu::Program atlas = gpu::create_program(ctx, "volume_raymarch_atlas");
+    gpu::Buffer buf = gpu::create_buffer(ctx, 256, "buf");
+    gpu::Buffer img = gpu::create_image3d(ctx, {4, 4, 4}, VK_FORMAT_R32_SFLOAT, 4, "img");
+    EXPECT_EQ(img.size, 256u);
+    VkCommandBuffer cmd = gpu::begin_commands(ctx);
+    const shader::RaymarchPush push{0, 0.f};
+    EXPECT_NO_THROW(gpu::dispatch_push(ctx, cmd, atlas, {&buf, &buf, &buf, &buf, &img, &buf, &buf, &buf}, push, 0));
+    std::string what;
+    try {
+        gpu::dispatch_push(ctx, cmd, atlas, {&buf, &buf, &buf, &buf, &buf, &buf, &buf, &buf}, push, 0);
+    } catch (const Error& e) {
+        what = e.what();
+    }
+    EXPECT_NE(what.find("binding 4 samples an image but 'buf' is a buffer"), std::string::npos) << what;
+    EXPECT_THROW(gpu::dispatch_push(ctx, cmd, atlas, {&buf, &buf, &buf, &img, &img, &buf, &buf, &buf}, push, 0), Error);
+    gpu::end_submit_wait(ctx, cmd);
+    EXPECT_THROW(gpu::download<float>(ctx, img), Error);  // an image is not read back as a buffer
+    EXPECT_THROW(gpu::create_image3d(ctx, {ctx.props.limits.maxImageDimension3D + 1, 1, 1}, VK_FORMAT_R32_SFLOAT, 4, "big"),
+                 Error);
+    gpu::destroy_buffer(ctx, img);
+    gpu::destroy_buffer(ctx, buf);
+    gpu::destroy_program(ctx, atlas);
     EXPECT_EQ(ctx.validation_messages.load(), 0);
 }

@@ -1,0 +1,97 @@
+// volume_raymarch: per vertex and shadow-casting light, march the density volume towards
+// the light (the talk: "estimate global scattering at runtime by raymarching the hair
+// density volume"). Every groom's grid the ray crosses contributes its optical depth tau
+// (expected fibre crossings) with its own fibre transmittance: T = prod t_g^tau_g.
+// Each grid is marched in STEPS equal steps from start_offset voxels off the vertex to
+// where the ray leaves the grid (or reaches a point or spot light); samples at step
+// midpoints (no jitter); with EARLY_STOP a march stops once its result rounds to 0 in 8 bits.
+// With SHARE_DIRECTIONS a light whose rays are another's (directional lights of one
+// direction, point and spot lights at one position) takes that light's result unmarched.
+// Output: light_visibility, 4 x unorm8 per uint.
+// Included by volume_raymarch_lights.comp.glsl (density from the buffer) and
+// volume_raymarch_atlas.comp.glsl (DENSITY_ATLAS: from the 3D image, hardware trilinear).
+#include "shared/common.glsl"
+#include "shared/push_constants.h"
+#include "shared/lights.glsl"
+#include "methods/density_grid.h"
+#define VERTEX_LIST_BINDING 6
+#include "shared/vertex_list.glsl"
+layout(local_size_x = VERTEX_LIST_GROUP) in;  // over the vertex list
+layout(constant_id = 0) const uint STEPS = 32;
+layout(constant_id = 1) const bool EARLY_STOP = true;
+layout(constant_id = 2) const bool SHARE_DIRECTIONS = true;
+
+layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
+layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
+layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
+layout(std430, binding = 3) readonly buffer Grids { DensityGridGpu grids[]; };
+#ifdef DENSITY_ATLAS
+layout(binding = 4) uniform sampler3D density_atlas;
+#else
+layout(std430, binding = 4) readonly buffer Density { float density[]; };
+#endif
+// Read back too: a light sharing an earlier group's direction copies that light's byte.
+layout(std430, binding = 5) buffer Visibility { uint light_visibility[]; };
+#include "methods/density_sample.glsl"
+layout(push_constant) uniform Push { RaymarchPush pc; };
+
+float transmittance_towards(vec3 p, vec3 wi, float light_distance) {
+    float T = 1.0;
+    for (uint s = 0u; s < frame.screen.w; ++s) {
+        DensityGridGpu g = grids[models[s].vertices.w];
+        vec2 t = density_ray_interval(g, p, wi);
+        float t0 = max(t.x, pc.start_offset * g.origin_voxel.w), t1 = min(t.y, light_distance);
+        if (!(t1 > t0)) continue;
+        float dt = (t1 - t0) / float(STEPS), sum = 0.0, t_fibre = models[s].shadow.x;
+        // Stop once the result would round to 0 in 8 bits (dense hair: most rays end early).
+        float sum_cut = EARLY_STOP && t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * dt) : 1e30;
+        for (uint k = 0u; k < STEPS && sum <= sum_cut; ++k)
+            sum += density_sample(g, p + wi * (t0 + (float(k) + 0.5) * dt));
+        T *= crossings_to_transmittance(sum * dt, t_fibre);
+        if (EARLY_STOP && T < 0.5 / 255.0) return 0.0;
+    }
+    return T;
+}
+
+// The first light k <= j whose shadow rays from any point are light j's: both cast shadows,
+// and both are directional with one direction, or both positional at one position. The
+// same for every vertex (lights are per frame), so every lane branches alike.
+uint shared_with(uint j) {
+    LightGpu a = frame.light[j];
+    bool dir_a = (uint(a.direction_type.w) & LIGHT_TYPE_MASK) == LIGHT_DIRECTIONAL;
+    for (uint k = 0u; k < j; ++k) {
+        LightGpu b = frame.light[k];
+        bool dir_b = (uint(b.direction_type.w) & LIGHT_TYPE_MASK) == LIGHT_DIRECTIONAL;
+        if (b.radiance_shadows.w > 0.5 && dir_a == dir_b &&
+            (dir_a ? a.direction_type.xyz == b.direction_type.xyz : a.position_cos.xyz == b.position_cos.xyz))
+            return k;
+    }
+    return j;
+}
+
+void main() {
+    ModelGpu m = models[pc.model];
+    uint i;
+    if (!listed_vertex(pc.model, m.vertices.x, i)) return;
+    uint v = m.vertices.x + i;
+    vec3 p = positions[v].xyz;
+    uint stride = m.vertices.z;
+    for (uint l0 = 0u; l0 < frame.lights.x; l0 += 4u) {
+        vec4 vis = vec4(1.0);
+        for (uint j = 0u; j < 4u && l0 + j < frame.lights.x; ++j) {
+            LightSample ls = sample_light(frame.light[l0 + j], p);
+            if (!ls.shadows) continue;
+            uint k = SHARE_DIRECTIONS ? shared_with(l0 + j) : l0 + j;
+            if (k == l0 + j) {
+                vis[j] = transmittance_towards(p, ls.wi, ls.distance);
+                // A non-finite vertex gives NaN, which would pack to an undefined byte: keep it lit.
+                if (!(vis[j] >= 0.0)) vis[j] = 1.0;
+            } else if (k >= l0) {
+                vis[j] = vis[k - l0];
+            } else {  // an earlier group's byte, already written by this invocation
+                vis[j] = unpackUnorm4x8(light_visibility[v * stride + k / 4u])[k % 4u];
+            }
+        }
+        light_visibility[v * stride + l0 / 4u] = packUnorm4x8(clamp(vis, 0.0, 1.0));
+    }
+}
