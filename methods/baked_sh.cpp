@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "methods/baked_sh_rebake.h"
+#include "methods/offline_services.h"
 #include "pipeline/core/error.h"
 #include "pipeline/stages/vertex_list.h"
 #include "shared/push_constants.h"
@@ -13,11 +14,6 @@
 namespace strandlab {
 
 namespace {
-
-BakedShBaker& baker() {
-    static BakedShBaker b;
-    return b;
-}
 
 // The current frame of every vertex (shaders/methods/baked_sh_frames.comp.glsl), one
 // invocation per strand, from the current `positions` and, with FRAME_ROOT_SKIN, the
@@ -97,8 +93,6 @@ private:
 
 }  // namespace
 
-void set_baked_sh_baker(BakedShBaker b) { baker() = std::move(b); }
-bool has_baked_sh_baker() { return bool(baker()); }
 
 BakedShSettings baked_sh_settings(const nlohmann::json& p) {
     BakedShSettings s;
@@ -207,10 +201,11 @@ void BakedShMethod::prepare(MethodSetup& ms) {
     const uint32_t wanted_frame = baked_sh_bake_frame(ms.scene, s);
     auto t0 = std::chrono::steady_clock::now();
     if (file.empty()) {
-        if (!has_baked_sh_baker())
+        const BakedShBaker& baker = offline_services().baked_sh_baker;
+        if (!baker)
             fail("method 'baked-sh': no baked file given and this binary cannot bake (strandlab-rt has no Embree); run "
                  "`strandlab bake SCENE --method baked-sh --out FILE` and render with --set file=FILE");
-        baked_ = baker()(ms.scene, ms.assets, s);
+        baked_ = baker(ms.scene, ms.assets, s);
         source_ = "in-process bake";
     } else {
         baked_ = read_baked_sh(file);

@@ -74,11 +74,11 @@ void set_baked_basis(BakedSh& b, const BakedShSettings& s);
 // Whether b's basis is the one `s` asks for.
 bool same_baked_basis(const BakedSh& b, const BakedShSettings& s);
 
-// Set by the offline side (methods/bake/baked_sh_bake.cpp) in the full binary and the
-// offline tests: bakes in-process when no `file` is given. Unset in strandlab-rt.
+// The offline side's in-process bake (OfflineServices::baked_sh_baker, from
+// methods/bake/baked_sh_bake.cpp): used when no `file` is given. Unset in strandlab-rt.
 using BakedShBaker = std::function<BakedSh(const Scene&, const SceneAssets&, const BakedShSettings&)>;
-void set_baked_sh_baker(BakedShBaker baker);
-bool has_baked_sh_baker();
+// The capability key of baked-sh's offline bake (OfflineServices::bakes, `strandlab bake`).
+inline constexpr const char* kBakedVisibilityBake = "per-vertex crossings";
 
 class BakedShMethod : public VisibilityMethod {
 public:
@@ -91,6 +91,7 @@ public:
     void prepare(MethodSetup& setup) override;
     std::vector<PassPtr> passes(gpu::Context& ctx) override;
     nlohmann::json report() const override;
+    std::string offline_bake() const override { return kBakedVisibilityBake; }
 
     // The data the GPU uses (after prepare): for tests and experiments.
     const BakedSh& baked() const { return baked_; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "methods/offline_services.h"
 #include "pipeline/core/error.h"
 #include "shared/push_constants.h"
 
@@ -31,11 +32,6 @@ DensityGridGpu density_grid_layout(const Bounds& bounds, uint32_t resolution, ui
     g.origin_voxel = glm::vec4(origin, voxel);
     g.dims_offset = glm::uvec4(dims, first_voxel);
     return g;
-}
-
-DensityVdbWriter& density_vdb_writer() {
-    static DensityVdbWriter w;
-    return w;
 }
 
 void DensityVolume::prepare(MethodSetup& s, uint32_t resolution) {
@@ -178,8 +174,9 @@ std::vector<VoxelGrid> DensityVolume::download(gpu::Context& ctx, Resources& res
 }
 
 void DensityVolume::write_vdb(gpu::Context& ctx, Resources& res, const std::filesystem::path& file) const {
-    if (!density_vdb_writer()) fail("{}: {}", file.string(), kVdbNeedsFullBinary);
-    density_vdb_writer()(file, download(ctx, res));
+    const auto& writer = offline_services().vdb_writer;
+    if (!writer) fail("{}: {}", file.string(), kVdbNeedsFullBinary);
+    writer(file, download(ctx, res));
 }
 
 }  // namespace strandlab

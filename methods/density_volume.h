@@ -24,10 +24,9 @@ namespace strandlab {
 // The grid of one groom's bounds at `resolution` (2..DENSITY_MAX_RESOLUTION, else throws).
 shader::DensityGridGpu density_grid_layout(const Bounds& bounds, uint32_t resolution, uint32_t first_voxel);
 
-// Writes the volume's grids to an OpenVDB file; set by the offline side (the full
+// Writes the volume's grids to an OpenVDB file: OfflineServices::vdb_writer (the full
 // `strandlab` binary), empty in `strandlab-rt`.
 using DensityVdbWriter = std::function<void(const std::filesystem::path&, const std::vector<VoxelGrid>&)>;
-DensityVdbWriter& density_vdb_writer();
 
 class DensityVolume {
 public:
@@ -53,7 +52,7 @@ public:
     // The grids after a frame (downloads `density`), named "density" for the first groom
     // and "density_<groom name>" for the others.
     std::vector<VoxelGrid> download(gpu::Context& ctx, Resources& res) const;
-    // Downloads and writes the grids with density_vdb_writer(); throws if none is set.
+    // Downloads and writes the grids with the offline services' VDB writer; throws if none is set.
     void write_vdb(gpu::Context& ctx, Resources& res, const std::filesystem::path& file) const;
 
 private:

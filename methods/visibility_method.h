@@ -44,6 +44,9 @@ public:
     virtual std::vector<PassPtr> passes(gpu::Context&) { return {}; }
     // Memory (bytes per buffer it owns), offline seconds, notes; merged into the render JSON.
     virtual nlohmann::json report() const { return nlohmann::json::object(); }
+    // The offline bake its data can come from, as a capability key of OfflineServices::bakes
+    // (`strandlab bake` dispatches on it); empty: none.
+    virtual std::string offline_bake() const { return {}; }
 
     // Resolved parameters: defaults overridden by configure().
     const nlohmann::json& params() const { return params_; }

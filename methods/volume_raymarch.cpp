@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "methods/offline_services.h"
 #include "pipeline/core/error.h"
 #include "pipeline/stages/vertex_list.h"
 #include "shared/push_constants.h"
@@ -29,7 +30,7 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     if (!(offset >= 0.0) || !std::isfinite(offset))
         fail("method 'volume-raymarch': start_offset {} must be a finite number of voxels >= 0", offset);
     std::string vdb = params_["dump_vdb"].get<std::string>();
-    if (!vdb.empty() && !density_vdb_writer()) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
+    if (!vdb.empty() && !offline_services().vdb_writer) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
 
     volume_.prepare(s, uint32_t(res));
     if (params_["density_image"].get<bool>()) volume_.create_atlas(s);

@@ -1,15 +1,17 @@
 // `strandlab bake SCENE --method baked-sh --out FILE [--set k=v]`: the offline bake of a
 // method's per-vertex data, written as a file the runtime (also strandlab-rt) reads with
 // `render --method baked-sh --set file=FILE`. Writes FILE.json with the bake's statistics.
+// Any method whose offline_bake() names a bake of the offline services can be baked.
 #include <filesystem>
 #include <fstream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
-#include <tbb/task_arena.h>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
-#include "methods/bake/baked_sh_bake.h"
+#include "methods/offline_services.h"
 #include "methods/reference/commands.h"
 #include "pipeline/core/assets.h"
 #include "pipeline/core/error.h"
@@ -34,8 +36,18 @@ nlohmann::json parse_value(const std::string& v) {
 }
 
 void run_bake(const BakeArgs& a) {
-    if (a.method != "baked-sh") fail("bake: method '{}' has no offline bake (bakeable: baked-sh)", a.method);
     auto method = create_method(a.method);
+    // Dispatch on what the method declares it can bake, not on its name.
+    const std::string kind = method->offline_bake();
+    const auto& bakes = offline_services().bakes;
+    if (kind.empty() || !bakes.count(kind)) {
+        std::vector<std::string> bakeable;
+        for (auto& name : method_names()) {
+            const std::string k = create_method(name)->offline_bake();
+            if (!k.empty() && bakes.count(k)) bakeable.push_back(name);
+        }
+        fail("bake: method '{}' has no offline bake (bakeable: {})", a.method, fmt::join(bakeable, ", "));
+    }
     nlohmann::json params = nlohmann::json::object();
     std::vector<std::string> scene_sets;
     for (auto& s : a.sets) {
@@ -49,53 +61,18 @@ void run_bake(const BakeArgs& a) {
         else scene_sets.push_back(s);
     }
     method->configure(params);
-    const BakedShSettings settings = baked_sh_settings(method->params());
     Scene scene = load_scene(a.scene, scene_sets);
     SceneAssets assets = load_assets(scene);
-    uint64_t vertices = 0;
-    for (auto& g : assets.grooms) vertices += g.vertex_count();
-    BakedSh basis;
-    set_baked_basis(basis, settings);
-    spdlog::info("baking {} for '{}': {} vertices x {} rays, {}, miss_bias {}, mesh_crossings {}, {} frame",
-                 a.method, scene.name, vertices, settings.rays, baked_basis_description(basis), settings.miss_bias,
-                 settings.mesh_crossings, baked_sh_frame_description(baked_sh_bake_frame(scene, settings)));
-    BakeStats st;
-    BakedSh b = bake_baked_sh(scene, assets, settings, &st, a.threads);
     if (a.out.has_parent_path()) {
         std::error_code ec;
         std::filesystem::create_directories(a.out.parent_path(), ec);
         if (ec) fail_file(a.out.parent_path().string(), "cannot create the output folder: {}", ec.message());
     }
-    write_baked_sh(a.out, b);
-    const uint64_t bytes = std::filesystem::file_size(a.out);
-    spdlog::info("{}: {} vertices in {:.2f} s (build {:.2f} s, trace {:.2f} s, {:.3f} M rays/s), {:.1f}% miss rays, "
-                 "{:.2f} crossings per ray, {} B per vertex, {:.2f} MiB",
-                 a.out.string(), b.vertex_count(), b.bake_s, st.build_s, st.trace_s, st.rays_per_s() * 1e-6,
-                 100.0 * double(st.miss_rays) / double(std::max<uint64_t>(st.rays, 1)),
-                 double(st.crossings) / double(std::max<uint64_t>(st.rays, 1)), b.bytes_per_vertex(),
-                 double(bytes) / (1024.0 * 1024.0));
-
-    nlohmann::json j;
+    nlohmann::json j = bakes.at(kind)(*method, scene, assets, a.out, a.threads);
     j["method"] = a.method;
+    j["bake"] = kind;
     j["scene_file"] = a.scene.string();
-    j["scene_hash"] = b.scene_hash;
     j["parameters"] = method->params();
-    j["vertices"] = b.vertex_count();
-    j["rays"] = st.rays;
-    j["miss_rays"] = st.miss_rays;
-    j["mesh_rays"] = st.mesh_rays;
-    j["crossings"] = st.crossings;
-    j["build_s"] = st.build_s;
-    j["trace_s"] = st.trace_s;
-    j["bake_s"] = b.bake_s;
-    j["rays_per_s"] = st.rays_per_s();
-    j["threads"] = a.threads ? int(a.threads) : tbb::this_task_arena::max_concurrency();
-    j["bytes_per_vertex"] = b.bytes_per_vertex();
-    j["basis"] = baked_basis_description(b);
-    j["bytes_per_vertex"] = b.bytes_per_vertex();
-    j["frame"] = baked_sh_frame_description(b.frame);
-    j["frame_flags"] = b.frame;
-    j["file_bytes"] = bytes;
     const std::string json_path = a.out.string() + ".json";
     std::ofstream f(json_path);
     f << j.dump(2) << "\n";
@@ -105,7 +82,6 @@ void run_bake(const BakeArgs& a) {
 }  // namespace
 
 void add_bake_command(CLI::App& app) {
-    install_baked_sh_baker();  // the full binary bakes in-process when no file is given
     auto a = std::make_shared<BakeArgs>();
     auto* cmd = app.add_subcommand("bake", "Bake a method's offline data (baked-sh: per-vertex SH of fibre crossings)");
     cmd->add_option("scene", a->scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);

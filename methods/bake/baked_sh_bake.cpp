@@ -392,14 +392,52 @@ void forget_traced_rays() {
     traced_slot() = nullptr;
 }
 
-void install_baked_sh_baker() {
-    set_baked_sh_baker([](const Scene& scene, const SceneAssets& assets, const BakedShSettings& s) {
-        BakeStats st;
-        BakedSh b = bake_baked_sh(scene, assets, s, &st);
-        spdlog::info("baked-sh: baked {} vertices x {} rays in {:.2f} s ({:.2f} M rays/s, build {:.2f} s)",
-                     b.vertex_count(), s.rays, b.bake_s, st.rays_per_s() * 1e-6, st.build_s);
-        return b;
-    });
+BakedSh bake_baked_sh_in_process(const Scene& scene, const SceneAssets& assets, const BakedShSettings& s) {
+    BakeStats st;
+    BakedSh b = bake_baked_sh(scene, assets, s, &st);
+    spdlog::info("baked-sh: baked {} vertices x {} rays in {:.2f} s ({:.2f} M rays/s, build {:.2f} s)",
+                 b.vertex_count(), s.rays, b.bake_s, st.rays_per_s() * 1e-6, st.build_s);
+    return b;
+}
+
+nlohmann::json bake_baked_sh_file(const VisibilityMethod& method, const Scene& scene, const SceneAssets& assets,
+                                  const std::filesystem::path& out, uint32_t threads) {
+    const BakedShSettings settings = baked_sh_settings(method.params());
+    uint64_t vertices = 0;
+    for (auto& g : assets.grooms) vertices += g.vertex_count();
+    BakedSh basis;
+    set_baked_basis(basis, settings);
+    spdlog::info("baking {} for '{}': {} vertices x {} rays, {}, miss_bias {}, mesh_crossings {}, {} frame",
+                 method.name(), scene.name, vertices, settings.rays, baked_basis_description(basis), settings.miss_bias,
+                 settings.mesh_crossings, baked_sh_frame_description(baked_sh_bake_frame(scene, settings)));
+    BakeStats st;
+    BakedSh b = bake_baked_sh(scene, assets, settings, &st, threads);
+    write_baked_sh(out, b);
+    const uint64_t bytes = std::filesystem::file_size(out);
+    spdlog::info("{}: {} vertices in {:.2f} s (build {:.2f} s, trace {:.2f} s, {:.3f} M rays/s), {:.1f}% miss rays, "
+                 "{:.2f} crossings per ray, {} B per vertex, {:.2f} MiB",
+                 out.string(), b.vertex_count(), b.bake_s, st.build_s, st.trace_s, st.rays_per_s() * 1e-6,
+                 100.0 * double(st.miss_rays) / double(std::max<uint64_t>(st.rays, 1)),
+                 double(st.crossings) / double(std::max<uint64_t>(st.rays, 1)), b.bytes_per_vertex(),
+                 double(bytes) / (1024.0 * 1024.0));
+    nlohmann::json j;
+    j["scene_hash"] = b.scene_hash;
+    j["vertices"] = b.vertex_count();
+    j["rays"] = st.rays;
+    j["miss_rays"] = st.miss_rays;
+    j["mesh_rays"] = st.mesh_rays;
+    j["crossings"] = st.crossings;
+    j["build_s"] = st.build_s;
+    j["trace_s"] = st.trace_s;
+    j["bake_s"] = b.bake_s;
+    j["rays_per_s"] = st.rays_per_s();
+    j["threads"] = threads ? int(threads) : tbb::this_task_arena::max_concurrency();
+    j["basis"] = baked_basis_description(b);
+    j["bytes_per_vertex"] = b.bytes_per_vertex();
+    j["frame"] = baked_sh_frame_description(b.frame);
+    j["frame_flags"] = b.frame;
+    j["file_bytes"] = bytes;
+    return j;
 }
 
 }  // namespace strandlab

@@ -4,7 +4,10 @@
 // methods/bake/baked_basis_fit.h, methods/baked_sh.h).
 #pragma once
 #include <cstdint>
+#include <filesystem>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "methods/baked_sh.h"
 #include "methods/reference/embree_scene.h"
@@ -77,7 +80,13 @@ BakedSh bake_baked_sh_prefix(const Scene& scene, const SceneAssets& assets, cons
 // and its bake_s still counts the reused trace. This drops them (tests).
 void forget_traced_rays();
 
-// Installs bake_baked_sh as the in-process baker of the runtime method (full binary, tests).
-void install_baked_sh_baker();
+// The runtime method's in-process bake (OfflineServices::baked_sh_baker): bake_baked_sh
+// on all cores, with a log line of what it measured.
+BakedSh bake_baked_sh_in_process(const Scene& scene, const SceneAssets& assets, const BakedShSettings& s);
+// `strandlab bake` of a configured baked-sh (OfflineServices::bakes[kBakedVisibilityBake]):
+// bakes with the method's parameters on `threads` (0 = all) cores, writes `out` and returns
+// the bake's statistics (OUT.json).
+nlohmann::json bake_baked_sh_file(const VisibilityMethod& method, const Scene& scene, const SceneAssets& assets,
+                                  const std::filesystem::path& out, uint32_t threads);
 
 }  // namespace strandlab

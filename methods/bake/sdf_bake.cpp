@@ -15,7 +15,6 @@ namespace strandlab {
 DenseSdf bake_sdf_openvdb(const Mesh& mesh, const SdfLayout& layout) { return mesh_to_sdf_openvdb(mesh, layout); }
 
 void add_sdf_bake_command(CLI::App& app) {
-    sdf_builder() = bake_sdf_openvdb;
     struct Args {
         std::filesystem::path scene, out;
         std::vector<std::string> sets;

@@ -10,6 +10,6 @@
 namespace strandlab {
 
 DenseSdf bake_sdf_openvdb(const Mesh& mesh, const SdfLayout& layout);
-void add_sdf_bake_command(CLI::App& app);  // also installs bake_sdf_openvdb as sdf_builder()
+void add_sdf_bake_command(CLI::App& app);
 
 }  // namespace strandlab

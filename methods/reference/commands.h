@@ -3,8 +3,10 @@
 #include <CLI/CLI.hpp>
 
 namespace strandlab {
-// Hooks the offline side into the runtime (EXR output, PLY input, VDB dumps, in-process
-// bakes, the exact-visibility method). add_offline_commands() calls it; tests call it too.
+// Installs the offline side's services into the runtime, once per process (one
+// OfflineServices object, methods/offline_services.h: EXR output, PLY input, VDB dumps, the
+// OpenVDB SDF builder, in-process and file bakes, the exact-visibility method). Later calls
+// do nothing. add_offline_commands() calls it; tests call it too, so both get the same services.
 void install_offline_side();
 void add_reference_command(CLI::App& app);  // strandlab reference SCENE --spp N --seed S --out DIR [--kind path|visibility]
 void add_merge_command(CLI::App& app);      // strandlab merge A.exr B.exr ... --out C.exr

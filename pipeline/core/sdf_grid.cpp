@@ -89,13 +89,8 @@ DenseSdf compute_sdf_cpu(const Mesh& mesh, const SdfLayout& l) {
     return s;
 }
 
-SdfBuilder& sdf_builder() {
-    static SdfBuilder b;
-    return b;
-}
-
-DenseSdf build_sdf(const Mesh& mesh, const SdfLayout& layout) {
-    return sdf_builder() ? sdf_builder()(mesh, layout) : compute_sdf_cpu(mesh, layout);
+DenseSdf build_sdf(const Mesh& mesh, const SdfLayout& layout, const SdfBuilder& builder) {
+    return builder ? builder(mesh, layout) : compute_sdf_cpu(mesh, layout);
 }
 
 namespace {

@@ -2,7 +2,7 @@
 // simulation's collisions. Three sources, in this order of preference:
 //   1. a baked file (`simulation.sdf_file`, written by `strandlab bake-sdf`, which builds it
 //      with OpenVDB's meshToLevelSet): a plain binary grid the runtime reads without OpenVDB;
-//   2. the builder the offline side installs (the full `strandlab` binary: OpenVDB);
+//   2. the offline side's builder (OfflineServices::sdf_builder in the full binary: OpenVDB);
 //   3. the CPU fallback below (strandlab-rt): exact closest-triangle distances within a band,
 //      sign by ray parity along x (the mesh must be closed).
 // Values are clamped to +-band (the collision only needs the surface's neighbourhood).
@@ -43,11 +43,10 @@ SdfLayout sdf_layout(const Bounds& region, uint32_t resolution, float band = 0.f
 
 DenseSdf compute_sdf_cpu(const Mesh& mesh, const SdfLayout& layout);
 
-// The offline side's builder (OpenVDB); empty in strandlab-rt.
+// A builder of the offline side (OpenVDB).
 using SdfBuilder = std::function<DenseSdf(const Mesh&, const SdfLayout&)>;
-SdfBuilder& sdf_builder();
-// The builder if one is installed, else the CPU fallback.
-DenseSdf build_sdf(const Mesh& mesh, const SdfLayout& layout);
+// `builder` if it is set, else the CPU fallback.
+DenseSdf build_sdf(const Mesh& mesh, const SdfLayout& layout, const SdfBuilder& builder);
 
 // File: "SLSDF001", dims (3 x u32), origin (3 x f32), voxel, band (f32), values (f32 each).
 void write_sdf(const std::filesystem::path& file, const DenseSdf& sdf);

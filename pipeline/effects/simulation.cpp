@@ -1,5 +1,7 @@
 #include "pipeline/effects/simulation.h"
 
+#include "methods/offline_services.h"
+
 #include <chrono>
 
 #include "pipeline/core/animation.h"
@@ -67,7 +69,7 @@ void SimulationEffect::prepare(EffectSetup& s) {
         if (!p.sdf_file.empty()) {
             sdf_ = read_sdf(p.sdf_file);
         } else {
-            sdf_ = build_sdf(head, sdf_layout(head.bounds(), p.sdf_resolution));
+            sdf_ = build_sdf(head, sdf_layout(head.bounds(), p.sdf_resolution), offline_services().sdf_builder);
         }
     } else {
         sdf_.dims = glm::uvec3(2);

@@ -2,6 +2,9 @@
 // binary that has no OpenEXR). EXR lives on the offline side (io/offline/exr_io.h).
 #pragma once
 #include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
 
 #include "pipeline/core/image.h"
 
@@ -17,5 +20,10 @@ void write_png(const std::filesystem::path& file, const Image& img, float exposu
 void write_png_display(const std::filesystem::path& file, const Image& img);
 void write_pfm(const std::filesystem::path& file, const Image& img);
 Image read_pfm(const std::filesystem::path& file);
+
+// Writes a linear render as stem + its extension and returns the file (the offline side's
+// EXR writer, OfflineServices::image_writer; the runtime writes PFM).
+using LinearImageWriter =
+    std::function<std::filesystem::path(const std::filesystem::path& stem, const Image&, const std::map<std::string, std::string>&)>;
 
 }  // namespace strandlab

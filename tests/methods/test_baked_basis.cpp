@@ -14,6 +14,8 @@
 
 #include "methods/bake/baked_basis_fit.h"
 #include "methods/bake/baked_sh_bake.h"
+#include "methods/offline_services.h"
+#include "methods/reference/commands.h"
 #include "methods/baked_sh.h"
 #include "methods/reference/reference_cache.h"
 #include "methods/reference/sampling.h"
@@ -492,7 +494,7 @@ TEST(BakedBasisRender, SgTurnsTheLightIntoTheStrandFrame) {
 
 TEST(BakedBasisRender, BakedBasesRenderWithTheirBytesPerVertex) {
     // In-process bakes of each basis: finite visibility, report of the basis and its size.
-    install_baked_sh_baker();
+    install_offline_side();
     Scene scene = load_scene(kSmall, kRenderOverrides);
     SceneAssets assets = load_assets(scene);
     const struct {

@@ -11,6 +11,8 @@
 #include <glm/gtc/packing.hpp>
 
 #include "methods/bake/baked_sh_bake.h"
+#include "methods/offline_services.h"
+#include "methods/reference/commands.h"
 #include "methods/baked_sh.h"
 #include "methods/reference/sampling.h"
 #include "methods/reference/visibility_reference.h"
@@ -444,7 +446,7 @@ TEST(BakedShRender, GpuEvaluatesTheClampedShOfTheFile) {
 }
 
 TEST(BakedShRender, SmallSceneIsFiniteAndDarkerThanUnshadowed) {
-    install_baked_sh_baker();
+    install_offline_side();
     Scene scene = load_scene(kSmall, kRenderOverrides);
     SceneAssets assets = load_assets(scene);
     auto unshadowed = create_method("unshadowed");
@@ -464,7 +466,7 @@ TEST(BakedShRender, SmallSceneIsFiniteAndDarkerThanUnshadowed) {
 }
 
 TEST(BakedShRender, MissBiasBrightensMonotonically) {
-    install_baked_sh_baker();
+    install_offline_side();
     Scene scene = load_scene(kSmall, kRenderOverrides);
     SceneAssets assets = load_assets(scene);
     double last = 0;
@@ -480,11 +482,11 @@ TEST(BakedShRender, MissBiasBrightensMonotonically) {
 TEST(BakedShRender, RuntimeWithoutBakerAsksForABakedFile) {
     Scene scene = load_scene(kSmall, kRenderOverrides);
     SceneAssets assets = load_assets(scene);
-    set_baked_sh_baker(nullptr);
+    install_offline_side();
+    ScopedOfflineServices runtime_only({});  // as in strandlab-rt: no in-process baker
     auto m = create_method("baked-sh");
     std::string e = error_of([&] { render(scene, assets, *m); });
     EXPECT_NE(e.find("strandlab bake"), std::string::npos) << e;
-    install_baked_sh_baker();
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "methods/bake/baked_sh_bake.h"
+#include "methods/offline_services.h"
+#include "methods/reference/commands.h"
 #include "methods/baked_sh.h"
 #include "methods/baked_sh_frame.h"
 #include "methods/reference/transmittance_error.h"
@@ -245,7 +247,7 @@ TEST(BakedShMotion, RestBakeOnAHeadTurnedBy90DegreesMatchesABakeInThatPose) {
 TEST(BakedShMotion, GpuFramesMatchTheCpuTwinUnderSkinningAndSimulation) {
     const Scene scene = load_scene(kSmall, turning_head(60.f, true));
     const SceneAssets assets = load_assets(scene);
-    install_baked_sh_baker();
+    install_offline_side();
     BakedShMethod m;
     m.configure({{"rays", 4}});
     // Frames 0, 0.5, 1: the simulation integrates, so the strands bend away from a rigid turn.

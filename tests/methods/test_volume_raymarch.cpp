@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "methods/density_volume.h"
+#include "methods/offline_services.h"
 #include "methods/volume_raymarch.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/hair_material.h"
@@ -336,10 +337,10 @@ TEST(VolumeRaymarch, BadParametersGiveClearErrors) {
     expect_error({{"steps", 0}}, "steps 0");
     expect_error({{"start_offset", -1.0}}, "start_offset");
     // Without the offline side (strandlab-rt) there is no VDB writer.
-    auto saved = density_vdb_writer();
-    density_vdb_writer() = nullptr;
-    expect_error({{"dump_vdb", "/tmp/x.vdb"}}, "VDB output needs the full strandlab binary");
-    density_vdb_writer() = saved;
+    {
+        ScopedOfflineServices runtime_only({});
+        expect_error({{"dump_vdb", "/tmp/x.vdb"}}, "VDB output needs the full strandlab binary");
+    }
     auto m = create_method("volume-raymarch");
     EXPECT_THROW(m->configure({{"grid_resolution", "high"}}), Error);
     auto report = m->report().dump();
@@ -351,12 +352,12 @@ TEST(VolumeRaymarch, DumpVdbWritesTheFramesDensity) {
     SceneAssets assets = load_assets(scene);
     auto file = std::filesystem::temp_directory_path() / "strandlab_test_density.vdb";
     std::filesystem::remove(file);
-    auto saved = density_vdb_writer();
-    density_vdb_writer() = write_vdb;
+    OfflineServices with_vdb;
+    with_vdb.vdb_writer = write_vdb;
+    ScopedOfflineServices services(with_vdb);
     MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 40}, {"dump_vdb", file.string()}});
     auto expected = run.volume().download(context(), run.renderer->resources());
     auto report = run.method->report();
-    density_vdb_writer() = saved;
     EXPECT_EQ(report["vdb_file"], file.string());
     auto back = read_vdb(file);
     ASSERT_EQ(back.size(), 1u);
