@@ -282,6 +282,18 @@ TEST_F(PlyTest, FuzzFindingsAreClearErrors) {
     const auto odd_name = write("odd_name.ply", "ply\nformat ascii 1.0\nelement vertex 1\n" + props +
                                                 "property float n:x\nend_header\n0 0 0 0\n");
     expect_file_error([&] { load_ply(odd_name); }, odd_name, "property name 'n:x' is not a name");
+    // Found by the 2026-12-20 run: several format lines (assimp read an ASCII-checked body
+    // as binary and asked for 4.5 GB), a format line after an element, a signature with more
+    // than 'ply'.
+    const auto formats = write("formats.ply", "ply\nformat ascii 1.0\nformat binary_little_endian 1.0\n"
+                                              "element vertex 1\n" + props + "end_header\n0 0 0\n");
+    expect_file_error([&] { load_ply(formats); }, formats, "a second 'format' line");
+    const auto late = write("late.ply", "ply\nelement vertex 1\n" + props + "format ascii 1.0\nend_header\n0 0 0\n");
+    expect_file_error([&] { load_ply(late); }, late, "'format' after an element");
+    const auto version = write("version.ply", "ply\nformat binary_littli 1.0 x\nelement vertex 0\n" + props + "end_header\n");
+    expect_file_error([&] { load_ply(version); }, version, "bad line 'format binary_littli 1.0 x'");
+    const auto sig = write("sig.ply", "plyx\nformat ascii 1.0\nelement vertex 1\n" + props + "end_header\n0 0 0\n");
+    expect_file_error([&] { load_ply(sig); }, sig, "no 'ply' signature line");
     // The findings themselves, byte for byte (tests/data/fuzz-findings/ply/).
     for (const auto& f : std::filesystem::directory_iterator(std::string(STRANDLAB_SOURCE_DIR) + "/tests/data/fuzz-findings/ply"))
         expect_file_error([&] { load_ply(f.path()); }, f.path(), "cannot read PLY");

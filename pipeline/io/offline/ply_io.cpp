@@ -63,7 +63,8 @@ void check_ply_body(const std::string& file) {
     std::string line, format;
     std::vector<PlyElement> elements;
     size_t body = std::string::npos;
-    if (!std::getline(header, line) || line.rfind("ply", 0) != 0) fail_file(file, "cannot read PLY: no 'ply' signature");
+    if (!std::getline(header, line) || (line != "ply" && line != "ply\r"))
+        fail_file(file, "cannot read PLY: no 'ply' signature line");
     while (std::getline(header, line)) {
         if (!line.empty() && line.back() == '\r') line.pop_back();
         for (unsigned char c : line)
@@ -73,7 +74,16 @@ void check_ply_body(const std::string& file) {
         std::string key;
         words >> key;
         if (key == "format") {
-            words >> format;
+            // One format line, before the elements: with several, assimp read the body in
+            // another format than this check walked (fuzzing: 4.5 GB and 2.4 GB allocations
+            // in libassimp from a face list count read as binary after an ASCII check).
+            std::string version, extra;
+            if (!format.empty()) fail_file(file, "cannot read PLY: a second 'format' line");
+            if (!elements.empty()) fail_file(file, "cannot read PLY: 'format' after an element");
+            if (!(words >> format >> version) || (words >> extra) || version != "1.0")
+                fail_file(file, "cannot read PLY: bad line '{}' (expected 'format <ascii|binary_little_endian|"
+                                "binary_big_endian> 1.0')",
+                          line.substr(0, 60));
         } else if (key == "element") {
             PlyElement e;
             std::string extra;
