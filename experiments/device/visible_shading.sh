@@ -15,7 +15,13 @@ for s in ${VIS_SCENES:-hero crowd}; do
   [ "$s" = hero ] && extra=(--set 'effects=["lod","occlusion-culling"]')
   for m in ${VIS_METHODS:-unshadowed baked-sh volume-raymarch}; do
     mset=()
-    [ "$m" = baked-sh ] && mset=(--set rays=16)
+    if [ "$m" = baked-sh ]; then
+      # Baked first, in its own process: a render that bakes in-process runs its frames at
+      # the GPU's idle clock (results/perf/h200-2026-12-20b/).
+      bash experiments/device/run_full.sh bake "experiments/scenes/$s.json" --set rays=16 \
+        --out "/tmp/visible/$s-16.bsh" 2>&1 | grep -v -E '[0-9]+% \(' | tail -1
+      mset=(--set rays=16 --set "file=/tmp/visible/$s-16.bsh")
+    fi
     for mode in list every; do
       ev=0; [ "$mode" = every ] && ev=1
       bash experiments/device/run_full.sh render "experiments/scenes/$s.json" --method "$m" --device nvidia \
