@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "methods/offline_services.h"
 #include "pipeline/core/error.h"
 #include "shared/push_constants.h"
@@ -131,14 +133,19 @@ private:
 
 PassPtr DensityVolume::make_pass(gpu::Context& ctx) const { return std::make_unique<DensityPass>(ctx, grids_); }
 
-void DensityVolume::create_atlas(MethodSetup& s) const {
-    if (!gpu::linear_filter_supported(s.gpu, VK_FORMAT_R32_SFLOAT))
-        fail("density atlas: this device cannot filter 32-bit float images linearly; use density_image=false");
-    const uint32_t limit = s.gpu.props.limits.maxImageDimension3D;
+std::string DensityVolume::atlas_unsupported(const gpu::Context& ctx) const {
+    if (!gpu::linear_filter_supported(ctx, VK_FORMAT_R32_SFLOAT))
+        return "this device cannot filter 32-bit float images linearly";
+    const uint32_t limit = ctx.props.limits.maxImageDimension3D;
     if (atlas_extent_.width > limit || atlas_extent_.height > limit || atlas_extent_.depth > limit)
-        fail("density atlas: {} grids stacked to {}x{}x{} voxels exceed this device's 3D image limit of {} per side; "
-             "lower grid_resolution or use density_image=false",
-             grids_.size(), atlas_extent_.width, atlas_extent_.height, atlas_extent_.depth, limit);
+        return fmt::format("{} grids stacked to {}x{}x{} voxels exceed this device's 3D image limit of {} per side",
+                           grids_.size(), atlas_extent_.width, atlas_extent_.height, atlas_extent_.depth, limit);
+    return {};
+}
+
+void DensityVolume::create_atlas(MethodSetup& s) const {
+    const std::string why = atlas_unsupported(s.gpu);
+    if (!why.empty()) fail("density atlas: {}", why);
     s.res.create_image3d("density_atlas", atlas_extent_, VK_FORMAT_R32_SFLOAT, 4);
 }
 

@@ -40,6 +40,9 @@ public:
     // for the texture unit's trilinear filter; after prepare(). Throws naming the limit if
     // the device cannot filter R32_SFLOAT linearly or the stack exceeds maxImageDimension3D.
     void create_atlas(MethodSetup& s) const;
+    // Why this device cannot hold the atlas (no linear filter for R32_SFLOAT, or the stack
+    // exceeds maxImageDimension3D); empty when it can. After prepare().
+    std::string atlas_unsupported(const gpu::Context& ctx) const;
     // The per-frame pass `density_atlas`: copies each grid of `density` into the atlas.
     PassPtr make_atlas_pass() const;
     VkExtent3D atlas_extent() const { return atlas_extent_; }

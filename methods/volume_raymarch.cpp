@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <spdlog/spdlog.h>
+
 #include "methods/offline_services.h"
 #include "pipeline/core/error.h"
 #include "pipeline/stages/vertex_list.h"
@@ -13,8 +15,10 @@ std::vector<MethodParam> VolumeRaymarchMethod::parameters() const {
     return {{"grid_resolution", 128, "voxels along each groom's longest axis (2..256; 256^3 floats = 64 MiB)"},
             {"steps", 32, "samples per grid crossed, evenly spaced from start_offset to the grid exit (or the light)"},
             {"start_offset", 0.0, "voxels skipped from the vertex before sampling (limits self-occlusion; 0 was best on the training scenes)"},
-            {"density_image", false, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
-                                     "trilinear filter instead of interpolating 8 buffer reads per sample"},
+            {"density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
+                                    "trilinear filter instead of interpolating 8 buffer reads per sample (the same "
+                                    "error and 0.6x the march on the training scenes; falls back to the buffer, with "
+                                    "a warning, where the device cannot hold the image)"},
             {"early_stop", true, "stop a march once its transmittance rounds to 0 in 8 bits"},
             {"share_directions", true, "lights whose shadow rays coincide (one direction, or one position) march once"},
             {"dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)"}};
@@ -33,7 +37,15 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     if (!vdb.empty() && !offline_services().vdb_writer) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
 
     volume_.prepare(s, uint32_t(res));
-    if (params_["density_image"].get<bool>()) volume_.create_atlas(s);
+    atlas_ = params_["density_image"].get<bool>();
+    if (atlas_) {
+        const std::string why = volume_.atlas_unsupported(s.gpu);
+        if (!why.empty()) {
+            spdlog::warn("volume-raymarch: density_image: {}; the march reads the density buffer instead", why);
+            atlas_ = false;
+        }
+    }
+    if (atlas_) volume_.create_atlas(s);
     uint64_t vertices = 0;
     for (auto& m : s.setup.models) vertices += m.vertex_count;
     visibility_bytes_ = std::max<uint64_t>(vertices * s.setup.visibility_stride * 4, 4);
@@ -80,7 +92,7 @@ private:
 
 std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     std::vector<PassPtr> p;
-    const bool atlas = params_["density_image"].get<bool>();
+    const bool atlas = atlas_;
     p.push_back(volume_.make_pass(ctx));
     if (atlas) p.push_back(volume_.make_atlas_pass());
     p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(), params_["start_offset"].get<float>(),
@@ -100,13 +112,14 @@ nlohmann::json VolumeRaymarchMethod::report() const {
     j["memory_bytes"] = {{"density", volume_.voxels() * 4},
                          {"density_grids", volume_.grids().size() * sizeof(shader::DensityGridGpu)},
                          {"light_visibility", visibility_bytes_}};
-    if (params_["density_image"].get<bool>()) {
+    j["density_read"] = atlas_ ? "3D image, hardware trilinear" : "buffer, trilinear in the shader";
+    if (atlas_) {
         const VkExtent3D e = volume_.atlas_extent();
         j["memory_bytes"]["density_atlas"] = uint64_t(e.width) * e.height * e.depth * 4;
         j["density_atlas"] = {e.width, e.height, e.depth};
     }
     j["volume"] = volume_.report();
-    j["per_frame"] = params_["density_image"].get<bool>()
+    j["per_frame"] = atlas_
                          ? nlohmann::json{"density (clear, splat, resolve)", "density_atlas (copy)", "volume_raymarch"}
                          : nlohmann::json{"density (clear, splat, resolve)", "volume_raymarch"};
     j["notes"] = "hair only: the head mesh does not enter the volume and casts no shadow; each groom's grid "

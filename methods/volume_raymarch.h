@@ -10,8 +10,9 @@
 //   steps         int    32   samples per grid crossed; step = (exit - start) / steps, the
 //                             exit being where the ray leaves the grid or reaches a point/spot light
 //   start_offset  float  0.0  voxels skipped from the vertex (0 was best on the training scenes)
-//   density_image bool   false  sample a 3D image copy of the volume (`density_atlas`) with the
+//   density_image bool   true  sample a 3D image copy of the volume (`density_atlas`) with the
 //                             texture unit's trilinear filter instead of 8 buffer reads per sample
+//                             (a device that cannot hold it reads the buffer, with a warning)
 //   early_stop    bool   true  stop a march once its result rounds to 0 in 8 bits
 //   share_directions bool true lights with the same shadow rays (one direction, or one
 //                             position) march once
@@ -44,6 +45,7 @@ private:
     gpu::Context* ctx_ = nullptr;
     Resources* res_ = nullptr;
     uint64_t visibility_bytes_ = 0;
+    bool atlas_ = false;  // density_image asked for and the device can hold the atlas
     mutable std::string vdb_written_;
 };
 

@@ -12,6 +12,18 @@ static uint32_t find_memory(const Context& ctx, uint32_t type_bits, VkMemoryProp
     return UINT32_MAX;
 }
 
+static VkDeviceMemory allocate(Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags want,
+                               const std::string& name) {
+    uint32_t type = find_memory(ctx, req.memoryTypeBits, want);
+    if (type == UINT32_MAX) fail("no suitable memory type for '{}'", name);
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = type;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    VK_CHECK(vkAllocateMemory(ctx.device, &ai, nullptr, &memory));
+    return memory;
+}
+
 Buffer create_buffer(Context& ctx, VkDeviceSize size, const std::string& name, Memory mem) {
     Buffer b;
     b.name = name;
@@ -25,15 +37,11 @@ Buffer create_buffer(Context& ctx, VkDeviceSize size, const std::string& name, M
     VK_CHECK(vkCreateBuffer(ctx.device, &bi, nullptr, &b.buffer));
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
-    VkMemoryPropertyFlags want = mem == Memory::DeviceLocal
-                                     ? VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT
-                                     : VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-    uint32_t type = find_memory(ctx, req.memoryTypeBits, want);
-    if (type == UINT32_MAX) fail("no suitable memory type for buffer '{}'", name);
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    ai.allocationSize = req.size;
-    ai.memoryTypeIndex = type;
-    VK_CHECK(vkAllocateMemory(ctx.device, &ai, nullptr, &b.memory));
+    b.memory = allocate(ctx, req,
+                        mem == Memory::DeviceLocal
+                            ? VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT
+                            : VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                        name);
     VK_CHECK(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0));
     if (mem == Memory::Staging) VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
     return b;
@@ -96,12 +104,7 @@ Buffer create_image3d(Context& ctx, VkExtent3D extent, VkFormat format, uint32_t
     VK_CHECK(vkCreateImage(ctx.device, &ii, nullptr, &b.image));
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(ctx.device, b.image, &req);
-    uint32_t type = find_memory(ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    if (type == UINT32_MAX) fail("no suitable memory type for image '{}'", name);
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    ai.allocationSize = req.size;
-    ai.memoryTypeIndex = type;
-    VK_CHECK(vkAllocateMemory(ctx.device, &ai, nullptr, &b.memory));
+    b.memory = allocate(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name);
     VK_CHECK(vkBindImageMemory(ctx.device, b.image, b.memory, 0));
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = b.image;
