@@ -109,43 +109,36 @@ private:
 // is the buffer's, x fastest).
 class DensityAtlasPass : public Pass {
 public:
-    explicit DensityAtlasPass(std::vector<DensityGridGpu> grids) : grids_(std::move(grids)) {}
-    std::string name() const override { return "density_atlas"; }
-    std::vector<std::string> inputs() const override { return {"density"}; }
-    std::vector<std::string> outputs() const override { return {"density_atlas"}; }
-    void record(PassContext& pc) override {
-        std::vector<VkBufferImageCopy> regions;
-        for (auto& g : grids_) {
+    explicit DensityAtlasPass(const std::vector<DensityGridGpu>& grids) {
+        for (auto& g : grids) {
             VkBufferImageCopy c{};
             c.bufferOffset = VkDeviceSize(g.dims_offset.w) * 4;
             c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
             c.imageOffset = {int32_t(g.atlas_origin.x), int32_t(g.atlas_origin.y), int32_t(g.atlas_origin.z)};
             c.imageExtent = {g.dims_offset.x, g.dims_offset.y, g.dims_offset.z};
-            regions.push_back(c);
+            regions_.push_back(c);
         }
-        gpu::copy_buffer_to_image(pc.cmd, pc.res.get("density"), pc.res.get("density_atlas"), regions);
+    }
+    std::string name() const override { return "density_atlas"; }
+    std::vector<std::string> inputs() const override { return {"density"}; }
+    std::vector<std::string> outputs() const override { return {"density_atlas"}; }
+    void record(PassContext& pc) override {
+        gpu::copy_buffer_to_image(pc.cmd, pc.res.get("density"), pc.res.get("density_atlas"), regions_);
     }
 
 private:
-    std::vector<DensityGridGpu> grids_;
+    std::vector<VkBufferImageCopy> regions_;  // one per grid, the same every frame
 };
 }  // namespace
 
 PassPtr DensityVolume::make_pass(gpu::Context& ctx) const { return std::make_unique<DensityPass>(ctx, grids_); }
 
 std::string DensityVolume::atlas_unsupported(const gpu::Context& ctx) const {
-    if (!gpu::linear_filter_supported(ctx, VK_FORMAT_R32_SFLOAT))
-        return "this device cannot filter 32-bit float images linearly";
-    const uint32_t limit = ctx.props.limits.maxImageDimension3D;
-    if (atlas_extent_.width > limit || atlas_extent_.height > limit || atlas_extent_.depth > limit)
-        return fmt::format("{} grids stacked to {}x{}x{} voxels exceed this device's 3D image limit of {} per side",
-                           grids_.size(), atlas_extent_.width, atlas_extent_.height, atlas_extent_.depth, limit);
-    return {};
+    const std::string why = gpu::image3d_unsupported(ctx, atlas_extent_, VK_FORMAT_R32_SFLOAT);
+    return why.empty() ? why : fmt::format("{} grids stacked into one 3D image of {}", grids_.size(), why);
 }
 
 void DensityVolume::create_atlas(MethodSetup& s) const {
-    const std::string why = atlas_unsupported(s.gpu);
-    if (!why.empty()) fail("density atlas: {}", why);
     s.res.create_image3d("density_atlas", atlas_extent_, VK_FORMAT_R32_SFLOAT, 4);
 }
 

@@ -37,8 +37,8 @@ public:
     // The per-frame pass `density`: clear, splat every segment, resolve to float.
     PassPtr make_pass(gpu::Context& ctx) const;
     // The 3D image `density_atlas` (R32_SFLOAT) that holds every grid at its atlas_origin,
-    // for the texture unit's trilinear filter; after prepare(). Throws naming the limit if
-    // the device cannot filter R32_SFLOAT linearly or the stack exceeds maxImageDimension3D.
+    // for the texture unit's trilinear filter; after prepare(). Throws (naming the reason)
+    // where atlas_unsupported gives one.
     void create_atlas(MethodSetup& s) const;
     // Why this device cannot hold the atlas (no linear filter for R32_SFLOAT, or the stack
     // exceeds maxImageDimension3D); empty when it can. After prepare().

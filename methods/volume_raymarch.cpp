@@ -92,11 +92,10 @@ private:
 
 std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     std::vector<PassPtr> p;
-    const bool atlas = atlas_;
     p.push_back(volume_.make_pass(ctx));
-    if (atlas) p.push_back(volume_.make_atlas_pass());
+    if (atlas_) p.push_back(volume_.make_atlas_pass());
     p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(), params_["start_offset"].get<float>(),
-                                               atlas, params_["early_stop"].get<bool>(),
+                                               atlas_, params_["early_stop"].get<bool>(),
                                                params_["share_directions"].get<bool>()));
     return p;
 }

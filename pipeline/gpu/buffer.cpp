@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include <fmt/format.h>
+
 #include "pipeline/core/error.h"
 
 namespace strandlab::gpu {
@@ -71,25 +73,26 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkIma
 }
 }  // namespace
 
-bool linear_filter_supported(const Context& ctx, VkFormat format) {
+std::string image3d_unsupported(const Context& ctx, VkExtent3D extent, VkFormat format) {
+    const uint32_t limit = ctx.props.limits.maxImageDimension3D;
+    if (extent.width == 0 || extent.height == 0 || extent.depth == 0 || extent.width > limit ||
+        extent.height > limit || extent.depth > limit)
+        return fmt::format("{}x{}x{} texels: each side must be 1..{} (this device's maxImageDimension3D)", extent.width,
+                           extent.height, extent.depth, limit);
     VkFormatProperties fp;
     vkGetPhysicalDeviceFormatProperties(ctx.physical, format, &fp);
     const VkFormatFeatureFlags want = VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT |
                                       VK_FORMAT_FEATURE_TRANSFER_DST_BIT | VK_FORMAT_FEATURE_TRANSFER_SRC_BIT;
-    return (fp.optimalTilingFeatures & want) == want;
+    if ((fp.optimalTilingFeatures & want) != want)
+        return fmt::format("this device cannot sample format {} with linear filtering", int(format));
+    return {};
 }
 
 Buffer create_image3d(Context& ctx, VkExtent3D extent, VkFormat format, uint32_t texel_bytes, const std::string& name) {
-    const uint32_t limit = ctx.props.limits.maxImageDimension3D;
-    if (extent.width == 0 || extent.height == 0 || extent.depth == 0 || extent.width > limit ||
-        extent.height > limit || extent.depth > limit)
-        fail("image '{}' of {}x{}x{} texels: each side must be 1..{} (this device's maxImageDimension3D)", name,
-             extent.width, extent.height, extent.depth, limit);
-    if (!linear_filter_supported(ctx, format))
-        fail("image '{}': this device cannot filter format {} linearly", name, int(format));
+    const std::string why = image3d_unsupported(ctx, extent, format);
+    if (!why.empty()) fail("image '{}': {}", name, why);
     Buffer b;
     b.name = name;
-    b.extent = extent;
     b.size = VkDeviceSize(extent.width) * extent.height * extent.depth * texel_bytes;
     VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ii.imageType = VK_IMAGE_TYPE_3D;

@@ -23,7 +23,6 @@ struct Buffer {
     VkImage image = VK_NULL_HANDLE;
     VkImageView view = VK_NULL_HANDLE;
     VkSampler sampler = VK_NULL_HANDLE;
-    VkExtent3D extent{0, 0, 0};
 };
 
 enum class Memory { DeviceLocal, Staging };
@@ -31,11 +30,12 @@ enum class Memory { DeviceLocal, Staging };
 Buffer create_buffer(Context& ctx, VkDeviceSize size, const std::string& name, Memory mem = Memory::DeviceLocal);
 void destroy_buffer(Context& ctx, Buffer& b);  // also destroys an image
 
-// Whether `format` can be sampled with linear filtering from an optimally tiled image.
-bool linear_filter_supported(const Context& ctx, VkFormat format);
+// Why this device cannot make create_image3d's image of `extent` and `format` (a side beyond
+// maxImageDimension3D, or no linear filtering of the format); empty when it can.
+std::string image3d_unsupported(const Context& ctx, VkExtent3D extent, VkFormat format);
 // A device-local 3D image of one-channel `format` (sampled, transfer source and destination),
 // cleared to 0, with a sampler that filters linearly and reads transparent black outside it.
-// Throws if the extent exceeds maxImageDimension3D or the format cannot be filtered linearly.
+// Throws, naming the image, where image3d_unsupported gives a reason.
 Buffer create_image3d(Context& ctx, VkExtent3D extent, VkFormat format, uint32_t texel_bytes, const std::string& name);
 // Copies tightly packed texels from `src` into boxes of `dst` (each region's bufferOffset,
 // imageOffset and imageExtent), between the layout transitions that order them after

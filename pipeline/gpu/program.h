@@ -32,8 +32,10 @@ std::string shader_dir();
 Program create_program(Context& ctx, const std::string& name, const std::vector<uint32_t>& spec = {});
 void destroy_program(Context& ctx, Program& p);
 
-// Binds the program, its buffers (in binding order; an image where the program samples one) and push constants (for a dispatch the
-// caller records, such as vkCmdDispatchIndirect). Fails unless push_bytes == p.push_bytes.
+// Binds the program, its buffers (in binding order; an image where the program samples
+// one) and push constants (for a dispatch the caller records, such as
+// vkCmdDispatchIndirect). Fails unless push_bytes == p.push_bytes and each resource is of
+// its binding's kind.
 void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buffer* const* buffers, size_t count,
                   const void* push, size_t push_bytes);
 // Bindings (in binding order) and push constants, then vkCmdDispatch(groups).

@@ -8,17 +8,19 @@ Resources::~Resources() {
     for (auto& [name, b] : buffers_) gpu::destroy_buffer(ctx_, b);
 }
 
-gpu::Buffer& Resources::create(const std::string& name, VkDeviceSize bytes) {
+gpu::Buffer& Resources::put(const std::string& name, gpu::Buffer b) {
     auto it = buffers_.find(name);
     if (it != buffers_.end()) gpu::destroy_buffer(ctx_, it->second);
-    return buffers_[name] = gpu::create_buffer(ctx_, bytes, name);
+    return buffers_[name] = b;
+}
+
+gpu::Buffer& Resources::create(const std::string& name, VkDeviceSize bytes) {
+    return put(name, gpu::create_buffer(ctx_, bytes, name));
 }
 
 gpu::Buffer& Resources::create_image3d(const std::string& name, VkExtent3D extent, VkFormat format,
                                        uint32_t texel_bytes) {
-    auto it = buffers_.find(name);
-    if (it != buffers_.end()) gpu::destroy_buffer(ctx_, it->second);
-    return buffers_[name] = gpu::create_image3d(ctx_, extent, format, texel_bytes, name);
+    return put(name, gpu::create_image3d(ctx_, extent, format, texel_bytes, name));
 }
 
 gpu::Buffer& Resources::get(const std::string& name) {

@@ -41,6 +41,7 @@ public:
     std::map<std::string, VkDeviceSize> sizes() const;
 
 private:
+    gpu::Buffer& put(const std::string& name, gpu::Buffer b);  // replaces (and destroys) one of that name
     gpu::Context& ctx_;
     std::map<std::string, gpu::Buffer> buffers_;
 };

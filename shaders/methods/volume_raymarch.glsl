@@ -55,7 +55,7 @@ float transmittance_towards(vec3 p, vec3 wi, float light_distance) {
 
 // The first light k <= j whose shadow rays from any point are light j's: both cast shadows,
 // and both are directional with one direction, or both positional at one position. The
-// same for every vertex (lights are per frame), so every lane branches alike.
+// same for every vertex (lights are per frame): main computes it once per workgroup.
 uint shared_with(uint j) {
     LightGpu a = frame.light[j];
     bool dir_a = (uint(a.direction_type.w) & LIGHT_TYPE_MASK) == LIGHT_DIRECTIONAL;
@@ -69,7 +69,14 @@ uint shared_with(uint j) {
     return j;
 }
 
+shared uint share_source[MAX_LIGHTS];  // shared_with(l) of every light l
+
 void main() {
+    if (SHARE_DIRECTIONS) {  // before any lane returns: the barrier needs them all
+        uint l = gl_LocalInvocationID.x;
+        if (l < min(frame.lights.x, MAX_LIGHTS)) share_source[l] = shared_with(l);
+        barrier();
+    }
     ModelGpu m = models[pc.model];
     uint i;
     if (!listed_vertex(pc.model, m.vertices.x, i)) return;
@@ -81,7 +88,7 @@ void main() {
         for (uint j = 0u; j < 4u && l0 + j < frame.lights.x; ++j) {
             LightSample ls = sample_light(frame.light[l0 + j], p);
             if (!ls.shadows) continue;
-            uint k = SHARE_DIRECTIONS ? shared_with(l0 + j) : l0 + j;
+            uint k = SHARE_DIRECTIONS ? share_source[l0 + j] : l0 + j;
             if (k == l0 + j) {
                 vis[j] = transmittance_towards(p, ls.wi, ls.distance);
                 // A non-finite vertex gives NaN, which would pack to an undefined byte: keep it lit.

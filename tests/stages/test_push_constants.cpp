@@ -143,6 +143,10 @@ TEST(Descriptors, ReflectedTypesAndABufferForASamplerIsRefused) {
     EXPECT_THROW(gpu::download<float>(ctx, img), Error);  // an image is not read back as a buffer
     EXPECT_THROW(gpu::create_image3d(ctx, {ctx.props.limits.maxImageDimension3D + 1, 1, 1}, VK_FORMAT_R32_SFLOAT, 4, "big"),
                  Error);
+    EXPECT_EQ(gpu::image3d_unsupported(ctx, {4, 4, 4}, VK_FORMAT_R32_SFLOAT), "");
+    EXPECT_NE(gpu::image3d_unsupported(ctx, {1, 1, ctx.props.limits.maxImageDimension3D + 1}, VK_FORMAT_R32_SFLOAT)
+                  .find("maxImageDimension3D"),
+              std::string::npos);
     gpu::destroy_buffer(ctx, img);
     gpu::destroy_buffer(ctx, buf);
     gpu::destroy_program(ctx, atlas);
