@@ -54,6 +54,7 @@ if(STRANDLAB_OFFLINE)
 endif()
 
 set(STRANDLAB_BIN_DIR ${CMAKE_BINARY_DIR}/bin)
+include(cmake/layering.cmake)
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
 add_subdirectory(pipeline)

@@ -6,9 +6,9 @@
 #include <spdlog/spdlog.h>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/frame_lights.h"
 #include "pipeline/stages/vertex_list.h"
 #include "pipeline/gpu/buffer.h"
-#include "pipeline/renderer.h"
 #include "shared/deep_opacity_types.h"
 #include "shared/push_constants.h"
 

@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "methods/visibility_method.h"
-#include "pipeline/io/offline/vdb_io.h"  // the plain VoxelGrid struct only: no OpenVDB here
+#include "pipeline/core/voxel_grid.h"
 #include "shaders/methods/density_grid.h"
 
 namespace strandlab {

@@ -12,6 +12,7 @@
 #include "methods/visibility_method.h"
 #include "pipeline/atlas_report.h"
 #include "pipeline/composition.h"
+#include "pipeline/core/frame_lights.h"
 #include "pipeline/core/image.h"
 #include "pipeline/graph.h"
 #include "shared/gpu_types.h"
@@ -97,15 +98,5 @@ public:
     // hair model and transparent object (render JSON `composition`).
     nlohmann::json composition_report() const;
 };
-
-// The lights as the shading passes see them (frame.light[]): scene lights in order, a
-// uniform environment expanded in place into ENV_DIRECTIONS directional lights (type flag
-// 256). `environment` receives the environment radiance (background, mesh ambient).
-std::vector<shader::LightGpu> frame_lights(const Scene& scene, float frame, glm::vec3* environment = nullptr);
-
-// The uniform environment as ENV_DIRECTIONS directions (a Fibonacci sphere), each carrying
-// radiance * 4 pi / ENV_DIRECTIONS: how the per-vertex shading integrates it. The
-// exact-visibility reference traces the same directions.
-std::vector<glm::vec3> environment_directions();
 
 }  // namespace strandlab

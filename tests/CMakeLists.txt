@@ -41,6 +41,8 @@ if(STRANDLAB_OFFLINE)
   strandlab_test(test_reference reference strandlab_offline)
 endif()
 
+add_subdirectory(layering)
+
 # The figure and summary scripts (Python, Debian's matplotlib/numpy: /usr/bin/python3, not a
 # pyenv interpreter that lacks them), on synthetic results folders.
 add_test(NAME Figures.Scripts COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/figures/test_figures.py)

@@ -10,6 +10,7 @@
 #include "methods/offline_services.h"
 #include "pipeline/io/offline/exr_io.h"
 #include "pipeline/io/offline/ply_io.h"
+#include "pipeline/io/offline/vdb_io.h"
 
 namespace strandlab {
 

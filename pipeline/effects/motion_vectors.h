@@ -9,16 +9,9 @@
 #include <memory>
 
 #include "pipeline/effect.h"
+#include "pipeline/stages/motion.h"
 
 namespace strandlab {
-
-struct MotionState {
-    uint32_t write_half = 0;
-    uint32_t has_prev = 0;
-};
-
-PassPtr make_motion_pass(gpu::Context& ctx, uint32_t vertices, bool full_precision,
-                         std::shared_ptr<const MotionState> state);
 
 class MotionVectorsEffect : public Effect {
 public:

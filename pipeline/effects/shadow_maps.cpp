@@ -8,9 +8,9 @@
 #include <spdlog/spdlog.h>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/frame_lights.h"
 #include "pipeline/core/shadow_proxy.h"
 #include "pipeline/io/groom_io.h"
-#include "pipeline/renderer.h"
 
 namespace strandlab {
 

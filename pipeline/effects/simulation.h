@@ -12,12 +12,9 @@
 #include "methods/density_volume.h"
 #include "pipeline/core/sdf_grid.h"
 #include "pipeline/effect.h"
+#include "pipeline/stages/simulate.h"
 
 namespace strandlab {
-
-// `longest`: the most vertices of a simulated strand (sizes the workgroup memory).
-PassPtr make_simulate_pass(gpu::Context& ctx, uint32_t strands, bool writes_positions, uint32_t longest,
-                           bool workgroup_memory);
 
 class SimulationEffect : public Effect {
 public:

@@ -8,10 +8,9 @@
 #pragma once
 #include "pipeline/core/skin_binding.h"
 #include "pipeline/effect.h"
+#include "pipeline/stages/skin.h"
 
 namespace strandlab {
-
-PassPtr make_skin_pass(gpu::Context& ctx, uint32_t vertices, bool from_simulation);
 
 class SkinningEffect : public Effect {
 public:

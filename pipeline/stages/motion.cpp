@@ -1,6 +1,6 @@
 // motion: per-pixel motion vectors of the hair from the previous frame's vertex cache, then
 // this frame's cache (shaders/stages/motion.comp.glsl, motion_store.comp.glsl).
-#include "pipeline/effects/motion_vectors.h"
+#include "pipeline/stages/motion.h"
 #include "shared/push_constants.h"
 
 namespace strandlab {

@@ -2,7 +2,7 @@
 // memory when the longest strand fits (shaders/stages/simulate.comp.glsl).
 #include <algorithm>
 
-#include "pipeline/effects/simulation.h"
+#include "pipeline/stages/simulate.h"
 
 namespace strandlab {
 namespace {

@@ -1,5 +1,5 @@
 // skin: world positions from the current head triangles (shaders/stages/skin.comp.glsl).
-#include "pipeline/effects/skinning.h"
+#include "pipeline/stages/skin.h"
 #include "shared/push_constants.h"
 
 namespace strandlab {

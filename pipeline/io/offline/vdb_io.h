@@ -3,22 +3,11 @@
 // Houdini. Only vdb_io.cpp includes OpenVDB (it compiles slowly); this header is plain.
 #pragma once
 #include <filesystem>
-#include <string>
 #include <vector>
 
-#include <glm/glm.hpp>
+#include "pipeline/core/voxel_grid.h"
 
 namespace strandlab {
-
-// Voxel (i, j, k) is values[i + dims.x * (j + dims.y * k)]; its centre is at
-// origin + (ijk + 0.5) * voxel_size (origin: the corner of voxel (0,0,0)).
-struct VoxelGrid {
-    std::string name;
-    glm::vec3 origin{0.f};
-    float voxel_size = 1.f;
-    glm::uvec3 dims{0};
-    std::vector<float> values;
-};
 
 // One FloatGrid per entry, named after it. Throws strandlab::Error naming the file on
 // failure (bad grid, unwritable file).
