@@ -94,23 +94,15 @@ private:
 }  // namespace
 
 
-BakedShSettings baked_sh_settings(const nlohmann::json& p) {
+BakedShSettings baked_sh_settings(const nlohmann::json& params) {
+    // Each value checked by the table (a caller may pass an edited copy of params()); the
+    // rules between parameters follow.
+    const nlohmann::json p = resolve_params(baked_sh_params(), params, param_error("method 'baked-sh'"));
     BakedShSettings s;
-    auto integer = [&](const char* key, int64_t lo, int64_t hi) {
-        int64_t v = p.at(key).get<int64_t>();
-        if (v < lo || v > hi) fail("method 'baked-sh': parameter '{}' = {} must be in [{}, {}]", key, v, lo, hi);
-        return v;
-    };
-    auto real = [&](const char* key, float lo, float hi) {
-        float v = p.at(key).get<float>();
-        if (!std::isfinite(v) || v < lo || v > hi)
-            fail("method 'baked-sh': parameter '{}' = {} must be in [{}, {}]", key, v, lo, hi);
-        return v;
-    };
-    s.rays = uint32_t(integer("rays", 1, 1 << 16));
-    s.miss_bias = real("miss_bias", 0.f, 1e4f);
-    s.mesh_crossings = real("mesh_crossings", 0.f, 1e4f);
-    s.seed = uint64_t(integer("seed", 0, INT64_MAX));
+    s.rays = p.at("rays").get<uint32_t>();
+    s.miss_bias = p.at("miss_bias").get<float>();
+    s.mesh_crossings = p.at("mesh_crossings").get<float>();
+    s.seed = p.at("seed").get<uint64_t>();
     s.frame = parse_baked_sh_frame(p.at("frame").get<std::string>());
 
     // The basis, and the parameters only some bases read: a non-default value of one the
@@ -127,8 +119,8 @@ BakedShSettings baked_sh_settings(const nlohmann::json& p) {
     if (s.window != shader::BAKED_WINDOW_NONE && s.basis != shader::BAKED_BASIS_SH)
         fail("method 'baked-sh': window '{}' applies to basis sh only (basis is {})", window, basis);
     const int64_t order = p.at("order").get<int64_t>();
-    s.lobes = uint32_t(integer("lobes", 1, shader::BAKED_SG_MAX_LOBES));
-    s.sharpness = real("sharpness", 0.5f, 64.f);
+    s.lobes = p.at("lobes").get<uint32_t>();
+    s.sharpness = p.at("sharpness").get<float>();
     if (s.basis != shader::BAKED_BASIS_SG && (s.lobes != defaults.lobes || s.sharpness != defaults.sharpness))
         fail("method 'baked-sh': parameters 'lobes' and 'sharpness' apply to basis sg only (basis is {})", basis);
     if (s.basis == shader::BAKED_BASIS_SG) {
@@ -136,15 +128,18 @@ BakedShSettings baked_sh_settings(const nlohmann::json& p) {
             fail("method 'baked-sh': parameter 'order' does not apply to basis sg (its size is 'lobes')");
         s.order = 0;
     } else if (s.basis == shader::BAKED_BASIS_ZONAL) {
-        s.order = uint32_t(integer("order", 1, shader::BAKED_ZONAL_MAX_ORDER));
+        s.order = uint32_t(order);
         // The least-squares fit needs at least one ray per coefficient.
         if (s.rays < s.order)
             fail("method 'baked-sh': basis zonal of order {} needs at least {} rays (rays is {})", s.order, s.order,
                  s.rays);
     } else {
-        s.order = uint32_t(integer("order", 1, kBakedShMaxOrder));
+        if (order > int64_t(kBakedShMaxOrder))
+            fail("method 'baked-sh': parameter 'order' = {} must be in 1..{} for basis sh (up to {} for zonal)", order,
+                 kBakedShMaxOrder, shader::BAKED_ZONAL_MAX_ORDER);
+        s.order = uint32_t(order);
     }
-    s.rebake_budget = uint32_t(integer("rebake_budget", 0, int64_t(1) << 31));
+    s.rebake_budget = p.at("rebake_budget").get<uint32_t>();
     if (s.rebake_budget > 0 && s.basis != shader::BAKED_BASIS_SH)
         fail("method 'baked-sh': parameter 'rebake_budget' = {} re-bakes the sh basis only (basis is {})",
              s.rebake_budget, basis);
@@ -170,30 +165,38 @@ bool same_baked_basis(const BakedSh& b, const BakedShSettings& s) {
            b.sharpness == want.sharpness;
 }
 
-std::vector<MethodParam> BakedShMethod::parameters() const {
-    return {
-        {"file", "", "baked file from `strandlab bake`; empty: bake in-process (full binary only)"},
-        {"rays", 64, "stratified rays per vertex (bake)"},
-        {"basis", "sh", "stored function of the crossings: \"sh\" real SH (order 1-3), \"sg\" a constant plus "
-                        "`lobes` spherical Gaussians (fixed Fibonacci axes), \"zonal\" a Legendre series in "
-                        "cos(light, current tangent) of `order` terms (follows the tangent; ignores `frame`) (bake)"},
-        {"order", 2, "sh: 1 = 1 coefficient, 2 = 4 (L0+L1), 3 = 9; zonal: Legendre terms, 1-8; not sg (bake)"},
-        {"window", "none", "sh only: \"hanning\" or \"lanczos\" scales band l at projection against ringing (bake)"},
-        {"lobes", 8, "sg only: lobes, 1-16 (lobes + 1 coefficients) (bake)"},
-        {"sharpness", 4.0, "sg only: lambda of the lobes exp(lambda (mu.w - 1)), 0.5-64 (bake)"},
-        {"miss_bias", 6.0, "a ray that hits nothing stores -miss_bias crossings: less overshadowing at glancing "
-                           "angles, backlit glow kept (bake; 6 minimised the transmittance error on the training scenes)"},
-        {"mesh_crossings", 8.0, "crossings a head-mesh hit counts: large, so t^n ~ 0 (bake)"},
-        {"seed", 1, "seed of the per-vertex ray directions (bake)"},
-        {"frame", "strand", "frame of the baked directions: \"strand\" moves with the hair (skinned root TBN, "
-                            "parallel-transported along the strand under simulation; the identity on a static "
-                            "scene), \"root\" with the skinned root only, \"world\" stays where the bake was made "
-                            "(bake)"},
-        {"rebake_budget", 0, "vertices re-baked on the GPU per frame against the current segments (round-robin; "
-                             "the others keep their last bake), by the bake's rules; more than the vertex count "
-                             "re-bakes all of them every frame; 0 = off; basis sh only"},
+const ParamTable& baked_sh_params() {
+    static const ParamTable table = {
+        text("file", "", "baked file from `strandlab bake`; empty: bake in-process (full binary only)"),
+        integer("rays", 64, 1, 1 << 16, "stratified rays per vertex (bake)"),
+        choice("basis", "sh", {"sh", "sg", "zonal"},
+               "stored function of the crossings: \"sh\" real SH (order 1-3), \"sg\" a constant plus `lobes` "
+               "spherical Gaussians (fixed Fibonacci axes), \"zonal\" a Legendre series in cos(light, current "
+               "tangent) of `order` terms (follows the tangent; ignores `frame`) (bake)"),
+        integer("order", 2, 1, shader::BAKED_ZONAL_MAX_ORDER,
+                "sh: 1 = 1 coefficient, 2 = 4 (L0+L1), 3 = 9; zonal: Legendre terms, 1-8; not sg (bake)"),
+        choice("window", "none", {"none", "hanning", "lanczos"},
+               "sh only: hanning or lanczos scales band l at projection against ringing (bake)"),
+        integer("lobes", 8, 1, shader::BAKED_SG_MAX_LOBES, "sg only: lobes (lobes + 1 coefficients) (bake)"),
+        real("sharpness", 4.0, 0.5, 64.0, "sg only: lambda of the lobes exp(lambda (mu.w - 1)) (bake)"),
+        real("miss_bias", 6.0, 0.0, 1e4,
+             "a ray that hits nothing stores -miss_bias crossings: less overshadowing at glancing angles, backlit "
+             "glow kept (bake; 6 minimised the transmittance error on the training scenes)"),
+        real("mesh_crossings", 8.0, 0.0, 1e4, "crossings a head-mesh hit counts: large, so t^n ~ 0 (bake)"),
+        integer("seed", 1, 0, INT64_MAX, "seed of the per-vertex ray directions (bake)"),
+        choice("frame", "strand", {"strand", "root", "world"},
+               "frame of the baked directions: strand moves with the hair (skinned root TBN, parallel-transported "
+               "along the strand under simulation; the identity on a static scene), root with the skinned root "
+               "only, world stays where the bake was made (bake)"),
+        integer("rebake_budget", 0, 0, int64_t(1) << 31,
+                "vertices re-baked on the GPU per frame against the current segments (round-robin; the others keep "
+                "their last bake), by the bake's rules; more than the vertex count re-bakes all of them every "
+                "frame; 0 = off; basis sh only"),
     };
+    return table;
 }
+
+ParamTable BakedShMethod::parameters() const { return baked_sh_params(); }
 
 void BakedShMethod::prepare(MethodSetup& ms) {
     const BakedShSettings s = baked_sh_settings(params_);

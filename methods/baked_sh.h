@@ -65,6 +65,8 @@ struct BakedShSettings {
     // Off by default: with it off nothing of the method changes (the regression goldens).
     uint32_t rebake_budget = 0;
 };
+// The parameter table of baked-sh (the method's parameters(); the bake reads the same).
+const ParamTable& baked_sh_params();
 BakedShSettings baked_sh_settings(const nlohmann::json& params);
 // The FRAME_* flags a bake with `s` uses in `scene`: baked_sh_frame_flags of s.frame, except
 // zonal, which follows the current tangent and so is always 0 (world).
@@ -86,7 +88,7 @@ public:
     std::string description() const override {
         return "shipped: offline Embree bake of fibre crossings per vertex, stored as clamped low-order SH (the shipped basis; also windowed SH, spherical Gaussians or zonal), miss rays biased";
     }
-    std::vector<MethodParam> parameters() const override;
+    ParamTable parameters() const override;
     bool provides_visibility() const override { return true; }
     void prepare(MethodSetup& setup) override;
     std::vector<PassPtr> passes(gpu::Context& ctx) override;

@@ -154,37 +154,21 @@ std::vector<uint32_t> deep_opacity_light_maps(const std::vector<shader::LightGpu
     return out;
 }
 
-std::vector<MethodParam> DeepOpacityMethod::parameters() const {
+ParamTable DeepOpacityMethod::parameters() const {
     return {
-        {"map_size", 512, "texels per side of each light's map (8..4096): map_size^2 texels per light"},
-        {"layers", 4, "opacity layers per texel (1..16)"},
-        {"layer_spacing", 0.1,
-         "depth of each layer as a fraction of the groom's depth extent along the light (0..1]; layers are uniform, "
-         "the last one holds everything beyond"},
-        {"environment", true, "give each of the environment's 8 directions its own map (false: unshadowed)"},
-        {"max_lights", 16, "most maps allowed (1..16): a guard on memory, the scene is refused beyond it"},
-        {"mesh_bias", 2.0, "depth bias of the head-mesh test, in texels (>= 0)"},
+        integer("map_size", 512, 8, 4096, "texels per side of each light's map: map_size^2 texels per light"),
+        integer("layers", 4, 1, 16, "opacity layers per texel"),
+        real("layer_spacing", 0.1, 0.0, 1.0,
+             "depth of each layer as a fraction of the groom's depth extent along the light; layers are uniform, "
+             "the last one holds everything beyond",
+             true),
+        flag("environment", true, "give each of the environment's 8 directions its own map (false: unshadowed)"),
+        integer("max_lights", 16, 1, shader::MAX_LIGHTS, "most maps allowed: a guard on memory, the scene is refused beyond it"),
+        real("mesh_bias", 2.0, 0.0, kUnbounded, "depth bias of the head-mesh test, in texels"),
     };
-}
-
-void DeepOpacityMethod::check_params() const {
-    auto bad = [&](const char* key, const char* range) {
-        fail("method '{}': parameter '{}' must be {} (got {})", name(), key, range, params_.at(key).dump());
-    };
-    int64_t size = params_.at("map_size").get<int64_t>();
-    if (size < 8 || size > 4096) bad("map_size", "in 8..4096");
-    int64_t layers = params_.at("layers").get<int64_t>();
-    if (layers < 1 || layers > 16) bad("layers", "in 1..16");
-    double spacing = params_.at("layer_spacing").get<double>();
-    if (!(spacing > 0.0 && spacing <= 1.0)) bad("layer_spacing", "in (0, 1]");
-    int64_t max_lights = params_.at("max_lights").get<int64_t>();
-    if (max_lights < 1 || max_lights > int64_t(shader::MAX_LIGHTS)) bad("max_lights", "in 1..16");
-    double bias = params_.at("mesh_bias").get<double>();
-    if (!(bias >= 0.0 && std::isfinite(bias))) bad("mesh_bias", "finite and >= 0");
 }
 
 void DeepOpacityMethod::prepare(MethodSetup& ms) {
-    check_params();
     auto lights = frame_lights(ms.scene, 0.f);
     map_of_light_ = deep_opacity_light_maps(lights, params_.at("environment").get<bool>());
     uint32_t maps = 0;

@@ -41,14 +41,13 @@ public:
         return "deep opacity maps (Yuksel and Keyser 2008) per shadow-casting light: hair rasterized per light "
                "into depth layers of fibre crossings";
     }
-    std::vector<MethodParam> parameters() const override;
+    ParamTable parameters() const override;
     bool provides_visibility() const override { return true; }
     void prepare(MethodSetup& ms) override;
     std::vector<PassPtr> passes(gpu::Context& ctx) override;
     nlohmann::json report() const override;
 
     // Throws strandlab::Error naming the parameter if a value is out of range.
-    void check_params() const;
 
 private:
     DeepOpacityMemory memory_;

@@ -75,35 +75,22 @@ ProbeLayout probes_layout(const std::vector<const Groom*>& grooms, const std::ve
     return l;
 }
 
-std::vector<MethodParam> ProbesMethod::parameters() const {
-    return {{"spacing", 4, "a probe every N vertices along each strand (and at its last vertex); vertices between "
-                           "two probes interpolate them (1..64)"},
-            {"rays", 32, "stochastic traces per probe (1..1024): a Fibonacci set turned per probe"},
-            {"basis", "sh2", "sh2 (4 coefficients), sh3 (9) or sg (a constant + 8 spherical Gaussians, 9)"},
-            {"sharpness", 4.0, "lambda of the sg lobes exp(lambda (mu.w - 1)) (0.5..64; sg only)"},
-            {"grid_resolution", 128, "voxels along each groom's longest axis (2..256; 256^3 floats = 64 MiB)"},
-            {"steps", 24, "samples per grid a ray crosses, from start_offset to the grid exit (1..1024)"},
-            {"start_offset", 0.0, "voxels skipped from the probe before sampling (limits self-occlusion; 0 was best on the training scenes)"},
-            {"seed", 1, "seeds the per-probe ray rotations and sample jitter (the same every frame)"}};
+ParamTable ProbesMethod::parameters() const {
+    return {integer("spacing", 4, 1, 64, "a probe every N vertices along each strand (and at its last vertex); vertices "
+                                          "between two probes interpolate them"),
+            integer("rays", 32, 1, 1024, "stochastic traces per probe: a Fibonacci set turned per probe"),
+            choice("basis", "sh2", {"sh2", "sh3", "sg"}, "sh2 (4 coefficients), sh3 (9) or sg (a constant + 8 spherical Gaussians, 9)"),
+            real("sharpness", 4.0, 0.5, 64.0, "lambda of the sg lobes exp(lambda (mu.w - 1)) (sg only)"),
+            integer("grid_resolution", 128, 2, DENSITY_MAX_RESOLUTION, "voxels along each groom's longest axis (256^3 floats = 64 MiB)"),
+            integer("steps", 24, 1, 1024, "samples per grid a ray crosses, from start_offset to the grid exit"),
+            real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the probe before sampling (limits self-occlusion; 0 was best on the training scenes)"),
+            integer("seed", 1, 0, UINT32_MAX, "seeds the per-probe ray rotations and sample jitter (the same every frame)")};
 }
 
 void ProbesMethod::prepare(MethodSetup& s) {
-    int64_t spacing = params_["spacing"].get<int64_t>(), rays = params_["rays"].get<int64_t>();
-    int64_t res = params_["grid_resolution"].get<int64_t>(), steps = params_["steps"].get<int64_t>();
-    int64_t seed = params_["seed"].get<int64_t>();
-    double sharpness = params_["sharpness"].get<double>(), offset = params_["start_offset"].get<double>();
-    if (spacing < 1 || spacing > 64) fail("method 'probes': spacing {} is outside 1..64 (vertices per probe)", spacing);
-    if (rays < 1 || rays > 1024) fail("method 'probes': rays {} is outside 1..1024", rays);
+    const int64_t spacing = params_["spacing"].get<int64_t>(), res = params_["grid_resolution"].get<int64_t>();
+    const double sharpness = params_["sharpness"].get<double>();
     basis_ = probes_basis_from_name(params_["basis"].get<std::string>());
-    if (!(sharpness >= 0.5 && sharpness <= 64.0))
-        fail("method 'probes': sharpness {} is outside 0.5..64 (sg lobe lambda)", sharpness);
-    if (res < 2 || res > int64_t(DENSITY_MAX_RESOLUTION))
-        fail("method 'probes': grid_resolution {} is outside 2..{} (256^3 floats = 64 MiB)", res,
-             DENSITY_MAX_RESOLUTION);
-    if (steps < 1 || steps > 1024) fail("method 'probes': steps {} is outside 1..1024", steps);
-    if (!(offset >= 0.0) || !std::isfinite(offset))
-        fail("method 'probes': start_offset {} must be a finite number of voxels >= 0", offset);
-    if (seed < 0 || seed > int64_t(UINT32_MAX)) fail("method 'probes': seed {} is outside 0..2^32-1", seed);
 
     volume_.prepare(s, uint32_t(res));
     std::vector<const Groom*> grooms;

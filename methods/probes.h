@@ -57,7 +57,7 @@ public:
         return "stochastic traces through a per-frame density volume into visibility probes (SH or SG), one "
                "lookup for all lights (hair only)";
     }
-    std::vector<MethodParam> parameters() const override;
+    ParamTable parameters() const override;
     bool provides_visibility() const override { return true; }
     void prepare(MethodSetup& s) override;
     std::vector<PassPtr> passes(gpu::Context& ctx) override;

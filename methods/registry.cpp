@@ -49,24 +49,10 @@ std::unique_ptr<VisibilityMethod> create_method(const std::string& name) {
 }
 
 void VisibilityMethod::configure(const nlohmann::json& overrides) {
-    if (params_.empty())
-        for (auto& p : parameters()) params_[p.name] = p.default_value;
-    for (auto& [key, value] : overrides.items()) {
-        if (!params_.contains(key)) {
-            std::string known;
-            for (auto& p : parameters()) known += (known.empty() ? "" : ", ") + p.name;
-            fail("method '{}' has no parameter '{}' (parameters: {})", name(), key, known.empty() ? "none" : known);
-        }
-        // The declared default fixes the type, not the current value: a float parameter set to
-        // an integer (0) once must still take 0.25 later.
-        nlohmann::json def;
-        for (auto& p : parameters())
-            if (p.name == key) def = p.default_value;
-        bool ok = def.type() == value.type() || (def.is_number() && value.is_number() && !def.is_number_integer()) ||
-                  (def.is_number_integer() && value.is_number_unsigned());
-        if (!ok) fail("method '{}': parameter '{}' must be {} (got {})", name(), key, def.type_name(), value.dump());
-        params_[key] = def.is_number_float() && value.is_number() ? nlohmann::json(value.get<double>()) : value;
-    }
+    // Overrides accumulate over calls; each is checked against the declared table.
+    nlohmann::json merged = params_.empty() ? nlohmann::json::object() : params_;
+    for (auto& [key, value] : overrides.items()) merged[key] = value;
+    params_ = resolve_params(parameters(), merged, param_error("method '" + name() + "'"));
 }
 
 }  // namespace strandlab

@@ -8,7 +8,7 @@ class UnshadowedMethod : public VisibilityMethod {
 public:
     std::string name() const override { return "unshadowed"; }
     std::string description() const override { return "no self-shadowing: every light reaches every vertex"; }
-    std::vector<MethodParam> parameters() const override { return {}; }
+    ParamTable parameters() const override { return {}; }
     bool provides_visibility() const override { return false; }
     nlohmann::json report() const override;
 };

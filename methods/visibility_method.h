@@ -12,15 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/core/assets.h"
+#include "pipeline/core/params.h"
 #include "pipeline/stages/pass.h"
 
 namespace strandlab {
 
-struct MethodParam {
-    std::string name;
-    nlohmann::json default_value;  // also fixes the type
-    std::string description;
-};
 
 struct MethodSetup {
     gpu::Context& gpu;
@@ -35,7 +31,8 @@ public:
     virtual ~VisibilityMethod() = default;
     virtual std::string name() const = 0;
     virtual std::string description() const = 0;
-    virtual std::vector<MethodParam> parameters() const = 0;
+    // The method's parameter table: every value configure() takes is checked against it.
+    virtual ParamTable parameters() const = 0;
     // Whether the method's passes write `light_visibility` (false: every light is visible).
     virtual bool provides_visibility() const = 0;
     // Offline preparation and GPU resources; called once before the first frame.
@@ -50,7 +47,8 @@ public:
 
     // Resolved parameters: defaults overridden by configure().
     const nlohmann::json& params() const { return params_; }
-    // Validates and applies overrides (name -> value); unknown names and wrong types throw.
+    // Validates (pipeline/core/params.h: names, types, ranges, choices) and applies
+    // overrides (name -> value) over the defaults; a bad one throws naming the method.
     void configure(const nlohmann::json& overrides);
 
 protected:

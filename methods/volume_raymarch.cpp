@@ -11,28 +11,22 @@
 
 namespace strandlab {
 
-std::vector<MethodParam> VolumeRaymarchMethod::parameters() const {
-    return {{"grid_resolution", 128, "voxels along each groom's longest axis (2..256; 256^3 floats = 64 MiB)"},
-            {"steps", 32, "samples per grid crossed, evenly spaced from start_offset to the grid exit (or the light)"},
-            {"start_offset", 0.0, "voxels skipped from the vertex before sampling (limits self-occlusion; 0 was best on the training scenes)"},
-            {"density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
-                                    "trilinear filter instead of interpolating 8 buffer reads per sample (the same "
-                                    "error and 0.6x the march on the training scenes; falls back to the buffer, with "
-                                    "a warning, where the device cannot hold the image)"},
-            {"early_stop", true, "stop a march once its transmittance rounds to 0 in 8 bits"},
-            {"share_directions", true, "lights whose shadow rays coincide (one direction, or one position) march once"},
-            {"dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)"}};
+ParamTable VolumeRaymarchMethod::parameters() const {
+    return {integer("grid_resolution", 128, 2, shader::DENSITY_MAX_RESOLUTION,
+                    "voxels along each groom's longest axis (256^3 floats = 64 MiB)"),
+            integer("steps", 32, 1, 1024, "samples per grid crossed, evenly spaced from start_offset to the grid exit (or the light)"),
+            real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the vertex before sampling (limits self-occlusion; 0 was best on the training scenes)"),
+            flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
+                                        "trilinear filter instead of interpolating 8 buffer reads per sample (the same "
+                                        "error and 0.6x the march on the training scenes; falls back to the buffer, with "
+                                        "a warning, where the device cannot hold the image)"),
+            flag("early_stop", true, "stop a march once its transmittance rounds to 0 in 8 bits"),
+            flag("share_directions", true, "lights whose shadow rays coincide (one direction, or one position) march once"),
+            text("dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)")};
 }
 
 void VolumeRaymarchMethod::prepare(MethodSetup& s) {
-    int64_t res = params_["grid_resolution"].get<int64_t>(), steps = params_["steps"].get<int64_t>();
-    double offset = params_["start_offset"].get<double>();
-    if (res < 2 || res > int64_t(shader::DENSITY_MAX_RESOLUTION))
-        fail("method 'volume-raymarch': grid_resolution {} is outside 2..{} (256^3 floats = 64 MiB)", res,
-             shader::DENSITY_MAX_RESOLUTION);
-    if (steps < 1 || steps > 1024) fail("method 'volume-raymarch': steps {} is outside 1..1024", steps);
-    if (!(offset >= 0.0) || !std::isfinite(offset))
-        fail("method 'volume-raymarch': start_offset {} must be a finite number of voxels >= 0", offset);
+    const int64_t res = params_["grid_resolution"].get<int64_t>();
     std::string vdb = params_["dump_vdb"].get<std::string>();
     if (!vdb.empty() && !offline_services().vdb_writer) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
 

@@ -30,7 +30,7 @@ public:
     std::string description() const override {
         return "ray-march a per-frame hair density volume towards each light (hair only, no mesh shadows)";
     }
-    std::vector<MethodParam> parameters() const override;
+    ParamTable parameters() const override;
     bool provides_visibility() const override { return true; }
     void prepare(MethodSetup& s) override;
     std::vector<PassPtr> passes(gpu::Context& ctx) override;

@@ -51,6 +51,10 @@ class Effect {
 public:
     virtual ~Effect() = default;
     virtual std::string name() const = 0;
+    virtual std::string description() const = 0;  // one line, for `strandlab effects`
+    // The scene sections whose keys are this effect's parameters (their tables:
+    // pipeline/core/effect_params.h); `strandlab effects` lists them.
+    virtual std::vector<std::string> sections() const { return {}; }
     // Effects this one needs (e.g. wind needs simulation); the graph adds them too.
     virtual std::vector<std::string> requires_effects() const { return {}; }
     // Effects whose passes (and frame updates) must come before this one's when both are

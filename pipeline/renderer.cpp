@@ -18,6 +18,26 @@ namespace strandlab {
 
 using namespace shader;
 
+const ParamTable& pipeline_params() {
+    static const ParamTable table = {
+        integer("alpha_degree", 2, 2, 5, "coverage-to-alpha fit: 2 (quadratic, shipped) or 5 (quintic)"),
+        integer("atlas_tiles", 0, 0, UINT32_MAX,
+                "visibility atlas capacity in 32x32 tiles (the device's buffer limit is checked at start); 0 = enough "
+                "for the whole screen"),
+        flag("every_vertex", false,
+             "shade and run the methods' per-vertex passes on every vertex of the drawn prefix, not only the visible "
+             "ones (per-vertex metrics read every vertex's transmittance)"),
+    };
+    return table;
+}
+
+void apply_pipeline_params(RenderOptions& o, const nlohmann::json& overrides) {
+    const nlohmann::json v = resolve_params(pipeline_params(), nlohmann::json(overrides), param_error("pipeline"));
+    if (overrides.contains("alpha_degree")) o.alpha_degree = v["alpha_degree"].get<uint32_t>();
+    if (overrides.contains("atlas_tiles")) o.atlas_tiles = v["atlas_tiles"].get<uint32_t>();
+    if (overrides.contains("every_vertex")) o.every_vertex = v["every_vertex"].get<bool>();
+}
+
 namespace {
 // vkCmdUpdateBuffer takes at most 65536 bytes a call (a multiple of 4).
 void update_buffer(VkCommandBuffer cmd, gpu::Buffer& dst, const void* data, size_t bytes) {

@@ -14,6 +14,7 @@
 #include "pipeline/composition.h"
 #include "pipeline/core/frame_lights.h"
 #include "pipeline/core/image.h"
+#include "pipeline/core/params.h"
 #include "pipeline/graph.h"
 #include "shared/gpu_types.h"
 
@@ -33,6 +34,12 @@ struct RenderOptions {
     // only on the visible ones (per-vertex metrics read every vertex's transmittance).
     bool every_vertex = false;
 };
+
+// The pipeline's options a user sets (`--set pipeline.KEY=VALUE`, listed by `strandlab
+// effects`): alpha_degree, atlas_tiles, every_vertex, described once here.
+const ParamTable& pipeline_params();
+// Applies `overrides` (KEY -> value, checked against pipeline_params()) to `o`.
+void apply_pipeline_params(RenderOptions& o, const nlohmann::json& overrides);
 
 struct RenderResult {
     Image image;                              // linear RGB

@@ -13,6 +13,7 @@
 
 #include "methods/offline_services.h"
 #include "methods/reference/commands.h"
+#include "pipeline/app/set_overrides.h"
 #include "pipeline/core/assets.h"
 #include "pipeline/core/error.h"
 
@@ -27,14 +28,6 @@ struct BakeArgs {
     uint32_t threads = 0;
 };
 
-nlohmann::json parse_value(const std::string& v) {
-    try {
-        return nlohmann::json::parse(v);
-    } catch (const nlohmann::json::exception&) {
-        return v;
-    }
-}
-
 void run_bake(const BakeArgs& a) {
     auto method = create_method(a.method);
     // Dispatch on what the method declares it can bake, not on its name.
@@ -48,20 +41,11 @@ void run_bake(const BakeArgs& a) {
         }
         fail("bake: method '{}' has no offline bake (bakeable: {})", a.method, fmt::join(bakeable, ", "));
     }
-    nlohmann::json params = nlohmann::json::object();
-    std::vector<std::string> scene_sets;
-    for (auto& s : a.sets) {
-        auto eq = s.find('=');
-        if (eq == std::string::npos || eq == 0) fail("--set '{}': expected key=value", s);
-        std::string key = s.substr(0, eq);
-        bool is_param = key.rfind("method.", 0) == 0;
-        if (is_param) key = key.substr(7);
-        for (auto& p : method->parameters()) is_param |= p.name == key;
-        if (is_param) params[key] = parse_value(s.substr(eq + 1));
-        else scene_sets.push_back(s);
-    }
-    method->configure(params);
-    Scene scene = load_scene(a.scene, scene_sets);
+    const SetOverrides set = split_set_overrides(a.sets, *method);
+    if (!set.pipeline.empty())
+        fail("bake: --set pipeline.{} is a render option; a bake has none", set.pipeline.begin().key());
+    method->configure(set.method);
+    Scene scene = load_scene(a.scene, set.scene);
     SceneAssets assets = load_assets(scene);
     if (a.out.has_parent_path()) {
         std::error_code ec;

@@ -9,8 +9,8 @@
 
 namespace strandlab {
 
-std::vector<MethodParam> ExactVisibilityMethod::parameters() const {
-    return {{"threads", 0, "CPU threads for the offline trace (0: all)"}};
+ParamTable ExactVisibilityMethod::parameters() const {
+    return {integer("threads", 0, 0, 4096, "CPU threads for the offline trace (0: all)")};
 }
 
 void ExactVisibilityMethod::set_table(VisibilityTable table, const VisibilityStats& stats) {
@@ -20,7 +20,6 @@ void ExactVisibilityMethod::set_table(VisibilityTable table, const VisibilitySta
 
 void ExactVisibilityMethod::prepare(MethodSetup& ms) {
     const int threads = params().value("threads", 0);
-    if (threads < 0) fail("method 'exact-visibility': threads must be >= 0 (got {})", threads);
     if (!table_) {
         VisibilityOptions opt;
         opt.frame = frame_;

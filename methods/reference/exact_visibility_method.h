@@ -29,7 +29,7 @@ public:
         return "exact reference: every vertex traces every light through all strands and meshes (Embree), "
                "t^crossings, 0 behind a mesh";
     }
-    std::vector<MethodParam> parameters() const override;
+    ParamTable parameters() const override;
     bool provides_visibility() const override { return true; }
     void prepare(MethodSetup& ms) override;
     nlohmann::json report() const override;

@@ -8,6 +8,7 @@ namespace strandlab {
 void add_render_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_methods_command(CLI::App& app);
+void add_effects_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
 void add_fit_coverage_command(CLI::App& app);
 void add_bench_command(CLI::App& app);  // `bench raster SCENE`: rasterizer variants vs speed of light
@@ -15,6 +16,7 @@ inline void add_runtime_commands(CLI::App& app) {
     add_render_command(app);
     add_info_command(app);
     add_methods_command(app);
+    add_effects_command(app);
     add_inspect_command(app);
     add_fit_coverage_command(app);
     add_bench_command(app);

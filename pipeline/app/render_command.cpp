@@ -9,6 +9,7 @@
 #include "pipeline/app/commands.h"
 #include "pipeline/app/frame_outputs.h"
 #include "pipeline/app/output.h"
+#include "pipeline/app/set_overrides.h"
 #include "pipeline/core/assets.h"
 #include "pipeline/core/error.h"
 #include "pipeline/io/image_io.h"
@@ -16,62 +17,16 @@
 
 namespace strandlab {
 
-namespace {
-
-nlohmann::json parse_value(const std::string& v) {
-    try {
-        return nlohmann::json::parse(v);
-    } catch (const nlohmann::json::exception&) {
-        return v;  // a bare string
-    }
-}
-
-struct SplitSets {
-    std::vector<std::string> scene;
-    nlohmann::json method = nlohmann::json::object();
-    RenderOptions options;
-};
-
-SplitSets split_sets(const std::vector<std::string>& sets, const VisibilityMethod& method) {
-    SplitSets out;
-    for (auto& s : sets) {
-        auto eq = s.find('=');
-        if (eq == std::string::npos || eq == 0) fail("--set '{}': expected key=value", s);
-        std::string key = s.substr(0, eq), value = s.substr(eq + 1);
-        if (key.rfind("pipeline.", 0) == 0) {
-            std::string opt = key.substr(9);
-            auto v = parse_value(value);
-            if (!v.is_number_unsigned() || v.get<uint64_t>() > UINT32_MAX)
-                fail("--set {}: expected a non-negative integer below 2^32", key);
-            if (opt == "alpha_degree") out.options.alpha_degree = v.get<uint32_t>();
-            else if (opt == "atlas_tiles") out.options.atlas_tiles = v.get<uint32_t>();
-            else if (opt == "every_vertex" && v.get<uint64_t>() <= 1) out.options.every_vertex = v.get<uint64_t>() == 1;
-            else if (opt == "every_vertex") fail("--set {}: expected 0 or 1", key);
-            else
-                fail("--set {}: unknown pipeline option (known: pipeline.alpha_degree, pipeline.atlas_tiles, "
-                     "pipeline.every_vertex)",
-                     key);
-            continue;
-        }
-        std::string pkey = key.rfind("method.", 0) == 0 ? key.substr(7) : key;
-        bool is_param = key.rfind("method.", 0) == 0;
-        for (auto& p : method.parameters()) is_param |= p.name == pkey;
-        if (is_param) out.method[pkey] = parse_value(value);
-        else out.scene.push_back(s);
-    }
-    return out;
-}
-
-}  // namespace
-
 nlohmann::json run_render(const RenderRequest& req) {
     auto method = create_method(req.method);
-    SplitSets sets = split_sets(req.sets, *method);
-    method->configure(sets.method);
-    Scene scene = load_scene(req.scene, sets.scene);
-    sets.options.timed_frames = req.timed_frames;
-    sets.options.warmup_frames = req.warmup_frames;
-    sets.options.warmup_s = req.warmup_s;
+    const SetOverrides set = split_set_overrides(req.sets, *method);
+    method->configure(set.method);
+    RenderOptions options;
+    apply_pipeline_params(options, set.pipeline);
+    Scene scene = load_scene(req.scene, set.scene);
+    options.timed_frames = req.timed_frames;
+    options.warmup_frames = req.warmup_frames;
+    options.warmup_s = req.warmup_s;
 
     auto t0 = std::chrono::steady_clock::now();
     spdlog::info("loading assets of {}", req.scene.string());
@@ -81,7 +36,7 @@ nlohmann::json run_render(const RenderRequest& req) {
     gpu::Context ctx({req.device, req.validation});
     spdlog::info("rendering '{}' with {} on {} ({}x{})", scene.name, req.method, ctx.device_name(), scene.resolution.x,
                  scene.resolution.y);
-    Renderer renderer(ctx, scene, assets, *method, sets.options);
+    Renderer renderer(ctx, scene, assets, *method, options);
     std::filesystem::create_directories(req.out_dir);
     const int frames = req.frames > 0 ? req.frames : int(scene.frames);
     std::map<std::string, std::string> seq_attrs{{"method", req.method}, {"device", ctx.device_name()}, {"scene", scene.name}};
@@ -110,11 +65,11 @@ nlohmann::json run_render(const RenderRequest& req) {
     j["method"] = req.method;
     j["description"] = method->description();
     j["parameters"] = method->params();
-    j["pipeline"] = {{"alpha_degree", sets.options.alpha_degree},
-                     {"every_vertex", sets.options.every_vertex},
+    j["pipeline"] = {{"alpha_degree", options.alpha_degree},
+                     {"every_vertex", options.every_vertex},
                      {"atlas_pixels", renderer.setup().atlas_pixels},
-                     {"timed_frames", sets.options.timed_frames},
-                     {"warmup_frames", sets.options.warmup_frames}, {"warmup_s", sets.options.warmup_s}};
+                     {"timed_frames", options.timed_frames},
+                     {"warmup_frames", options.warmup_frames}, {"warmup_s", options.warmup_s}};
     j["scene"] = {{"file", req.scene.string()}, {"name", scene.name}, {"resolution", {scene.resolution.x, scene.resolution.y}}};
     j["scene_json"] = scene.json;
     j["device"] = ctx.device_name();
@@ -135,7 +90,7 @@ nlohmann::json run_render(const RenderRequest& req) {
             listed += args[m].w;
             drawn += renderer.setup().models[m].vertex_count;
         }
-        j["shaded_vertices"] = {{"listed", listed}, {"of", drawn}, {"every_vertex", sets.options.every_vertex}};
+        j["shaded_vertices"] = {{"listed", listed}, {"of", drawn}, {"every_vertex", options.every_vertex}};
     }
     j["atlas"] = atlas.json();
     j["asset_load_s"] = load_s;

@@ -11,6 +11,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "pipeline/core/effect_params.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/procedural.h"
 
@@ -72,6 +73,15 @@ struct Node {
     bool has(const std::string& key) const { return j.contains(key); }
 
     // Checks that this is an object whose keys all belong to `known`.
+    void keys(const std::vector<std::string>& known) const {
+        if (!j.is_object()) error("must be an object");
+        for (const auto& item : j.items()) {
+            const std::string& k = item.key();
+            if (std::find(known.begin(), known.end(), k) == known.end())
+                fail_file(file, "key path '{}' is not a known key (known: {})", path.empty() ? k : path + "." + k,
+                          fmt::join(known, ", "));
+        }
+    }
     void keys(std::initializer_list<const char*> known) const {
         if (!j.is_object()) error("must be an object");
         for (const auto& item : j.items()) {
@@ -315,33 +325,50 @@ MeshAnimation parse_mesh_animation(const Node& n) {
     return a;
 }
 
+// A section with a parameter table (pipeline/core/effect_params.h): its keys must be the
+// table's or its structure keys; returns every table key's value, checked by the table
+// (defaults where absent). Structure keys are left to the caller.
+nlohmann::json section_values(const Node& n, const std::string& section) {
+    const ParamTable& table = section_params(section);
+    std::vector<std::string> known;
+    for (auto& p : table) known.push_back(p.name);
+    for (auto& k : section_structure_keys(section)) known.push_back(k);
+    n.keys(known);
+    nlohmann::json out = nlohmann::json::object();
+    for (auto& p : table)
+        out[p.name] = n.has(p.name) ? check_param(p, n[p.name].j, [&](const std::string& key, const std::string& problem) {
+            n[key].error(problem);
+        })
+                                    : p.default_value;
+    return out;
+}
+
+glm::vec3 vec3_of(const json& v) { return {v[0].get<float>(), v[1].get<float>(), v[2].get<float>()}; }
+
 SimulationParams parse_simulation(const Node& n, const std::filesystem::path& base) {
-    n.keys({"substeps", "damping", "air_drag", "gravity", "frame_rate", "collision_margin", "sdf_resolution",
-            "density_resolution", "sdf_file", "workgroup_memory"});
+    const json v = section_values(n, "simulation");
     SimulationParams p;
-    if (n.has("substeps")) p.substeps = uint32_t(n["substeps"].integer(1, 64));
-    if (n.has("damping")) p.damping = n["damping"].number_in(0.f, 1.f, false, false);
-    if (n.has("air_drag")) p.air_drag = n["air_drag"].number_in(0.f, 1000.f, false, false);
-    if (n.has("gravity")) p.gravity = n["gravity"].vec3();
-    if (n.has("frame_rate")) p.frame_rate = n["frame_rate"].number_in(1.f, 1000.f, false, false);
-    if (n.has("collision_margin")) p.collision_margin = n["collision_margin"].number_in(0.f, 0.1f, false, false);
-    if (n.has("sdf_resolution")) p.sdf_resolution = uint32_t(n["sdf_resolution"].integer(8, 256));
-    if (n.has("density_resolution")) {
-        p.density_resolution = uint32_t(n["density_resolution"].integer(0, 256));
-        if (p.density_resolution == 1) n["density_resolution"].error("must be 0 (no grid) or in [2, 256]");
-    }
+    p.substeps = v["substeps"].get<uint32_t>();
+    p.damping = v["damping"].get<float>();
+    p.air_drag = v["air_drag"].get<float>();
+    p.gravity = vec3_of(v["gravity"]);
+    p.frame_rate = v["frame_rate"].get<float>();
+    p.collision_margin = v["collision_margin"].get<float>();
+    p.sdf_resolution = v["sdf_resolution"].get<uint32_t>();
+    p.density_resolution = v["density_resolution"].get<uint32_t>();
+    if (p.density_resolution == 1) n["density_resolution"].error("must be 0 (no grid) or in [2, 256]");
     if (n.has("sdf_file")) p.sdf_file = resolve(n["sdf_file"], base);
-    if (n.has("workgroup_memory")) p.workgroup_memory = n["workgroup_memory"].boolean();
+    p.workgroup_memory = v["workgroup_memory"].get<bool>();
     return p;
 }
 
 Wind parse_wind(const Node& n) {
-    n.keys({"direction", "strength", "turbulence", "frequency"});
+    const json v = section_values(n, "wind");
     Wind w;
     if (n.has("direction")) w.direction = n["direction"].animated<glm::vec3>([](const Node& v) { return v.direction(); });
     if (n.has("strength")) w.strength = n["strength"].animated<float>([](const Node& v) { return v.non_negative(); });
-    if (n.has("turbulence")) w.turbulence = n["turbulence"].number_in(0.f, 10.f, false, false);
-    if (n.has("frequency")) w.frequency = n["frequency"].number_in(0.f, 1000.f, false, false);
+    w.turbulence = v["turbulence"].get<float>();
+    w.frequency = v["frequency"].get<float>();
     return w;
 }
 
@@ -391,44 +418,40 @@ GroomDesc parse_groom(const Node& n, size_t i, const std::filesystem::path& base
 }
 
 LodSettings parse_lod(const Node& n) {
-    n.keys({"max_strands", "min_strands", "tile_budget", "global_cap", "skip_distance"});
+    const json v = section_values(n, "lod");
     LodSettings l;
-    if (n.has("max_strands")) l.max_strands = uint32_t(n["max_strands"].integer(1, 1u << 24));
-    if (n.has("min_strands")) l.min_strands = uint32_t(n["min_strands"].integer(0, 1u << 24));
-    if (n.has("tile_budget")) l.tile_budget = n["tile_budget"].positive();
-    if (n.has("global_cap")) l.global_cap = n["global_cap"].integer(1, uint64_t(1) << 40);
-    if (n.has("skip_distance")) l.skip_distance = n["skip_distance"].non_negative();
+    l.max_strands = v["max_strands"].get<uint32_t>();
+    l.min_strands = v["min_strands"].get<uint32_t>();
+    l.tile_budget = v["tile_budget"].get<float>();
+    l.global_cap = v["global_cap"].get<uint64_t>();
+    l.skip_distance = v["skip_distance"].get<float>();
     return l;
 }
 
 Hat parse_hat(const Node& n) {
-    n.keys({"center", "half_extents", "rotate_deg", "sphere_offset", "sphere_radius", "worn"});
+    const json v = section_values(n, "hat");
     Hat h;
     if (!n.has("center") || !n.has("half_extents")) n.error("needs \"center\" and \"half_extents\"");
     h.center = n["center"].animated<glm::vec3>([](const Node& v) { return v.vec3(); });
-    h.half_extents = n["half_extents"].vec3();
+    h.half_extents = vec3_of(v["half_extents"]);
     if (!(h.half_extents.x > 0 && h.half_extents.y > 0 && h.half_extents.z > 0))
         n["half_extents"].error("components must be > 0");
-    if (n.has("rotate_deg")) h.rotate_deg = n["rotate_deg"].vec3();
-    if (n.has("sphere_offset")) h.sphere_offset = n["sphere_offset"].vec3();
-    if (n.has("sphere_radius")) h.sphere_radius = n["sphere_radius"].non_negative();
+    h.rotate_deg = vec3_of(v["rotate_deg"]);
+    h.sphere_offset = vec3_of(v["sphere_offset"]);
+    h.sphere_radius = v["sphere_radius"].get<float>();
     if (n.has("worn")) h.worn = n["worn"].animated<float>([](const Node& v) { return v.number_in(0.f, 1.f, false, false); });
     return h;
 }
 
 ShadowMapSettings parse_shadow_maps(const Node& n, const std::filesystem::path& base) {
-    n.keys({"resolution", "pcf_radius", "normal_offset", "hair", "proxy_voxel", "proxy_dilate", "proxies"});
+    const json v = section_values(n, "shadow_maps");
     ShadowMapSettings s;
-    if (n.has("resolution")) s.resolution = uint32_t(n["resolution"].integer(16, 8192));
-    if (n.has("pcf_radius")) s.pcf_radius = uint32_t(n["pcf_radius"].integer(0, 4));
-    if (n.has("normal_offset")) s.normal_offset = n["normal_offset"].number_in(0.f, 16.f, false, false);
-    if (n.has("hair")) {
-        s.hair = n["hair"].string();
-        if (s.hair != "proxy" && s.hair != "none")
-            n["hair"].error(fmt::format("unknown hair caster '{}' (known: proxy, none)", s.hair));
-    }
-    if (n.has("proxy_voxel")) s.proxy_voxel = n["proxy_voxel"].positive();
-    if (n.has("proxy_dilate")) s.proxy_dilate = uint32_t(n["proxy_dilate"].integer(0, 8));
+    s.resolution = v["resolution"].get<uint32_t>();
+    s.pcf_radius = v["pcf_radius"].get<uint32_t>();
+    s.normal_offset = v["normal_offset"].get<float>();
+    s.hair = v["hair"].get<std::string>();
+    s.proxy_voxel = v["proxy_voxel"].get<float>();
+    s.proxy_dilate = v["proxy_dilate"].get<uint32_t>();
     if (n.has("proxies")) {
         Node ps = n["proxies"];
         ps.array();
@@ -482,11 +505,11 @@ TransparentDesc parse_transparent(const Node& n, size_t i) {
 }
 
 CompositionSettings parse_composition(const Node& n) {
-    n.keys({"hair_bias", "facial_first", "hair_depth_alpha"});
+    const json v = section_values(n, "composition");
     CompositionSettings c;
-    if (n.has("hair_bias")) c.hair_bias = n["hair_bias"].number();
-    if (n.has("facial_first")) c.facial_first = n["facial_first"].boolean();
-    if (n.has("hair_depth_alpha")) c.hair_depth_alpha = n["hair_depth_alpha"].number_in(0.f, 1.f, true, false);
+    c.hair_bias = v["hair_bias"].get<float>();
+    c.facial_first = v["facial_first"].get<bool>();
+    c.hair_depth_alpha = v["hair_depth_alpha"].get<float>();
     return c;
 }
 
@@ -593,6 +616,12 @@ void apply_override(json& doc, const std::string& assignment, const std::string&
             walked += (walked.empty() ? "" : ".") + p.key;
             if (!cur->is_object())
                 fail_file(where, "override '{}': key path '{}' is not inside an object", assignment, walked);
+            // An effect section the document leaves out (its keys all default) may be created:
+            // `--set lod.tile_budget=1000` on a scene without "lod". Any other missing key is a typo.
+            const std::vector<std::string> sections = section_names();
+            if (!last && !cur->contains(p.key) && i == 0 &&
+                std::find(sections.begin(), sections.end(), p.key) != sections.end())
+                (*cur)[p.key] = json::object();
             if (!last && !cur->contains(p.key))
                 fail_file(where, "override '{}': key path '{}' does not exist", assignment, walked);
             cur = &(*cur)[p.key];
@@ -612,7 +641,7 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
     const std::filesystem::path base = where.has_parent_path() ? where.parent_path() : std::filesystem::path(".");
     Node root{doc, "", file};
     root.keys({"name", "units", "resolution", "frames", "camera", "meshes", "grooms", "lights", "effects", "simulation",
-               "wind", "motion_vectors", "lod", "hat", "shadow_maps", "transparents", "composition"});
+               "wind", "motion_vectors", "lod", "hat", "shadow_maps", "skin_shadows", "transparents", "composition"});
 
     s.name = root.has("name") ? root["name"].string() : where.stem().string();
     if (root.has("units")) {
@@ -688,10 +717,20 @@ Scene parse_scene(const json& input, const std::filesystem::path& where, const s
     if (root.has("motion_vectors")) {
         Node mv = root["motion_vectors"];
         if (!s.has_effect("motion-vectors")) mv.error("is given but the effects list has no 'motion-vectors'");
-        mv.keys({"full_precision"});
-        if (mv.has("full_precision")) s.motion_vectors.full_precision = mv["full_precision"].boolean();
+        s.motion_vectors.full_precision = section_values(mv, "motion_vectors")["full_precision"].get<bool>();
     }
     if (root.has("lod")) s.lod = parse_lod(root["lod"]);
+    if (root.has("skin_shadows")) {
+        Node ss = root["skin_shadows"];
+        if (!s.has_effect("skin-shadows")) ss.error("is given but the effects list has no 'skin-shadows'");
+        const json v = section_values(ss, "skin_shadows");
+        s.skin_shadows.steps = v["steps"].get<uint32_t>();
+        s.skin_shadows.ao_directions = v["ao_directions"].get<uint32_t>();
+        s.skin_shadows.ao_steps = v["ao_steps"].get<uint32_t>();
+        s.skin_shadows.ao_distance = v["ao_distance"].get<float>();
+        s.skin_shadows.start_offset = v["start_offset"].get<float>();
+        s.skin_shadows.grid_resolution = v["grid_resolution"].get<uint32_t>();
+    }
     if (root.has("hat")) s.hat = parse_hat(root["hat"]);
     if (s.has_effect("hat-culling") && !s.hat) root.error("effect 'hat-culling' needs a \"hat\" object");
     if (root.has("shadow_maps")) {

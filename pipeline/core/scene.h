@@ -151,6 +151,16 @@ struct MotionVectorParams {
     bool full_precision = false;  // false: the talk's 2 x 16-bit cache; true: 2 x float32
 };
 
+// `skin_shadows` (effect `skin-shadows`): the ray-march of hair shadows, AO and SO on the meshes.
+struct SkinShadowParams {
+    uint32_t steps = 32;            // samples per grid crossed towards a light (and for SO)
+    uint32_t ao_directions = 8;     // cosine-distributed AO directions (0: no AO)
+    uint32_t ao_steps = 8;          // samples per AO direction
+    float ao_distance = 0.05f;      // AO ray length (scene units)
+    float start_offset = 1.0f;      // voxels skipped off the surface (the roots' own deposit)
+    uint32_t grid_resolution = 128; // own grid (when no one else builds one): voxels along the longest axis
+};
+
 // Level of detail (effect `lod`; the talk, "LOD"): quality cap, screen budget, global cap.
 struct LodSettings {
     uint32_t max_strands = 65536;     // quality setting: strands a model keeps at most
@@ -247,6 +257,7 @@ struct Scene {
     LodSettings lod;               // key `lod` (optional)
     std::optional<Hat> hat;        // key `hat` (optional; needed by hat-culling)
     ShadowMapSettings shadow_maps; // key `shadow_maps` (optional; only with the shadow-maps effect)
+    SkinShadowParams skin_shadows; // key `skin_shadows` (optional; only with the skin-shadows effect)
     std::vector<TransparentDesc> transparents;  // key `transparents` (optional)
     CompositionSettings composition;            // key `composition` (optional)
     nlohmann::json json;           // the document after overrides (recorded in outputs)

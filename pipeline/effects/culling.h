@@ -9,6 +9,9 @@ namespace strandlab {
 class CullingEffect : public Effect {
 public:
     std::string name() const override { return "culling"; }
+    std::string description() const override {
+        return "(internal, added by occlusion- and hat-culling) frustum culling, the cull and sort passes";
+    }
     void prepare(EffectSetup& es) override;
     void update_frame(FrameUpdate& fu) override;
     std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
@@ -20,12 +23,19 @@ private:
 class OcclusionCullingEffect : public Effect {
 public:
     std::string name() const override { return "occlusion-culling"; }
+    std::string description() const override {
+        return "segments behind the opaque depth (16x downscaled) are not drawn, nor shaded";
+    }
     std::vector<std::string> requires_effects() const override { return {"culling"}; }
 };
 
 class HatCullingEffect : public Effect {
 public:
     std::string name() const override { return "hat-culling"; }
+    std::string description() const override {
+        return "segments inside the hat's box, outside its preserving sphere, are not drawn";
+    }
+    std::vector<std::string> sections() const override { return {"hat"}; }
     std::vector<std::string> requires_effects() const override { return {"culling"}; }
 };
 

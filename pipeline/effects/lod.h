@@ -39,6 +39,10 @@ double projected_area(const Bounds& b, const glm::mat4& view_proj, glm::uvec2 re
 class LodEffect : public Effect {
 public:
     std::string name() const override { return "lod"; }
+    std::string description() const override {
+        return "the talk's LOD: strands per model from screen area, a quality cap and a global segment cap";
+    }
+    std::vector<std::string> sections() const override { return {"lod"}; }
     void update_frame(FrameUpdate& fu) override;
 };
 

@@ -16,6 +16,10 @@ namespace strandlab {
 class MotionVectorsEffect : public Effect {
 public:
     std::string name() const override { return "motion-vectors"; }
+    std::string description() const override {
+        return "per-pixel hair motion from the previous frame's compressed vertex cache";
+    }
+    std::vector<std::string> sections() const override { return {"motion_vectors"}; }
     void prepare(EffectSetup& s) override;
     void update_frame(FrameUpdate& f) override;
     std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;

@@ -32,6 +32,10 @@ namespace strandlab {
 class ShadowMapsEffect : public Effect {
 public:
     std::string name() const override { return "shadow-maps"; }
+    std::string description() const override {
+        return "depth maps of the meshes and the grooms' shadow proxies, read with PCF by the mesh shading";
+    }
+    std::vector<std::string> sections() const override { return {"shadow_maps"}; }
     void prepare(EffectSetup& s) override;
     void update_frame(FrameUpdate& f) override;
     std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;

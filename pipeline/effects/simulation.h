@@ -19,6 +19,10 @@ namespace strandlab {
 class SimulationEffect : public Effect {
 public:
     std::string name() const override { return "simulation"; }
+    std::string description() const override {
+        return "DFTL hair simulation with gravity and collisions against the head's SDF";
+    }
+    std::vector<std::string> sections() const override { return {"simulation"}; }
     void prepare(EffectSetup& s) override;
     void update_frame(FrameUpdate& f) override;
     std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;

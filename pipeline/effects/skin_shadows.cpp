@@ -38,17 +38,8 @@ private:
 
 void SkinShadowsEffect::prepare(EffectSetup& s) {
     const std::string file = s.scene.path.string();
-    const SkinShadowParams& p = params_;
-    if (p.steps < 1 || p.steps > 1024) fail_file(file, "skin-shadows: steps {} is outside 1..1024", p.steps);
-    if (p.ao_directions > 64) fail_file(file, "skin-shadows: ao_directions {} is outside 0..64", p.ao_directions);
-    if (p.ao_steps < 1 || p.ao_steps > 256) fail_file(file, "skin-shadows: ao_steps {} is outside 1..256", p.ao_steps);
-    if (!(p.ao_distance > 0.f) || !std::isfinite(p.ao_distance))
-        fail_file(file, "skin-shadows: ao_distance {} must be a finite length > 0 (scene units)", p.ao_distance);
-    if (!(p.start_offset >= 0.f) || !std::isfinite(p.start_offset))
-        fail_file(file, "skin-shadows: start_offset {} must be a finite number of voxels >= 0", p.start_offset);
-    if (p.grid_resolution < 2 || p.grid_resolution > shader::DENSITY_MAX_RESOLUTION)
-        fail_file(file, "skin-shadows: grid_resolution {} is outside 2..{}", p.grid_resolution,
-                  shader::DENSITY_MAX_RESOLUTION);
+    // The scene parser checked the scene's values (pipeline/core/effect_params.cpp).
+    params_ = given_ ? *given_ : s.scene.skin_shadows;
     gpu_ = &s.gpu;
     res_ = &s.res;
     scene_ = &s.scene;

@@ -17,6 +17,7 @@
 // scales nothing. Lights with shadows:false are untouched. The head casts no shadow on itself.
 #pragma once
 #include <memory>
+#include <optional>
 
 #include "methods/density_volume.h"
 #include "pipeline/core/image.h"
@@ -24,19 +25,16 @@
 
 namespace strandlab {
 
-struct SkinShadowParams {
-    uint32_t steps = 32;            // samples per grid crossed towards a light (and for SO), 1..1024
-    uint32_t ao_directions = 8;     // cosine-distributed AO directions, 0 (no AO) .. 64
-    uint32_t ao_steps = 8;          // samples per AO direction, 1..256
-    float ao_distance = 0.05f;      // AO ray length (scene units), > 0
-    float start_offset = 1.0f;      // voxels skipped off the surface (the roots' own deposit), >= 0
-    uint32_t grid_resolution = 128; // own grid (when no one else builds one): voxels along the longest axis
-};
 
 class SkinShadowsEffect : public Effect {
 public:
-    explicit SkinShadowsEffect(SkinShadowParams p = {}) : params_(p) {}
+    // Tests pass parameters directly; otherwise they are the scene's `skin_shadows`.
+    explicit SkinShadowsEffect(std::optional<SkinShadowParams> p = {}) : given_(p) {}
     std::string name() const override { return "skin-shadows"; }
+    std::string description() const override {
+        return "hair shadows and ambient occlusion on the meshes, ray-marched through the density volume";
+    }
+    std::vector<std::string> sections() const override { return {"skin_shadows"}; }
     void prepare(EffectSetup& s) override;
     void update_frame(FrameUpdate& f) override;
     std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
@@ -45,6 +43,7 @@ public:
     bool owns_grid() const { return own_ != nullptr; }
 
 private:
+    std::optional<SkinShadowParams> given_;
     SkinShadowParams params_;
     gpu::Context* gpu_ = nullptr;
     Resources* res_ = nullptr;

@@ -15,6 +15,9 @@ namespace strandlab {
 class SkinningEffect : public Effect {
 public:
     std::string name() const override { return "skinning"; }
+    std::string description() const override {
+        return "strands follow the animated head: roots bound to its triangles, stored in the root frame";
+    }
     std::vector<std::string> runs_after() const override { return {"simulation"}; }
     void prepare(EffectSetup& s) override;
     void update_frame(FrameUpdate& f) override;

@@ -12,6 +12,8 @@ glm::vec3 wind_at(const Scene& scene, float frame);
 class WindEffect : public Effect {
 public:
     std::string name() const override { return "wind"; }
+    std::string description() const override { return "an animated acceleration field with gusts on the simulated hair"; }
+    std::vector<std::string> sections() const override { return {"wind"}; }
     std::vector<std::string> requires_effects() const override { return {"simulation"}; }
     void update_frame(FrameUpdate& f) override;
 };

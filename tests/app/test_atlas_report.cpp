@@ -248,7 +248,7 @@ TEST(AtlasReport, AnAtlasTooLargeForTheDeviceIsAClearError) {
     // Past 2^32 it would wrap in the renderer's 32-bit option: refused when parsed.
     r = cli("render " + kSmall + " --set resolution=32,32 --set pipeline.atlas_tiles=5000000000 --out " + dir.string(), dir);
     EXPECT_EQ(r.code, 1) << r.err;
-    EXPECT_NE(r.err.find("--set pipeline.atlas_tiles: expected a non-negative integer below 2^32"), std::string::npos)
+    EXPECT_NE(r.err.find("pipeline: parameter 'atlas_tiles' must be an integer 0..4294967295"), std::string::npos)
         << r.err;
     fs::remove_all(dir);
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <set>
 #include <cstdio>
 #include <cstdlib>
 #include <iterator>
@@ -11,7 +12,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "methods/visibility_method.h"
 #include "pipeline/app/render_command.h"
+#include "pipeline/app/set_overrides.h"
+#include "pipeline/core/error.h"
+#include "pipeline/renderer.h"
 
 namespace fs = std::filesystem;
 
@@ -87,11 +92,42 @@ TEST(Cli, RenderWritesReportWithEveryPassTimed) {
 }
 
 TEST(Cli, HelpOnEverySubcommand) {
-    for (const char* sub : {"render", "info", "methods", "inspect", "fit-coverage"}) {
+    for (const char* sub : {"render", "info", "methods", "effects", "inspect", "fit-coverage"}) {
         CliRun r = run(std::string(sub) + " --help");
         EXPECT_EQ(r.code, 0) << sub;
         EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub;
     }
+}
+
+// One parameter table: `methods` and `effects` list every method, effect and pipeline option
+// with its default and range, from the tables the validation uses.
+TEST(Cli, MethodsAndEffectsListTheirParameterTables) {
+    CliRun m = run("methods --json");
+    ASSERT_EQ(m.code, 0) << m.output;
+    nlohmann::json methods = nlohmann::json::parse(m.output);
+    bool saw_range = false;
+    for (auto& method : methods)
+        for (auto& p : method["parameters"]) {
+            EXPECT_FALSE(p["range"].get<std::string>().empty()) << method["name"] << "." << p["name"];
+            saw_range |= method["name"] == "deep-opacity" && p["name"] == "map_size" && p["range"] == "8..4096";
+        }
+    EXPECT_TRUE(saw_range);
+    CliRun e = run("effects --json");
+    ASSERT_EQ(e.code, 0) << e.output;
+    nlohmann::json effects = nlohmann::json::parse(e.output);
+    std::set<std::string> names, sections;
+    for (auto& effect : effects["effects"]) {
+        names.insert(effect["name"].get<std::string>());
+        EXPECT_FALSE(effect["description"].get<std::string>().empty()) << effect["name"];
+        for (auto& sec : effect["sections"]) sections.insert(sec["section"].get<std::string>());
+    }
+    for (const char* n : {"simulation", "wind", "skinning", "lod", "occlusion-culling", "hat-culling", "motion-vectors",
+                          "skin-shadows", "shadow-maps"})
+        EXPECT_TRUE(names.count(n)) << n;
+    EXPECT_EQ(sections, (std::set<std::string>{"hat", "lod", "motion_vectors", "shadow_maps", "simulation",
+                                               "skin_shadows", "wind"}));
+    ASSERT_EQ(effects["pipeline"].size(), 3u);
+    EXPECT_EQ(effects["pipeline"][0]["name"], "alpha_degree");
 }
 
 TEST(Cli, BadInputGivesAClearMessageAndNonZeroExit) {
@@ -165,4 +201,40 @@ TEST(Cli, ErrorsAndLogsGoToStderrSoJsonOnStdoutStaysClean) {
         EXPECT_NE(log.find("[debug] " + head.string() + ": material [ 'material_0' ] not found"), std::string::npos) << bin << ": " << log;
     }
     fs::remove_all(dir);
+}
+
+// `--set` is split in one place for render and bake: method parameters (by name or
+// method.NAME), pipeline options (pipeline.NAME, checked by their table), scene key paths.
+TEST(Cli, SetOverridesSplitOnceAndCheckThePipelineTable) {
+    using namespace strandlab;
+    auto method = create_method("volume-raymarch");
+    const SetOverrides s = split_set_overrides(
+        {"steps=8", "method.early_stop=false", "pipeline.every_vertex=1", "lod.tile_budget=5", "resolution=64,64"}, *method);
+    EXPECT_EQ(s.method, (nlohmann::json{{"steps", 8}, {"early_stop", false}}));
+    EXPECT_EQ(s.pipeline, (nlohmann::json{{"every_vertex", 1}}));
+    EXPECT_EQ(s.scene, (std::vector<std::string>{"lod.tile_budget=5", "resolution=64,64"}));
+    EXPECT_THROW(split_set_overrides({"pipeline.nope=1"}, *method), Error);
+    EXPECT_THROW(split_set_overrides({"steps"}, *method), Error);
+    RenderOptions o;
+    apply_pipeline_params(o, s.pipeline);
+    EXPECT_TRUE(o.every_vertex);
+    EXPECT_EQ(o.alpha_degree, RenderOptions{}.alpha_degree);  // untouched: not set
+    try {
+        apply_pipeline_params(o, {{"atlas_tiles", -1}});
+        ADD_FAILURE() << "atlas_tiles=-1 accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("pipeline: parameter 'atlas_tiles'"), std::string::npos) << e.what();
+    }
+    // The table's defaults are RenderOptions' defaults.
+    const RenderOptions d;
+    EXPECT_EQ(find_param(pipeline_params(), "alpha_degree")->default_value, d.alpha_degree);
+    EXPECT_EQ(find_param(pipeline_params(), "atlas_tiles")->default_value, d.atlas_tiles);
+    EXPECT_EQ(find_param(pipeline_params(), "every_vertex")->default_value, d.every_vertex);
+    // A method's own table refuses out-of-range values, naming the method.
+    try {
+        method->configure({{"steps", 0}});
+        ADD_FAILURE() << "steps=0 accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("method 'volume-raymarch': parameter 'steps'"), std::string::npos) << e.what();
+    }
 }

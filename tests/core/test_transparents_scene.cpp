@@ -81,7 +81,7 @@ TEST(TransparentsScene, ErrorsNameTheFileAndKey) {
         {"/transparents/1/name", "window", "transparents[1]: duplicate transparent name 'window'"},
         {"/transparents/0/size", json::array({1, -1}), "transparents[0].size[1]: must be > 0"},
         {"/transparents/0/colour", json::array({1, 1, 1}), "key path 'transparents[0].colour' is not a known key"},
-        {"/composition/hair_depth_alpha", 0, "composition.hair_depth_alpha: must be in (0, 1]"},
+        {"/composition/hair_depth_alpha", 0, "composition.hair_depth_alpha: must be a number (0, 1]"},
         {"/grooms/0/facial", "yes", "grooms[0].facial: must be true or false"},
     };
     for (const Case& c : cases) {

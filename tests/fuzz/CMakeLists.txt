@@ -19,6 +19,8 @@ add_library(strandlab_fuzz_lib STATIC
   ${PROJECT_SOURCE_DIR}/pipeline/core/mesh.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/core/procedural_groom.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/core/scene.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/core/params.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/core/effect_params.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/io/groom_dispatch.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/io/hair_format.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/io/hairsalon_format.cpp

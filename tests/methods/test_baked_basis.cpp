@@ -234,18 +234,18 @@ TEST(BakedBasisSettings, BadParametersAreClearErrors) {
         nlohmann::json params;
         const char* word;
     } cases[] = {
-        {{{"basis", "wavelet"}}, "not one of sh, sg, zonal"},
-        {{{"window", "hamming"}}, "not one of none, hanning, lanczos"},
+        {{{"basis", "wavelet"}}, "must be one of sh | sg | zonal"},
+        {{{"window", "hamming"}}, "must be one of none | hanning | lanczos"},
         {{{"basis", "sg"}, {"window", "hanning"}}, "applies to basis sh only"},
         {{{"basis", "zonal"}, {"window", "lanczos"}}, "applies to basis sh only"},
-        {{{"basis", "sg"}, {"lobes", 0}}, "'lobes' = 0 must be in [1, 16]"},
-        {{{"basis", "sg"}, {"lobes", 17}}, "'lobes' = 17 must be in [1, 16]"},
+        {{{"basis", "sg"}, {"lobes", 0}}, "'lobes' must be an integer 1..16 (got 0)"},
+        {{{"basis", "sg"}, {"lobes", 17}}, "'lobes' must be an integer 1..16 (got 17)"},
         {{{"basis", "sg"}, {"sharpness", 0.1}}, "'sharpness'"},
         {{{"basis", "sg"}, {"order", 3}}, "'order' does not apply to basis sg"},
         {{{"lobes", 4}}, "apply to basis sg only"},
         {{{"basis", "zonal"}, {"sharpness", 2.0}}, "apply to basis sg only"},
-        {{{"order", 4}}, "'order' = 4 must be in [1, 3]"},
-        {{{"basis", "zonal"}, {"order", 9}}, "'order' = 9 must be in [1, 8]"},
+        {{{"order", 4}}, "'order' = 4 must be in 1..3 for basis sh"},
+        {{{"basis", "zonal"}, {"order", 9}}, "'order' must be an integer 1..8 (got 9)"},
         {{{"basis", "zonal"}, {"order", 6}, {"rays", 4}}, "needs at least 6 rays"},
     };
     for (const auto& c : cases) {

@@ -103,17 +103,16 @@ TEST(BakedShSettings, BadParametersAreClearErrors) {
     BakedShMethod m;
     m.configure({{"order", 4}});
     EXPECT_THROW(baked_sh_settings(m.params()), Error);
+    // The table refuses these when they are set; baked_sh_settings() checks an edited copy too.
     BakedShMethod m2;
-    m2.configure({{"rays", 0}});
-    EXPECT_THROW(baked_sh_settings(m2.params()), Error);
+    EXPECT_THROW(m2.configure({{"rays", 0}}), Error);
+    EXPECT_THROW(baked_sh_settings(nlohmann::json{{"rays", 0}}), Error);
     BakedShMethod m3;
-    m3.configure({{"miss_bias", -1.0}});
-    EXPECT_THROW(baked_sh_settings(m3.params()), Error);
+    EXPECT_THROW(m3.configure({{"miss_bias", -1.0}}), Error);
     BakedShMethod m4;
     EXPECT_THROW(m4.configure({{"rays", "many"}}), Error);
     BakedShMethod m5;
-    m5.configure({{"frame", "local"}});
-    EXPECT_THROW(baked_sh_settings(m5.params()), Error);
+    EXPECT_THROW(m5.configure({{"frame", "local"}}), Error);
     BakedShMethod m6;
     m6.configure(nlohmann::json::object());
     EXPECT_EQ(baked_sh_settings(m6.params()).frame, BakedShFrame::Strand);

@@ -255,28 +255,26 @@ TEST(DeepOpacity, SmallSceneIsFiniteAndDarkerThanUnshadowed) {
 }
 
 TEST(DeepOpacity, BadParametersGiveClearErrors) {
+    // The method's table (pipeline/core/params.h) refuses them when they are set.
     auto expect_error = [](const nlohmann::json& p, const std::string& what) {
-        auto m = deep_opacity(p);
         try {
-            static_cast<DeepOpacityMethod&>(*m).check_params();
+            deep_opacity(p);
             ADD_FAILURE() << "no error for " << p.dump();
         } catch (const Error& e) {
             EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
         }
     };
-    expect_error({{"layers", 0}}, "'layers' must be in 1..16 (got 0)");
+    expect_error({{"layers", 0}}, "method 'deep-opacity': parameter 'layers' must be an integer 1..16 (got 0)");
     expect_error({{"layers", 17}}, "'layers'");
-    expect_error({{"map_size", 8192}}, "'map_size' must be in 8..4096 (got 8192)");
-    expect_error({{"layer_spacing", 0.0}}, "'layer_spacing'");
+    expect_error({{"map_size", 8192}}, "'map_size' must be an integer 8..4096 (got 8192)");
+    expect_error({{"layer_spacing", 0.0}}, "'layer_spacing' must be a number (0, 1]");
     expect_error({{"max_lights", 0}}, "'max_lights'");
     expect_error({{"mesh_bias", -1.0}}, "'mesh_bias'");
-    EXPECT_THROW(deep_opacity({{"layers", "four"}}), Error);
+    expect_error({{"layers", "four"}}, "'layers' must be an integer");
 
-    // Through the renderer: prepare refuses them before allocating, and max_lights guards memory.
+    // Through the renderer: max_lights guards memory.
     Scene scene = load_scene(small_scene(), {"resolution=32,32"});
     SceneAssets assets = load_assets(scene);
-    auto zero = deep_opacity({{"layers", 0}});
-    EXPECT_THROW(Renderer(context(), scene, assets, *zero, RenderOptions{}), Error);
     auto few = deep_opacity({{"max_lights", 4}});
     try {
         Renderer(context(), scene, assets, *few, RenderOptions{});

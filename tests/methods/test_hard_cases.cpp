@@ -624,10 +624,10 @@ void key_light_along_strands(const CaseData& d, const Shot& s, const std::string
 // ---------------------------------------------------------------------------------------
 // The tests.
 
-struct Param {
+struct CaseParam {
     std::string case_name, method;
 };
-void PrintTo(const Param& p, std::ostream* os) { *os << p.case_name << ", " << p.method; }
+void PrintTo(const CaseParam& p, std::ostream* os) { *os << p.case_name << ", " << p.method; }
 
 std::string test_method_name(const std::string& m) {
     std::string s = m;
@@ -636,9 +636,9 @@ std::string test_method_name(const std::string& m) {
     return s;
 }
 
-std::vector<Param> all_pairs() {
+std::vector<CaseParam> all_pairs() {
     install_offline_side();  // registers every method, exact-visibility included
-    std::vector<Param> p;
+    std::vector<CaseParam> p;
     for (auto& c : hard_cases())
         for (auto& m : method_names())
             if (m != "exact-visibility") p.push_back({c.name, m});
@@ -651,7 +651,7 @@ std::vector<std::string> all_case_names() {
     return n;
 }
 
-class HardCase : public ::testing::TestWithParam<Param> {};
+class HardCase : public ::testing::TestWithParam<CaseParam> {};
 class HardCaseScene : public ::testing::TestWithParam<std::string> {};
 
 }  // namespace
@@ -728,7 +728,7 @@ TEST_P(HardCaseScene, IsWhatItSays) {
 }
 
 INSTANTIATE_TEST_SUITE_P(HardCases, HardCase, ::testing::ValuesIn(all_pairs()),
-                         [](const ::testing::TestParamInfo<Param>& p) {
+                         [](const ::testing::TestParamInfo<CaseParam>& p) {
                              return p.param.case_name + "__" + test_method_name(p.param.method);
                          });
 INSTANTIATE_TEST_SUITE_P(HardCases, HardCaseScene, ::testing::ValuesIn(all_case_names()),

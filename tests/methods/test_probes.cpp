@@ -390,22 +390,22 @@ TEST(Probes, BadParametersGiveClearErrors) {
     SceneAssets assets = load_assets(scene);
     auto expect_error = [&](const nlohmann::json& params, const std::string& words) {
         auto m = create_method("probes");
-        m->configure(params);
         try {
+            m->configure(params);  // the table refuses most
             Renderer r(context(), scene, assets, *m, {});
             FAIL() << "expected an error for " << params.dump();
         } catch (const Error& e) {
             EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
         }
     };
-    expect_error({{"basis", "xyz"}}, "basis 'xyz' is not one of sh2, sh3, sg");
-    expect_error({{"spacing", 0}}, "spacing 0 is outside 1..64");
-    expect_error({{"rays", 0}}, "rays 0 is outside 1..1024");
-    expect_error({{"steps", 0}}, "steps 0 is outside");
-    expect_error({{"grid_resolution", 257}}, "grid_resolution 257 is outside 2..256");
-    expect_error({{"sharpness", 0.0}}, "sharpness 0 is outside");
+    expect_error({{"basis", "xyz"}}, "parameter 'basis' must be one of sh2 | sh3 | sg");
+    expect_error({{"spacing", 0}}, "parameter 'spacing' must be an integer 1..64 (got 0)");
+    expect_error({{"rays", 0}}, "parameter 'rays' must be an integer 1..1024 (got 0)");
+    expect_error({{"steps", 0}}, "parameter 'steps'");
+    expect_error({{"grid_resolution", 257}}, "parameter 'grid_resolution' must be an integer 2..256 (got 257)");
+    expect_error({{"sharpness", 0.0}}, "parameter 'sharpness' must be a number [0.5, 64]");
     expect_error({{"start_offset", -1.0}}, "start_offset");
-    expect_error({{"seed", -3}}, "seed -3");
+    expect_error({{"seed", -3}}, "parameter 'seed' must be an integer 0..4294967295 (got -3)");
     auto m = create_method("probes");
     EXPECT_THROW(m->configure({{"basis", 2}}), Error);
     EXPECT_THROW(m->configure({{"resolution", 64}}), Error) << "resolution is a scene key, not a parameter";

@@ -325,16 +325,16 @@ TEST(VolumeRaymarch, BadParametersGiveClearErrors) {
     SceneAssets assets = load_assets(scene);
     auto expect_error = [&](const nlohmann::json& params, const std::string& words) {
         auto m = create_method("volume-raymarch");
-        m->configure(params);
         try {
+            m->configure(params);  // the table refuses most
             Renderer r(context(), scene, assets, *m, {});
             FAIL() << "expected an error for " << params.dump();
         } catch (const Error& e) {
             EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
         }
     };
-    expect_error({{"grid_resolution", 257}}, "grid_resolution 257 is outside 2..256");
-    expect_error({{"steps", 0}}, "steps 0");
+    expect_error({{"grid_resolution", 257}}, "parameter 'grid_resolution' must be an integer 2..256 (got 257)");
+    expect_error({{"steps", 0}}, "parameter 'steps' must be an integer 1..1024 (got 0)");
     expect_error({{"start_offset", -1.0}}, "start_offset");
     // Without the offline side (strandlab-rt) there is no VDB writer.
     {

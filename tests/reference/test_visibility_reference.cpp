@@ -482,8 +482,7 @@ TEST(ExactVisibilityMethod, RejectsATableOfAnotherScene) {
     exact.set_table(t, {});
     EXPECT_THROW(Renderer(ctx, scene, assets, exact, RenderOptions{}), Error);
     ExactVisibilityMethod bad;
-    bad.configure({{"threads", -1}});
-    EXPECT_THROW(Renderer(ctx, scene, assets, bad, RenderOptions{}), Error);
+    EXPECT_THROW(bad.configure({{"threads", -1}}), Error);  // the method's table refuses it
 }
 
 TEST(ReferenceCommand, VisibilityKindWritesTheReferenceFiles) {

@@ -193,20 +193,14 @@ TEST(SkinShadows, AmbientOcclusionFollowsItsParameters) {
 }
 
 TEST(SkinShadows, BadParametersNameTheScene) {
-    SkinShadowParams p;
-    p.ao_distance = -1.f;
-    ScopedSkinParams scope(p);
-    Scene scene = load_scene(scene_path("small.json"), {"resolution=32,32", kEffect});
-    SceneAssets assets = load_assets(scene);
-    gpu::Context ctx({"", true});
-    auto method = create_method("unshadowed");
+    // The scene's `skin_shadows` section is checked by its table (pipeline/core/effect_params.cpp).
     try {
-        Renderer r(ctx, scene, assets, *method, {});
+        load_scene(scene_path("small.json"), {"resolution=32,32", kEffect, "skin_shadows.ao_distance=-1"});
         FAIL() << "expected an error";
     } catch (const Error& e) {
         std::string m = e.what();
         EXPECT_NE(m.find("small.json"), std::string::npos) << m;
-        EXPECT_NE(m.find("ao_distance"), std::string::npos) << m;
+        EXPECT_NE(m.find("skin_shadows.ao_distance"), std::string::npos) << m;
     }
 }
 
