@@ -25,6 +25,7 @@ SUMMARIZE = REPO / "experiments" / "summarize.py"
 PLOT_MOTION = REPO / "experiments" / "figures" / "plot_baked_motion.py"
 PLOT_REBAKE = REPO / "experiments" / "figures" / "plot_dynamic_rebake.py"
 PLOT_SCALING = REPO / "experiments" / "figures" / "plot_scaling.py"
+TARGETS_TABLE = REPO / "experiments" / "figures" / "targets_table.py"
 sys.path.insert(0, str(PLOT.parent))
 
 try:
@@ -574,6 +575,53 @@ class ScalingPlot(unittest.TestCase):
         p = self.run_plot(self.tmp)
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("different devices", p.stderr)
+
+
+class TargetsTable(unittest.TestCase):
+    """targets_table.py on synthetic render JSONs and bench output: met and missed targets."""
+
+    def setUp(self):
+        self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="strandlab-targets-"))
+        self.addCleanup(shutil.rmtree, self.tmp, ignore_errors=True)
+
+    def render(self, name, frame_ms, segments, passes, memory=None):
+        j = {"device": "Synthetic GPU 9000", "segments": segments, "gpu_frame_ms": frame_ms,
+             "passes": [{"name": n, "owner": o, "ms": ms} for n, o, ms in passes],
+             "memory": memory or {"atlas": 30 * 2**20, "shaded": 10 * 2**20, "mesh_color": 99 * 2**20}}
+        (self.tmp / f"{name}.json").write_text(json.dumps(j))
+
+    def run_table(self):
+        return subprocess.run([sys.executable, str(TARGETS_TABLE), str(self.tmp)], capture_output=True, text=True)
+
+    def test_marks_each_target_met_or_missed(self):
+        self.render("hero-lod-baked-sh", 0.9, 453824, [("raster", "pipeline", 0.5), ("baked_sh_visibility", "method", 0.1)])
+        self.render("hero-simulation", 1.5, 2097152, [("simulate", "effect", 0.45), ("raster", "pipeline", 1.0)])
+        self.render("hero-volume-raymarch", 4.0, 2097152, [("density", "method", 0.5), ("volume_raymarch", "method", 1.2)])
+        self.render("hero-unshadowed", 2.0, 2097152, [("raster", "pipeline", 1.0)])
+        self.render("crowd-unshadowed", 3.0, 250000, [("raster", "pipeline", 1.0)])
+        (self.tmp / "bench-hero.txt").write_text(
+            "raster benchmark: hero on Synthetic GPU 9000\n"
+            "variant                                    ms   vs shipped  vs speed of light  atlas vs shipped\n"
+            "rule64, flattened, sorted + Morton      1.600        1.00x              4.00x  identical\n"
+            "rule64, naive 2D loop, sorted + Morton  1.200        0.75x              3.00x  identical\n"
+            "rule64, flattened + subgroup stack, sorted + Morton  0.600  0.38x  1.50x  identical\n"
+            "speed of light (sorted order)           0.400        0.25x              1.00x\n")
+        p = self.run_table()
+        self.assertEqual(p.returncode, 0, p.stderr)
+        out = p.stdout
+        self.assertIn("| hero with LOD and baked-sh <= 1.0 ms | 0.900 ms (453,824 segments) | yes |", out)
+        self.assertIn("| simulation <= 0.3 ms (hero, 65,536 strands) | 0.450 ms | no |", out)
+        self.assertIn("| volume-raymarch <= 2 ms on hero (all segments) | 1.700 ms | yes |", out)
+        self.assertIn("3.000 / 2.000 ms = 1.50x | no |", out)
+        self.assertIn("fastest variant 'rule64, flattened + subgroup stack, sorted + Morton' 1.50x (0.600 ms) | yes |", out)
+        self.assertIn("naive 1.200 ms, fastest stack 0.600 ms: 2.00x | yes |", out)
+        self.assertIn("| hero-lod-baked-sh | Synthetic GPU 9000 | 453,824 | 0.900 | 0.100 | 40.0 |", out)
+
+    def test_bad_json_names_the_file(self):
+        (self.tmp / "hero-unshadowed.json").write_text("{not json")
+        p = self.run_table()
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("hero-unshadowed.json", p.stderr)
 
 
 if __name__ == "__main__":
