@@ -39,7 +39,7 @@ private:
 void SkinShadowsEffect::prepare(EffectSetup& s) {
     const std::string file = s.scene.path.string();
     // The scene parser checked the scene's values (pipeline/core/effect_params.cpp).
-    params_ = given_ ? *given_ : s.scene.skin_shadows;
+    params_ = s.scene.skin_shadows;
     gpu_ = &s.gpu;
     res_ = &s.res;
     scene_ = &s.scene;

@@ -17,7 +17,6 @@
 // scales nothing. Lights with shadows:false are untouched. The head casts no shadow on itself.
 #pragma once
 #include <memory>
-#include <optional>
 
 #include "methods/density_volume.h"
 #include "pipeline/core/image.h"
@@ -28,8 +27,6 @@ namespace strandlab {
 
 class SkinShadowsEffect : public Effect {
 public:
-    // Tests pass parameters directly; otherwise they are the scene's `skin_shadows`.
-    explicit SkinShadowsEffect(std::optional<SkinShadowParams> p = {}) : given_(p) {}
     std::string name() const override { return "skin-shadows"; }
     std::string description() const override {
         return "hair shadows and ambient occlusion on the meshes, ray-marched through the density volume";
@@ -43,8 +40,7 @@ public:
     bool owns_grid() const { return own_ != nullptr; }
 
 private:
-    std::optional<SkinShadowParams> given_;
-    SkinShadowParams params_;
+    SkinShadowParams params_;  // the scene's `skin_shadows`
     gpu::Context* gpu_ = nullptr;
     Resources* res_ = nullptr;
     const Scene* scene_ = nullptr;

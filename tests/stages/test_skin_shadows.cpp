@@ -19,16 +19,6 @@ namespace {
 const std::string kRes = "resolution=128,128";
 const std::string kEffect = "effects=[\"skin-shadows\"]";
 
-// Sets the parameters the registry's skin-shadows effect is built with, for one scope.
-struct ScopedSkinParams {
-    explicit ScopedSkinParams(SkinShadowParams p) {
-        register_effect("skin-shadows", [p] { return std::make_unique<SkinShadowsEffect>(p); });
-    }
-    ~ScopedSkinParams() {
-        register_effect("skin-shadows", [] { return std::make_unique<SkinShadowsEffect>(); });
-    }
-};
-
 size_t index_of(const std::vector<std::string>& v, const std::string& s) {
     return size_t(std::find(v.begin(), v.end(), s) - v.begin());
 }
@@ -170,9 +160,9 @@ TEST(SkinShadows, ReusesTheMethodsDensityGrid) {
 }
 
 TEST(SkinShadows, AmbientOcclusionFollowsItsParameters) {
-    auto mean_ao = [](SkinShadowParams p) {
-        ScopedSkinParams scope(p);
-        FrameRun run(scene_path("small.json"), {"resolution=64,64", kEffect});
+    // The parameters as a scene sets them (the `skin_shadows` section).
+    auto mean_ao = [](const std::string& set) {
+        FrameRun run(scene_path("small.json"), {"resolution=64,64", kEffect, set});
         auto f = download_skin_shadows(*run.ctx, run.renderer->resources(), run.renderer->setup());
         auto mesh = run.get<glm::vec4>("mesh_color");
         double sum = 0;
@@ -181,13 +171,8 @@ TEST(SkinShadows, AmbientOcclusionFollowsItsParameters) {
             if (mesh[i].w > 0.5f) sum += f.ao[i], ++n;
         return sum / std::max(n, 1);
     };
-    SkinShadowParams none;
-    none.ao_directions = 0;
-    EXPECT_EQ(mean_ao(none), 1.0);
-    SkinShadowParams near_p, far_p;
-    near_p.ao_distance = 0.01f;
-    far_p.ao_distance = 0.08f;
-    double near_ao = mean_ao(near_p), far_ao = mean_ao(far_p);
+    EXPECT_EQ(mean_ao("skin_shadows.ao_directions=0"), 1.0);
+    double near_ao = mean_ao("skin_shadows.ao_distance=0.01"), far_ao = mean_ao("skin_shadows.ao_distance=0.08");
     EXPECT_LT(near_ao, 1.0);
     EXPECT_LT(far_ao, near_ao - 0.02) << "longer AO rays cross more hair";
 }
