@@ -21,34 +21,23 @@ namespace {
 class BakedShFramesPass : public Pass {
 public:
     BakedShFramesPass(gpu::Context& ctx, uint32_t flags, uint32_t strands)
-        : ctx_(ctx),
+        : Pass(ctx),
           skinned_(flags & shader::FRAME_ROOT_SKIN),
           strands_(strands),
-          prog_(gpu::create_program(ctx, "baked_sh_frames",
-                                    {skinned_ ? 1u : 0u, (flags & shader::FRAME_TRANSPORT) ? 1u : 0u})) {}
-    ~BakedShFramesPass() override { gpu::destroy_program(ctx_, prog_); }
+          prog_(program("baked_sh_frames", {skinned_ ? 1u : 0u, (flags & shader::FRAME_TRANSPORT) ? 1u : 0u},
+                        // Without skinning the roots are not read.
+                        skinned_ ? std::vector<std::string>{}
+                                 : std::vector<std::string>{"skin_roots", "mesh_positions", "mesh_rest_positions",
+                                                            "mesh_indices"})) {}
     std::string name() const override { return "baked_sh_frames"; }
-    std::vector<std::string> inputs() const override {
-        std::vector<std::string> in{"baked_sh_strands", "positions"};
-        if (skinned_) in.insert(in.end(), {"skin_roots", "mesh_positions", "mesh_rest_positions", "mesh_indices"});
-        return in;
-    }
-    std::vector<std::string> outputs() const override { return {"baked_sh_frames"}; }
     void record(PassContext& pc) override {
-        auto& r = pc.res;
-        // Without skinning the root bindings are not read: any buffer fills their slots.
-        auto root = [&](const char* name) { return &r.get(skinned_ ? name : "baked_sh_strands"); };
-        gpu::dispatch_push(ctx_, pc.cmd, prog_,
-                           {&r.get("baked_sh_strands"), &r.get("positions"), root("skin_roots"), root("mesh_positions"),
-                            root("mesh_rest_positions"), root("mesh_indices"), &r.get("baked_sh_frames")},
-                           shader::BakedShFramesPush{strands_}, gpu::groups_for(strands_, prog_.local_size[0]));
+        dispatch_named(pc, prog_, shader::BakedShFramesPush{strands_}, gpu::groups_for(strands_, prog_.local_size[0]));
     }
 
 private:
-    gpu::Context& ctx_;
     bool skinned_;
     uint32_t strands_;
-    gpu::Program prog_;
+    const gpu::Program& prog_;
 };
 
 class BakedShVisibilityPass : public Pass {
@@ -56,39 +45,27 @@ public:
     // The basis is a specialization constant (one branch compiled); its size and sharpness
     // are push constants. Zonal reads `vertex_flags` for the current tangent.
     BakedShVisibilityPass(gpu::Context& ctx, const BakedSh& b, bool local_frame)
-        : ctx_(ctx),
+        : Pass(ctx),
           size_(b.basis_size()),
           sharpness_(b.sharpness),
-          local_frame_(local_frame),
-          zonal_(b.basis == shader::BAKED_BASIS_ZONAL),
-          prog_(gpu::create_program(ctx, "baked_sh_visibility", {local_frame ? 1u : 0u, b.basis})) {}
-    ~BakedShVisibilityPass() override { gpu::destroy_program(ctx_, prog_); }
+          prog_(program("baked_sh_visibility", {local_frame ? 1u : 0u, b.basis}, unused(local_frame, b.basis))) {}
     std::string name() const override { return "baked_sh_visibility"; }
-    std::vector<std::string> inputs() const override {
-        std::vector<std::string> in{"frame", "models", "positions", "baked_sh"};
-        if (local_frame_) in.push_back("baked_sh_frames");
-        if (zonal_) in.push_back("vertex_flags");
-        add_vertex_list_inputs(in);
-        return in;
-    }
-    std::vector<std::string> outputs() const override { return {"light_visibility"}; }
     void record(PassContext& pc) override {
-        auto& r = pc.res;
-        // Bindings a variant does not read are filled with any buffer.
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
-            dispatch_listed(pc, prog_,
-                            {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("baked_sh"),
-                             &r.get("light_visibility"), &r.get(local_frame_ ? "baked_sh_frames" : "baked_sh"),
-                             &r.get(zonal_ ? "vertex_flags" : "baked_sh")},
-                            shader::BakedShVisibilityPush{m, size_, sharpness_}, m);
+            dispatch_listed(pc, prog_, shader::BakedShVisibilityPush{m, size_, sharpness_}, m);
     }
 
 private:
-    gpu::Context& ctx_;
+    // The frames are read only in the strand's frame, the tangents (vertex_flags) only by the zonal basis.
+    static std::vector<std::string> unused(bool local_frame, uint32_t basis) {
+        std::vector<std::string> out;
+        if (!local_frame) out.push_back("baked_sh_frames");
+        if (basis != shader::BAKED_BASIS_ZONAL) out.push_back("vertex_flags");
+        return out;
+    }
     uint32_t size_;
     float sharpness_;
-    bool local_frame_, zonal_;
-    gpu::Program prog_;
+    const gpu::Program& prog_;
 };
 
 }  // namespace

@@ -13,11 +13,12 @@ namespace {
 class RebakePass : public Pass {
 public:
     RebakePass(gpu::Context& ctx, const BakedSh& b, uint32_t budget, uint32_t vertices, bool local_frame)
-        : ctx_(ctx),
-          local_frame_(local_frame),
+        : Pass(ctx),
           vertices_(vertices),
           budget_(std::min(budget, vertices)),
-          prog_(gpu::create_program(ctx, "baked_rebake_trace", {local_frame ? 1u : 0u})) {
+          // Outside the strand's frame the frames are not read.
+          prog_(program("baked_rebake_trace", {local_frame ? 1u : 0u},
+                        local_frame ? std::vector<std::string>{} : std::vector<std::string>{"baked_sh_frames"})) {
         push_.vertices = vertices;
         push_.rays = b.rays;
         push_.order = b.order;
@@ -28,38 +29,22 @@ public:
         push_.window1 = sh_window_factor(b.window, b.order, 1);
         push_.window2 = sh_window_factor(b.window, b.order, 2);
     }
-    ~RebakePass() override { gpu::destroy_program(ctx_, prog_); }
     std::string name() const override { return "baked_sh_rebake"; }
-    std::vector<std::string> inputs() const override {
-        std::vector<std::string> in{"positions",         "vertex_flags",      "mesh_positions",    "mesh_indices",
-                                    "baked_rebake_grid", "baked_rebake_cells", "baked_rebake_refs", "baked_rebake_strand"};
-        if (local_frame_) in.push_back("baked_sh_frames");
-        return in;
-    }
-    std::vector<std::string> outputs() const override { return {"baked_sh", "baked_rebake_grid"}; }
     void record(PassContext& pc) override {
-        auto& r = pc.res;
         if (budget_ == 0 || vertices_ == 0) return;
         shader::RebakeTracePush p = push_;
         p.first = next_;
         p.count = budget_;
         next_ = uint32_t((uint64_t(next_) + budget_) % vertices_);
         // Workgroups loop over the vertices beyond the device's dispatch limit.
-        const uint32_t groups = std::min(budget_, ctx_.props.limits.maxComputeWorkGroupCount[0]);
-        gpu::dispatch_push(ctx_, pc.cmd, prog_,
-                           {&r.get("positions"), &r.get("vertex_flags"), &r.get("mesh_positions"), &r.get("mesh_indices"),
-                            &r.get("baked_rebake_grid"), &r.get("baked_rebake_cells"), &r.get("baked_rebake_refs"),
-                            &r.get("baked_rebake_strand"), &r.get(local_frame_ ? "baked_sh_frames" : "baked_rebake_strand"),
-                            &r.get("baked_sh")},
-                           p, groups);
+        const uint32_t groups = std::min(budget_, pc.gpu.props.limits.maxComputeWorkGroupCount[0]);
+        dispatch_named(pc, prog_, p, groups);
     }
 
 private:
-    gpu::Context& ctx_;
-    bool local_frame_;
     uint32_t vertices_, budget_, next_ = 0;
     shader::RebakeTracePush push_{};
-    gpu::Program prog_;
+    const gpu::Program& prog_;
 };
 
 }  // namespace

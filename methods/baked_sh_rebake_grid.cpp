@@ -17,27 +17,19 @@ constexpr uint64_t kCellWords = 2ull * REBAKE_MAX_CELLS + 1 + REBAKE_SCAN_BLOCKS
 class RebakeGridPass : public Pass {
 public:
     RebakeGridPass(gpu::Context& ctx, const RebakeGridSizes& s)
-        : ctx_(ctx),
+        : Pass(ctx),
           s_(s),
-          bounds_(gpu::create_program(ctx, "baked_rebake_bounds")),
-          count_(gpu::create_program(ctx, "baked_rebake_count")),
-          scan_(gpu::create_program(ctx, "baked_rebake_scan")),
-          scatter_(gpu::create_program(ctx, "baked_rebake_scatter")) {}
-    ~RebakeGridPass() override {
-        for (auto* p : {&bounds_, &count_, &scan_, &scatter_}) gpu::destroy_program(ctx_, *p);
+          bounds_(program("baked_rebake_bounds")),
+          count_(program("baked_rebake_count")),
+          scan_(program("baked_rebake_scan")),
+          scatter_(program("baked_rebake_scatter")) {
+        touches({}, {"baked_rebake_grid", "baked_rebake_cells"});  // cleared here
     }
     std::string name() const override { return "baked_sh_rebake_grid"; }
-    std::vector<std::string> inputs() const override {
-        return {"positions", "vertex_flags", "mesh_positions", "mesh_indices"};
-    }
-    std::vector<std::string> outputs() const override {
-        return {"baked_rebake_grid", "baked_rebake_cells", "baked_rebake_refs"};
-    }
     void record(PassContext& pc) override {
         auto& r = pc.res;
         auto& grid = r.get("baked_rebake_grid");
         auto& cells = r.get("baked_rebake_cells");
-        auto& refs = r.get("baked_rebake_refs");
         // Empty bounds (lo = the largest key, hi = the smallest), no references, zero counts;
         // refs.y (capacity) and the persistent counters z, w are left alone.
         vkCmdFillBuffer(pc.cmd, grid.buffer, 0, 16, 0xFFFFFFFFu);
@@ -46,30 +38,22 @@ public:
         vkCmdFillBuffer(pc.cmd, cells.buffer, 0, uint64_t(REBAKE_MAX_CELLS) * 4, 0u);
         gpu::compute_barrier(pc.cmd);
         RebakeBoundsPush bp{s_.vertices, s_.mesh_vertices};
-        gpu::dispatch_push(ctx_, pc.cmd, bounds_, {&r.get("positions"), &r.get("mesh_positions"), &grid}, bp,
-                           gpu::groups_for(uint64_t(s_.vertices) + s_.mesh_vertices, bounds_.local_size[0]));
+        dispatch_named(pc, bounds_, bp, gpu::groups_for(uint64_t(s_.vertices) + s_.mesh_vertices, bounds_.local_size[0]));
         gpu::compute_barrier(pc.cmd);
         RebakeItemsPush ip{s_.vertices, s_.triangles};
         const uint32_t items = gpu::groups_for(uint64_t(s_.vertices) + s_.triangles, count_.local_size[0]);
-        gpu::dispatch_push(ctx_, pc.cmd, count_,
-                           {&r.get("positions"), &r.get("vertex_flags"), &r.get("mesh_positions"), &r.get("mesh_indices"),
-                            &grid, &cells},
-                           ip, items);
+        dispatch_named(pc, count_, ip, items);
         for (uint32_t phase = 0; phase < 3; ++phase) {
             gpu::compute_barrier(pc.cmd);
-            gpu::dispatch_push(ctx_, pc.cmd, scan_, {&cells}, RebakeScanPush{phase}, phase == 1 ? 1u : REBAKE_SCAN_BLOCKS);
+            dispatch_named(pc, scan_, RebakeScanPush{phase}, phase == 1 ? 1u : REBAKE_SCAN_BLOCKS);
         }
         gpu::compute_barrier(pc.cmd);
-        gpu::dispatch_push(ctx_, pc.cmd, scatter_,
-                           {&r.get("positions"), &r.get("vertex_flags"), &r.get("mesh_positions"), &r.get("mesh_indices"),
-                            &grid, &cells, &refs},
-                           ip, items);
+        dispatch_named(pc, scatter_, ip, items);
     }
 
 private:
-    gpu::Context& ctx_;
     RebakeGridSizes s_;
-    gpu::Program bounds_, count_, scan_, scatter_;
+    const gpu::Program &bounds_, &count_, &scan_, &scatter_;
 };
 
 }  // namespace

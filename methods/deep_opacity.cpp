@@ -28,104 +28,82 @@ struct DomConfig {
 };
 
 // `items` lanes of 64, with `gy` in y; x groups beyond the limit spill into z (DOM_ITEM).
-void dispatch_items(gpu::Context& ctx, VkCommandBuffer cmd, const gpu::Program& p,
-                    std::initializer_list<const gpu::Buffer*> buffers, DomPush push, uint32_t items, uint32_t gy = 1) {
+void dispatch_items(PassContext& pc, const gpu::Program& p, DomPush push, uint32_t items, uint32_t gy = 1) {
     if (items == 0) return;
     push.dims.w = items;
     uint32_t groups = gpu::groups_for(items, p.local_size[0]);
     uint32_t gx = std::min(groups, kMaxGroups), gz = (groups + gx - 1) / gx;
-    gpu::dispatch_push(ctx, cmd, p, buffers, push, gx, gy, gz);
+    dispatch_named(pc, p, push, gx, gy, gz);
 }
 
 class DomPass : public Pass {
 public:
-    DomPass(gpu::Context& ctx, const DomConfig& cfg) : ctx_(ctx), cfg_(cfg) {}
-    ~DomPass() override {
-        for (auto& p : progs_) gpu::destroy_program(ctx_, p);
-    }
+    DomPass(gpu::Context& ctx, const DomConfig& cfg) : Pass(ctx), cfg_(cfg) {}
 
 protected:
-    gpu::Context& ctx_;
     DomConfig cfg_;
-    std::vector<gpu::Program> progs_;
 };
 
 // Clears the maps, fits each light's frame to the grooms' bounds, rasterizes the nearest
 // hair depth and the mesh depth.
 class DepthPass : public DomPass {
 public:
-    DepthPass(gpu::Context& ctx, const DomConfig& cfg) : DomPass(ctx, cfg) {
-        for (auto* n : {"deep_opacity_setup", "deep_opacity_depth", "deep_opacity_mesh"})
-            progs_.push_back(gpu::create_program(ctx, n));
+    DepthPass(gpu::Context& ctx, const DomConfig& cfg)
+        : DomPass(ctx, cfg),
+          setup_(program("deep_opacity_setup")),
+          depth_(program("deep_opacity_depth")),
+          mesh_(program("deep_opacity_mesh")) {
+        touches({}, {"dom_depth", "dom_mesh_depth", "dom_layers"});  // cleared here
     }
     std::string name() const override { return "dom_depth"; }
-    std::vector<std::string> inputs() const override {
-        return {"frame", "models", "positions", "vertex_flags", "mesh_positions", "mesh_indices"};
-    }
-    std::vector<std::string> outputs() const override { return {"dom_lights", "dom_depth", "dom_mesh_depth", "dom_layers"}; }
     void record(PassContext& pc) override {
         auto& r = pc.res;
         vkCmdFillBuffer(pc.cmd, r.get("dom_depth").buffer, 0, VK_WHOLE_SIZE, shader::DOM_EMPTY_DEPTH);
         vkCmdFillBuffer(pc.cmd, r.get("dom_mesh_depth").buffer, 0, VK_WHOLE_SIZE, shader::DOM_EMPTY_DEPTH);
         vkCmdFillBuffer(pc.cmd, r.get("dom_layers").buffer, 0, VK_WHOLE_SIZE, 0u);
         uint32_t maps = cfg_.push.dims.z;
-        gpu::dispatch_push(ctx_, pc.cmd, progs_[0], {&r.get("frame"), &r.get("models"), &r.get("dom_lights")}, cfg_.push,
-                           gpu::groups_for(maps, progs_[0].local_size[0]));
+        dispatch_named(pc, setup_, cfg_.push, gpu::groups_for(maps, setup_.local_size[0]));
         gpu::compute_barrier(pc.cmd);
-        dispatch_items(ctx_, pc.cmd, progs_[1],
-                       {&r.get("dom_lights"), &r.get("positions"), &r.get("vertex_flags"), &r.get("dom_depth")}, cfg_.push,
-                       cfg_.vertices, maps);
-        dispatch_items(ctx_, pc.cmd, progs_[2],
-                       {&r.get("dom_lights"), &r.get("mesh_positions"), &r.get("mesh_indices"), &r.get("dom_mesh_depth")},
-                       cfg_.push, cfg_.triangles, maps);
+        dispatch_items(pc, depth_, cfg_.push, cfg_.vertices, maps);
+        dispatch_items(pc, mesh_, cfg_.push, cfg_.triangles, maps);
     }
+
+private:
+    const gpu::Program &setup_, &depth_, &mesh_;
 };
 
 // Splats every segment's crossings into its layer, then sums the layers front to back.
 class AccumulatePass : public DomPass {
 public:
-    AccumulatePass(gpu::Context& ctx, const DomConfig& cfg) : DomPass(ctx, cfg) {
-        for (auto* n : {"deep_opacity_accumulate", "deep_opacity_prefix"}) progs_.push_back(gpu::create_program(ctx, n));
-    }
+    AccumulatePass(gpu::Context& ctx, const DomConfig& cfg)
+        : DomPass(ctx, cfg), accumulate_(program("deep_opacity_accumulate")), prefix_(program("deep_opacity_prefix")) {}
     std::string name() const override { return "dom_accumulate"; }
-    std::vector<std::string> inputs() const override { return {"dom_lights", "positions", "vertex_flags", "dom_depth"}; }
-    std::vector<std::string> outputs() const override { return {"dom_layers"}; }
     void record(PassContext& pc) override {
-        auto& r = pc.res;
         uint32_t maps = cfg_.push.dims.z, n = cfg_.push.dims.x;
-        dispatch_items(ctx_, pc.cmd, progs_[0],
-                       {&r.get("dom_lights"), &r.get("positions"), &r.get("vertex_flags"), &r.get("dom_depth"),
-                        &r.get("dom_layers")},
-                       cfg_.push, cfg_.vertices, maps);
+        dispatch_items(pc, accumulate_, cfg_.push, cfg_.vertices, maps);
         gpu::compute_barrier(pc.cmd);
-        dispatch_items(ctx_, pc.cmd, progs_[1], {&r.get("dom_layers")}, cfg_.push, maps * n * n);
+        dispatch_items(pc, prefix_, cfg_.push, maps * n * n);
     }
+
+private:
+    const gpu::Program &accumulate_, &prefix_;
 };
 
 // Transmittance per vertex and light into light_visibility.
 class LookupPass : public DomPass {
 public:
-    LookupPass(gpu::Context& ctx, const DomConfig& cfg) : DomPass(ctx, cfg) {
-        progs_.push_back(gpu::create_program(ctx, "deep_opacity_lookup"));
-    }
+    LookupPass(gpu::Context& ctx, const DomConfig& cfg) : DomPass(ctx, cfg), prog_(program("deep_opacity_lookup")) {}
     std::string name() const override { return "dom_lookup"; }
-    std::vector<std::string> inputs() const override {
-        std::vector<std::string> in{"models", "dom_lights", "positions", "dom_depth", "dom_mesh_depth", "dom_layers"};
-        add_vertex_list_inputs(in);
-        return in;
-    }
-    std::vector<std::string> outputs() const override { return {"light_visibility"}; }
     void record(PassContext& pc) override {
-        auto& r = pc.res;
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
             DomPush push = cfg_.push;
             push.extra.x = m;
-            dispatch_listed(pc, progs_[0],
-                            {&r.get("models"), &r.get("dom_lights"), &r.get("positions"), &r.get("dom_depth"),
-                             &r.get("dom_mesh_depth"), &r.get("dom_layers"), &r.get("light_visibility")},
-                            push, m);
+            dispatch_listed(pc, prog_, push, m);
         }
     }
+
+private:
+    const gpu::Program& prog_;
 };
 
 double mib(uint64_t bytes) { return double(bytes) / (1024.0 * 1024.0); }

@@ -69,40 +69,28 @@ namespace {
 class DensityPass : public Pass {
 public:
     DensityPass(gpu::Context& ctx, std::vector<DensityGridGpu> grids)
-        : ctx_(ctx),
-          grids_(std::move(grids)),
-          splat_(gpu::create_program(ctx, "density_splat")),
-          resolve_(gpu::create_program(ctx, "density_resolve")) {}
-    ~DensityPass() override {
-        gpu::destroy_program(ctx_, splat_);
-        gpu::destroy_program(ctx_, resolve_);
+        : Pass(ctx), grids_(std::move(grids)), splat_(program("density_splat")), resolve_(program("density_resolve")) {
+        touches({}, {"density"});  // cleared here
     }
     std::string name() const override { return "density"; }
-    std::vector<std::string> inputs() const override { return {"models", "positions", "vertex_flags", "density_grids"}; }
-    std::vector<std::string> outputs() const override { return {"density"}; }
     void record(PassContext& pc) override {
-        auto& r = pc.res;
-        auto& density = r.get("density");
+        auto& density = pc.res.get("density");
         vkCmdFillBuffer(pc.cmd, density.buffer, 0, VK_WHOLE_SIZE, 0u);
         gpu::compute_barrier(pc.cmd);
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
-            gpu::dispatch_push(ctx_, pc.cmd, splat_,
-                               {&r.get("models"), &r.get("positions"), &r.get("vertex_flags"), &r.get("density_grids"),
-                                &density},
-                               shader::ModelPush{m}, gpu::groups_for(pc.setup.models[m].vertex_count, splat_.local_size[0]));
+            dispatch_named(pc, splat_, shader::ModelPush{m},
+                           gpu::groups_for(pc.setup.models[m].vertex_count, splat_.local_size[0]));
         gpu::compute_barrier(pc.cmd);
         for (uint32_t g = 0; g < grids_.size(); ++g) {
             uint64_t n = uint64_t(grids_[g].dims_offset.x) * grids_[g].dims_offset.y * grids_[g].dims_offset.z;
             uint32_t groups = std::min<uint32_t>(gpu::groups_for(n, resolve_.local_size[0]), 4096);
-            gpu::dispatch_push(ctx_, pc.cmd, resolve_, {&r.get("density_grids"), &density},
-                               shader::DensityResolvePush{g}, groups);
+            dispatch_named(pc, resolve_, shader::DensityResolvePush{g}, groups);
         }
     }
 
 private:
-    gpu::Context& ctx_;
     std::vector<DensityGridGpu> grids_;
-    gpu::Program splat_, resolve_;
+    const gpu::Program &splat_, &resolve_;
 };
 
 // Copies the resolved grids into the atlas image (a transfer, no shader: the texel layout
@@ -110,6 +98,7 @@ private:
 class DensityAtlasPass : public Pass {
 public:
     explicit DensityAtlasPass(const std::vector<DensityGridGpu>& grids) {
+        touches({"density"}, {"density_atlas"});  // a copy
         for (auto& g : grids) {
             VkBufferImageCopy c{};
             c.bufferOffset = VkDeviceSize(g.dims_offset.w) * 4;
@@ -120,8 +109,6 @@ public:
         }
     }
     std::string name() const override { return "density_atlas"; }
-    std::vector<std::string> inputs() const override { return {"density"}; }
-    std::vector<std::string> outputs() const override { return {"density_atlas"}; }
     void record(PassContext& pc) override {
         gpu::copy_buffer_to_image(pc.cmd, pc.res.get("density"), pc.res.get("density_atlas"), regions_);
     }

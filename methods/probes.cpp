@@ -125,64 +125,41 @@ namespace {
 class TracePass : public Pass {
 public:
     TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, ProbesTracePush push)
-        : ctx_(ctx), push_(push), prog_(gpu::create_program(ctx, "probes_trace", {rays, steps, basis})) {}
-    ~TracePass() override { gpu::destroy_program(ctx_, prog_); }
+        : Pass(ctx), push_(push), prog_(program("probes_trace", {rays, steps, basis})) {}
     std::string name() const override { return "probes_trace"; }
-    std::vector<std::string> inputs() const override {
-        return {"frame", "models", "positions", "density_grids", "density", "probe_vertex", "probes_gram_inverse"};
-    }
-    std::vector<std::string> outputs() const override { return {"probe_coeffs"}; }
     void record(PassContext& pc) override {
-        auto& r = pc.res;
         // Chunks within the 65535 work groups every device dispatches along x.
         const uint32_t chunk = 65535u * prog_.local_size[0];
         for (uint32_t first = 0; first < push_.probe_count; first += chunk) {
             ProbesTracePush p = push_;
             p.first_probe = first;
             p.probe_count = std::min(chunk, push_.probe_count - first);
-            gpu::dispatch_push(ctx_, pc.cmd, prog_,
-                               {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("density_grids"),
-                                &r.get("density"), &r.get("probe_vertex"), &r.get("probes_gram_inverse"),
-                                &r.get("probe_coeffs")},
-                               p, gpu::groups_for(p.probe_count, prog_.local_size[0]));
+            dispatch_named(pc, prog_, p, gpu::groups_for(p.probe_count, prog_.local_size[0]));
         }
     }
 
 private:
-    gpu::Context& ctx_;
     ProbesTracePush push_;
-    gpu::Program prog_;
+    const gpu::Program& prog_;
 };
 
 class LookupPass : public Pass {
 public:
     LookupPass(gpu::Context& ctx, uint32_t basis, uint32_t probes, float sharpness)
-        : ctx_(ctx), probes_(probes), sharpness_(sharpness), prog_(gpu::create_program(ctx, "probes_lookup", {basis})) {}
-    ~LookupPass() override { gpu::destroy_program(ctx_, prog_); }
+        : Pass(ctx), probes_(probes), sharpness_(sharpness), prog_(program("probes_lookup", {basis})) {}
     std::string name() const override { return "probes_lookup"; }
-    std::vector<std::string> inputs() const override {
-        std::vector<std::string> in{"frame", "models", "positions", "probe_vertex", "vertex_probe", "probe_coeffs"};
-        add_vertex_list_inputs(in);
-        return in;
-    }
-    std::vector<std::string> outputs() const override { return {"light_visibility"}; }
     void record(PassContext& pc) override {
-        auto& r = pc.res;
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
             if (pc.setup.models[m].vertex_count == 0) continue;
             ProbesLookupPush push{m, probes_, sharpness_};
-            dispatch_listed(pc, prog_,
-                            {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("probe_vertex"),
-                             &r.get("vertex_probe"), &r.get("probe_coeffs"), &r.get("light_visibility")},
-                            push, m);
+            dispatch_listed(pc, prog_, push, m);
         }
     }
 
 private:
-    gpu::Context& ctx_;
     uint32_t probes_;
     float sharpness_;
-    gpu::Program prog_;
+    const gpu::Program& prog_;
 };
 }  // namespace
 

@@ -52,35 +52,19 @@ namespace {
 class RaymarchPass : public Pass {
 public:
     RaymarchPass(gpu::Context& ctx, uint32_t steps, float start_offset, bool atlas, bool early_stop, bool share)
-        : ctx_(ctx),
+        : Pass(ctx),
           offset_(start_offset),
-          density_(atlas ? "density_atlas" : "density"),
-          prog_(gpu::create_program(ctx, atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
-                                    {steps, uint32_t(early_stop), uint32_t(share)})) {}
-    ~RaymarchPass() override { gpu::destroy_program(ctx_, prog_); }
+          // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
+          prog_(program(atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
+                        {steps, uint32_t(early_stop), uint32_t(share)})) {}
     std::string name() const override { return "volume_raymarch"; }
-    std::vector<std::string> inputs() const override {
-        std::vector<std::string> in{"frame", "models", "positions", "density_grids", density_};
-        add_vertex_list_inputs(in);
-        return in;
-    }
-    std::vector<std::string> outputs() const override { return {"light_visibility"}; }
     void record(PassContext& pc) override {
-        auto& r = pc.res;
-        for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
-            shader::RaymarchPush push{m, offset_};
-            dispatch_listed(pc, prog_,
-                            {&r.get("frame"), &r.get("models"), &r.get("positions"), &r.get("density_grids"),
-                             &r.get(density_), &r.get("light_visibility")},
-                            push, m);
-        }
+        for (uint32_t m = 0; m < pc.setup.models.size(); ++m) dispatch_listed(pc, prog_, shader::RaymarchPush{m, offset_}, m);
     }
 
 private:
-    gpu::Context& ctx_;
     float offset_;
-    std::string density_;  // the buffer or its atlas image
-    gpu::Program prog_;
+    const gpu::Program& prog_;
 };
 }  // namespace
 

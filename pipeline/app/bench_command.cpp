@@ -103,7 +103,7 @@ void run_raster_bench(const BenchRequest& req) {
     };
     auto run_raster = [&](const Variant& v, VkCommandBuffer cmd, gpu::Program& prog) {
         PassContext pc{ctx, cmd, res, setup};
-        record_raster(pc, prog, v.list ? &res.get(v.list) : nullptr, capture);
+        record_raster(pc, prog, v.list ? &res.get(v.list) : nullptr, &capture);
     };
     // Captures a variant's fragments, then times the same atomics without geometry.
     auto speed_of_light = [&](const Variant& v, uint64_t* fragments) {

@@ -21,13 +21,10 @@ namespace {
 class ShadowMapPass : public Pass {
 public:
     ShadowMapPass(gpu::Context& ctx, std::shared_ptr<ShadowFrameGpu> frame)
-        : ctx_(ctx), frame_(std::move(frame)), prog_(gpu::create_program(ctx, "shadow_map")) {}
-    ~ShadowMapPass() override { gpu::destroy_program(ctx_, prog_); }
-    std::string name() const override { return "shadow_map"; }
-    std::vector<std::string> inputs() const override {
-        return {"mesh_positions", "mesh_indices", "shadow_proxy_positions", "shadow_proxy_indices"};
+        : Pass(ctx), frame_(std::move(frame)), prog_(program("shadow_map")) {
+        touches({}, {"shadow_frame", "shadow_depth"});  // updated and cleared here
     }
-    std::vector<std::string> outputs() const override { return {"shadow_frame", "shadow_depth"}; }
+    std::string name() const override { return "shadow_map"; }
     void record(PassContext& pc) override {
         auto& r = pc.res;
         // This frame's matrices (update_frame computed them) and empty maps, before the raster.
@@ -36,16 +33,12 @@ public:
         gpu::compute_barrier(pc.cmd);
         const uint32_t tris = frame_->counts.y + frame_->counts.z;
         if (frame_->counts.x == 0 || tris == 0) return;
-        gpu::dispatch(ctx_, pc.cmd, prog_,
-                      {&r.get("shadow_frame"), &r.get("mesh_positions"), &r.get("mesh_indices"),
-                       &r.get("shadow_proxy_positions"), &r.get("shadow_proxy_indices"), &r.get("shadow_depth")},
-                      gpu::groups_for(tris, prog_.local_size[0]), frame_->counts.x);
+        dispatch_named(pc, prog_, NoPush{}, gpu::groups_for(tris, prog_.local_size[0]), frame_->counts.x);
     }
 
 private:
-    gpu::Context& ctx_;
     std::shared_ptr<ShadowFrameGpu> frame_;
-    gpu::Program prog_;
+    const gpu::Program& prog_;
 };
 
 }  // namespace

@@ -11,28 +11,17 @@ namespace {
 class SkinShadowsPass : public Pass {
 public:
     SkinShadowsPass(gpu::Context& ctx, const SkinShadowParams& p)
-        : ctx_(ctx),
+        : Pass(ctx),
           push_{p.start_offset, p.ao_distance},
-          prog_(gpu::create_program(ctx, "skin_shadows", {p.steps, p.ao_directions, p.ao_steps})) {}
-    ~SkinShadowsPass() override { gpu::destroy_program(ctx_, prog_); }
+          prog_(program("skin_shadows", {p.steps, p.ao_directions, p.ao_steps})) {}
     std::string name() const override { return "skin_shadows"; }
-    std::vector<std::string> inputs() const override {
-        return {"frame", "models", "mesh_positions", "mesh_normals", "mesh_indices", "mesh_vis", "density_grids", "density"};
-    }
-    std::vector<std::string> outputs() const override { return {"skin_shadow"}; }
     void record(PassContext& pc) override {
-        auto& r = pc.res;
-        gpu::dispatch_push(ctx_, pc.cmd, prog_,
-                           {&r.get("frame"), &r.get("models"), &r.get("mesh_positions"), &r.get("mesh_normals"),
-                            &r.get("mesh_indices"), &r.get("mesh_vis"), &r.get("density_grids"), &r.get("density"),
-                            &r.get("skin_shadow")},
-                           push_, gpu::groups_for(pc.setup.resolution.x, 8), gpu::groups_for(pc.setup.resolution.y, 8));
+        dispatch_named(pc, prog_, push_, gpu::groups_for(pc.setup.resolution.x, 8), gpu::groups_for(pc.setup.resolution.y, 8));
     }
 
 private:
-    gpu::Context& ctx_;
     shader::SkinShadowsPush push_;
-    gpu::Program prog_;
+    const gpu::Program& prog_;
 };
 }  // namespace
 

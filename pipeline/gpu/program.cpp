@@ -32,7 +32,7 @@ namespace {
 // The module's types, constants and layout decorations: enough to size the push-constant block.
 struct SpirvTypes {
     struct Member {
-        bool has_offset = false, row_major = false;
+        bool has_offset = false, row_major = false, non_writable = false, non_readable = false;
         uint32_t offset = 0, matrix_stride = 0;
     };
     std::map<uint32_t, std::pair<uint32_t, std::vector<uint32_t>>> types;  // id -> opcode, words after the id
@@ -87,7 +87,33 @@ uint32_t type_bytes(const SpirvTypes& t, uint32_t id, const SpirvTypes::Member& 
     fail_file(where, "push-constant block: cannot size type %{} (opcode {})", id, op);
 }
 
+// A literal string operand (UTF-8, NUL-terminated, packed little-endian into words).
+std::string literal_string(const uint32_t* words, size_t count) {
+    std::string out;
+    for (size_t i = 0; i < count; ++i)
+        for (int b = 0; b < 4; ++b) {
+            char c = char((words[i] >> (8 * b)) & 0xffu);
+            if (c == 0) return out;
+            out.push_back(c);
+        }
+    return out;
+}
+
 }  // namespace
+
+std::string snake_case(const std::string& camel) {
+    std::string out;
+    for (size_t i = 0; i < camel.size(); ++i) {
+        char c = camel[i];
+        bool upper = c >= 'A' && c <= 'Z';
+        if (upper && i > 0) {
+            char p = camel[i - 1];
+            if ((p >= 'a' && p <= 'z') || (p >= '0' && p <= '9')) out.push_back('_');
+        }
+        out.push_back(upper ? char(c - 'A' + 'a') : c);
+    }
+    return out;
+}
 
 SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where) {
     if (w.size() < 5 || w[0] != 0x07230203u) fail_file(where, "not a SPIR-V module (bad magic number)");
@@ -98,11 +124,17 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
     std::set<uint32_t> blocks;             // Block-decorated structs
     std::vector<uint32_t> push_pointers;   // types of the PushConstant variables
     std::map<uint32_t, uint32_t> variable_type;  // OpVariable id -> its pointer type
+    std::map<uint32_t, std::string> names;       // OpName
+    std::set<uint32_t> non_writable, non_readable;  // decorated variables
     for (size_t i = 5; i < w.size();) {
         uint32_t op = w[i] & 0xffffu, len = w[i] >> 16;
         if (len == 0 || i + len > w.size()) fail_file(where, "truncated SPIR-V instruction at word {}", i);
-        if (op == 71 /*OpDecorate*/ && len >= 3) {
+        if (op == 5 /*OpName*/ && len >= 3) {
+            names[w[i + 1]] = literal_string(&w[i + 2], len - 2);
+        } else if (op == 71 /*OpDecorate*/ && len >= 3) {
             if (w[i + 2] == 2 /*Block*/) blocks.insert(w[i + 1]);
+            if (w[i + 2] == 24 /*NonWritable*/) non_writable.insert(w[i + 1]);
+            if (w[i + 2] == 25 /*NonReadable*/) non_readable.insert(w[i + 1]);
             if (len >= 4) {
                 if (w[i + 2] == 33 /*Binding*/) binding[w[i + 1]] = w[i + 3];
                 if (w[i + 2] == 34 /*DescriptorSet*/) set[w[i + 1]] = w[i + 3];
@@ -111,6 +143,8 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
         } else if (op == 72 /*OpMemberDecorate*/ && len >= 4) {
             auto& m = types.members[{w[i + 1], w[i + 2]}];
             if (w[i + 3] == 4 /*RowMajor*/) m.row_major = true;
+            if (w[i + 3] == 24 /*NonWritable*/) m.non_writable = true;
+            if (w[i + 3] == 25 /*NonReadable*/) m.non_readable = true;
             if (len >= 5 && w[i + 3] == 35 /*Offset*/) {
                 m.has_offset = true;
                 m.offset = w[i + 4];
@@ -131,6 +165,8 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
         i += len;
     }
     std::map<uint32_t, VkDescriptorType> type_of;  // binding -> descriptor type
+    std::map<uint32_t, std::string> name_of;       // binding -> resource name
+    std::map<uint32_t, Access> access_of;
     for (auto [id, b] : binding) {
         auto s = set.find(id);
         if (s != set.end() && s->second != 0) fail_file(where, "descriptor set {} used; only set 0 is supported", s->second);
@@ -150,11 +186,46 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
                                  "single combined image samplers are supported", b);
         }
         type_of[b] = t;
+        // The resource's name: a sampler's variable name; a buffer block's type name in snake case.
+        std::string name;
+        bool ro = non_writable.count(id) > 0, wo = non_readable.count(id) > 0;
+        if (t == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER) {
+            auto n = names.find(id);
+            if (n != names.end()) name = n->second;
+            ro = true;
+        } else if (pt != pointee.end()) {
+            auto n = names.find(pt->second);
+            if (n != names.end()) name = snake_case(n->second);
+            // A block is read-only (write-only) when every member is NonWritable (NonReadable).
+            if (ty != types.types.end() && ty->second.first == 30 /*OpTypeStruct*/ && !ty->second.second.empty()) {
+                bool all_ro = true, all_wo = true;
+                for (uint32_t m = 0; m < ty->second.second.size(); ++m) {
+                    auto mi = types.members.find({pt->second, m});
+                    all_ro &= mi != types.members.end() && mi->second.non_writable;
+                    all_wo &= mi != types.members.end() && mi->second.non_readable;
+                }
+                ro |= all_ro;
+                wo |= all_wo;
+            }
+        }
+        if (name.empty()) fail_file(where, "binding {} has no name (a buffer block needs a type name)", b);
+        if (ro && wo) fail_file(where, "binding {} ('{}') is both readonly and writeonly", b, name);
+        name_of[b] = name;
+        access_of[b] = ro ? Access::Read : wo ? Access::Write : Access::ReadWrite;
     }
     std::sort(info.bindings.begin(), info.bindings.end());
-    for (uint32_t b : info.bindings) info.types.push_back(type_of[b]);
+    for (uint32_t b : info.bindings) {
+        info.types.push_back(type_of[b]);
+        info.names.push_back(name_of[b]);
+        info.access.push_back(access_of[b]);
+    }
     for (size_t i = 0; i < info.bindings.size(); ++i)
         if (info.bindings[i] != i) fail_file(where, "bindings must be 0..n-1 without gaps");
+    // A dispatch binds by name: two bindings of one name would be ambiguous.
+    for (size_t i = 0; i < info.names.size(); ++i)
+        for (size_t j = i + 1; j < info.names.size(); ++j)
+            if (info.names[i] == info.names[j])
+                fail_file(where, "bindings {} and {} are both named '{}'", i, j, info.names[i]);
     for (uint32_t ptr : push_pointers) {
         auto block = pointee.find(ptr);
         if (block == pointee.end() || !blocks.count(block->second))
@@ -164,7 +235,14 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
     return info;
 }
 
-Program create_program(Context& ctx, const std::string& name, const std::vector<uint32_t>& spec) {
+int find_binding(const Program& p, const std::string& name) {
+    for (size_t i = 0; i < p.bindings.size(); ++i)
+        if (p.bindings[i].name == name) return int(i);
+    return -1;
+}
+
+Program create_program(Context& ctx, const std::string& name, const std::vector<uint32_t>& spec,
+                       const std::vector<std::string>& unused) {
     std::string path = shader_dir() + "/" + name + ".spv";
     std::ifstream f(path, std::ios::binary | std::ios::ate);
     if (!f) fail_file(path, "cannot open compiled shader (set STRANDLAB_SHADERS to the folder of .spv files)");
@@ -177,8 +255,10 @@ Program create_program(Context& ctx, const std::string& name, const std::vector<
 
     Program p;
     p.name = name;
-    p.bindings = uint32_t(info.bindings.size());
-    p.binding_types = info.types;
+    for (size_t i = 0; i < info.bindings.size(); ++i) p.bindings.push_back({info.names[i], info.types[i], info.access[i]});
+    for (auto& u : unused)
+        if (find_binding(p, u) < 0) fail_file(path, "no binding named '{}' (named unused by its owner)", u);
+    p.unused = unused;
     p.push_bytes = info.push_bytes;
     if (p.push_bytes > kPushConstantBytes)
         fail_file(path, "push-constant block of {} bytes; at most {} are supported", p.push_bytes, kPushConstantBytes);
@@ -188,12 +268,11 @@ Program create_program(Context& ctx, const std::string& name, const std::vector<
     mi.pCode = words.data();
     VK_CHECK(vkCreateShaderModule(ctx.device, &mi, nullptr, &p.module));
 
-    std::vector<VkDescriptorSetLayoutBinding> lb(p.bindings);
-    for (uint32_t i = 0; i < p.bindings; ++i)
-        lb[i] = {i, p.binding_types[i], 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    std::vector<VkDescriptorSetLayoutBinding> lb(p.bindings.size());
+    for (uint32_t i = 0; i < lb.size(); ++i) lb[i] = {i, p.bindings[i].type, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
     VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     li.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
-    li.bindingCount = p.bindings;
+    li.bindingCount = uint32_t(lb.size());
     li.pBindings = lb.data();
     VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &li, nullptr, &p.set_layout));
     VkPushConstantRange pr{VK_SHADER_STAGE_COMPUTE_BIT, 0, kPushConstantBytes};
@@ -228,8 +307,8 @@ void destroy_program(Context& ctx, Program& p) {
 
 void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buffer* const* buffers, size_t count,
                   const void* push, size_t push_bytes) {
-    if (count != p.bindings)
-        fail("program '{}' has {} bindings but {} buffers were given", p.name, p.bindings, count);
+    if (count != p.bindings.size())
+        fail("program '{}' has {} bindings but {} buffers were given", p.name, p.bindings.size(), count);
     if (push_bytes != p.push_bytes)
         fail("program '{}' declares {} bytes of push constants but {} were given (the C++ and GLSL push structs "
              "differ: share one from shaders/shared/push_constants.h)",
@@ -241,11 +320,11 @@ void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buf
         writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         writes[i].dstBinding = i;
         writes[i].descriptorCount = 1;
-        writes[i].descriptorType = p.binding_types[i];
-        const bool sampled = p.binding_types[i] == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        writes[i].descriptorType = p.bindings[i].type;
+        const bool sampled = p.bindings[i].type == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
         if (sampled != (buffers[i]->image != VK_NULL_HANDLE))
-            fail("program '{}' binding {} {} but '{}' is {}", p.name, i, sampled ? "samples an image" : "is a buffer",
-                 buffers[i]->name, buffers[i]->image ? "an image" : "a buffer");
+            fail("program '{}' binding {} ('{}') {} but '{}' is {}", p.name, i, p.bindings[i].name,
+                 sampled ? "samples an image" : "is a buffer", buffers[i]->name, buffers[i]->image ? "an image" : "a buffer");
         if (sampled) {
             images[i] = {buffers[i]->sampler, buffers[i]->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
             writes[i].pImageInfo = &images[i];

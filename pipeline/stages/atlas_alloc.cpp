@@ -6,18 +6,12 @@ namespace strandlab {
 namespace {
 class AtlasAllocPass : public Pass {
 public:
-    explicit AtlasAllocPass(gpu::Context& ctx) : ctx_(ctx), prog_(gpu::create_program(ctx, "atlas_alloc")) {}
-    ~AtlasAllocPass() override { gpu::destroy_program(ctx_, prog_); }
+    explicit AtlasAllocPass(gpu::Context& ctx) : Pass(ctx), prog_(program("atlas_alloc")) {}
     std::string name() const override { return "atlas_alloc"; }
-    std::vector<std::string> inputs() const override { return {"frame", "models"}; }
-    std::vector<std::string> outputs() const override { return {"models"}; }
-    void record(PassContext& pc) override {
-        gpu::dispatch(ctx_, pc.cmd, prog_, {&pc.res.get("frame"), &pc.res.get("models")}, 1);
-    }
+    void record(PassContext& pc) override { dispatch_named(pc, prog_, NoPush{}, 1); }
 
 private:
-    gpu::Context& ctx_;
-    gpu::Program prog_;
+    const gpu::Program& prog_;
 };
 }  // namespace
 PassPtr make_atlas_alloc_pass(gpu::Context& ctx) { return std::make_unique<AtlasAllocPass>(ctx); }

@@ -8,9 +8,8 @@ namespace strandlab {
 namespace {
 class ClearPass : public Pass {
 public:
+    ClearPass() { touches({}, {"atlas", "mesh_vis"}); }
     std::string name() const override { return "clear"; }
-    std::vector<std::string> inputs() const override { return {}; }
-    std::vector<std::string> outputs() const override { return {"atlas", "mesh_vis"}; }
     void record(PassContext& pc) override {
         auto& atlas = pc.res.get("atlas");
         VkDeviceSize layers = VkDeviceSize(pc.setup.atlas_pixels) * 4 * shader::ATLAS_LAYERS;

@@ -36,64 +36,44 @@ namespace {
 
 class DepthDownsamplePass : public Pass {
 public:
-    explicit DepthDownsamplePass(gpu::Context& ctx) : ctx_(ctx), prog_(gpu::create_program(ctx, "depth_downsample")) {}
-    ~DepthDownsamplePass() override { gpu::destroy_program(ctx_, prog_); }
+    explicit DepthDownsamplePass(gpu::Context& ctx) : Pass(ctx), prog_(program("depth_downsample")) {}
     std::string name() const override { return "depth_downsample"; }
-    std::vector<std::string> inputs() const override { return {"frame", "mesh_depth"}; }
-    std::vector<std::string> outputs() const override { return {"occ_depth"}; }
     void record(PassContext& pc) override {
         uint32_t b = shader::OCCLUSION_BLOCK;
-        gpu::dispatch(ctx_, pc.cmd, prog_, {&pc.res.get("frame"), &pc.res.get("mesh_depth"), &pc.res.get("occ_depth")},
-                      gpu::groups_for((pc.setup.resolution.x + b - 1) / b, 8),
-                      gpu::groups_for((pc.setup.resolution.y + b - 1) / b, 8));
+        dispatch_named(pc, prog_, NoPush{}, gpu::groups_for((pc.setup.resolution.x + b - 1) / b, 8),
+                       gpu::groups_for((pc.setup.resolution.y + b - 1) / b, 8));
     }
 
 private:
-    gpu::Context& ctx_;
-    gpu::Program prog_;
+    const gpu::Program& prog_;
 };
 
 class CullPass : public Pass {
 public:
     CullPass(gpu::Context& ctx, const CullOptions& o)
-        : ctx_(ctx), opt_(o), setup_(gpu::create_program(ctx, "cull_setup")),
-          cull_(gpu::create_program(ctx, "cull", {o.occlusion ? 1u : 0u, o.hat ? 1u : 0u, o.count_atomics ? 1u : 0u})),
-          finalize_(gpu::create_program(ctx, "cull_finalize")) {}
-    ~CullPass() override {
-        gpu::destroy_program(ctx_, setup_);
-        gpu::destroy_program(ctx_, cull_);
-        gpu::destroy_program(ctx_, finalize_);
+        : Pass(ctx), setup_(program("cull_setup")),
+          // Without occlusion culling the occlusion depth is specialised away.
+          cull_(program("cull", {o.occlusion ? 1u : 0u, o.hat ? 1u : 0u, o.count_atomics ? 1u : 0u},
+                        o.occlusion ? std::vector<std::string>{} : std::vector<std::string>{"occ_depth"})),
+          finalize_(program("cull_finalize")) {
+        touches({}, {"segment_visible", "sort_hist"});  // cleared here
     }
     std::string name() const override { return "cull"; }
-    std::vector<std::string> inputs() const override {
-        std::vector<std::string> in{"frame", "models", "clip_vertices", "vertex_flags", "positions"};
-        if (opt_.occlusion) in.push_back("occ_depth");
-        return in;
-    }
-    std::vector<std::string> outputs() const override {
-        return {"cull_state", "segment_visible", "cull_list", "segment_bucket", "sort_hist", "models"};
-    }
     void record(PassContext& pc) override {
         auto& r = pc.res;
         vkCmdFillBuffer(pc.cmd, r.get("segment_visible").buffer, 0, VK_WHOLE_SIZE, 0u);
         vkCmdFillBuffer(pc.cmd, r.get("sort_hist").buffer, 0, VK_WHOLE_SIZE, 0u);
-        gpu::dispatch(ctx_, pc.cmd, setup_, {&r.get("frame"), &r.get("models"), &r.get("cull_state")}, 1);
+        dispatch_named(pc, setup_, NoPush{}, 1);
         gpu::compute_barrier(pc.cmd);
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
-            gpu::dispatch_push(ctx_, pc.cmd, cull_,
-                               {&r.get("frame"), &r.get("models"), &r.get("clip_vertices"), &r.get("vertex_flags"),
-                                &r.get("positions"), &r.get("occ_depth"), &r.get("cull_state"), &r.get("segment_visible"),
-                                &r.get("cull_list"), &r.get("segment_bucket"), &r.get("sort_hist")},
-                               shader::ModelPush{m}, gpu::groups_for(pc.setup.models[m].vertex_count, cull_.local_size[0]));
+            dispatch_named(pc, cull_, shader::ModelPush{m},
+                           gpu::groups_for(pc.setup.models[m].vertex_count, cull_.local_size[0]));
         gpu::compute_barrier(pc.cmd);
-        gpu::dispatch(ctx_, pc.cmd, finalize_, {&r.get("frame"), &r.get("models"), &r.get("cull_state")},
-                      gpu::groups_for(pc.setup.models.size(), 64));
+        dispatch_named(pc, finalize_, NoPush{}, gpu::groups_for(pc.setup.models.size(), 64));
     }
 
 private:
-    gpu::Context& ctx_;
-    CullOptions opt_;
-    gpu::Program setup_, cull_, finalize_;
+    const gpu::Program &setup_, &cull_, &finalize_;
 };
 
 }  // namespace

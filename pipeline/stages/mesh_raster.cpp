@@ -6,21 +6,15 @@ namespace strandlab {
 namespace {
 class MeshRasterPass : public Pass {
 public:
-    explicit MeshRasterPass(gpu::Context& ctx) : ctx_(ctx), prog_(gpu::create_program(ctx, "mesh_raster")) {}
-    ~MeshRasterPass() override { gpu::destroy_program(ctx_, prog_); }
+    explicit MeshRasterPass(gpu::Context& ctx) : Pass(ctx), prog_(program("mesh_raster")) {}
     std::string name() const override { return "mesh_raster"; }
-    std::vector<std::string> inputs() const override { return {"frame", "mesh_positions", "mesh_indices"}; }
-    std::vector<std::string> outputs() const override { return {"mesh_vis"}; }
     void record(PassContext& pc) override {
         if (pc.setup.triangle_count == 0) return;
-        gpu::dispatch(ctx_, pc.cmd, prog_,
-                      {&pc.res.get("frame"), &pc.res.get("mesh_positions"), &pc.res.get("mesh_indices"), &pc.res.get("mesh_vis")},
-                      gpu::groups_for(pc.setup.triangle_count, prog_.local_size[0]));
+        dispatch_named(pc, prog_, NoPush{}, gpu::groups_for(pc.setup.triangle_count, prog_.local_size[0]));
     }
 
 private:
-    gpu::Context& ctx_;
-    gpu::Program prog_;
+    const gpu::Program& prog_;
 };
 }  // namespace
 PassPtr make_mesh_raster_pass(gpu::Context& ctx) { return std::make_unique<MeshRasterPass>(ctx); }

@@ -1,5 +1,7 @@
 #include "pipeline/stages/pass.h"
 
+#include <algorithm>
+
 #include "pipeline/core/error.h"
 
 namespace strandlab {
@@ -29,10 +31,79 @@ gpu::Buffer& Resources::get(const std::string& name) {
     return it->second;
 }
 
+gpu::Buffer& Resources::placeholder() {
+    auto it = buffers_.find("placeholder");
+    return it != buffers_.end() ? it->second : create("placeholder", 16);
+}
+
 std::map<std::string, VkDeviceSize> Resources::sizes() const {
     std::map<std::string, VkDeviceSize> out;
     for (auto& [name, b] : buffers_) out[name] = b.size;
     return out;
+}
+
+Pass::~Pass() {
+    for (auto& p : programs_) gpu::destroy_program(*ctx_, p);
+}
+
+const gpu::Program& Pass::program(const std::string& shader, const std::vector<uint32_t>& spec,
+                                  const std::vector<std::string>& unused) {
+    if (!ctx_) fail("internal: pass '{}' was built without a device and cannot create programs", shader);
+    return adopt(gpu::create_program(*ctx_, shader, spec, unused));
+}
+
+const gpu::Program& Pass::adopt(gpu::Program p) {
+    if (!ctx_) fail("internal: pass without a device cannot own program '{}'", p.name);
+    programs_.push_back(std::move(p));
+    return programs_.back();
+}
+
+void Pass::touches(std::vector<std::string> reads, std::vector<std::string> writes) {
+    reads_.insert(reads_.end(), reads.begin(), reads.end());
+    writes_.insert(writes_.end(), writes.begin(), writes.end());
+}
+
+namespace {
+std::vector<std::string> declared(const std::deque<gpu::Program>& programs, const std::vector<std::string>& extra,
+                                  bool (*has)(gpu::Access)) {
+    std::vector<std::string> out;
+    auto add = [&](const std::string& n) {
+        if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+    };
+    for (auto& p : programs)
+        for (auto& b : p.bindings)
+            if (has(b.access) && std::find(p.unused.begin(), p.unused.end(), b.name) == p.unused.end()) add(b.name);
+    for (auto& n : extra) add(n);
+    return out;
+}
+}  // namespace
+
+std::vector<std::string> Pass::inputs() const { return declared(programs_, reads_, gpu::reads); }
+std::vector<std::string> Pass::outputs() const { return declared(programs_, writes_, gpu::writes); }
+
+void bind_named_bytes(PassContext& pc, const gpu::Program& p, const void* push, size_t push_bytes,
+                      const std::vector<BindAs>& as) {
+    for (auto& a : as)
+        if (gpu::find_binding(p, a.binding) < 0) fail("internal: program '{}' has no binding named '{}'", p.name, a.binding);
+    std::vector<const gpu::Buffer*> buffers;
+    for (auto& b : p.bindings) {
+        const gpu::Buffer* buf = nullptr;
+        for (auto& a : as)
+            if (b.name == a.binding) buf = a.buffer;
+        if (!buf && std::find(p.unused.begin(), p.unused.end(), b.name) != p.unused.end()) {
+            if (b.type != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+                fail("internal: program '{}' leaves image binding '{}' unused; only buffers have a placeholder", p.name,
+                     b.name);
+            buf = &pc.res.placeholder();
+        }
+        if (!buf) {
+            if (!pc.res.has(b.name))
+                fail("internal: program '{}' binds '{}', which no pass, effect or method created", p.name, b.name);
+            buf = &pc.res.get(b.name);
+        }
+        buffers.push_back(buf);
+    }
+    gpu::bind_program(pc.gpu, pc.cmd, p, buffers.data(), buffers.size(), push, push_bytes);
 }
 
 }  // namespace strandlab

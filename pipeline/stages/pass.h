@@ -1,9 +1,13 @@
-// A pass of the frame: it declares the named buffers it reads and writes (the graph
-// derives barriers from them and the render report lists what ran) and records its
-// dispatches. Passes own their compute programs.
+// A pass of the frame: it owns compute programs and records their dispatches. What it reads
+// and writes is not written by hand: it is its programs' bindings, named and marked read or
+// write by their SPIR-V (pipeline/gpu/program.h), plus what it touches outside programs
+// (fills, copies). The graph derives barriers from that; a dispatch binds by the same names.
 #pragma once
+#include <deque>
+#include <initializer_list>
 #include <map>
 #include <memory>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -38,6 +42,8 @@ public:
     gpu::Buffer& create_image3d(const std::string& name, VkExtent3D extent, VkFormat format, uint32_t texel_bytes);
     gpu::Buffer& get(const std::string& name);
     bool has(const std::string& name) const { return buffers_.count(name) != 0; }
+    // A small buffer bound where a specialization never touches a binding (gpu::Program::unused).
+    gpu::Buffer& placeholder();
     std::map<std::string, VkDeviceSize> sizes() const;
 
 private:
@@ -55,13 +61,56 @@ struct PassContext {
 
 class Pass {
 public:
-    virtual ~Pass() = default;
+    virtual ~Pass();
     virtual std::string name() const = 0;
-    virtual std::vector<std::string> inputs() const = 0;
-    virtual std::vector<std::string> outputs() const = 0;
+    // The resources the pass reads and writes: its programs' bindings (less those a
+    // specialization leaves unused) by the SPIR-V's access, and those named by touches().
+    std::vector<std::string> inputs() const;
+    std::vector<std::string> outputs() const;
     virtual void record(PassContext& pc) = 0;
+
+protected:
+    Pass() = default;  // a pass without programs (fills, copies)
+    explicit Pass(gpu::Context& ctx) : ctx_(&ctx) {}
+    // Creates a program the pass owns (gpu::create_program) and whose bindings it declares.
+    const gpu::Program& program(const std::string& shader, const std::vector<uint32_t>& spec = {},
+                                const std::vector<std::string>& unused = {});
+    const gpu::Program& adopt(gpu::Program p);  // one created elsewhere, owned from now on
+    // Resources read or written outside the programs (vkCmdFillBuffer, copies).
+    void touches(std::vector<std::string> reads, std::vector<std::string> writes);
+
+private:
+    gpu::Context* ctx_ = nullptr;  // what the programs belong to
+    std::deque<gpu::Program> programs_;  // a deque: the references handed out stay valid
+    std::vector<std::string> reads_, writes_;
 };
 
 using PassPtr = std::unique_ptr<Pass>;
+
+// A buffer bound to a binding in place of the resource of the binding's name.
+struct BindAs {
+    const char* binding;
+    const gpu::Buffer* buffer;
+};
+struct NoPush {};  // a dispatch of a program without push constants
+
+// Binds every binding of `p` by name: the resource of that name, a placeholder where the
+// specialization leaves it unused, or the buffer `as` gives it; then the push constants.
+// Fails naming the program and binding when a resource is missing or `as` names no binding.
+void bind_named_bytes(PassContext& pc, const gpu::Program& p, const void* push, size_t push_bytes,
+                      const std::vector<BindAs>& as = {});
+template <typename P>
+void bind_named(PassContext& pc, const gpu::Program& p, const P& push, const std::vector<BindAs>& as = {}) {
+    static_assert(sizeof(P) <= gpu::kPushConstantBytes && !std::is_pointer_v<P>);
+    if constexpr (std::is_same_v<P, NoPush>) bind_named_bytes(pc, p, nullptr, 0, as);
+    else bind_named_bytes(pc, p, &push, sizeof(P), as);
+}
+// bind_named, then vkCmdDispatch(gx, gy, gz) (nothing when a count is 0).
+template <typename P>
+void dispatch_named(PassContext& pc, const gpu::Program& p, const P& push, uint32_t gx, uint32_t gy = 1, uint32_t gz = 1,
+                    const std::vector<BindAs>& as = {}) {
+    bind_named(pc, p, push, as);
+    if (gx && gy && gz) vkCmdDispatch(pc.cmd, gx, gy, gz);
+}
 
 }  // namespace strandlab

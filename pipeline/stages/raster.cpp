@@ -13,24 +13,23 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
     // The 64-lane workgroup's stacks are split evenly between its subgroups.
     if (v.stack == kStackSubgroup && (ctx.subgroup_size == 0 || 64 % ctx.subgroup_size != 0))
         fail("raster variant: per-subgroup stacks need a subgroup size dividing 64 (this device: {})", ctx.subgroup_size);
+    std::vector<std::string> unused;
+    if (!v.from_list) unused.insert(unused.end(), {"cull_state", "raster_list"});
+    if (!v.capture) unused.push_back("raster_capture");
     return gpu::create_program(ctx, "raster", {v.from_list ? 1u : 0u, v.morton ? 1u : 0u, v.naive ? 1u : 0u, v.capture,
-                                               v.rule32 ? 1u : 0u, v.stack});
+                                               v.rule32 ? 1u : 0u, v.stack},
+                               unused);
 }
 
-void record_raster(PassContext& pc, const gpu::Program& prog, gpu::Buffer* list_buffer, gpu::Buffer& capture) {
-    auto& r = pc.res;
-    bool from_list = list_buffer != nullptr;
-    // Without culling the list and cull state are not read: the capture buffer stands in.
-    gpu::Buffer& state = from_list ? r.get("cull_state") : capture;
-    gpu::Buffer& list = from_list ? *list_buffer : capture;
+void record_raster(PassContext& pc, const gpu::Program& prog, const gpu::Buffer* list, const gpu::Buffer* capture) {
+    std::vector<BindAs> as;
+    if (list) as.push_back({"raster_list", list});
+    if (capture) as.push_back({"raster_capture", capture});
     for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
         shader::RasterPush push{m, pc.setup.atlas_pixels};
-        uint32_t groups = from_list ? 0 : gpu::groups_for(pc.setup.models[m].vertex_count, prog.local_size[0]);
-        gpu::dispatch_push(pc.gpu, pc.cmd, prog,
-                           {&r.get("frame"), &r.get("models"), &r.get("clip_vertices"), &r.get("vertex_flags"),
-                            &r.get("mesh_depth"), &r.get("atlas"), &state, &list, &capture},
-                           push, groups);
-        if (from_list) vkCmdDispatchIndirect(pc.cmd, state.buffer, cull_args_offset(m));
+        uint32_t groups = list ? 0 : gpu::groups_for(pc.setup.models[m].vertex_count, prog.local_size[0]);
+        dispatch_named(pc, prog, push, groups, 1, 1, as);
+        if (list) vkCmdDispatchIndirect(pc.cmd, pc.res.get("cull_state").buffer, cull_args_offset(m));
     }
 }
 
@@ -38,28 +37,15 @@ namespace {
 class RasterPass : public Pass {
 public:
     RasterPass(gpu::Context& ctx, bool from_list)
-        : ctx_(ctx), from_list_(from_list), prog_(create_raster_program(ctx, shipped_raster_variant(from_list))),
-          unused_(gpu::create_buffer(ctx, 16, "raster_unused")) {}
-    ~RasterPass() override {
-        gpu::destroy_program(ctx_, prog_);
-        gpu::destroy_buffer(ctx_, unused_);
-    }
+        : Pass(ctx), from_list_(from_list), prog_(adopt(create_raster_program(ctx, shipped_raster_variant(from_list)))) {}
     std::string name() const override { return "raster"; }
-    std::vector<std::string> inputs() const override {
-        std::vector<std::string> in{"frame", "models", "clip_vertices", "vertex_flags", "mesh_depth"};
-        if (from_list_) in.insert(in.end(), {"cull_state", "raster_list"});
-        return in;
-    }
-    std::vector<std::string> outputs() const override { return {"atlas"}; }
     void record(PassContext& pc) override {
-        record_raster(pc, prog_, from_list_ ? &pc.res.get("raster_list") : nullptr, unused_);
+        record_raster(pc, prog_, from_list_ ? &pc.res.get("raster_list") : nullptr);
     }
 
 private:
-    gpu::Context& ctx_;
     bool from_list_;
-    gpu::Program prog_;
-    gpu::Buffer unused_;
+    const gpu::Program& prog_;
 };
 }  // namespace
 PassPtr make_raster_pass(gpu::Context& ctx, bool from_list) { return std::make_unique<RasterPass>(ctx, from_list); }

@@ -36,10 +36,14 @@ inline RasterVariant shipped_raster_variant(bool from_list) {
 
 gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v);
 
-// Every model's dispatch. `capture` is bound at binding 8 (any buffer when not capturing).
-// With a `list` (raster_list: sorted, cull_list: cull order) the dispatch is indirect from
-// `cull_state` (written by the cull pass); without, every segment of each model is drawn.
-void record_raster(PassContext& pc, const gpu::Program& prog, gpu::Buffer* list, gpu::Buffer& capture);
+// A program of variant v; the bindings its specialization leaves alone are marked unused
+// (the list and cull state without a list, the capture buffer when not capturing).
+// Every model's dispatch, binding by name. `capture` (a capturing variant's fragments)
+// takes the raster_capture binding. With a `list` (raster_list: sorted, cull_list: cull
+// order) the dispatch is indirect from `cull_state` (written by the cull pass); without,
+// every segment of each model is drawn.
+void record_raster(PassContext& pc, const gpu::Program& prog, const gpu::Buffer* list,
+                   const gpu::Buffer* capture = nullptr);
 
 // Offset of model m's VkDispatchIndirectCommand in `cull_state`.
 inline VkDeviceSize cull_args_offset(uint32_t m) { return 16 + VkDeviceSize(m) * 32; }

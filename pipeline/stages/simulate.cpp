@@ -24,31 +24,22 @@ std::vector<uint32_t> simulate_spec(const gpu::Context& ctx, uint32_t longest, b
 class SimulatePass : public Pass {
 public:
     SimulatePass(gpu::Context& ctx, uint32_t strands, bool writes_positions, uint32_t longest, bool workgroup_memory)
-        : ctx_(ctx), spec_(simulate_spec(ctx, longest, workgroup_memory)),
-          prog_(gpu::create_program(ctx, "simulate", spec_)), strands_(strands), writes_(writes_positions) {}
-    ~SimulatePass() override { gpu::destroy_program(ctx_, prog_); }
+        : Pass(ctx), spec_(simulate_spec(ctx, longest, workgroup_memory)),
+          // Under skinning the simulation never writes `positions` (sim_params' flags.x is 0):
+          // skin does, from sim_pos.
+          prog_(program("simulate", spec_, writes_positions ? std::vector<std::string>{}
+                                                               : std::vector<std::string>{"positions"})),
+          strands_(strands) {}
     std::string name() const override { return "simulate"; }
-    std::vector<std::string> inputs() const override {
-        return {"sim_params", "sim_ranges", "sim_rest", "head_sdf", "sim_pos", "sim_vel"};
-    }
-    std::vector<std::string> outputs() const override {
-        if (writes_) return {"sim_pos", "sim_vel", "positions"};
-        return {"sim_pos", "sim_vel"};
-    }
     void record(PassContext& pc) override {
-        auto& r = pc.res;
-        gpu::dispatch(ctx_, pc.cmd, prog_,
-                      {&r.get("sim_params"), &r.get("sim_ranges"), &r.get("sim_rest"), &r.get("head_sdf"),
-                       &r.get("sim_pos"), &r.get("sim_vel"), &r.get("positions")},
-                      gpu::groups_for(strands_, spec_[0]));  // the local size is specialization constant 0
+        // The local size is specialization constant 0.
+        dispatch_named(pc, prog_, NoPush{}, gpu::groups_for(strands_, spec_[0]));
     }
 
 private:
-    gpu::Context& ctx_;
     std::vector<uint32_t> spec_;
-    gpu::Program prog_;
+    const gpu::Program& prog_;
     uint32_t strands_;
-    bool writes_;
 };
 }  // namespace
 PassPtr make_simulate_pass(gpu::Context& ctx, uint32_t strands, bool writes_positions, uint32_t longest,

@@ -7,7 +7,7 @@
 
 namespace strandlab {
 
-PassPtr make_clear_pass();                                   // resets the atlas and the mesh visibility buffer
+PassPtr make_clear_pass();                                // resets the atlas and the mesh visibility buffer
 PassPtr make_transform_pass(gpu::Context& ctx);              // clip-space cache + model screen bounds
 PassPtr make_mesh_raster_pass(gpu::Context& ctx);            // meshes into the 64-bit visibility buffer
 // Mesh radiance and depth; with skin_shadows, times the per-pixel hair shadows, AO (and SO)

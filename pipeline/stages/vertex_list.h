@@ -19,19 +19,14 @@ PassPtr make_vertex_list_pass(gpu::Context& ctx, uint32_t mode);
 // Creates vertex_list and vertex_list_args for the frame's models.
 void create_vertex_list_buffers(Resources& res, const FrameSetup& setup);
 
-// The buffers a consumer reads, for its inputs().
-void add_vertex_list_inputs(std::vector<std::string>& inputs);
-
-// Binds `buffers` (the program's bindings before the list's two), then vertex_list and
-// vertex_list_args, pushes `push` and dispatches over model m's listed vertices. The program
-// must run VERTEX_LIST_GROUP lanes per group (checked).
-void dispatch_listed_bytes(PassContext& pc, const gpu::Program& p, std::initializer_list<const gpu::Buffer*> buffers,
-                           const void* push, size_t push_bytes, uint32_t model);
+// Binds the program by name (its bindings include vertex_list and vertex_list_args:
+// shaders/shared/vertex_list.glsl), pushes `push` and dispatches indirectly over model m's
+// listed vertices. The program must run VERTEX_LIST_GROUP lanes per group (checked).
+void dispatch_listed_bytes(PassContext& pc, const gpu::Program& p, const void* push, size_t push_bytes, uint32_t model);
 template <typename P>
-void dispatch_listed(PassContext& pc, const gpu::Program& p, std::initializer_list<const gpu::Buffer*> buffers,
-                     const P& push, uint32_t model) {
+void dispatch_listed(PassContext& pc, const gpu::Program& p, const P& push, uint32_t model) {
     static_assert(sizeof(P) <= gpu::kPushConstantBytes && !std::is_pointer_v<P>);
-    dispatch_listed_bytes(pc, p, buffers, &push, sizeof(P), model);
+    dispatch_listed_bytes(pc, p, &push, sizeof(P), model);
 }
 
 // Offset of model m's VkDispatchIndirectCommand in vertex_list_args.

@@ -10,8 +10,8 @@
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 1) readonly buffer MeshPos { vec4 mesh_positions[]; };
-layout(std430, binding = 2) buffer Grid { RebakeGridGpu grid; };
+layout(std430, binding = 1) readonly buffer MeshPositions { vec4 mesh_positions[]; };
+layout(std430, binding = 2) buffer BakedRebakeGrid { RebakeGridGpu grid; };
 layout(push_constant) uniform Push { RebakeBoundsPush pc; };
 
 shared vec3 s_lo[64];

@@ -12,7 +12,7 @@
 #include "methods/baked_rebake.h"
 layout(local_size_x = 256) in;
 
-layout(std430, binding = 0) buffer Cells { uint cells[]; };  // count[MAX_CELLS], start[MAX_CELLS + 1], blocks[SCAN_BLOCKS]
+layout(std430, binding = 0) buffer BakedRebakeCells { uint cells[]; };  // count[MAX_CELLS], start[MAX_CELLS + 1], blocks[SCAN_BLOCKS]
 layout(push_constant) uniform Push { RebakeScanPush pc; };
 
 const uint START = REBAKE_MAX_CELLS;

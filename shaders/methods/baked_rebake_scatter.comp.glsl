@@ -11,12 +11,12 @@
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 1) readonly buffer Flags { uint vertex_flags[]; };
-layout(std430, binding = 2) readonly buffer MeshPos { vec4 mesh_positions[]; };
-layout(std430, binding = 3) readonly buffer MeshIdx { uint mesh_indices[]; };
-layout(std430, binding = 4) readonly buffer Grid { RebakeGridGpu grid; };
-layout(std430, binding = 5) buffer Cells { uint cells[]; };
-layout(std430, binding = 6) writeonly buffer Refs { uint refs[]; };
+layout(std430, binding = 1) readonly buffer VertexFlags { uint vertex_flags[]; };
+layout(std430, binding = 2) readonly buffer MeshPositions { vec4 mesh_positions[]; };
+layout(std430, binding = 3) readonly buffer MeshIndices { uint mesh_indices[]; };
+layout(std430, binding = 4) readonly buffer BakedRebakeGrid { RebakeGridGpu grid; };
+layout(std430, binding = 5) buffer BakedRebakeCells { uint cells[]; };
+layout(std430, binding = 6) writeonly buffer BakedRebakeRefs { uint refs[]; };
 layout(push_constant) uniform Push { RebakeItemsPush pc; };
 
 #include "methods/baked_rebake_items.glsl"

@@ -18,15 +18,15 @@ layout(local_size_x = 32) in;
 layout(constant_id = 0) const uint LOCAL_FRAME = 0;
 
 layout(std430, binding = 0) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 1) readonly buffer Flags { uint vertex_flags[]; };
-layout(std430, binding = 2) readonly buffer MeshPos { vec4 mesh_positions[]; };
-layout(std430, binding = 3) readonly buffer MeshIdx { uint mesh_indices[]; };
-layout(std430, binding = 4) buffer Grid { RebakeGridGpu grid; };
-layout(std430, binding = 5) readonly buffer Cells { uint cells[]; };
-layout(std430, binding = 6) readonly buffer Refs { uint refs[]; };
-layout(std430, binding = 7) readonly buffer Strand { uvec2 vertex_strand[]; };  // per vertex: its strand's first vertex, segment count
-layout(std430, binding = 8) readonly buffer Frames { uvec2 frames[]; };  // LOCAL_FRAME only
-layout(std430, binding = 9) buffer Coeffs { uint coeffs[]; };  // half floats, two per uint, low half first
+layout(std430, binding = 1) readonly buffer VertexFlags { uint vertex_flags[]; };
+layout(std430, binding = 2) readonly buffer MeshPositions { vec4 mesh_positions[]; };
+layout(std430, binding = 3) readonly buffer MeshIndices { uint mesh_indices[]; };
+layout(std430, binding = 4) buffer BakedRebakeGrid { RebakeGridGpu grid; };
+layout(std430, binding = 5) readonly buffer BakedRebakeCells { uint cells[]; };
+layout(std430, binding = 6) readonly buffer BakedRebakeRefs { uint refs[]; };
+layout(std430, binding = 7) readonly buffer BakedRebakeStrand { uvec2 vertex_strand[]; };  // per vertex: its strand's first vertex, segment count
+layout(std430, binding = 8) readonly buffer BakedShFrames { uvec2 frames[]; };  // LOCAL_FRAME only
+layout(std430, binding = 9) buffer BakedSh { uint coeffs[]; };  // half floats, two per uint, low half first
 layout(push_constant) uniform Push { RebakeTracePush pc; };
 
 const float INF = 3.0e38;

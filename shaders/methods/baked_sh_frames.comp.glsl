@@ -12,13 +12,13 @@ layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint ROOT_SKIN = 0;   // FRAME_ROOT_SKIN: the root frame follows the skinning
 layout(constant_id = 1) const uint TRANSPORT = 0;   // FRAME_TRANSPORT: transport along the current segments
 
-layout(std430, binding = 0) readonly buffer Strands { StrandFrameGpu strands[]; };
+layout(std430, binding = 0) readonly buffer BakedShStrands { StrandFrameGpu strands[]; };
 layout(std430, binding = 1) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 2) readonly buffer Roots { uvec4 roots[]; };  // skin_roots, global strand order
-layout(std430, binding = 3) readonly buffer MeshPos { vec4 mesh_positions[]; };
-layout(std430, binding = 4) readonly buffer MeshRest { vec4 mesh_rest[]; };
-layout(std430, binding = 5) readonly buffer MeshIdx { uint mesh_indices[]; };
-layout(std430, binding = 6) writeonly buffer Frames { uvec2 frames[]; };
+layout(std430, binding = 2) readonly buffer SkinRoots { uvec4 roots[]; };  // skin_roots, global strand order
+layout(std430, binding = 3) readonly buffer MeshPositions { vec4 mesh_positions[]; };
+layout(std430, binding = 4) readonly buffer MeshRestPositions { vec4 mesh_rest[]; };
+layout(std430, binding = 5) readonly buffer MeshIndices { uint mesh_indices[]; };
+layout(std430, binding = 6) writeonly buffer BakedShFrames { uvec2 frames[]; };
 layout(push_constant) uniform Push { BakedShFramesPush pc; };
 
 uvec2 pack_frame(vec4 q) { return uvec2(packSnorm2x16(q.xy), packSnorm2x16(q.zw)); }

@@ -25,10 +25,10 @@ layout(constant_id = 1) const uint BASIS = 0;        // BAKED_BASIS_*
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 3) readonly buffer Coeffs { uint coeffs[]; };  // half floats, two per uint, low half first
-layout(std430, binding = 4) writeonly buffer Visibility { uint light_visibility[]; };
-layout(std430, binding = 5) readonly buffer Frames { uvec2 frames[]; };  // baked_sh_frames (LOCAL_FRAME only)
-layout(std430, binding = 6) readonly buffer Flags { uint vertex_flags[]; };  // zonal only
+layout(std430, binding = 3) readonly buffer BakedSh { uint coeffs[]; };  // half floats, two per uint, low half first
+layout(std430, binding = 4) writeonly buffer LightVisibility { uint light_visibility[]; };
+layout(std430, binding = 5) readonly buffer BakedShFrames { uvec2 frames[]; };  // baked_sh_frames (LOCAL_FRAME only)
+layout(std430, binding = 6) readonly buffer VertexFlags { uint vertex_flags[]; };  // zonal only
 // size: the order (sh, zonal) or the lobe count (sg); sharpness: sg only.
 layout(push_constant) uniform Push { BakedShVisibilityPush pc; };
 

@@ -7,10 +7,10 @@
 #include "methods/deep_opacity_common.glsl"
 layout(local_size_x = 64) in;
 
-layout(std430, binding = 0) readonly buffer Lights { DomLight dom_lights[]; };
+layout(std430, binding = 0) readonly buffer DomLights { DomLight dom_lights[]; };
 layout(std430, binding = 1) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 2) readonly buffer Flags { uint vertex_flags[]; };
-layout(std430, binding = 3) buffer Depth { uint dom_depth[]; };
+layout(std430, binding = 2) readonly buffer VertexFlags { uint vertex_flags[]; };
+layout(std430, binding = 3) buffer DomDepth { uint dom_depth[]; };
 
 void main() {
     uint v = DOM_ITEM, map = gl_WorkGroupID.y;

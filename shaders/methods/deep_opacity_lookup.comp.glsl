@@ -13,12 +13,12 @@
 layout(local_size_x = VERTEX_LIST_GROUP) in;  // over the vertex list
 
 layout(std430, binding = 0) readonly buffer Models { ModelGpu models[]; };
-layout(std430, binding = 1) readonly buffer Lights { DomLight dom_lights[]; };
+layout(std430, binding = 1) readonly buffer DomLights { DomLight dom_lights[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 3) readonly buffer Depth { uint dom_depth[]; };
-layout(std430, binding = 4) readonly buffer MeshDepth { uint dom_mesh_depth[]; };
-layout(std430, binding = 5) readonly buffer Layers { uint dom_layers[]; };
-layout(std430, binding = 6) writeonly buffer Visibility { uint light_visibility[]; };
+layout(std430, binding = 3) readonly buffer DomDepth { uint dom_depth[]; };
+layout(std430, binding = 4) readonly buffer DomMeshDepth { uint dom_mesh_depth[]; };
+layout(std430, binding = 5) readonly buffer DomLayers { uint dom_layers[]; };
+layout(std430, binding = 6) writeonly buffer LightVisibility { uint light_visibility[]; };
 
 // Cumulative crossings in front of depth `depth` in one texel.
 float texel_crossings(uint texel, float depth, float spacing) {

@@ -8,10 +8,10 @@
 #include "methods/deep_opacity_common.glsl"
 layout(local_size_x = 64) in;
 
-layout(std430, binding = 0) readonly buffer Lights { DomLight dom_lights[]; };
-layout(std430, binding = 1) readonly buffer Vertices { vec4 mesh_positions[]; };
-layout(std430, binding = 2) readonly buffer Indices { uint mesh_indices[]; };
-layout(std430, binding = 3) buffer Depth { uint dom_mesh_depth[]; };
+layout(std430, binding = 0) readonly buffer DomLights { DomLight dom_lights[]; };
+layout(std430, binding = 1) readonly buffer MeshPositions { vec4 mesh_positions[]; };
+layout(std430, binding = 2) readonly buffer MeshIndices { uint mesh_indices[]; };
+layout(std430, binding = 3) buffer DomMeshDepth { uint dom_mesh_depth[]; };
 
 void main() {
     uint tri = DOM_ITEM, map = gl_WorkGroupID.y;

@@ -7,7 +7,7 @@
 #include "methods/deep_opacity_common.glsl"
 layout(local_size_x = 64) in;
 
-layout(std430, binding = 0) buffer Layers { uint dom_layers[]; };
+layout(std430, binding = 0) buffer DomLayers { uint dom_layers[]; };
 
 void main() {
     uint texel = DOM_ITEM;  // over all maps

@@ -11,7 +11,7 @@ layout(local_size_x = 16) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
-layout(std430, binding = 2) writeonly buffer Lights { DomLight dom_lights[]; };
+layout(std430, binding = 2) writeonly buffer DomLights { DomLight dom_lights[]; };
 
 void main() {
     uint map = gl_GlobalInvocationID.x;

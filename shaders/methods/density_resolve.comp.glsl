@@ -7,7 +7,7 @@
 #include "methods/density_grid.h"
 layout(local_size_x = 256) in;
 
-layout(std430, binding = 0) readonly buffer Grids { DensityGridGpu grids[]; };
+layout(std430, binding = 0) readonly buffer DensityGrids { DensityGridGpu grids[]; };
 layout(std430, binding = 1) buffer Density { uint density[]; };
 layout(push_constant) uniform Push { DensityResolvePush pc; };
 

@@ -11,8 +11,8 @@ layout(local_size_x = 128) in;
 
 layout(std430, binding = 0) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 1) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 2) readonly buffer Flags { uint vertex_flags[]; };
-layout(std430, binding = 3) readonly buffer Grids { DensityGridGpu grids[]; };
+layout(std430, binding = 2) readonly buffer VertexFlags { uint vertex_flags[]; };
+layout(std430, binding = 3) readonly buffer DensityGrids { DensityGridGpu grids[]; };
 layout(std430, binding = 4) buffer Density { uint density[]; };
 layout(push_constant) uniform Push { ModelPush pc; };
 

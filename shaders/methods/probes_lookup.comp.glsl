@@ -18,8 +18,8 @@ layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 3) readonly buffer ProbeVertex { uint probe_vertex[]; };
 layout(std430, binding = 4) readonly buffer VertexProbe { uint vertex_probe[]; };
-layout(std430, binding = 5) readonly buffer Coeffs { float probe_coeffs[]; };
-layout(std430, binding = 6) writeonly buffer Visibility { uint light_visibility[]; };
+layout(std430, binding = 5) readonly buffer ProbeCoeffs { float probe_coeffs[]; };
+layout(std430, binding = 6) writeonly buffer LightVisibility { uint light_visibility[]; };
 layout(push_constant) uniform Push { ProbesLookupPush pc; };
 
 void main() {

@@ -21,11 +21,11 @@ layout(constant_id = 2) const uint BASIS = 0;
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 3) readonly buffer Grids { DensityGridGpu grids[]; };
+layout(std430, binding = 3) readonly buffer DensityGrids { DensityGridGpu grids[]; };
 layout(std430, binding = 4) readonly buffer Density { float density[]; };
 layout(std430, binding = 5) readonly buffer ProbeVertex { uint probe_vertex[]; };
-layout(std430, binding = 6) readonly buffer GramInverse { float gram_inverse[]; };  // 9x9, row-major (sg)
-layout(std430, binding = 7) writeonly buffer Coeffs { float probe_coeffs[]; };
+layout(std430, binding = 6) readonly buffer ProbesGramInverse { float gram_inverse[]; };  // 9x9, row-major (sg)
+layout(std430, binding = 7) writeonly buffer ProbeCoeffs { float probe_coeffs[]; };
 #include "methods/density_sample.glsl"
 layout(push_constant) uniform Push { ProbesTracePush pc; };
 

@@ -17,14 +17,14 @@ layout(constant_id = 0) const uint ALPHA_DEGREE = 2;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
-layout(std430, binding = 2) readonly buffer Clip { ClipVertex clip[]; };
+layout(std430, binding = 2) readonly buffer ClipVertices { ClipVertex clip[]; };
 layout(std430, binding = 3) readonly buffer Shaded { vec4 shaded[]; };
 layout(std430, binding = 4) readonly buffer Atlas { uint atlas[]; };
 layout(std430, binding = 5) readonly buffer MeshColor { vec4 mesh_color[]; };
-layout(std430, binding = 6) writeonly buffer Out { vec4 out_color[]; };
-layout(std430, binding = 7) readonly buffer Flags { uint vertex_flags[]; };
+layout(std430, binding = 6) writeonly buffer OutColor { vec4 out_color[]; };
+layout(std430, binding = 7) readonly buffer VertexFlags { uint vertex_flags[]; };
 layout(std430, binding = 8) readonly buffer MeshDepth { float mesh_depth[]; };
-layout(std430, binding = 9) readonly buffer Items { uvec4 items[]; };
+layout(std430, binding = 9) readonly buffer ComposeItems { uvec4 items[]; };
 layout(std430, binding = 10) readonly buffer Transparents { TransparentGpu quads[]; };
 layout(std430, binding = 11) writeonly buffer OutDepth { float out_depth[]; };
 layout(push_constant) uniform Push { ComposePush pc; };

@@ -24,15 +24,15 @@ layout(constant_id = 2) const uint COUNT_ATOMICS = 0;  // tests: count the visib
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
-layout(std430, binding = 2) readonly buffer Clip { ClipVertex clip[]; };
-layout(std430, binding = 3) readonly buffer Flags { uint vertex_flags[]; };
+layout(std430, binding = 2) readonly buffer ClipVertices { ClipVertex clip[]; };
+layout(std430, binding = 3) readonly buffer VertexFlags { uint vertex_flags[]; };
 layout(std430, binding = 4) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 5) readonly buffer Occ { float occ_depth[]; };
+layout(std430, binding = 5) readonly buffer OccDepth { float occ_depth[]; };
 layout(std430, binding = 6) buffer CullState { uvec4 cull_globals; CullModelGpu cull[]; };
-layout(std430, binding = 7) buffer Visible { uint segment_visible[]; };
-layout(std430, binding = 8) writeonly buffer List { uint cull_list[]; };
-layout(std430, binding = 9) writeonly buffer Bucket { uint segment_bucket[]; };
-layout(std430, binding = 10) buffer Hist { uint sort_hist[]; };
+layout(std430, binding = 7) buffer SegmentVisible { uint segment_visible[]; };
+layout(std430, binding = 8) writeonly buffer CullList { uint cull_list[]; };
+layout(std430, binding = 9) writeonly buffer SegmentBucket { uint segment_bucket[]; };
+layout(std430, binding = 10) buffer SortHist { uint sort_hist[]; };
 layout(push_constant) uniform Push { ModelPush pc; };
 
 const uint MAX_OCCLUSION_BLOCKS = 64;  // larger footprints skip the occlusion test (kept)

@@ -6,8 +6,8 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
-layout(std430, binding = 1) readonly buffer Depth { float mesh_depth[]; };
-layout(std430, binding = 2) writeonly buffer Occ { float occ_depth[]; };
+layout(std430, binding = 1) readonly buffer MeshDepth { float mesh_depth[]; };
+layout(std430, binding = 2) writeonly buffer OccDepth { float occ_depth[]; };
 
 void main() {
     uvec2 blocks = (frame.screen.xy + OCCLUSION_BLOCK - 1u) / OCCLUSION_BLOCK;

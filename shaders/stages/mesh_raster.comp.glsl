@@ -7,9 +7,9 @@
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
-layout(std430, binding = 1) readonly buffer Vertices { vec4 mesh_positions[]; };
-layout(std430, binding = 2) readonly buffer Indices { uint mesh_indices[]; };
-layout(std430, binding = 3) buffer Vis { uint64_t mesh_vis[]; };
+layout(std430, binding = 1) readonly buffer MeshPositions { vec4 mesh_positions[]; };
+layout(std430, binding = 2) readonly buffer MeshIndices { uint mesh_indices[]; };
+layout(std430, binding = 3) buffer MeshVis { uint64_t mesh_vis[]; };
 
 void main() {
     uint t = gl_GlobalInvocationID.x;

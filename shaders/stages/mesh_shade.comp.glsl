@@ -17,13 +17,13 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
-layout(std430, binding = 1) readonly buffer Vertices { vec4 mesh_positions[]; };
-layout(std430, binding = 2) readonly buffer Normals { vec4 mesh_normals[]; };  // xyz normal, w unused
-layout(std430, binding = 3) readonly buffer Albedo { vec4 mesh_albedo[]; };    // per triangle
-layout(std430, binding = 4) readonly buffer Indices { uint mesh_indices[]; };
-layout(std430, binding = 5) readonly buffer Vis { uvec2 mesh_vis[]; };         // lo: triangle, hi: depth bits
-layout(std430, binding = 6) writeonly buffer Color { vec4 mesh_color[]; };
-layout(std430, binding = 7) writeonly buffer Depth { float mesh_depth[]; };
+layout(std430, binding = 1) readonly buffer MeshPositions { vec4 mesh_positions[]; };
+layout(std430, binding = 2) readonly buffer MeshNormals { vec4 mesh_normals[]; };  // xyz normal, w unused
+layout(std430, binding = 3) readonly buffer MeshAlbedo { vec4 mesh_albedo[]; };    // per triangle
+layout(std430, binding = 4) readonly buffer MeshIndices { uint mesh_indices[]; };
+layout(std430, binding = 5) readonly buffer MeshVis { uvec2 mesh_vis[]; };         // lo: triangle, hi: depth bits
+layout(std430, binding = 6) writeonly buffer MeshColor { vec4 mesh_color[]; };
+layout(std430, binding = 7) writeonly buffer MeshDepth { float mesh_depth[]; };
 // Per pixel (stride + 1) uints, stride = (lights + 3) / 4: the lights' factors as 4 x unorm8,
 // then packUnorm2x16(ambient occlusion, specular occlusion).
 layout(std430, binding = 8) readonly buffer SkinShadow { uint skin_shadow[]; };

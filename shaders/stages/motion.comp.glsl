@@ -16,7 +16,7 @@ layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Atlas { uint atlas[]; };
 layout(std430, binding = 3) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 4) readonly buffer Cache { uint cache[]; };
+layout(std430, binding = 4) readonly buffer MotionCache { uint cache[]; };
 layout(std430, binding = 5) writeonly buffer Motion { vec4 motion[]; };
 layout(push_constant) uniform Push { MotionPush pc; };
 

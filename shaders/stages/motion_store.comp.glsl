@@ -10,7 +10,7 @@ layout(constant_id = 0) const uint FULL_PRECISION = 0;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 2) writeonly buffer Cache { uint cache[]; };
+layout(std430, binding = 2) writeonly buffer MotionCache { uint cache[]; };
 layout(push_constant) uniform Push { MotionStorePush pc; };
 
 void main() {

@@ -34,13 +34,13 @@ layout(constant_id = 5) const uint STACK = 0;      // pixel-request stacks (flat
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
-layout(std430, binding = 2) readonly buffer Clip { ClipVertex clip[]; };
-layout(std430, binding = 3) readonly buffer Flags { uint vertex_flags[]; };
-layout(std430, binding = 4) readonly buffer Depth { float mesh_depth[]; };
+layout(std430, binding = 2) readonly buffer ClipVertices { ClipVertex clip[]; };
+layout(std430, binding = 3) readonly buffer VertexFlags { uint vertex_flags[]; };
+layout(std430, binding = 4) readonly buffer MeshDepth { float mesh_depth[]; };
 layout(std430, binding = 5) buffer Atlas { uint atlas[]; };  // layers 0..2, then coverage
 layout(std430, binding = 6) readonly buffer CullState { uvec4 cull_globals; CullModelGpu cull[]; };
-layout(std430, binding = 7) readonly buffer List { uint raster_list[]; };
-layout(std430, binding = 8) buffer Capture { uvec4 capture_header; uvec2 capture[]; };  // x: count, y: capacity
+layout(std430, binding = 7) readonly buffer RasterList { uint raster_list[]; };
+layout(std430, binding = 8) buffer RasterCapture { uvec4 capture_header; uvec2 capture[]; };  // x: count, y: capacity
 layout(push_constant) uniform Push { RasterPush pc; };
 
 const uint NO_SEGMENT = 0xFFFFFFFFu;

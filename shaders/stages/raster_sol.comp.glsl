@@ -7,7 +7,7 @@
 #include "shared/push_constants.h"
 layout(local_size_x = 64) in;
 
-layout(std430, binding = 0) readonly buffer Capture { uvec4 capture_header; uvec2 capture[]; };
+layout(std430, binding = 0) readonly buffer RasterCapture { uvec4 capture_header; uvec2 capture[]; };
 layout(std430, binding = 1) buffer Atlas { uint atlas[]; };
 layout(push_constant) uniform Push { RasterSolPush pc; };
 

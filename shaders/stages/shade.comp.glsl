@@ -18,8 +18,8 @@ layout(constant_id = 0) const uint USE_VISIBILITY = 0;
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
-layout(std430, binding = 3) readonly buffer Flags { uint vertex_flags[]; };
-layout(std430, binding = 4) readonly buffer Visibility { uint light_visibility[]; };  // 4 x unorm8 per uint
+layout(std430, binding = 3) readonly buffer VertexFlags { uint vertex_flags[]; };
+layout(std430, binding = 4) readonly buffer LightVisibility { uint light_visibility[]; };  // 4 x unorm8 per uint
 layout(std430, binding = 5) writeonly buffer Shaded { vec4 shaded[]; };
 layout(std430, binding = 6) readonly buffer DualScattering { DualScatteringBin ds_table[]; };  // DS_BINS per groom
 layout(push_constant) uniform Push { ModelPush pc; };

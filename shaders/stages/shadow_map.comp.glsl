@@ -11,10 +11,10 @@
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer ShadowFrame { ShadowFrameGpu shadow_frame[]; };
-layout(std430, binding = 1) readonly buffer MeshVertices { vec4 mesh_positions[]; };
+layout(std430, binding = 1) readonly buffer MeshPositions { vec4 mesh_positions[]; };
 layout(std430, binding = 2) readonly buffer MeshIndices { uint mesh_indices[]; };
-layout(std430, binding = 3) readonly buffer ProxyVertices { vec4 proxy_positions[]; };
-layout(std430, binding = 4) readonly buffer ProxyIndices { uint proxy_indices[]; };
+layout(std430, binding = 3) readonly buffer ShadowProxyPositions { vec4 proxy_positions[]; };
+layout(std430, binding = 4) readonly buffer ShadowProxyIndices { uint proxy_indices[]; };
 layout(std430, binding = 5) buffer ShadowDepth { uint shadow_depth[]; };
 
 void main() {

@@ -18,10 +18,10 @@ layout(local_size_x_id = 0) in;             // strands per workgroup (simulate.c
 layout(constant_id = 1) const uint LANE_CAP = 1;  // vertices per lane in workgroup memory
 layout(constant_id = 2) const uint STAGED = 0;    // 1: substeps in workgroup memory
 
-layout(std430, binding = 0) readonly buffer Params { SimParamsGpu prm; };
-layout(std430, binding = 1) readonly buffer Ranges { uvec2 ranges[]; };    // first vertex, count
-layout(std430, binding = 2) readonly buffer Rest { vec4 rest[]; };         // xyz rest (head space), w: rest length to previous
-layout(std430, binding = 3) readonly buffer Sdf { float sdf[]; };
+layout(std430, binding = 0) readonly buffer SimParams { SimParamsGpu prm; };
+layout(std430, binding = 1) readonly buffer SimRanges { uvec2 ranges[]; };    // first vertex, count
+layout(std430, binding = 2) readonly buffer SimRest { vec4 rest[]; };         // xyz rest (head space), w: rest length to previous
+layout(std430, binding = 3) readonly buffer HeadSdf { float sdf[]; };
 layout(std430, binding = 4) buffer SimPos { vec4 sim_pos[]; };             // 2 halves (ping-pong)
 layout(std430, binding = 5) buffer SimVel { vec4 sim_vel[]; };
 layout(std430, binding = 6) buffer Positions { vec4 positions[]; };        // world (xyz), radius (w)

@@ -11,12 +11,12 @@
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const uint FROM_SIMULATION = 0;
 
-layout(std430, binding = 0) readonly buffer Roots { uvec4 roots[]; };        // per strand: tri, bary, n, t
-layout(std430, binding = 1) readonly buffer VertexStrand { uint vertex_strand[]; };
-layout(std430, binding = 2) readonly buffer Local { vec4 local_pos[]; };     // rest, in the root frame
-layout(std430, binding = 3) readonly buffer MeshPos { vec4 mesh_positions[]; };
-layout(std430, binding = 4) readonly buffer MeshRest { vec4 mesh_rest[]; };
-layout(std430, binding = 5) readonly buffer MeshIdx { uint mesh_indices[]; };
+layout(std430, binding = 0) readonly buffer SkinRoots { uvec4 roots[]; };        // per strand: tri, bary, n, t
+layout(std430, binding = 1) readonly buffer SkinVertexStrand { uint vertex_strand[]; };
+layout(std430, binding = 2) readonly buffer SkinLocal { vec4 local_pos[]; };     // rest, in the root frame
+layout(std430, binding = 3) readonly buffer MeshPositions { vec4 mesh_positions[]; };
+layout(std430, binding = 4) readonly buffer MeshRestPositions { vec4 mesh_rest[]; };
+layout(std430, binding = 5) readonly buffer MeshIndices { uint mesh_indices[]; };
 layout(std430, binding = 6) readonly buffer SimPos { vec4 sim_pos[]; };
 layout(std430, binding = 7) buffer Positions { vec4 positions[]; };
 layout(push_constant) uniform Push { SkinPush pc; };

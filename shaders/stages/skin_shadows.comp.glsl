@@ -26,11 +26,11 @@ layout(constant_id = 2) const uint AO_STEPS = 8;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
-layout(std430, binding = 2) readonly buffer Vertices { vec4 mesh_positions[]; };
-layout(std430, binding = 3) readonly buffer Normals { vec4 mesh_normals[]; };
-layout(std430, binding = 4) readonly buffer Indices { uint mesh_indices[]; };
-layout(std430, binding = 5) readonly buffer Vis { uvec2 mesh_vis[]; };  // lo: triangle, hi: depth bits
-layout(std430, binding = 6) readonly buffer Grids { DensityGridGpu grids[]; };
+layout(std430, binding = 2) readonly buffer MeshPositions { vec4 mesh_positions[]; };
+layout(std430, binding = 3) readonly buffer MeshNormals { vec4 mesh_normals[]; };
+layout(std430, binding = 4) readonly buffer MeshIndices { uint mesh_indices[]; };
+layout(std430, binding = 5) readonly buffer MeshVis { uvec2 mesh_vis[]; };  // lo: triangle, hi: depth bits
+layout(std430, binding = 6) readonly buffer DensityGrids { DensityGridGpu grids[]; };
 layout(std430, binding = 7) readonly buffer Density { float density[]; };
 layout(std430, binding = 8) writeonly buffer SkinShadow { uint skin_shadow[]; };
 #include "methods/density_sample.glsl"

@@ -6,8 +6,8 @@
 layout(local_size_x = 256) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
-layout(std430, binding = 1) readonly buffer Hist { uint sort_hist[]; };
-layout(std430, binding = 2) writeonly buffer Cursor { uint sort_cursor[]; };
+layout(std430, binding = 1) readonly buffer SortHist { uint sort_hist[]; };
+layout(std430, binding = 2) writeonly buffer SortCursor { uint sort_cursor[]; };
 
 shared uint s_sum[256];
 

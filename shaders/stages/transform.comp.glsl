@@ -11,7 +11,7 @@ layout(local_size_x = 256) in;
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };  // xyz, radius
-layout(std430, binding = 3) writeonly buffer Clip { ClipVertex clip[]; };
+layout(std430, binding = 3) writeonly buffer ClipVertices { ClipVertex clip[]; };
 layout(push_constant) uniform Push { ModelPush pc; };
 
 void main() {

@@ -16,10 +16,10 @@ layout(local_size_x = 128) in;  // a model of 2^22 vertices in 32768 groups
 layout(constant_id = 0) const uint MODE = VERTEX_LIST_DRAWN;
 
 layout(std430, binding = 0) readonly buffer Models { ModelGpu models[]; };
-layout(std430, binding = 1) readonly buffer Flags { uint vertex_flags[]; };
-layout(std430, binding = 2) readonly buffer Visible { uint segment_visible[]; };  // VISIBLE only
-layout(std430, binding = 3) writeonly buffer List { uint vertex_list[]; };
-layout(std430, binding = 4) buffer Args { uvec4 vertex_list_args[]; };
+layout(std430, binding = 1) readonly buffer VertexFlags { uint vertex_flags[]; };
+layout(std430, binding = 2) readonly buffer SegmentVisible { uint segment_visible[]; };  // VISIBLE only
+layout(std430, binding = 3) writeonly buffer VertexList { uint vertex_list[]; };
+layout(std430, binding = 4) buffer VertexListArgs { uvec4 vertex_list_args[]; };
 layout(push_constant) uniform Push { ModelPush pc; };
 
 // Whether model-local vertex s starts a listed segment, and the vertex that segment ends at.

@@ -19,7 +19,6 @@ std::vector<uint32_t> raster_with(FrameRun& run, const RasterVariant& v, const c
     auto& ctx = *run.ctx;
     Resources& res = run.renderer->resources();
     const FrameSetup& setup = run.renderer->setup();
-    gpu::Buffer unused = gpu::create_buffer(ctx, 16, "raster_unused");
     gpu::Program prog = create_raster_program(ctx, v);
     VkCommandBuffer cmd = gpu::begin_commands(ctx);
     auto& atlas = res.get("atlas");
@@ -28,10 +27,9 @@ std::vector<uint32_t> raster_with(FrameRun& run, const RasterVariant& v, const c
     vkCmdFillBuffer(cmd, atlas.buffer, layers, VkDeviceSize(setup.atlas_pixels) * 4, 0u);
     gpu::compute_barrier(cmd);
     PassContext pc{ctx, cmd, res, setup};
-    record_raster(pc, prog, list ? &res.get(list) : nullptr, unused);
+    record_raster(pc, prog, list ? &res.get(list) : nullptr);
     gpu::end_submit_wait(ctx, cmd);
     gpu::destroy_program(ctx, prog);
-    gpu::destroy_buffer(ctx, unused);
     auto out = run.get<uint32_t>("atlas");
     out.resize(size_t(setup.atlas_pixels) * (shader::ATLAS_LAYERS + 1));
     return out;

@@ -69,7 +69,7 @@ TEST(Sort, WorkgroupsRasterizeInMortonOrder) {
     gpu::Program prog = create_raster_program(*run.ctx, {true, true, false, 2});
     VkCommandBuffer cmd = gpu::begin_commands(*run.ctx);
     PassContext pc{*run.ctx, cmd, res, run.renderer->setup()};
-    record_raster(pc, prog, &res.get("raster_list"), cap);
+    record_raster(pc, prog, &res.get("raster_list"), &cap);
     gpu::end_submit_wait(*run.ctx, cmd);
     gpu::destroy_program(*run.ctx, prog);
     auto words = run.get<uint32_t>("test_order");
