@@ -8,8 +8,9 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"
 mkdir -p "$OUT"
-# The loader once (rewriting it under a running process would break that process).
-if ! ldconfig -p | grep -q libvulkan.so.1; then
+# The loader and GLVND (libGLX_nvidia, the NVIDIA Vulkan driver, needs libGLdispatch), once:
+# rewriting them under a running process would break that process.
+if ! ldconfig -p | grep -q libvulkan.so.1 || ! ldconfig -p | grep -q libGLdispatch.so.0; then
   for f in .gl/*.deb; do dpkg -x "$f" /; done
   ldconfig
 fi

@@ -4,8 +4,9 @@
 # that the binary resolves every library and sees the NVIDIA device, then runs
 # `strandlab "$@"` from .device/full/ with the NVIDIA device available.
 set -euo pipefail
-# The loader once (rewriting it under a running process would break that process).
-if ! ldconfig -p | grep -q libvulkan.so.1; then
+# The loader and GLVND (the NVIDIA Vulkan driver, libGLX_nvidia, needs libGLdispatch), once:
+# rewriting them under a running process would break that process.
+if ! ldconfig -p | grep -q libvulkan.so.1 || ! ldconfig -p | grep -q libGLdispatch.so.0; then
   for f in .gl/*.deb; do dpkg -x "$f" /; done
   ldconfig
 fi

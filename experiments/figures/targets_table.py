@@ -81,13 +81,19 @@ def main(d: Path):
             j["gpu_frame_ms"] <= 1.0)
     for scene in ["hero", "crowd"]:
         head, rows = bench(d, scene)
-        shipped = next((v for k, v in rows.items() if k.startswith("rule64, flattened, sorted")), None)
+        # The talk's pass is bench raster's first row; the raster pass's default is the 32-bit
+        # rule with the naive loop in sorted + Morton order (kRasterRule32, kRasterNaive in
+        # pipeline/stages/raster.h).
+        talk = next((v for k, v in rows.items() if k.startswith("rule64, flattened, sorted")), None)
+        default = rows.get("rule32, naive 2D loop, sorted + Morton")
         variants = {k: v for k, v in rows.items() if not k.startswith("speed of light")}
         best = min(variants.items(), key=lambda kv: kv[1][0]) if variants else None
-        if shipped and best:
-            row(f"raster <= 1.5x speed of light ({scene})",
-                f"shipped {shipped[1]:.2f}x; fastest variant '{best[0]}' {best[1][1]:.2f}x ({best[1][0]:.3f} ms)",
-                best[1][1] <= 1.5)
+        if talk and best:
+            text = f"the talk's pass {talk[1]:.2f}x; "
+            if default:
+                text += f"the default (rule32, naive, sorted + Morton) {default[1]:.2f}x ({default[0]:.3f} ms); "
+            text += f"fastest variant '{best[0]}' {best[1][1]:.2f}x ({best[1][0]:.3f} ms)"
+            row(f"raster <= 1.5x speed of light ({scene})", text, best[1][1] <= 1.5)
         if scene == "hero":
             for rule in ["rule64", "rule32"]:
                 naive = rows.get(f"{rule}, naive 2D loop, sorted + Morton")
