@@ -60,6 +60,9 @@ public:
     // Effects whose passes (and frame updates) must come before this one's when both are
     // present (e.g. skinning after simulation); the graph orders them, whatever the scene's order.
     virtual std::vector<std::string> runs_after() const { return {}; }
+    // Resources the effect's passes write for the caller (read back, not by another pass):
+    // the graph keeps the passes that write them.
+    virtual std::vector<std::string> frame_outputs() const { return {}; }
     virtual void prepare(EffectSetup&) {}
     virtual void update_frame(FrameUpdate&) {}
     virtual std::vector<PassPtr> passes(gpu::Context&, PassSlot) { return {}; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <map>
 #include <set>
 
 #include "methods/visibility_method.h"
@@ -39,6 +40,96 @@ void PassGraph::record(PassContext& pc, gpu::Timer* timer) {
         for (auto& in : p->inputs()) read.insert(in);
         for (auto& out : p->outputs()) written.insert(out);
     }
+}
+
+void PassGraph::compile(const std::vector<std::string>& kept, const Resources* res) {
+    const size_t n = passes_.size();
+    dropped_.clear();
+    std::vector<std::vector<std::string>> in(n), out(n);
+    for (size_t i = 0; i < n; ++i) {
+        in[i] = passes_[i]->inputs();
+        out[i] = passes_[i]->outputs();
+    }
+    auto has = [](const std::vector<std::string>& v, const std::string& s) {
+        return std::find(v.begin(), v.end(), s) != v.end();
+    };
+    // The producers of each resource: passes that write it without reading it, or clear it
+    // (a fill declared with touches() comes before their programs' reads).
+    std::map<std::string, std::vector<size_t>> producers;
+    for (size_t i = 0; i < n; ++i)
+        for (auto& r : out[i])
+            if (!has(in[i], r) || passes_[i]->clears(r)) producers[r].push_back(i);
+    // Shared producers: where several owners' passes produce a resource, the resource's
+    // owner's stay; a pass all of whose outputs another owner provides so is dropped.
+    std::vector<bool> shared_out(n, false);
+    if (res) {
+        std::vector<int> provided(n, 0);  // outputs another owner provides
+        for (auto& [r, list] : producers) {
+            std::set<std::string> owners;
+            for (size_t j : list) owners.insert(owners_[j]);
+            const std::string owner = res->owner(r);
+            if (owners.size() < 2 || !owners.count(owner)) continue;
+            for (size_t j : list)
+                if (owners_[j] != owner) ++provided[j];
+        }
+        for (size_t i = 0; i < n; ++i) shared_out[i] = provided[i] > 0 && provided[i] == int(out[i].size());
+        for (auto& [r, list] : producers)
+            list.erase(std::remove_if(list.begin(), list.end(), [&](size_t j) { return shared_out[j]; }), list.end());
+    }
+
+    std::vector<size_t> order;
+    std::vector<int> state(n, 0);  // 0: waiting, 1: being placed, 2: placed
+    std::set<std::string> written;
+    std::function<void(size_t)> place = [&](size_t i) {
+        if (state[i] == 2) return;
+        state[i] = 1;
+        for (auto& r : in[i]) {
+            if (written.count(r) || has(out[i], r)) continue;
+            // Read before anything wrote it: the first producer not yet placed comes first.
+            auto p = producers.find(r);
+            if (p == producers.end()) continue;  // uploaded by the CPU
+            for (size_t j : p->second)
+                if (state[j] == 1)
+                    fail("internal: the pass graph has a cycle: '{}' reads '{}', which '{}' produces after it",
+                         passes_[i]->name(), r, passes_[j]->name());
+            // (One declared earlier is still waiting only when this pass was moved ahead.)
+            for (size_t j : p->second)
+                if (state[j] == 0) {
+                    place(j);
+                    break;
+                }
+        }
+        state[i] = 2;
+        order.push_back(i);
+        for (auto& r : out[i]) written.insert(r);
+    };
+    for (size_t i = 0; i < n; ++i)
+        if (!shared_out[i]) place(i);
+
+    // Liveness, back to front: a pass is live when it writes a kept resource or one that a
+    // later live pass reads.
+    std::set<std::string> needed(kept.begin(), kept.end());
+    std::vector<bool> live(n, false);
+    for (size_t i = 0; i < n; ++i)
+        if (shared_out[i]) dropped_.push_back(passes_[i]->name() + " (" + owners_[i] + ": shared producer)");
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+        const size_t i = *it;
+        for (auto& r : out[i]) live[i] = live[i] || needed.count(r) > 0;
+        if (live[i])
+            for (auto& r : in[i]) needed.insert(r);
+    }
+    std::vector<PassPtr> passes;
+    std::vector<std::string> owners;
+    for (size_t i : order) {
+        if (!live[i]) {
+            dropped_.push_back(passes_[i]->name());
+            continue;
+        }
+        passes.push_back(std::move(passes_[i]));
+        owners.push_back(owners_[i]);
+    }
+    passes_ = std::move(passes);
+    owners_ = std::move(owners);
 }
 
 std::vector<std::string> PassGraph::effect_names() const {
@@ -79,7 +170,7 @@ std::vector<std::unique_ptr<Effect>> create_scene_effects(const Scene& scene) {
 }
 
 PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& method, const GraphOptions& opt,
-                            std::vector<std::unique_ptr<Effect>> effects) {
+                            std::vector<std::unique_ptr<Effect>> effects, const Resources& res) {
     if (opt.alpha_degree != 2 && opt.alpha_degree != 5)
         fail("alpha_degree must be 2 (quadratic) or 5 (quintic), got {}", opt.alpha_degree);
     PassGraph g;
@@ -115,22 +206,6 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
     for (auto* list : {&before_shade, &after_transform, &method_passes})
         for (auto& [p, owner] : *list)
             for (auto& o : p->outputs()) produced.insert(o);
-    // A BeforeMeshShade pass (skin shadows) may read a buffer that no pass so far wrote and
-    // that a later pass builds for its own use (the density volume of the volume-raymarch or
-    // probes method, or of the simulation): that pass moves ahead, so the frame builds it once.
-    std::set<std::string> written;
-    for (auto& p : g.passes())
-        for (auto& o : p->outputs()) written.insert(o);
-    for (auto& bp : before_shade)
-        for (auto& in : bp.first->inputs())
-            for (auto* later : {&after_transform, &method_passes})
-                for (auto& [q, owner] : *later)
-                    if (q && !written.count(in)) {
-                        auto outs = q->outputs();
-                        if (std::find(outs.begin(), outs.end(), in) == outs.end()) continue;
-                        for (auto& o : outs) written.insert(o);
-                        g.add(std::move(q), owner);
-                    }
     add_all(before_shade);
     g.add(make_mesh_shade_pass(ctx, produced.count("skin_shadow") > 0, produced.count("shadow_depth") > 0));
     add_all(after_transform);
@@ -146,6 +221,12 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
     g.add(make_shade_pass(ctx, method.provides_visibility()));
     g.add(make_compose_pass(ctx, opt.alpha_degree));
     slot(PassSlot::AfterCompose);
+    // The frame's outputs: the image and depth, the method's per-vertex answer (read back by
+    // the experiments) and what the effects export.
+    std::vector<std::string> kept{"out_color", "out_depth", "light_visibility"};
+    for (auto& e : effects)
+        for (auto& o : e->frame_outputs()) kept.push_back(o);
+    g.compile(kept, &res);
     g.effects() = std::move(effects);
     return g;
 }

@@ -1,5 +1,6 @@
-// The scene-driven pass graph: the frame's passes in order, with barriers derived from
-// the buffers each pass declares, and timestamps around every pass.
+// The scene-driven pass graph: the frame's passes ordered by the resources they read and
+// write (their programs' reflected bindings), with barriers derived from the same, passes
+// whose outputs nothing reads dropped, and timestamps around every pass.
 #pragma once
 #include <string>
 #include <vector>
@@ -20,6 +21,20 @@ public:
         passes_.push_back(std::move(p));
         owners_.push_back(std::move(owner));
     }
+    // Orders and prunes the added passes. The order of add() is the frame's order (its stages:
+    // simulate before transform, cull before atlas allocation), with one exception derived
+    // from the resources: a pass that reads what a later pass produces from scratch (writes
+    // without reading it, or clears it first) runs after that producer, which moves ahead with
+    // what it needs in turn (the density volume a method builds, read by the skin shadows
+    // before mesh shading); a producer runs once however many read it. Then every pass is
+    // dropped that writes nothing `kept` (the frame's outputs) or a later kept pass reads.
+    // Shared producers: where passes of several owners produce one resource (the density
+    // volume of the simulation, the skin shadows and a method), only the passes of the owner
+    // that created it in `res` (the last to prepare it) produce it; the others are dropped.
+    // Throws on a cycle.
+    void compile(const std::vector<std::string>& kept, const Resources* res = nullptr);
+    // Passes compile() dropped, by name.
+    const std::vector<std::string>& dropped() const { return dropped_; }
     std::vector<std::string> pass_names() const;
     const std::vector<std::string>& pass_owners() const { return owners_; }
     const std::vector<PassPtr>& passes() const { return passes_; }
@@ -41,6 +56,7 @@ private:
     std::vector<PassPtr> passes_;
     std::vector<std::string> owners_;
     std::vector<std::unique_ptr<Effect>> effects_;
+    std::vector<std::string> dropped_;
     int barriers_ = 0;
 };
 
@@ -53,7 +69,8 @@ struct GraphOptions {
 // effect this build does not implement. Effects are created and prepared by the renderer
 // (prepare_effects) before the passes are built.
 std::vector<std::unique_ptr<Effect>> create_scene_effects(const Scene& scene);
+// `res` holds every prepared resource with its owner (shared producers: compile()).
 PassGraph build_frame_graph(gpu::Context& ctx, const Scene& scene, VisibilityMethod& method, const GraphOptions& opt,
-                            std::vector<std::unique_ptr<Effect>> effects);
+                            std::vector<std::unique_ptr<Effect>> effects, const Resources& res);
 
 }  // namespace strandlab

@@ -78,11 +78,17 @@ Renderer::Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& ass
 
     auto effects = create_scene_effects(scene);
     EffectSetup es{ctx, *res_, scene, assets, setup_};
-    for (auto& e : effects) e->prepare(es);
+    for (auto& e : effects) {
+        res_->set_owner("effect:" + e->name());
+        e->prepare(es);
+    }
     MethodSetup ms{ctx, *res_, scene, assets, setup_};
+    res_->set_owner("method");
     method_.prepare(ms);
+    res_->set_owner("pipeline");
     if (!res_->has("light_visibility")) res_->create("light_visibility", 16);
-    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree, opt.every_vertex}, std::move(effects));
+    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree, opt.every_vertex}, std::move(effects),
+                               *res_);
     setup_.resolution = glm::uvec2(scene.resolution);
 }
 
@@ -335,6 +341,7 @@ RenderResult Renderer::render_at(float frame) {
     for (auto& [name, bytes] : res_->sizes()) r.memory[name] = bytes;
     for (auto& m : setup_.models) r.segments += m.segment_count;
     r.pass_names = graph_.pass_names();
+    r.dropped_passes = graph_.dropped();
     return r;
 }
 

@@ -50,6 +50,7 @@ struct RenderResult {
     std::map<std::string, uint64_t> memory;   // bytes per GPU buffer
     uint64_t segments = 0;                    // segments submitted to the rasterizer
     std::vector<std::string> pass_names;
+    std::vector<std::string> dropped_passes;  // passes whose outputs nothing read (PassGraph::compile)
 };
 
 class Renderer {

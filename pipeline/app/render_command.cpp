@@ -75,6 +75,7 @@ nlohmann::json run_render(const RenderRequest& req) {
     j["device"] = ctx.device_name();
     j["passes"] = nlohmann::json::array();
     for (auto& p : r.passes) j["passes"].push_back({{"name", p.name}, {"ms", p.ms}, {"owner", p.owner}});
+    j["dropped_passes"] = r.dropped_passes;  // passes whose outputs nothing read
     j["frame_ms"] = r.frame_ms;          // sum of the pass medians
     j["gpu_frame_ms"] = r.gpu_frame_ms;  // median of the measured frames
     j["memory"] = r.memory;

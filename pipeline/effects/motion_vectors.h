@@ -23,6 +23,7 @@ public:
     void prepare(EffectSetup& s) override;
     void update_frame(FrameUpdate& f) override;
     std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
+    std::vector<std::string> frame_outputs() const override { return {"motion"}; }  // read back per frame
 
 private:
     std::shared_ptr<MotionState> state_ = std::make_shared<MotionState>();

@@ -83,7 +83,6 @@ void SimulationEffect::prepare(EffectSetup& s) {
         density_ = std::make_unique<DensityVolume>();
         MethodSetup ms{s.gpu, s.res, s.scene, s.assets, s.setup};
         density_->prepare(ms, p.density_resolution);
-        density_grids_ = s.res.get("density_grids").buffer;
     }
     info_ = {{"strands", strands_},
              {"vertices", vertices_},
@@ -105,9 +104,9 @@ std::vector<PassPtr> SimulationEffect::passes(gpu::Context& ctx, PassSlot slot) 
     std::vector<PassPtr> out;
     if (slot == PassSlot::BeforeTransform) out.push_back(make_simulate_pass(ctx, strands_, !skinning_, longest_strand_, workgroup_memory_));
     // The density grid after skinning (world space). If the visibility method prepared its
-    // own density volume (it re-created the buffers), its pass provides the grid: not twice.
-    if (slot == PassSlot::AfterTransform && density_ && res_->get("density_grids").buffer == density_grids_)
-        out.push_back(density_->make_pass(ctx));
+    // own density volume later (it re-created the buffers), the graph keeps the method's pass
+    // and drops this one (shared producers: PassGraph::compile).
+    if (slot == PassSlot::AfterTransform && density_) out.push_back(density_->make_pass(ctx));
     return out;
 }
 

@@ -40,7 +40,6 @@ private:
     bool skinning_ = false;
     DenseSdf sdf_;
     std::unique_ptr<DensityVolume> density_;
-    VkBuffer density_grids_ = VK_NULL_HANDLE;
     std::vector<float> reach_;        // per groom: the longest strand (bounds padding)
     bool started_ = false;
     float last_frame_ = 0.f;

@@ -29,11 +29,15 @@ void SkinShadowsEffect::prepare(EffectSetup& s) {
     const std::string file = s.scene.path.string();
     // The scene parser checked the scene's values (pipeline/core/effect_params.cpp).
     params_ = s.scene.skin_shadows;
-    gpu_ = &s.gpu;
     res_ = &s.res;
-    scene_ = &s.scene;
-    assets_ = &s.assets;
-    setup_ = &s.setup;
+    // A density volume of our own unless an effect prepared before us built one. Should the
+    // method build one afterwards (volume-raymarch, probes), it re-creates the buffers and the
+    // graph keeps its pass rather than ours (shared producers: PassGraph::compile).
+    if (!s.res.has("density")) {
+        own_ = std::make_unique<DensityVolume>();
+        MethodSetup ms{s.gpu, s.res, s.scene, s.assets, s.setup};
+        own_->prepare(ms, params_.grid_resolution);
+    }
     uint64_t pixels = uint64_t(s.setup.resolution.x) * s.setup.resolution.y;
     bytes_ = std::max<uint64_t>(pixels, 1) * skin_shadow_words(s.setup.light_count) * 4;
     s.res.create("skin_shadow", bytes_);
@@ -42,17 +46,7 @@ void SkinShadowsEffect::prepare(EffectSetup& s) {
 std::vector<PassPtr> SkinShadowsEffect::passes(gpu::Context& ctx, PassSlot slot) {
     std::vector<PassPtr> out;
     if (slot != PassSlot::BeforeMeshShade || !res_) return out;
-    // Decided when the graph is built, after the method and every effect prepared: a
-    // `density` buffer then means someone's pass builds it each frame (the method's or the
-    // simulation's), and the graph runs that pass before ours. Otherwise: our own grid.
-    if (!decided_) {
-        decided_ = true;
-        if (!res_->has("density") || !res_->has("density_grids")) {
-            own_ = std::make_unique<DensityVolume>();
-            MethodSetup ms{*gpu_, *res_, *scene_, *assets_, *setup_};
-            own_->prepare(ms, params_.grid_resolution);
-        }
-    }
+    // Ours, or the simulation's or method's (declared later: the graph moves it ahead).
     if (own_) out.push_back(own_->make_pass(ctx));
     out.push_back(std::make_unique<SkinShadowsPass>(ctx, params_));
     return out;
@@ -60,7 +54,7 @@ std::vector<PassPtr> SkinShadowsEffect::passes(gpu::Context& ctx, PassSlot slot)
 
 void SkinShadowsEffect::update_frame(FrameUpdate& f) {
     nlohmann::json grid;
-    if (own_) {
+    if (owns_grid()) {
         grid = own_->report();
         grid["source"] = "own (no visibility method or effect builds a density volume)";
     } else {

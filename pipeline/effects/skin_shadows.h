@@ -4,10 +4,11 @@
 // with the same method"; DESIGN.md: "Hair shadows on skin use the volume ray-march").
 //
 // Passes (slot BeforeMeshShade, after mesh_raster, before mesh_shade):
-//   density       the shared hair density volume (methods/density_volume.h), only if no one
-//                 else builds it: when the visibility method (volume-raymarch, probes) or the
-//                 simulation effect already created `density`, their pass provides the grid
-//                 (the graph moves it ahead of skin_shadows) and no second grid is built.
+//   density       the shared hair density volume (methods/density_volume.h), ours only if no
+//                 effect prepared before us built one (the simulation's then serves). When the
+//                 visibility method (volume-raymarch, probes) builds one afterwards, it
+//                 re-creates the buffers and the graph keeps its pass, moved ahead of
+//                 skin_shadows, and drops ours (shared producers: PassGraph::compile).
 //   skin_shadows  per mesh pixel (surface from `mesh_vis`): transmittance towards each
 //                 shadow-casting light, AO over cosine-distributed directions, SO along the
 //                 view ray's reflection (shaders/stages/skin_shadows.comp.glsl) -> `skin_shadow`.
@@ -37,16 +38,11 @@ public:
     std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
 
     // True when the density grid is this effect's own (nobody else built one).
-    bool owns_grid() const { return own_ != nullptr; }
+    bool owns_grid() const { return own_ && res_ && res_->owner("density") == "effect:" + name(); }
 
 private:
     SkinShadowParams params_;  // the scene's `skin_shadows`
-    gpu::Context* gpu_ = nullptr;
     Resources* res_ = nullptr;
-    const Scene* scene_ = nullptr;
-    const SceneAssets* assets_ = nullptr;
-    const FrameSetup* setup_ = nullptr;
-    bool decided_ = false;
     std::unique_ptr<DensityVolume> own_;
     uint64_t bytes_ = 0;
 };

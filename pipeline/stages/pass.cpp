@@ -10,7 +10,13 @@ Resources::~Resources() {
     for (auto& [name, b] : buffers_) gpu::destroy_buffer(ctx_, b);
 }
 
+std::string Resources::owner(const std::string& name) const {
+    auto it = owners_.find(name);
+    return it == owners_.end() ? std::string() : it->second;
+}
+
 gpu::Buffer& Resources::put(const std::string& name, gpu::Buffer b) {
+    owners_[name] = owner_;
     auto it = buffers_.find(name);
     if (it != buffers_.end()) gpu::destroy_buffer(ctx_, it->second);
     return buffers_[name] = b;
@@ -77,6 +83,10 @@ std::vector<std::string> declared(const std::deque<gpu::Program>& programs, cons
     return out;
 }
 }  // namespace
+
+bool Pass::clears(const std::string& resource) const {
+    return std::find(writes_.begin(), writes_.end(), resource) != writes_.end();
+}
 
 std::vector<std::string> Pass::inputs() const { return declared(programs_, reads_, gpu::reads); }
 std::vector<std::string> Pass::outputs() const { return declared(programs_, writes_, gpu::writes); }

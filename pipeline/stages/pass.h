@@ -32,11 +32,16 @@ struct FrameSetup {
     std::vector<ModelInfo> models;
 };
 
-// Named GPU buffers (and sampled images) of a renderer.
+// Named GPU buffers (and sampled images) of a renderer, each with the owner that created it
+// last ("pipeline", "effect:NAME", "method": the owner tags of the pass graph).
 class Resources {
 public:
     explicit Resources(gpu::Context& ctx) : ctx_(ctx) {}
     ~Resources();
+    // Who creates from now on (the renderer sets it around each effect's and the method's prepare).
+    void set_owner(std::string owner) { owner_ = std::move(owner); }
+    // The owner that created `name` last ("" if it does not exist).
+    std::string owner(const std::string& name) const;
     gpu::Buffer& create(const std::string& name, VkDeviceSize bytes);
     // A sampled 3D image under `name` (gpu::create_image3d), replacing any resource of that name.
     gpu::Buffer& create_image3d(const std::string& name, VkExtent3D extent, VkFormat format, uint32_t texel_bytes);
@@ -50,6 +55,8 @@ private:
     gpu::Buffer& put(const std::string& name, gpu::Buffer b);  // replaces (and destroys) one of that name
     gpu::Context& ctx_;
     std::map<std::string, gpu::Buffer> buffers_;
+    std::map<std::string, std::string> owners_;
+    std::string owner_ = "pipeline";
 };
 
 struct PassContext {
@@ -67,6 +74,9 @@ public:
     // specialization leaves unused) by the SPIR-V's access, and those named by touches().
     std::vector<std::string> inputs() const;
     std::vector<std::string> outputs() const;
+    // True when the pass writes `resource` outside its programs (a fill, an update, a copy)
+    // before they run: it produces it without reading an earlier value.
+    bool clears(const std::string& resource) const;
     virtual void record(PassContext& pc) = 0;
 
 protected:

@@ -148,6 +148,7 @@ TEST(Bindings, PassesDeclareTheirProgramsBindingsLessTheUnused) {
     // Unshadowed: shade never reads light_visibility, mesh_shade never reads skin_shadow.
     FrameRun un(scene_path("small.json"), {"resolution=64,48"});
     const PassGraph& g = un.renderer->graph();
+    EXPECT_TRUE(g.dropped().empty());  // every pass of the frame feeds the image
     const Pass* shade = find_pass(g, "shade");
     ASSERT_NE(shade, nullptr);
     EXPECT_FALSE(contains(shade->inputs(), "light_visibility"));

@@ -150,6 +150,12 @@ TEST(SkinShadows, ReusesTheMethodsDensityGrid) {
     for (auto& e : shared.renderer->graph().effects())
         if (auto* s = dynamic_cast<SkinShadowsEffect*>(e.get())) owns = s->owns_grid();
     EXPECT_FALSE(owns);
+    // Ours was offered and dropped: the method created the volume last (shared producers).
+    EXPECT_EQ(shared.renderer->graph().dropped(),
+              std::vector<std::string>{"density (effect:skin-shadows: shared producer)"});
+    for (auto& e : own.renderer->graph().effects())
+        if (auto* s = dynamic_cast<SkinShadowsEffect*>(e.get())) EXPECT_TRUE(s->owns_grid());
+    EXPECT_TRUE(own.renderer->graph().dropped().empty());
     EXPECT_EQ(own.get<uint32_t>("skin_shadow"), shared.get<uint32_t>("skin_shadow"));
     EXPECT_EQ(own.get<float>("density"), shared.get<float>("density"));
     // Without the effect the method's density pass stays where it was, after raster.
