@@ -206,7 +206,7 @@ void BakedShMethod::prepare(MethodSetup& ms) {
                          baked_sh_frame_description(wanted_frame), ms.scene.name);
     }
     // The file's frame needs the skinning's root frames at lookup.
-    if ((baked_.frame & shader::FRAME_ROOT_SKIN) && !ms.scene.has_effect("skinning"))
+    if ((baked_.frame & shader::FRAME_ROOT_SKIN) && !ms.scene.traits().roots_skinned)
         fail_file(file.empty() ? ms.scene.path.string() : file,
                   "baked in the {} frame, which follows the skinned roots; scene '{}' has no 'skinning' effect "
                   "(bake it again for this scene, or with frame=world)",

@@ -20,9 +20,9 @@ const char* baked_sh_frame_name(BakedShFrame f) {
 uint32_t baked_sh_frame_flags(const Scene& scene, BakedShFrame frame) {
     if (frame == BakedShFrame::World) return 0;
     uint32_t flags = 0;
-    if (scene.has_effect("skinning")) flags |= FRAME_ROOT_SKIN;
-    if (frame == BakedShFrame::Strand && (scene.has_effect("simulation") || scene.has_effect("wind")))
-        flags |= FRAME_TRANSPORT;
+    const FrameTraits t = scene.traits();
+    if (t.roots_skinned) flags |= FRAME_ROOT_SKIN;
+    if (frame == BakedShFrame::Strand && t.hair_simulated) flags |= FRAME_TRANSPORT;
     return flags;
 }
 

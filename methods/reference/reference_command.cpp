@@ -133,7 +133,7 @@ ReferenceRecord path_record(const ReferenceArgs& a, const PathTracerStats& st) {
 // 0 run first (the simulation integrates them), then the pose they leave is traced and the
 // frame runs again with its table.
 void run_visibility_reference(const ReferenceArgs& a, const Scene& scene, const SceneAssets& assets) {
-    const bool moving = scene.has_effect("skinning") || scene.has_effect("simulation") || scene.has_effect("wind");
+    const bool moving = scene.traits().hair_moves();
     VisibilityOptions vo;
     vo.frame = a.frame, vo.threads = a.threads, vo.progress = true;
     VisibilityStats st;

@@ -58,8 +58,7 @@ double median(std::vector<double> v) {
 void run_raster_bench(const BenchRequest& req) {
     Scene scene = load_scene(req.scene, req.sets);
     // The variants draw the cull pass's lists: culling is on whatever the scene says.
-    if (!scene.has_effect("occlusion-culling") && !scene.has_effect("hat-culling"))
-        scene.effects.push_back("occlusion-culling");
+    if (!scene.traits().culls()) scene.effects.push_back("occlusion-culling");
     SceneAssets assets = load_assets(scene);
     gpu::Context ctx({req.device, false});
     auto method = create_method("unshadowed");

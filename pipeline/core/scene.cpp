@@ -48,11 +48,39 @@ bool Scene::has_effect(const std::string& e) const {
     return std::find(effects.begin(), effects.end(), e) != effects.end();
 }
 
+namespace {
+// Every effect a scene may list, with what it does to the frame's traits.
+struct EffectEntry {
+    const char* name;
+    void (*traits)(FrameTraits&);
+};
+const EffectEntry kEffects[] = {
+    {"simulation", [](FrameTraits& t) { t.hair_simulated = true; }},
+    {"wind", [](FrameTraits& t) { t.hair_simulated = t.wind = true; }},
+    {"skinning", [](FrameTraits& t) { t.roots_skinned = true; }},
+    {"lod", [](FrameTraits&) {}},
+    {"occlusion-culling", [](FrameTraits& t) { t.occlusion_culling = true; }},
+    {"hat-culling", [](FrameTraits& t) { t.hat_culling = true; }},
+    {"motion-vectors", [](FrameTraits&) {}},
+    {"skin-shadows", [](FrameTraits& t) { t.skin_shadows = true; }},
+    {"shadow-maps", [](FrameTraits&) {}},
+};
+}  // namespace
+
 const std::vector<std::string>& known_effects() {
-    static const std::vector<std::string> effects = {
-        "simulation", "wind", "skinning", "lod", "occlusion-culling",
-        "hat-culling", "motion-vectors", "skin-shadows", "shadow-maps"};
+    static const std::vector<std::string> effects = [] {
+        std::vector<std::string> v;
+        for (auto& e : kEffects) v.push_back(e.name);
+        return v;
+    }();
     return effects;
+}
+
+FrameTraits Scene::traits() const {
+    FrameTraits t;
+    for (auto& e : kEffects)
+        if (has_effect(e.name)) e.traits(t);
+    return t;
 }
 
 namespace {

@@ -263,9 +263,25 @@ struct Scene {
     nlohmann::json json;           // the document after overrides (recorded in outputs)
 
     bool has_effect(const std::string& e) const;
+    // What the listed effects do to a frame (one table in scene.cpp maps names to traits).
+    struct FrameTraits traits() const;
 };
 
-// Effects a scene may list (DESIGN.md); anything else is an error.
+// What a scene's effects do to its frames, for the effects, methods and commands that adapt
+// to them: they ask for a trait, never for an effect by name.
+struct FrameTraits {
+    bool roots_skinned = false;      // the roots follow the skinned meshes (skinning)
+    bool hair_simulated = false;     // the simulation moves the strands (simulation; wind needs it)
+    bool wind = false;               // wind drives the simulation
+    bool occlusion_culling = false;  // segments behind the opaque depth are culled
+    bool hat_culling = false;        // segments inside the hat are culled
+    bool skin_shadows = false;       // the hair's shadow on the skin comes from the density volume
+    bool hair_moves() const { return roots_skinned || hair_simulated; }
+    bool culls() const { return occlusion_culling || hat_culling; }
+};
+
+// Effects a scene may list (DESIGN.md); anything else is an error. The same table gives
+// their traits.
 const std::vector<std::string>& known_effects();
 
 // Reads and validates a scene. `overrides` are "key.path=value" strings (--set), applied

@@ -16,8 +16,8 @@ glm::mat4 hat_box_matrix(const Hat& h, float frame) {
 }
 
 void CullingEffect::prepare(EffectSetup& es) {
-    occlusion_ = es.scene.has_effect("occlusion-culling");
-    hat_ = es.scene.has_effect("hat-culling");
+    occlusion_ = es.scene.traits().occlusion_culling;
+    hat_ = es.scene.traits().hat_culling;
     if (hat_ && !es.scene.hat) fail_file(es.scene.path.string(), "effect 'hat-culling' needs a \"hat\" object");
     create_cull_buffers(es.res, es.setup);
 }

@@ -130,7 +130,7 @@ void ShadowMapsEffect::prepare(EffectSetup& s) {
 
     // Receivers: every mesh takes the proxies' shadow, except, with skin-shadows on, the
     // meshes grooms attach to (their skin gets the hair's shadow from the density volume).
-    const bool skin = s.scene.has_effect("skin-shadows");
+    const bool skin = s.scene.traits().skin_shadows;
     std::vector<uint32_t> receiver;
     for (size_t m = 0; m < s.assets.meshes.size(); ++m) {
         const std::string& mname = s.scene.meshes[m].name;

@@ -16,7 +16,7 @@ void SimulationEffect::prepare(EffectSetup& s) {
     gpu_ = &s.gpu;
     res_ = &s.res;
     scene_ = &s.scene;
-    skinning_ = s.scene.has_effect("skinning");
+    skinning_ = s.scene.traits().roots_skinned;
     const std::string file = s.scene.path.string();
     // One collision mesh: the mesh the grooms attach to (grooms attached to none still collide with it).
     for (size_t g = 0; g < s.scene.grooms.size(); ++g) {

@@ -12,7 +12,7 @@ void SkinningEffect::prepare(EffectSetup& s) {
     gpu_ = &s.gpu;
     res_ = &s.res;
     assets_ = &s.assets;
-    from_simulation_ = s.scene.has_effect("simulation") || s.scene.has_effect("wind");
+    from_simulation_ = s.scene.traits().hair_simulated;
     auto t0 = std::chrono::steady_clock::now();
     // Global layouts, as the renderer uploads them: vertices groom after groom; mesh
     // vertices and triangles mesh after mesh.

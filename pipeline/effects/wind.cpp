@@ -3,7 +3,7 @@
 namespace strandlab {
 
 glm::vec3 wind_at(const Scene& scene, float frame) {
-    if (!scene.wind || !scene.has_effect("wind")) return glm::vec3(0.f);
+    if (!scene.wind || !scene.traits().wind) return glm::vec3(0.f);
     glm::vec3 d = scene.wind->direction.at(frame);
     float l = glm::length(d);
     return l > 0.f ? d / l * scene.wind->strength.at(frame) : glm::vec3(0.f);

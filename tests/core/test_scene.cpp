@@ -380,3 +380,19 @@ TEST(Scene, LightAtAndTransforms) {
     EXPECT_NEAR(q.z, 0.f, 1e-6f);
     EXPECT_EQ(known_effects().size(), 9u);
 }
+
+TEST(Scene, TraitsFollowTheListedEffects) {
+    Scene s;
+    FrameTraits none = s.traits();
+    EXPECT_FALSE(none.hair_moves() || none.culls() || none.wind || none.skin_shadows);
+    s.effects = {"wind"};  // wind drives the simulation
+    EXPECT_TRUE(s.traits().hair_simulated && s.traits().wind);
+    EXPECT_FALSE(s.traits().roots_skinned);
+    s.effects = {"skinning", "hat-culling", "skin-shadows"};
+    const FrameTraits t = s.traits();
+    EXPECT_TRUE(t.roots_skinned && t.hair_moves() && !t.hair_simulated && !t.wind);
+    EXPECT_TRUE(t.hat_culling && t.culls() && !t.occlusion_culling);
+    EXPECT_TRUE(t.skin_shadows);
+    s.effects = {"simulation", "occlusion-culling"};
+    EXPECT_TRUE(s.traits().hair_simulated && !s.traits().wind && s.traits().occlusion_culling);
+}

@@ -77,6 +77,11 @@ TEST(Frame, EveryKnownEffectIsImplementedAndUnknownOnesAreRefused) {
     auto impl = registered_effects();
     for (auto& e : known_effects())
         EXPECT_NE(std::find(impl.begin(), impl.end(), e), impl.end()) << "no implementation of effect " << e;
+    // And the other way: every implementation a scene may list is known to the parser (only
+    // `culling`, which the culling effects require, is internal).
+    for (auto& e : impl)
+        if (e != "culling")
+            EXPECT_NE(std::find(known_effects().begin(), known_effects().end(), e), known_effects().end()) << e;
     try {
         load_scene(scene_path("small.json"), {"effects=[\"fur-physics\"]"});
         FAIL() << "expected an error";
