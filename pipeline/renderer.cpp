@@ -338,7 +338,10 @@ RenderResult Renderer::render_at(float frame) {
     r.gpu_frame_ms_min = *std::min_element(frames.begin(), frames.end());
     r.gpu_frame_ms_max = *std::max_element(frames.begin(), frames.end());
     r.image = read_image();
-    for (auto& [name, bytes] : res_->sizes()) r.memory[name] = bytes;
+    for (auto& [name, bytes] : res_->sizes()) {
+        r.memory[name] = bytes;
+        r.memory_owner[name] = res_->owner(name);
+    }
     for (auto& m : setup_.models) r.segments += m.segment_count;
     r.pass_names = graph_.pass_names();
     r.dropped_passes = graph_.dropped();

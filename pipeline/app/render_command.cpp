@@ -79,6 +79,7 @@ nlohmann::json run_render(const RenderRequest& req) {
     j["frame_ms"] = r.frame_ms;          // sum of the pass medians
     j["gpu_frame_ms"] = r.gpu_frame_ms;  // median of the measured frames
     j["memory"] = r.memory;
+    j["memory_owner"] = r.memory_owner;
     uint64_t total = 0;
     for (auto& [k, v] : r.memory) total += v;
     j["memory_total_bytes"] = total;

@@ -83,6 +83,9 @@ TEST(Cli, RenderWritesReportWithEveryPassTimed) {
     EXPECT_EQ(disk["passes"].size(), 9u);  // the frame passes of a static scene, vertex_list among them
     EXPECT_NEAR(disk["frame_ms"].get<double>(), sum, 1e-6);
     EXPECT_GT(disk["memory"]["atlas"].get<uint64_t>(), 0u);
+    EXPECT_EQ(disk["memory_owner"]["atlas"], "pipeline");
+    EXPECT_EQ(disk["memory_owner"].size(), disk["memory"].size());
+    EXPECT_TRUE(disk["dropped_passes"].empty());
     EXPECT_EQ(disk["segments"].get<uint64_t>(), 2048u * 16u);
     // Every strand's vertices end a drawn segment: all of them are listed for shading.
     EXPECT_EQ(disk["shaded_vertices"]["listed"].get<uint64_t>(), 2048u * 17u);
