@@ -42,3 +42,17 @@ TEST(EffectsGraph, HeadTurnRunsSimulateThenSkinAndMotionAfterCompose) {
     EXPECT_LT(index_of(names, "skin"), index_of(names, "transform"));
     EXPECT_GT(index_of(names, "motion"), index_of(names, "compose"));
 }
+
+TEST(EffectsGraph, AnUnreadDensityVolumeIsDropped) {
+    // The simulation's density volume feeds nothing an unshadowed frame keeps.
+    FrameRun run(scene_path("wind.json"), {"resolution=32,32", "grooms[0].procedural.strands=128",
+                                           "simulation.sdf_resolution=24", "simulation.density_resolution=32"});
+    auto names = run.renderer->graph().pass_names();
+    EXPECT_FALSE(has(names, "density"));
+    EXPECT_EQ(run.renderer->graph().dropped(), std::vector<std::string>{"density"});
+    // With a method that reads it, it runs.
+    FrameRun vr(scene_path("wind.json"), {"resolution=32,32", "grooms[0].procedural.strands=128",
+                                          "simulation.sdf_resolution=24", "simulation.density_resolution=32"},
+                {}, "volume-raymarch");
+    EXPECT_TRUE(has(vr.renderer->graph().pass_names(), "density"));
+}
