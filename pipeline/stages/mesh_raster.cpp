@@ -1,5 +1,7 @@
 // mesh_raster: the meshes (head, body) into a 64-bit visibility buffer; they are the
 // hair's occluder and background (shaders/stages/mesh_raster.comp.glsl).
+#include <algorithm>
+
 #include "pipeline/stages/stages.h"
 
 namespace strandlab {
@@ -10,7 +12,9 @@ public:
     std::string name() const override { return "mesh_raster"; }
     void record(PassContext& pc) override {
         if (pc.setup.triangle_count == 0) return;
-        dispatch_named(pc, prog_, NoPush{}, gpu::groups_for(pc.setup.triangle_count, prog_.local_size[0]));
+        // One workgroup per triangle (mesh_raster.comp.glsl), rows of 65535 groups.
+        const uint32_t n = pc.setup.triangle_count, gx = std::min<uint32_t>(n, 65535u);
+        dispatch_named(pc, prog_, NoPush{}, gx, (n + gx - 1) / gx);
     }
 
 private:
