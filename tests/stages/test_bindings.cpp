@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -13,29 +12,15 @@
 #include "pipeline/gpu/program.h"
 #include "shared/push_constants.h"
 #include "stages/frame_fixture.h"
+#include "stages/spirv_fixture.h"
 
 using namespace strandlab;
 using strandlab::test::FrameRun;
+using strandlab::test::reflect;
 using strandlab::test::scene_path;
+using strandlab::test::spirv_words;
 
 namespace {
-
-std::vector<uint32_t> spirv_words(const std::string& path) {
-    std::ifstream f(path, std::ios::binary | std::ios::ate);
-    if (!f) {
-        ADD_FAILURE() << "cannot open " << path;
-        return {};
-    }
-    std::vector<uint32_t> words(size_t(f.tellg()) / 4);
-    f.seekg(0);
-    f.read(reinterpret_cast<char*>(words.data()), std::streamsize(words.size() * 4));
-    return words;
-}
-
-gpu::SpirvInfo reflect(const std::string& program) {
-    const std::string path = gpu::shader_dir() + "/" + program + ".spv";
-    return gpu::reflect_spirv(spirv_words(path), path);
-}
 
 // A hand-assembled module: one storage-buffer block per entry {struct name, member
 // decoration (0: none, 24 NonWritable, 25 NonReadable)}, each a runtime array of uint at

@@ -13,25 +13,11 @@
 #include "pipeline/gpu/context.h"
 #include "pipeline/gpu/program.h"
 #include "shared/push_constants.h"
+#include "stages/spirv_fixture.h"
 
 using namespace strandlab;
 
-namespace {
-
-gpu::SpirvInfo reflect(const std::string& name) {
-    std::string path = gpu::shader_dir() + "/" + name + ".spv";
-    std::ifstream f(path, std::ios::binary | std::ios::ate);
-    if (!f) {
-        ADD_FAILURE() << "cannot open " << path;
-        return {};
-    }
-    std::vector<uint32_t> words(size_t(f.tellg()) / 4);
-    f.seekg(0);
-    f.read(reinterpret_cast<char*>(words.data()), std::streamsize(words.size() * 4));
-    return gpu::reflect_spirv(words, path);
-}
-
-}  // namespace
+using strandlab::test::reflect;
 
 TEST(PushConstants, ReflectedSizeOfEveryBlockIsItsSharedStructsSize) {
     struct Case {
