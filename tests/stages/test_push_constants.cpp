@@ -4,7 +4,6 @@
 // reflected descriptor types (storage buffer or combined image sampler).
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <string>
 #include <vector>
 
