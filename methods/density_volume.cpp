@@ -60,8 +60,10 @@ void DensityVolume::prepare(MethodSetup& s, uint32_t resolution) {
         fail("density volume: {} grids of {} voxels in all need {} MiB, more than the device's largest storage "
              "buffer ({} MiB); lower the resolution",
              grids_.size(), voxels_, (voxels_ * 4) >> 20, limit >> 20);
-    s.res.create("density", std::max<uint64_t>(voxels_, 1) * 4);
-    auto& gb = s.res.create("density_grids", std::max<size_t>(grids_.size(), 1) * sizeof(DensityGridGpu));
+    // Shared: the simulation, the skin shadows and a method may each build the volume; the last
+    // to prepare it provides it (PassGraph::compile keeps its pass).
+    s.res.create_shared("density", std::max<uint64_t>(voxels_, 1) * 4);
+    auto& gb = s.res.create_shared("density_grids", std::max<size_t>(grids_.size(), 1) * sizeof(DensityGridGpu));
     if (!grids_.empty()) gpu::upload(s.gpu, gb, grids_);
 }
 

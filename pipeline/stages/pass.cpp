@@ -15,8 +15,16 @@ std::string Resources::owner(const std::string& name) const {
     return it == owners_.end() ? std::string() : it->second;
 }
 
-gpu::Buffer& Resources::put(const std::string& name, gpu::Buffer b) {
+gpu::Buffer& Resources::put(const std::string& name, gpu::Buffer b, bool shared) {
+    auto o = owners_.find(name);
+    if (o != owners_.end() && o->second != owner_ && !(shared && shared_[name])) {
+        gpu::destroy_buffer(ctx_, b);
+        fail("internal: '{}' creates buffer '{}', which '{}' created (one owner per resource; a resource several "
+             "owners provide is created with create_shared)",
+             owner_, name, o->second);
+    }
     owners_[name] = owner_;
+    shared_[name] = shared;
     auto it = buffers_.find(name);
     if (it != buffers_.end()) gpu::destroy_buffer(ctx_, it->second);
     return buffers_[name] = b;
@@ -24,6 +32,10 @@ gpu::Buffer& Resources::put(const std::string& name, gpu::Buffer b) {
 
 gpu::Buffer& Resources::create(const std::string& name, VkDeviceSize bytes) {
     return put(name, gpu::create_buffer(ctx_, bytes, name));
+}
+
+gpu::Buffer& Resources::create_shared(const std::string& name, VkDeviceSize bytes) {
+    return put(name, gpu::create_buffer(ctx_, bytes, name), true);
 }
 
 gpu::Buffer& Resources::create_image3d(const std::string& name, VkExtent3D extent, VkFormat format,

@@ -42,8 +42,13 @@ public:
     void set_owner(std::string owner) { owner_ = std::move(owner); }
     // The owner that created `name` last ("" if it does not exist).
     std::string owner(const std::string& name) const;
+    // Each resource has one owner: creating one that another owner created fails (its owner
+    // may create it again, e.g. larger). Only a shared resource, one that several owners can
+    // provide (the density volume: create_shared), is replaced by the last owner to create it,
+    // whose passes then produce it (PassGraph::compile).
     gpu::Buffer& create(const std::string& name, VkDeviceSize bytes);
-    // A sampled 3D image under `name` (gpu::create_image3d), replacing any resource of that name.
+    gpu::Buffer& create_shared(const std::string& name, VkDeviceSize bytes);
+    // A sampled 3D image under `name` (gpu::create_image3d), replacing its owner's earlier one.
     gpu::Buffer& create_image3d(const std::string& name, VkExtent3D extent, VkFormat format, uint32_t texel_bytes);
     gpu::Buffer& get(const std::string& name);
     bool has(const std::string& name) const { return buffers_.count(name) != 0; }
@@ -52,10 +57,12 @@ public:
     std::map<std::string, VkDeviceSize> sizes() const;
 
 private:
-    gpu::Buffer& put(const std::string& name, gpu::Buffer b);  // replaces (and destroys) one of that name
+    // Replaces (and destroys) one of that name; `shared`: any owner may.
+    gpu::Buffer& put(const std::string& name, gpu::Buffer b, bool shared = false);
     gpu::Context& ctx_;
     std::map<std::string, gpu::Buffer> buffers_;
     std::map<std::string, std::string> owners_;
+    std::map<std::string, bool> shared_;
     std::string owner_ = "pipeline";
 };
 
