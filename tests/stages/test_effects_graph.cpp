@@ -50,9 +50,15 @@ TEST(EffectsGraph, AnUnreadDensityVolumeIsDropped) {
     auto names = run.renderer->graph().pass_names();
     EXPECT_FALSE(has(names, "density"));
     EXPECT_EQ(run.renderer->graph().dropped(), std::vector<std::string>{"density"});
-    // With a method that reads it, it runs.
     FrameRun vr(scene_path("wind.json"), {"resolution=32,32", "grooms[0].procedural.strands=128",
                                           "simulation.sdf_resolution=24", "simulation.density_resolution=32"},
                 {}, "volume-raymarch");
-    EXPECT_TRUE(has(vr.renderer->graph().pass_names(), "density"));
+    // With a method that builds its own volume, that one runs, once: the simulation's is a
+    // shared producer the graph drops (it once ran too, when the driver reused the buffer's
+    // handle and the simulation's handle test missed the method's new buffer).
+    auto vr_names = vr.renderer->graph().pass_names();
+    ASSERT_EQ(std::count(vr_names.begin(), vr_names.end(), "density"), 1);
+    EXPECT_EQ(vr.renderer->graph().pass_owners()[size_t(index_of(vr_names, "density"))], "method");
+    EXPECT_EQ(vr.renderer->graph().dropped(),
+              std::vector<std::string>{"density (effect:simulation: shared producer)"});
 }
