@@ -12,8 +12,8 @@ public:
     std::string name() const override { return "mesh_raster"; }
     void record(PassContext& pc) override {
         if (pc.setup.triangle_count == 0) return;
-        // 64 triangles a workgroup (mesh_raster.comp.glsl), rows of 65535 groups.
-        const uint32_t n = gpu::groups_for(pc.setup.triangle_count, 64), gx = std::min<uint32_t>(n, 65535u);
+        // One workgroup per triangle (mesh_raster.comp.glsl), rows of 65535 groups.
+        const uint32_t n = pc.setup.triangle_count, gx = std::min<uint32_t>(n, 65535u);
         dispatch_named(pc, prog_, NoPush{}, gx, (n + gx - 1) / gx);
     }
 
