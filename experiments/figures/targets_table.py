@@ -129,7 +129,25 @@ def main(d: Path):
         hair = sum(v for k, v in h["memory"].items() if k in HAIR_BUFFERS)
         row("render data at the 2M cap <= 90 MB (hero, all segments)",
             f"{hair / MB:.1f} MB ({', '.join(k for k in HAIR_BUFFERS if k in h['memory'])})", hair <= 90 * MB)
+        out += memory_table(h)
     print("\n".join(out))
+
+
+def memory_table(j):
+    """Every GPU buffer of a render, largest first: MiB, bytes per hair vertex where the size
+    is a whole multiple, who created it, and whether it counts as the hair's render data."""
+    vertices = j.get("shaded_vertices", {}).get("of", 0)
+    owners = j.get("memory_owner", {})
+    out = ["", "## Render data per buffer (hero, all segments)", "",
+           f"{j['segments']:,} segments, {vertices:,} vertices. The talk: 62 MB (low spec), 90 MB (high spec).", "",
+           "| buffer | MiB | bytes per vertex | owner | hair render data |", "| --- | ---: | ---: | --- | --- |"]
+    for name, b in sorted(j["memory"].items(), key=lambda kv: -kv[1]):
+        per = f"{b // vertices}" if vertices and b >= vertices and b % vertices == 0 else ""
+        out.append(f"| {name} | {b / MIB:.2f} | {per} | {owners.get(name, '')} | {'yes' if name in HAIR_BUFFERS else ''} |")
+    hair = sum(v for k, v in j["memory"].items() if k in HAIR_BUFFERS)
+    out.append(f"| **hair render data** | {hair / MIB:.2f} ({hair / MB:.1f} MB) | | | |")
+    out.append(f"| **all buffers** | {sum(j['memory'].values()) / MIB:.2f} | | | |")
+    return out
 
 
 if __name__ == "__main__":

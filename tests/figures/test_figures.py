@@ -616,6 +616,22 @@ class TargetsTable(unittest.TestCase):
         self.assertIn("fastest variant 'rule64, flattened + subgroup stack, sorted + Morton' 1.50x (0.600 ms) | yes |", out)
         self.assertIn("naive 1.200 ms, fastest stack 0.600 ms: 2.00x | yes |", out)
         self.assertIn("| hero-lod-baked-sh | Synthetic GPU 9000 | 453,824 | 0.900 | 0.100 | 40.0 |", out)
+        # The per-buffer table of hero's render: largest first, hair data marked, totals.
+        table = out[out.index("## Render data per buffer"):]
+        self.assertLess(table.index("| mesh_color | 99.00 |"), table.index("| atlas | 30.00 |"))
+        self.assertIn("| atlas | 30.00 |  |  | yes |", table)
+        self.assertIn("| mesh_color | 99.00 |  |  |  |", table)
+        self.assertIn("| **hair render data** | 40.00 (41.9 MB) |", table)
+        self.assertIn("| **all buffers** | 139.00 |", table)
+
+    def test_memory_table_gives_bytes_per_vertex_and_owners(self):
+        j = {"device": "d", "segments": 10, "gpu_frame_ms": 1.0, "passes": [],
+             "memory": {"shaded": 16 * 1000, "frame": 300}, "memory_owner": {"shaded": "pipeline", "frame": "pipeline"},
+             "shaded_vertices": {"of": 1000}}
+        (self.tmp / "hero-unshadowed.json").write_text(json.dumps(j))
+        out = self.run_table().stdout
+        self.assertIn("| shaded | 0.02 | 16 | pipeline | yes |", out)
+        self.assertIn("| frame | 0.00 |  | pipeline |  |", out)  # smaller than one byte per vertex
 
     def test_bad_json_names_the_file(self):
         (self.tmp / "hero-unshadowed.json").write_text("{not json")
