@@ -123,7 +123,8 @@ void run_raster_bench(const BenchRequest& req) {
             spdlog::warn("{} fragments, the capture holds {}: speed of light covers that share", header[0], capacity);
         shader::RasterSolPush push{setup.atlas_pixels, n};
         return time_it([&](VkCommandBuffer c) {
-            gpu::dispatch_push(ctx, c, sol, {&capture, &res.get("atlas")}, push, gpu::groups_for(n, sol.local_size[0]));
+            PassContext pc{ctx, c, res, setup};
+            dispatch_named(pc, sol, push, gpu::groups_for(n, sol.local_size[0]), 1, 1, {{"raster_capture", &capture}});
         });
     };
 

@@ -36,7 +36,7 @@ struct Program {
     VkPipeline pipeline = VK_NULL_HANDLE;
     std::vector<Binding> bindings;  // in binding order: name, storage buffer or combined image sampler, access
     // Bindings this specialization never touches (a spec constant compiles their use away):
-    // set by the program's owner; a by-name dispatch binds a placeholder there and the pass
+    // set by the program's owner; a by-name dispatch binds a 16-byte stand-in there and the pass
     // does not declare them.
     std::vector<std::string> unused;
     uint32_t local_size[3] = {1, 1, 1};

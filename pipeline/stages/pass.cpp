@@ -49,9 +49,9 @@ gpu::Buffer& Resources::get(const std::string& name) {
     return it->second;
 }
 
-gpu::Buffer& Resources::placeholder() {
-    auto it = buffers_.find("placeholder");
-    return it != buffers_.end() ? it->second : create("placeholder", 16);
+gpu::Buffer& Resources::unused_binding() {
+    auto it = buffers_.find("unused_binding");
+    return it != buffers_.end() ? it->second : create("unused_binding", 16);
 }
 
 std::map<std::string, VkDeviceSize> Resources::sizes() const {
@@ -73,12 +73,14 @@ const gpu::Program& Pass::program(const std::string& shader, const std::vector<u
 const gpu::Program& Pass::adopt(gpu::Program p) {
     if (!ctx_) fail("internal: pass without a device cannot own program '{}'", p.name);
     programs_.push_back(std::move(p));
+    declare();
     return programs_.back();
 }
 
 void Pass::touches(std::vector<std::string> reads, std::vector<std::string> writes) {
     reads_.insert(reads_.end(), reads.begin(), reads.end());
     writes_.insert(writes_.end(), writes.begin(), writes.end());
+    declare();
 }
 
 namespace {
@@ -100,8 +102,10 @@ bool Pass::clears(const std::string& resource) const {
     return std::find(writes_.begin(), writes_.end(), resource) != writes_.end();
 }
 
-std::vector<std::string> Pass::inputs() const { return declared(programs_, reads_, gpu::reads); }
-std::vector<std::string> Pass::outputs() const { return declared(programs_, writes_, gpu::writes); }
+void Pass::declare() {
+    inputs_ = declared(programs_, reads_, gpu::reads);
+    outputs_ = declared(programs_, writes_, gpu::writes);
+}
 
 void bind_named_bytes(PassContext& pc, const gpu::Program& p, const void* push, size_t push_bytes,
                       const std::vector<BindAs>& as) {
@@ -114,9 +118,9 @@ void bind_named_bytes(PassContext& pc, const gpu::Program& p, const void* push, 
             if (b.name == a.binding) buf = a.buffer;
         if (!buf && std::find(p.unused.begin(), p.unused.end(), b.name) != p.unused.end()) {
             if (b.type != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
-                fail("internal: program '{}' leaves image binding '{}' unused; only buffers have a placeholder", p.name,
+                fail("internal: program '{}' leaves image binding '{}' unused; only buffer bindings can be", p.name,
                      b.name);
-            buf = &pc.res.placeholder();
+            buf = &pc.res.unused_binding();
         }
         if (!buf) {
             if (!pc.res.has(b.name))

@@ -52,8 +52,9 @@ public:
     gpu::Buffer& create_image3d(const std::string& name, VkExtent3D extent, VkFormat format, uint32_t texel_bytes);
     gpu::Buffer& get(const std::string& name);
     bool has(const std::string& name) const { return buffers_.count(name) != 0; }
-    // A small buffer bound where a specialization never touches a binding (gpu::Program::unused).
-    gpu::Buffer& placeholder();
+    // The 16-byte buffer `unused_binding`, bound where a specialization never touches a
+    // binding (gpu::Program::unused): a push-descriptor layout needs every binding written.
+    gpu::Buffer& unused_binding();
     std::map<std::string, VkDeviceSize> sizes() const;
 
 private:
@@ -79,8 +80,9 @@ public:
     virtual std::string name() const = 0;
     // The resources the pass reads and writes: its programs' bindings (less those a
     // specialization leaves unused) by the SPIR-V's access, and those named by touches().
-    std::vector<std::string> inputs() const;
-    std::vector<std::string> outputs() const;
+    // Kept up to date by program(), adopt() and touches(): the graph reads them every frame.
+    const std::vector<std::string>& inputs() const { return inputs_; }
+    const std::vector<std::string>& outputs() const { return outputs_; }
     // True when the pass writes `resource` outside its programs (a fill, an update, a copy)
     // before they run: it produces it without reading an earlier value.
     bool clears(const std::string& resource) const;
@@ -100,6 +102,8 @@ private:
     gpu::Context* ctx_ = nullptr;  // what the programs belong to
     std::deque<gpu::Program> programs_;  // a deque: the references handed out stay valid
     std::vector<std::string> reads_, writes_;
+    std::vector<std::string> inputs_, outputs_;
+    void declare();  // recomputes inputs_ and outputs_
 };
 
 using PassPtr = std::unique_ptr<Pass>;
@@ -111,7 +115,7 @@ struct BindAs {
 };
 struct NoPush {};  // a dispatch of a program without push constants
 
-// Binds every binding of `p` by name: the resource of that name, a placeholder where the
+// Binds every binding of `p` by name: the resource of that name, `unused_binding` where the
 // specialization leaves it unused, or the buffer `as` gives it; then the push constants.
 // Fails naming the program and binding when a resource is missing or `as` names no binding.
 void bind_named_bytes(PassContext& pc, const gpu::Program& p, const void* push, size_t push_bytes,

@@ -187,7 +187,16 @@ TEST(Bindings, ByNameDispatchNamesAMissingResource) {
     gpu::Buffer& other = res.create("other", 256);
     EXPECT_NO_THROW(bind_named(pc, p, NoPush{}, {{"models", &other}}));
     EXPECT_THROW(bind_named(pc, p, NoPush{}, {{"no_such_binding", &other}}), Error);
+    // A binding the specialization leaves unused gets the 16-byte stand-in, not a resource.
+    gpu::Program shade = gpu::create_program(ctx, "shade", {0u}, {"light_visibility"});
+    for (auto* n : {"positions", "vertex_flags", "shaded", "dual_scattering", "vertex_list", "vertex_list_args"})
+        res.create(n, 256);
+    EXPECT_FALSE(res.has("light_visibility"));
+    EXPECT_NO_THROW(bind_named(pc, shade, shader::ModelPush{0}));
+    ASSERT_TRUE(res.has("unused_binding"));
+    EXPECT_EQ(res.get("unused_binding").size, 16u);
     gpu::end_submit_wait(ctx, cmd);
+    gpu::destroy_program(ctx, shade);
     gpu::destroy_program(ctx, p);
     EXPECT_EQ(ctx.validation_messages.load(), 0);
 }
