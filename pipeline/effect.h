@@ -63,6 +63,9 @@ public:
     // Resources the effect's passes write for the caller (read back, not by another pass):
     // the graph keeps the passes that write them.
     virtual std::vector<std::string> frame_outputs() const { return {}; }
+    // The most vertices this effect lets one frame draw (LOD's global cap), 0 for no bound.
+    // The drawn-vertex buffers are sized to the smallest bound (Renderer::upload_static).
+    virtual uint64_t drawn_vertex_bound(const Scene&, const SceneAssets&) const { return 0; }
     virtual void prepare(EffectSetup&) {}
     virtual void update_frame(FrameUpdate&) {}
     virtual std::vector<PassPtr> passes(gpu::Context&, PassSlot) { return {}; }

@@ -74,9 +74,17 @@ Renderer::Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& ass
     uint32_t lights = uint32_t(frame_lights(scene, opt.frame).size());
     setup_.light_count = lights;
     setup_.visibility_stride = (lights + 3) / 4;
+    auto effects = create_scene_effects(scene);
+    // The drawn-vertex buffers hold the most vertices any frame draws: every groom's, or
+    // fewer where an effect bounds them (the talk: the 2M-segment cap "gives us an upper
+    // bound for all per-vertex calculations and for the memory").
+    uint64_t all_vertices = 0;
+    for (const Groom& g : assets.grooms) all_vertices += g.vertex_count();
+    setup_.drawn_vertex_capacity = all_vertices;
+    for (auto& e : effects)
+        if (uint64_t b = e->drawn_vertex_bound(scene, assets)) setup_.drawn_vertex_capacity = std::min(setup_.drawn_vertex_capacity, b);
     upload_static();
 
-    auto effects = create_scene_effects(scene);
     EffectSetup es{ctx, *res_, scene, assets, setup_};
     for (auto& e : effects) {
         res_->set_owner("effect:" + e->name());
@@ -124,8 +132,9 @@ void Renderer::upload_static() {
     size_t nv = std::max<size_t>(pos.size(), 1);
     gpu::upload(ctx_, res_->create("positions", nv * 16), pos);
     gpu::upload(ctx_, res_->create("vertex_flags", nv * 4), flags);
-    res_->create("clip_vertices", nv * 16);
-    res_->create("shaded", nv * 16);
+    const size_t drawn = std::max<uint64_t>(setup_.drawn_vertex_capacity, 1);
+    res_->create("clip_vertices", drawn * sizeof(ClipVertex));
+    res_->create("shaded", drawn * 16);
     create_vertex_list_buffers(*res_, setup_);
 
     // Meshes: one triangle list.
@@ -248,6 +257,19 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
     setup_.models = infos;  // in slot (composition) order
     FrameUpdate fu{frame, scene_, assets_, f, models_, model_groom_, setup_, effect_report_};
     for (auto& e : graph_.effects()) e->update_frame(fu);
+    // The drawn prefixes, back to back in the drawn-vertex buffers in groom order (after LOD
+    // has counted them): with every strand drawn, a vertex's slot is its global index.
+    std::vector<uint32_t> slot_of_groom(model_groom_.size());
+    for (uint32_t slot = 0; slot < model_groom_.size(); ++slot) slot_of_groom[model_groom_[slot]] = slot;
+    uint64_t render_slots = 0;
+    for (uint32_t slot : slot_of_groom) {
+        models_[slot].render = glm::uvec4(uint32_t(render_slots), 0u, 0u, 0u);
+        setup_.models[slot].render_first = uint32_t(render_slots);
+        render_slots += models_[slot].vertices.y;
+    }
+    if (render_slots > setup_.drawn_vertex_capacity)
+        fail("internal: frame {} draws {} vertices; the drawn-vertex buffers hold {}", frame, render_slots,
+             setup_.drawn_vertex_capacity);
     vkCmdUpdateBuffer(cmd, res_->get("frame").buffer, 0, sizeof(FrameGpu), &f);
     if (!models_.empty())
         vkCmdUpdateBuffer(cmd, res_->get("models").buffer, 0, models_.size() * sizeof(ModelGpu), models_.data());

@@ -69,6 +69,34 @@ std::vector<LodModelResult> compute_lod(const LodSettings& s, const std::vector<
     return out;
 }
 
+uint64_t lod_vertex_bound(const LodSettings& s, const std::vector<const std::vector<uint32_t>*>& strand_offsets) {
+    uint64_t fixed_segments = 0, fixed_vertices = 0, flexible_vertices = 0;
+    uint32_t min_segments = UINT32_MAX;  // of a reducible model's strand
+    for (const auto* off : strand_offsets) {
+        const uint32_t strands = uint32_t(off->size() - 1);
+        const uint64_t vertices = off->back();
+        if (strands <= s.min_strands) {
+            fixed_segments += vertices - strands;
+            fixed_vertices += vertices;
+            continue;
+        }
+        flexible_vertices += vertices;
+        for (uint32_t k = 0; k < strands; ++k) min_segments = std::min(min_segments, (*off)[k + 1] - (*off)[k] - 1);
+    }
+    if (flexible_vertices == 0) return fixed_vertices;
+    // Phase 3 leaves the reducible models at most this many segments (compute_lod).
+    const uint64_t segments = s.global_cap > fixed_segments ? s.global_cap - fixed_segments : 0;
+    if (min_segments == 0) return fixed_vertices + flexible_vertices;  // a strand of one vertex: no bound
+    const uint64_t bound = segments + segments / min_segments;         // strands <= segments / min_segments
+    return fixed_vertices + std::min(flexible_vertices, bound);
+}
+
+uint64_t LodEffect::drawn_vertex_bound(const Scene& scene, const SceneAssets& assets) const {
+    std::vector<const std::vector<uint32_t>*> offsets;
+    for (const Groom& g : assets.grooms) offsets.push_back(&g.strand_offsets);
+    return lod_vertex_bound(scene.lod, offsets);
+}
+
 double projected_area(const Bounds& b, const glm::mat4& view_proj, glm::uvec2 res) {
     glm::vec2 lo(1e30f), hi(-1e30f);
     for (int c = 0; c < 8; ++c) {

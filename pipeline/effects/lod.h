@@ -32,6 +32,11 @@ struct LodModelResult {
 // Pure budget arithmetic (tested on its own).
 std::vector<LodModelResult> compute_lod(const LodSettings& s, const std::vector<LodModelInput>& models);
 
+// The most vertices compute_lod can draw in any frame: models of at most `min_strands`
+// strands are drawn whole; the global cap bounds the others' segments by what those leave,
+// and a strand of k segments holds k + 1 vertices. At most all the grooms' vertices.
+uint64_t lod_vertex_bound(const LodSettings& s, const std::vector<const std::vector<uint32_t>*>& strand_offsets);
+
 // Pixel area of the screen rectangle covering the projected box (the whole screen when a
 // corner is behind the camera).
 double projected_area(const Bounds& b, const glm::mat4& view_proj, glm::uvec2 resolution);
@@ -43,6 +48,7 @@ public:
         return "the talk's LOD: strands per model from screen area, a quality cap and a global segment cap";
     }
     std::vector<std::string> sections() const override { return {"lod"}; }
+    uint64_t drawn_vertex_bound(const Scene& scene, const SceneAssets& assets) const override;
     void update_frame(FrameUpdate& fu) override;
 };
 

@@ -19,6 +19,8 @@ namespace strandlab {
 
 struct ModelInfo {
     uint32_t first_vertex = 0, vertex_count = 0, segment_count = 0;
+    // First slot of the model's drawn prefix in the drawn-vertex buffers (ModelGpu.render.x).
+    uint32_t render_first = 0;
 };
 
 // What the passes of one frame need to know on the CPU (sizes, counts); the per-frame
@@ -29,6 +31,9 @@ struct FrameSetup {
     uint32_t triangle_count = 0;
     uint32_t light_count = 0;
     uint32_t visibility_stride = 0;  // uints per vertex in `light_visibility`
+    // Slots of the drawn-vertex buffers: the most vertices a frame draws (all of the
+    // grooms', or fewer where an effect bounds them: LOD's global cap).
+    uint64_t drawn_vertex_capacity = 0;
     std::vector<ModelInfo> models;
 };
 

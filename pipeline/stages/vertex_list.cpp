@@ -9,9 +9,7 @@
 namespace strandlab {
 
 void create_vertex_list_buffers(Resources& res, const FrameSetup& setup) {
-    uint64_t vertices = 0;
-    for (auto& m : setup.models) vertices = std::max<uint64_t>(vertices, uint64_t(m.first_vertex) + m.vertex_count);
-    res.create("vertex_list", std::max<uint64_t>(vertices, 1) * 4);
+    res.create("vertex_list", std::max<uint64_t>(setup.drawn_vertex_capacity, 1) * 4);
     res.create("vertex_list_args", std::max<size_t>(setup.models.size(), 1) * 16);
 }
 

@@ -40,7 +40,7 @@ float coeff(uint i) {
 void main() {
     ModelGpu m = models[pc.model];
     uint i;
-    if (!listed_vertex(pc.model, m.vertices.x, i)) return;
+    if (!listed_vertex(pc.model, m.render.x, i)) return;
     uint v = m.vertices.x + i;
     uint count = baked_coeff_count(BASIS, pc.size);
     float c[BAKED_MAX_COEFFS];

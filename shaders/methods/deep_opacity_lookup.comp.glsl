@@ -60,7 +60,7 @@ float light_transmittance(uint map, vec3 p, float t_fibre) {
 void main() {
     ModelGpu m = models[pc.extra.x];
     uint i;
-    if (!listed_vertex(pc.extra.x, m.vertices.x, i)) return;
+    if (!listed_vertex(pc.extra.x, m.render.x, i)) return;
     uint v = m.vertices.x + i;
     vec3 p = positions[v].xyz;
     uint stride = m.vertices.z, lights = pc.extra.y;

@@ -25,7 +25,7 @@ layout(push_constant) uniform Push { ProbesLookupPush pc; };
 void main() {
     ModelGpu m = models[pc.model];
     uint i;
-    if (!listed_vertex(pc.model, m.vertices.x, i)) return;
+    if (!listed_vertex(pc.model, m.render.x, i)) return;
     uint v = m.vertices.x + i;
     // Probe k sits at or before v on the same strand; the next probe of the strand sits at
     // or after it (every strand's last vertex is a probe), so w > 0 only within the strand.

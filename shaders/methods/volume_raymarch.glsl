@@ -79,7 +79,7 @@ void main() {
     }
     ModelGpu m = models[pc.model];
     uint i;
-    if (!listed_vertex(pc.model, m.vertices.x, i)) return;
+    if (!listed_vertex(pc.model, m.render.x, i)) return;
     uint v = m.vertices.x + i;
     vec3 p = positions[v].xyz;
     uint stride = m.vertices.z;

@@ -81,6 +81,9 @@ struct ModelGpu {
     vec4 bounds_hi;
     vec4 lod;               // x: strand radius scale sqrt(total/kept) (LOD; 0 reads as 1)
     uvec4 draw;             // x: vertex stride, 1 or 2 = every other vertex (LOD; 0 reads as 1)
+    uvec4 render;           // x: the model's first slot in the drawn-vertex buffers (clip_vertices,
+                            // shaded, vertex_list, cull_list, segment_bucket, raster_list): they hold
+                            // the drawn prefixes of all models back to back, sized to the LOD's cap
 };
 
 // Per model state of the cull pass (buffer `cull_state`, after one uvec4 of globals:

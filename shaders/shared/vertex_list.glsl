@@ -14,12 +14,13 @@ uint segment_visible_word(uvec4 vertices, uint seg) { return vertices.x / 32u + 
 layout(std430, binding = VERTEX_LIST_BINDING) readonly buffer VertexList { uint vertex_list[]; };
 layout(std430, binding = VERTEX_LIST_BINDING + 1) readonly buffer VertexListArgs { uvec4 vertex_list_args[]; };
 
-// This invocation's listed vertex of `model` (model-local index), false past the list's end.
-bool listed_vertex(uint model, uint first_vertex, out uint i) {
+// This invocation's listed vertex of `model` (model-local index), false past the list's end;
+// `first_slot` is the model's ModelGpu.render.x (the list is a drawn-vertex buffer).
+bool listed_vertex(uint model, uint first_slot, out uint i) {
     uint k = gl_GlobalInvocationID.x;
     i = 0u;
     if (k >= vertex_list_args[model].w) return false;
-    i = vertex_list[first_vertex + k];
+    i = vertex_list[first_slot + k];
     return true;
 }
 #endif

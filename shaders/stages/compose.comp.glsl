@@ -70,14 +70,15 @@ void main() {
             if (payload == PAYLOAD_EMPTY) break;
             uint v = m.vertices.x + (payload & SEGMENT_MASK), stride = max(m.draw.x, 1u), f0 = vertex_flags[v];
             uint span = max(segment_span(stride, f0, (stride > 1u && (f0 & VERTEX_HAS_NEXT) != 0u) ? vertex_flags[v + 1u] : 0u), 1u);
-            ivec4 c0 = clip[v].data, c1 = clip[v + span].data;
+            uint slot = m.render.x + (payload & SEGMENT_MASK);  // the drawn-vertex slot
+            ivec4 c0 = clip[slot].data, c1 = clip[slot + span].data;
             ivec2 a = c0.xy >> shift, b = c1.xy >> shift;
             int r = segment_half_width(c0.w, c1.w, shift);
             int64_t len = isqrt64(int64_t(b.x - a.x) * int64_t(b.x - a.x) + int64_t(b.y - a.y) * int64_t(b.y - a.y));
             PixelSample s = segment_pixel(a, b, uint(c0.z) & 0xFFFFu, uint(c1.z) & 0xFFFFu, r, len, int(mp.x), int(mp.y));
             if (n == 0u) near16 = s.depth16;
             cov[n] = s.coverage;
-            rad[n] = mix(shaded[v].xyz, shaded[v + span].xyz, s.t);
+            rad[n] = mix(shaded[slot].xyz, shaded[slot + span].xyz, s.t);
             ++n;
         }
         vec4 hair = compose_pixel(n, cov, rad[0], rad[1], rad[2], float(additive) / float(COVERAGE_SCALE), ALPHA_DEGREE);

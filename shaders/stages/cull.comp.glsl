@@ -52,7 +52,8 @@ void main() {
     if (seg < m.vertices.y) {
         uint f0 = vertex_flags[v];
         uint span = segment_span(stride, f0, (stride > 1u && (f0 & VERTEX_HAS_NEXT) != 0u) ? vertex_flags[v + 1u] : 0u);
-        ivec4 c0 = clip[v].data, c1 = clip[v + max(span, 1u)].data;
+        uint r = m.render.x + seg;  // the drawn-vertex slot
+        ivec4 c0 = clip[r].data, c1 = clip[r + max(span, 1u)].data;
         visible = span > 0u && ((c0.z >> 16) & 1) == 1 && ((c1.z >> 16) & 1) == 1;
         ivec2 p0 = c0.xy >> SUBPIXEL_BITS, p1 = c1.xy >> SUBPIXEL_BITS;
         plo = min(p0, p1);
@@ -114,7 +115,7 @@ void main() {
         atomicMax(cull[pc.model].bounds.w, hi.y);
     }
     if (!visible) return;
-    uint slot = m.vertices.x + base + subgroupBallotExclusiveBitCount(ballot);
+    uint slot = m.render.x + base + subgroupBallotExclusiveBitCount(ballot);
     cull_list[slot] = seg;
     segment_bucket[slot] = bucket;
     atomicAdd(sort_hist[pc.model * frame.cull.z + bucket], 1u);

@@ -111,9 +111,9 @@ void fragment(ivec2 pix, PixelSample s) {
 
 // Sets up the lane's segment; g_n stays 0 when it draws nothing.
 void setup_segment(uint seg) {
-    uint v = g_m.vertices.x + seg, span = span_of(g_m, v);
+    uint v = g_m.vertices.x + seg, span = span_of(g_m, v), r = g_m.render.x + seg;
     if (span == 0u) return;
-    ivec4 c0 = clip[v].data, c1 = clip[v + span].data;
+    ivec4 c0 = clip[r].data, c1 = clip[r + span].data;
     if (((c0.z >> 16) & 1) == 0 || ((c1.z >> 16) & 1) == 0) return;
     g_seg = seg;
     g_shift = g_m.atlas.y;
@@ -302,7 +302,7 @@ void main() {
     uint lane = gl_LocalInvocationID.x, gid = gl_GlobalInvocationID.x;
     uint seg = NO_SEGMENT;
     if (FROM_LIST == 1u) {
-        if (gid < cull[pc.model].args.w) seg = raster_list[g_m.vertices.x + gid];
+        if (gid < cull[pc.model].args.w) seg = raster_list[g_m.render.x + gid];
     } else if (gid < g_m.vertices.y) {
         seg = gid;
     }
@@ -310,8 +310,8 @@ void main() {
         // Key: the Morton code of the segment's midpoint pixel; empty lanes sort last.
         uint key = 0xFFFFFFFFu;
         if (seg != NO_SEGMENT) {
-            uint v = g_m.vertices.x + seg, span = span_of(g_m, v);
-            ivec2 mid = clamp((clip[v].data.xy + clip[v + max(span, 1u)].data.xy) >> (SUBPIXEL_BITS + 1), ivec2(0),
+            uint v = g_m.vertices.x + seg, span = span_of(g_m, v), r = g_m.render.x + seg;
+            ivec2 mid = clamp((clip[r].data.xy + clip[r + max(span, 1u)].data.xy) >> (SUBPIXEL_BITS + 1), ivec2(0),
                               ivec2(0xFFFF));
             key = spread_bits(uint(mid.x)) | (spread_bits(uint(mid.y)) << 1);
         }

@@ -28,7 +28,7 @@ void main() {
     ModelGpu m = models[pc.model];
     // The listed vertices only: those of visible segments (the LOD stride and culling).
     uint i;
-    if (!listed_vertex(pc.model, m.vertices.x, i)) return;
+    if (!listed_vertex(pc.model, m.render.x, i)) return;
     uint v = m.vertices.x + i;
     uint f = vertex_flags[v];
     vec3 p = positions[v].xyz;
@@ -60,5 +60,5 @@ void main() {
         }
         radiance += s * ls.irradiance * cos_i;
     }
-    shaded[v] = vec4(radiance, 1.0);
+    shaded[m.render.x + i] = vec4(radiance, 1.0);
 }

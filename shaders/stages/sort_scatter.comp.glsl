@@ -18,7 +18,7 @@ layout(push_constant) uniform Push { ModelPush pc; };
 void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= cull[pc.model].args.w) return;
-    uint base = models[pc.model].vertices.x;
+    uint base = models[pc.model].render.x;
     uint dst = atomicAdd(sort_cursor[pc.model * frame.cull.z + segment_bucket[base + i]], 1u);
     raster_list[base + dst] = cull_list[base + i];
 }

@@ -69,5 +69,5 @@ void main() {
         atomicMax(vertex_list_args[pc.model].x, (base + n + VERTEX_LIST_GROUP - 1u) / VERTEX_LIST_GROUP);
     }
     base = subgroupBroadcastFirst(base);
-    if (listed) vertex_list[m.vertices.x + base + subgroupBallotExclusiveBitCount(ballot)] = i;
+    if (listed) vertex_list[m.render.x + base + subgroupBallotExclusiveBitCount(ballot)] = i;
 }

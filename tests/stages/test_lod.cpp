@@ -95,6 +95,38 @@ TEST(LodBudget, FarModelsSkipEveryOtherVertex) {
     EXPECT_EQ(far_r[0].drawn_segments, 2u + 2u + 4u);  // ceil(4/2), ceil(3/2), ceil(7/2)
 }
 
+TEST(LodBudget, VertexBoundHoldsEveryFrameTheCapAllows) {
+    // Strands of mixed lengths (3 to 40 segments) so the bound's 1 / min_segments matters.
+    std::vector<uint32_t> mixed{0};
+    for (uint32_t k = 0; k < 20000; ++k) mixed.push_back(mixed.back() + 4 + (k * 7919u) % 38);
+    auto uniform = uniform_offsets(30000, 33), small = uniform_offsets(500, 9);
+    LodSettings s;
+    s.global_cap = 250000;
+    const uint64_t all = uint64_t(mixed.back()) + uniform.back() + small.back();
+    const uint64_t bound = lod_vertex_bound(s, {&mixed, &uniform, &small});
+    // Reducible models hold at most (cap - the small model's segments) * (1 + 1/3) vertices.
+    const uint64_t fixed_segments = 500 * 8, flexible = s.global_cap - fixed_segments;
+    EXPECT_EQ(bound, small.back() + flexible + flexible / 3);
+    EXPECT_LT(bound, all);
+    // No frame draws more: any screen areas, near or far (the stride does not change the
+    // prefix held), up to the quality cap.
+    for (double area : {1e3, 1e5, 1e6, 1e8})
+        for (uint32_t max_strands : {100u, 5000u, 65536u}) {
+            s.max_strands = max_strands;
+            auto r = compute_lod(s, {{&mixed, area, 1.f}, {&uniform, area * 3, 9.f}, {&small, area, 1.f}});
+            uint64_t drawn = r[0].vertices + r[1].vertices + r[2].vertices;
+            EXPECT_LE(drawn, bound) << area << " " << max_strands;
+        }
+    // Strands of 32 segments each at the cap hold exactly cap * 33 / 32.
+    s.global_cap = 32 * 1000;
+    EXPECT_EQ(lod_vertex_bound(s, {&uniform}), 33u * 1000);
+    // Under the cap the bound is every vertex; a model too small to reduce is always whole.
+    s.global_cap = 10000000;
+    EXPECT_EQ(lod_vertex_bound(s, {&mixed, &uniform}), uint64_t(mixed.back()) + uniform.back());
+    s.global_cap = 10;
+    EXPECT_EQ(lod_vertex_bound(s, {&small}), small.back());
+}
+
 TEST(LodBudget, ProjectedAreaOfABox) {
     Scene scene = load_scene(scene_path("small.json"), {"resolution=200,100"});
     CameraMatrices cam = camera_matrices(scene, 0);
@@ -171,4 +203,57 @@ TEST(LodFrame, EveryOtherVertexMatchesTheCpuRasterizer) {
             ASSERT_EQ(flags[models[0].vertices.x + (atlas[i] & shader::SEGMENT_MASK)] & shader::VERTEX_ODD, 0u);
     Image img = run.renderer->read_image();
     for (float x : img.data) ASSERT_TRUE(std::isfinite(x));
+}
+
+TEST(LodFrame, DrawnVertexBuffersHoldTheCapNotTheGrooms) {
+    // Two grooms of 1024 strands x 16 segments (32,768 segments) under a cap of 12,000: the
+    // drawn-vertex buffers hold 12,000 + 12,000 / 16 vertices, the second groom's prefix
+    // right after the first's. Culling and the sort run too (their lists are drawn-vertex
+    // buffers); every vertex of the prefixes is shaded (pipeline.every_vertex).
+    const std::vector<std::string> lod{"effects=[\"lod\",\"occlusion-culling\"]",
+                                       "lod={\"min_strands\":100,\"tile_budget\":1e6,\"global_cap\":12000}"};
+    RenderOptions every;
+    every.every_vertex = true;
+    FrameRun run(scene_path("small-overflow.json"), lod, every);
+    const auto& setup = run.renderer->setup();
+    ASSERT_EQ(setup.drawn_vertex_capacity, 12000u + 12000u / 16);
+    EXPECT_EQ(run.renderer->resources().get("clip_vertices").size, setup.drawn_vertex_capacity * sizeof(shader::ClipVertex));
+    EXPECT_EQ(run.renderer->resources().get("raster_list").size, setup.drawn_vertex_capacity * 4);
+    auto models = run.get<shader::ModelGpu>("models");
+    models.resize(2);
+    const shader::ModelGpu& g0 = models[0].vertices.w == 0 ? models[0] : models[1];
+    const shader::ModelGpu& g1 = models[0].vertices.w == 1 ? models[0] : models[1];
+    ASSERT_LT(g0.vertices.y, run.assets.grooms[0].vertex_count());  // the cap cut both
+    EXPECT_EQ(g0.render.x, 0u);
+    EXPECT_EQ(g1.render.x, g0.vertices.y);
+    EXPECT_LT(g1.render.x, g1.vertices.x);
+    EXPECT_LE(uint64_t(g1.render.x) + g1.vertices.y, setup.drawn_vertex_capacity);
+
+    // The second groom's slots hold its vertices' projections (transform.comp.glsl's rule).
+    auto clip = run.get<shader::ClipVertex>("clip_vertices");
+    auto pos = run.get<glm::vec4>("positions");
+    const glm::mat4 vp = camera_matrices(run.scene, 0).view_proj;
+    for (uint32_t i = 0; i < g1.vertices.y; i += 97) {
+        glm::vec4 c = vp * glm::vec4(glm::vec3(pos[g1.vertices.x + i]), 1.f);
+        glm::vec2 fx = (glm::vec2(c) / c.w * 0.5f + 0.5f) * glm::vec2(setup.resolution) * float(1 << shader::SUBPIXEL_BITS);
+        EXPECT_NEAR(clip[g1.render.x + i].data.x, std::floor(fx.x), 1.0) << i;
+        EXPECT_NEAR(clip[g1.render.x + i].data.y, std::floor(fx.y), 1.0) << i;
+    }
+    // The atlas and the image match the CPU twins, which read the same slots.
+    auto c = strandlab::test::compare(run, 2);
+    EXPECT_GT(c.layer_entries, 1000u);
+    EXPECT_EQ(c.layer_mismatches, 0u);
+    EXPECT_LT(c.max_image_diff, 1e-3);
+
+    // Shading does not depend on the strand count: each prefix vertex's colour is the one the
+    // full render gives the same vertex at its global index.
+    FrameRun full(scene_path("small-overflow.json"), {}, every);
+    auto shaded = run.get<glm::vec4>("shaded"), reference = full.get<glm::vec4>("shaded");
+    size_t lit = 0;
+    for (const shader::ModelGpu* m : {&g0, &g1})
+        for (uint32_t i = 0; i < m->vertices.y; ++i) {
+            ASSERT_EQ(glm::vec3(shaded[m->render.x + i]), glm::vec3(reference[m->vertices.x + i])) << i;
+            lit += shaded[m->render.x + i].x > 0.f;
+        }
+    EXPECT_GT(lit, size_t(g1.vertices.y) / 4);
 }
