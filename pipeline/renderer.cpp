@@ -134,7 +134,7 @@ void Renderer::upload_static() {
     gpu::upload(ctx_, res_->create("vertex_flags", nv * 4), flags);
     const size_t drawn = std::max<uint64_t>(setup_.drawn_vertex_capacity, 1);
     res_->create("clip_vertices", drawn * sizeof(ClipVertex));
-    res_->create("shaded", drawn * 16);
+    res_->create("shaded", drawn * sizeof(ShadedVertex));
     create_vertex_list_buffers(*res_, setup_);
 
     // Meshes: one triangle list.

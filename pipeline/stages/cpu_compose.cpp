@@ -73,7 +73,7 @@ Image cpu_compose(const CpuComposeInput& in) {
                     uint32_t f0 = flags[v];
                     uint32_t span = std::max(segment_span(stride, f0, (stride > 1 && (f0 & VERTEX_HAS_NEXT)) ? flags[v + 1] : 0u), 1u);
                     uint32_t slot = m.render.x + (payload & SEGMENT_MASK);  // the drawn-vertex slot
-                    glm::ivec4 c0 = clip[slot].data, c1 = clip[slot + span].data;
+                    glm::ivec4 c0 = clip_data(clip[slot]), c1 = clip_data(clip[slot + span]);
                     glm::ivec2 a(c0.x >> shift, c0.y >> shift), b(c1.x >> shift, c1.y >> shift);
                     int r = segment_half_width(c0.w, c1.w, shift);
                     int64_t len = isqrt64(int64_t(b.x - a.x) * (b.x - a.x) + int64_t(b.y - a.y) * (b.y - a.y));
@@ -81,7 +81,7 @@ Image cpu_compose(const CpuComposeInput& in) {
                                                   int(mp.x), int(mp.y));
                     if (n == 0) near16 = s.depth16;
                     cov[int(n)] = s.coverage;
-                    rad[n] = glm::mix(glm::vec3(shaded[slot]), glm::vec3(shaded[slot + span]), s.t);
+                    rad[n] = glm::mix(shaded[slot], shaded[slot + span], s.t);
                     ++n;
                 }
                 glm::vec4 hair = compose_pixel(n, cov, rad[0], rad[1], rad[2], float(additive) / float(COVERAGE_SCALE),

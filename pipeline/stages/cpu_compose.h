@@ -14,7 +14,7 @@ struct CpuComposeInput {
     uint32_t alpha_degree = 2;
     const std::vector<shader::ModelGpu>* models;  // slot order: far to near
     const std::vector<shader::ClipVertex>* clip;
-    const std::vector<glm::vec4>* shaded;
+    const std::vector<glm::vec3>* shaded;  // buffer `shaded` (ShadedVertex: three floats)
     const std::vector<glm::vec4>* mesh_color;
     const CpuAtlas* atlas;
     const std::vector<uint32_t>* vertex_flags;  // segment ends under the LOD vertex stride

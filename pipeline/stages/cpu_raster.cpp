@@ -29,7 +29,7 @@ CpuAtlas cpu_raster(const CpuRasterInput& in) {
             uint32_t span = segment_span(stride, f0, (stride > 1 && (f0 & VERTEX_HAS_NEXT)) ? (*in.vertex_flags)[v + 1] : 0u);
             if (span == 0) continue;
             const uint32_t first = m.render.x + seg;  // the drawn-vertex slot
-            glm::ivec4 c0 = clip[first].data, c1 = clip[first + span].data;
+            glm::ivec4 c0 = clip_data(clip[first]), c1 = clip_data(clip[first + span]);
             if (!((c0.z >> 16) & 1) || !((c1.z >> 16) & 1)) continue;
             glm::ivec2 a(c0.x >> shift, c0.y >> shift), b(c1.x >> shift, c1.y >> shift);
             int r = segment_half_width(c0.w, c1.w, shift);

@@ -93,11 +93,9 @@ struct CullModelGpu {
     ivec4 bounds;           // pixel bounds of the visible segments' vertices (min x, min y, max x, max y)
 };
 
-// Cached transformed vertex (buffer `clip_vertices`): fixed-point screen position, 16-bit
-// depth renormalized to the model's depth range, projected radius.
-struct ClipVertex {
-    ivec4 data;             // x, y: screen position << SUBPIXEL_BITS; z: depth16 | valid << 16; w: floatBits(radius px)
-};
+// Cached transformed vertex (buffer `clip_vertices`, shared/drawn_vertex.h): fixed-point
+// screen position, 16-bit depth renormalized to the model's depth range, projected radius.
 
 SL_NAMESPACE_END
+#include "shared/drawn_vertex.h"
 #endif

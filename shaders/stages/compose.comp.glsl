@@ -18,7 +18,7 @@ layout(constant_id = 0) const uint ALPHA_DEGREE = 2;
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer ClipVertices { ClipVertex clip[]; };
-layout(std430, binding = 3) readonly buffer Shaded { vec4 shaded[]; };
+layout(std430, binding = 3) readonly buffer Shaded { ShadedVertex shaded[]; };
 layout(std430, binding = 4) readonly buffer Atlas { uint atlas[]; };
 layout(std430, binding = 5) readonly buffer MeshColor { vec4 mesh_color[]; };
 layout(std430, binding = 6) writeonly buffer OutColor { vec4 out_color[]; };
@@ -71,14 +71,14 @@ void main() {
             uint v = m.vertices.x + (payload & SEGMENT_MASK), stride = max(m.draw.x, 1u), f0 = vertex_flags[v];
             uint span = max(segment_span(stride, f0, (stride > 1u && (f0 & VERTEX_HAS_NEXT) != 0u) ? vertex_flags[v + 1u] : 0u), 1u);
             uint slot = m.render.x + (payload & SEGMENT_MASK);  // the drawn-vertex slot
-            ivec4 c0 = clip[slot].data, c1 = clip[slot + span].data;
+            ivec4 c0 = clip_data(clip[slot]), c1 = clip_data(clip[slot + span]);
             ivec2 a = c0.xy >> shift, b = c1.xy >> shift;
             int r = segment_half_width(c0.w, c1.w, shift);
             int64_t len = isqrt64(int64_t(b.x - a.x) * int64_t(b.x - a.x) + int64_t(b.y - a.y) * int64_t(b.y - a.y));
             PixelSample s = segment_pixel(a, b, uint(c0.z) & 0xFFFFu, uint(c1.z) & 0xFFFFu, r, len, int(mp.x), int(mp.y));
             if (n == 0u) near16 = s.depth16;
             cov[n] = s.coverage;
-            rad[n] = mix(shaded[slot].xyz, shaded[slot + span].xyz, s.t);
+            rad[n] = mix(shaded_rgb(shaded[slot]), shaded_rgb(shaded[slot + span]), s.t);
             ++n;
         }
         vec4 hair = compose_pixel(n, cov, rad[0], rad[1], rad[2], float(additive) / float(COVERAGE_SCALE), ALPHA_DEGREE);

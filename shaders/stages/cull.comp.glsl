@@ -53,7 +53,7 @@ void main() {
         uint f0 = vertex_flags[v];
         uint span = segment_span(stride, f0, (stride > 1u && (f0 & VERTEX_HAS_NEXT) != 0u) ? vertex_flags[v + 1u] : 0u);
         uint r = m.render.x + seg;  // the drawn-vertex slot
-        ivec4 c0 = clip[r].data, c1 = clip[r + max(span, 1u)].data;
+        ivec4 c0 = clip_data(clip[r]), c1 = clip_data(clip[r + max(span, 1u)]);
         visible = span > 0u && ((c0.z >> 16) & 1) == 1 && ((c1.z >> 16) & 1) == 1;
         ivec2 p0 = c0.xy >> SUBPIXEL_BITS, p1 = c1.xy >> SUBPIXEL_BITS;
         plo = min(p0, p1);

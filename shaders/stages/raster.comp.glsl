@@ -113,7 +113,7 @@ void fragment(ivec2 pix, PixelSample s) {
 void setup_segment(uint seg) {
     uint v = g_m.vertices.x + seg, span = span_of(g_m, v), r = g_m.render.x + seg;
     if (span == 0u) return;
-    ivec4 c0 = clip[r].data, c1 = clip[r + span].data;
+    ivec4 c0 = clip_data(clip[r]), c1 = clip_data(clip[r + span]);
     if (((c0.z >> 16) & 1) == 0 || ((c1.z >> 16) & 1) == 0) return;
     g_seg = seg;
     g_shift = g_m.atlas.y;
@@ -311,7 +311,7 @@ void main() {
         uint key = 0xFFFFFFFFu;
         if (seg != NO_SEGMENT) {
             uint v = g_m.vertices.x + seg, span = span_of(g_m, v), r = g_m.render.x + seg;
-            ivec2 mid = clamp((clip[r].data.xy + clip[r + max(span, 1u)].data.xy) >> (SUBPIXEL_BITS + 1), ivec2(0),
+            ivec2 mid = clamp((clip_data(clip[r]).xy + clip_data(clip[r + max(span, 1u)]).xy) >> (SUBPIXEL_BITS + 1), ivec2(0),
                               ivec2(0xFFFF));
             key = spread_bits(uint(mid.x)) | (spread_bits(uint(mid.y)) << 1);
         }

@@ -37,7 +37,7 @@ void main() {
         // LOD: a model drawn with fewer strands draws them thicker, sqrt(total / kept).
         float radius_scale = m.lod.x > 0.0 ? m.lod.x : 1.0;
         float radius_px = valid == 1 ? p.w * radius_scale * frame.eye_focal.w / z : 0.0;
-        clip[m.render.x + i].data = ivec4(int(floor(fx.x)), int(floor(fx.y)), int(d16 | (uint(valid) << 16)), floatBitsToInt(radius_px));
+        clip[m.render.x + i] = pack_clip(ivec4(int(floor(fx.x)), int(floor(fx.y)), int(d16 | (uint(valid) << 16)), floatBitsToInt(radius_px)));
         pix = ivec2(floor(fx)) >> SUBPIXEL_BITS;
         visible = valid == 1;
     }

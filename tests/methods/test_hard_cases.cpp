@@ -439,7 +439,7 @@ const fs::path& work_dir() {
 
 struct Shot {
     Image image;
-    std::vector<glm::vec4> shaded;
+    std::vector<glm::vec3> shaded;
     std::vector<shader::ModelGpu> models;  // after the frame (LOD vertex counts, atlas shift)
     json effect_report;
     std::vector<uint32_t> visibility;  // light_visibility: unorm8 per (vertex, light), stride uints per vertex
@@ -459,7 +459,7 @@ Shot shoot(const Scene& scene, const SceneAssets& assets, const CaseSpec& hc, co
     Renderer r(ctx, scene, assets, *method, opt);
     Shot s;
     s.image = r.render().image;
-    s.shaded = gpu::download<glm::vec4>(ctx, r.resources().get("shaded"));
+    s.shaded = gpu::download<glm::vec3>(ctx, r.resources().get("shaded"));
     s.models = gpu::download<shader::ModelGpu>(ctx, r.resources().get("models"));
     s.effect_report = r.effect_report();
     s.visibility = gpu::download<uint32_t>(ctx, r.resources().get("light_visibility"));

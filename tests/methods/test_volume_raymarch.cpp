@@ -228,15 +228,15 @@ TEST(VolumeRaymarch, SmallSceneIsBoundedAndDarkerThanUnshadowed) {
     Scene scene = load_scene(scene_path("small.json"), {"resolution=128,128", "grooms[0].material.dual_scattering=false"});  // single scattering: never brighter than unshadowed
     SceneAssets assets = load_assets(scene);
     Image lit, shadowed;
-    std::vector<glm::vec4> shaded_lit, shaded;
+    std::vector<glm::vec3> shaded_lit, shaded;
     {
         MethodRun run(scene, assets, "unshadowed");
         lit = run.renderer->read_image();
-        shaded_lit = run.get<glm::vec4>("shaded");
+        shaded_lit = run.get<glm::vec3>("shaded");
     }
     MethodRun run(scene, assets, "volume-raymarch");
     shadowed = run.renderer->read_image();
-    shaded = run.get<glm::vec4>("shaded");
+    shaded = run.get<glm::vec3>("shaded");
     auto vis = run.get<uint32_t>("light_visibility");
     auto lights = frame_lights(scene, 0);
     uint32_t stride = run.renderer->setup().visibility_stride, nv = uint32_t(assets.grooms[0].vertex_count());

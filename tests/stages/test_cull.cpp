@@ -71,7 +71,7 @@ TEST(Cull, OffScreenSegmentsAreCulledExactly) {
     for (uint32_t s = 0; s < m.vertex_count; ++s) {
         uint32_t g = m.first_vertex + s;
         if (!(flags[g] & shader::VERTEX_HAS_NEXT)) continue;
-        glm::ivec2 a = glm::ivec2(clip[g].data) >> 4, b = glm::ivec2(clip[g + 1].data) >> 4;
+        glm::ivec2 a = glm::ivec2(shader::clip_data(clip[g])) >> 4, b = glm::ivec2(shader::clip_data(clip[g + 1])) >> 4;
         // Far (> 60 px) beyond the left edge: must be culled.
         if (std::max(a.x, b.x) < -60) {
             ++far_off;

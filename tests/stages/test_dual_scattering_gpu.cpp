@@ -27,7 +27,7 @@ std::vector<std::string> overrides(bool on) {
 
 TEST(DualScatteringGpu, ShadePassMatchesTheCpuEvaluation) {
     FrameRun run(scene_path("small.json"), overrides(true), {}, "deep-opacity");
-    auto shaded = run.get<glm::vec4>("shaded");
+    auto shaded = run.get<glm::vec3>("shaded");
     auto pos = run.get<glm::vec4>("positions");
     auto flags = run.get<uint32_t>("vertex_flags");
     auto vis = run.get<uint32_t>("light_visibility");
@@ -74,7 +74,7 @@ TEST(DualScatteringGpu, ShadePassMatchesTheCpuEvaluation) {
 TEST(DualScatteringGpu, OnlyAddsLightMostInShadow) {
     FrameRun off(scene_path("small.json"), overrides(false), {}, "deep-opacity");
     FrameRun on(scene_path("small.json"), overrides(true), {}, "deep-opacity");
-    auto a = off.get<glm::vec4>("shaded"), b = on.get<glm::vec4>("shaded");
+    auto a = off.get<glm::vec3>("shaded"), b = on.get<glm::vec3>("shaded");
     auto vis = off.get<uint32_t>("light_visibility");
     const uint32_t stride = off.get<ModelGpu>("models")[0].vertices.z;
     ASSERT_EQ(a.size(), b.size());

@@ -169,7 +169,7 @@ TEST(LodFrame, DrawsAPrefixThickerAndMatchesTheCpuRasterizer) {
     float focal = 128.f / (2.f * std::tan(glm::radians(run.scene.camera.fov_y_deg) * 0.5f));
     float expected = pos[v].w * models[0].lod.x * focal / z;
     float got;
-    std::memcpy(&got, &clip[v].data.w, 4);
+    std::memcpy(&got, &clip[v].radius, 4);
     EXPECT_NEAR(got, expected, 1e-4f * expected);
     const auto& rep = run.renderer->effect_report().at("lod");
     EXPECT_EQ(rep.at("models")[0].at("strands").get<uint32_t>(), 1200u);
@@ -236,8 +236,8 @@ TEST(LodFrame, DrawnVertexBuffersHoldTheCapNotTheGrooms) {
     for (uint32_t i = 0; i < g1.vertices.y; i += 97) {
         glm::vec4 c = vp * glm::vec4(glm::vec3(pos[g1.vertices.x + i]), 1.f);
         glm::vec2 fx = (glm::vec2(c) / c.w * 0.5f + 0.5f) * glm::vec2(setup.resolution) * float(1 << shader::SUBPIXEL_BITS);
-        EXPECT_NEAR(clip[g1.render.x + i].data.x, std::floor(fx.x), 1.0) << i;
-        EXPECT_NEAR(clip[g1.render.x + i].data.y, std::floor(fx.y), 1.0) << i;
+        EXPECT_NEAR(shader::clip_data(clip[g1.render.x + i]).x, std::floor(fx.x), 1.0) << i;
+        EXPECT_NEAR(shader::clip_data(clip[g1.render.x + i]).y, std::floor(fx.y), 1.0) << i;
     }
     // The atlas and the image match the CPU twins, which read the same slots.
     auto c = strandlab::test::compare(run, 2);
@@ -248,7 +248,7 @@ TEST(LodFrame, DrawnVertexBuffersHoldTheCapNotTheGrooms) {
     // Shading does not depend on the strand count: each prefix vertex's colour is the one the
     // full render gives the same vertex at its global index.
     FrameRun full(scene_path("small-overflow.json"), {}, every);
-    auto shaded = run.get<glm::vec4>("shaded"), reference = full.get<glm::vec4>("shaded");
+    auto shaded = run.get<glm::vec3>("shaded"), reference = full.get<glm::vec3>("shaded");
     size_t lit = 0;
     for (const shader::ModelGpu* m : {&g0, &g1})
         for (uint32_t i = 0; i < m->vertices.y; ++i) {

@@ -109,7 +109,7 @@ size_t shifted_segments(const std::vector<shader::ModelGpu>& models, const std::
             uint32_t stride = std::max(m.draw.x, 1u), f0 = flags[v];
             uint32_t span = shader::segment_span(stride, f0, (stride > 1 && (f0 & shader::VERTEX_HAS_NEXT)) ? flags[v + 1] : 0u);
             if (span == 0) continue;
-            const glm::ivec4 &c0 = clip[v].data, &c1 = clip[v + span].data;
+            const glm::ivec4 c0 = shader::clip_data(clip[v]), c1 = shader::clip_data(clip[v + span]);
             int r = shader::segment_half_width(c0.w, c1.w, m.atlas.y);
             glm::ivec2 a(c0.x >> m.atlas.y, c0.y >> m.atlas.y), b(c1.x >> m.atlas.y, c1.y >> m.atlas.y);
             n += shader::rule32_setup(a, b, 0, 0, r).shift > 0;

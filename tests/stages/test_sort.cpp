@@ -18,7 +18,7 @@ uint32_t visible_count(FrameRun& run, uint32_t model) {
 }
 
 uint32_t bucket_of(const std::vector<shader::ClipVertex>& clip, uint32_t v, glm::uvec2 res) {
-    glm::ivec2 a = glm::ivec2(clip[v].data) >> 4, b = glm::ivec2(clip[v + 1].data) >> 4;
+    glm::ivec2 a = glm::ivec2(shader::clip_data(clip[v])) >> 4, b = glm::ivec2(shader::clip_data(clip[v + 1])) >> 4;
     glm::ivec2 mid = glm::clamp((a + b) >> 1, glm::ivec2(0), glm::ivec2(res) - 1);
     return uint32_t(mid.y) / shader::SORT_BUCKET * sort_buckets(res).x + uint32_t(mid.x) / shader::SORT_BUCKET;
 }
@@ -83,7 +83,7 @@ TEST(Sort, WorkgroupsRasterizeInMortonOrder) {
             uint32_t i = g * 64 + l;
             uint32_t key = words[4 + 2 * i], seg = words[4 + 2 * i + 1];
             uint32_t v = m.first_vertex + seg;
-            glm::ivec2 mid = glm::clamp((glm::ivec2(clip[v].data) + glm::ivec2(clip[v + 1].data)) >> 5, glm::ivec2(0),
+            glm::ivec2 mid = glm::clamp((glm::ivec2(shader::clip_data(clip[v])) + glm::ivec2(shader::clip_data(clip[v + 1]))) >> 5, glm::ivec2(0),
                                         glm::ivec2(0xFFFF));
             ASSERT_EQ(key, morton(mid)) << "lane " << i;
             if (l > 0) ASSERT_GE(key, words[4 + 2 * (i - 1)]) << "lane " << i;

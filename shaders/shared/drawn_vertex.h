@@ -1,0 +1,60 @@
+// The packed per-vertex entries of two drawn-vertex buffers (ModelGpu.render), for C++ and
+// GLSL: `clip_vertices` (the transform's cache, read by cull, raster and compose) and
+// `shaded` (shade's radiance, read by compose). Packed exactly, so every result is the one
+// the 16-byte entries gave: 12 bytes each instead of 16 (the talk's render data is a
+// per-vertex budget). Structs of three scalars keep a 12-byte stride in std430 and in C++.
+#ifndef STRANDLAB_DRAWN_VERTEX_H
+#define STRANDLAB_DRAWN_VERTEX_H
+#include "shared/prelude.h"
+
+#ifdef __cplusplus
+#define SL_FN7 inline
+#else
+#define SL_FN7
+#endif
+
+SL_NAMESPACE_BEGIN
+
+// Fixed-point screen coordinates are clamped to +-GUARD_BAND (gpu_types.h), 2^18: biased by
+// 2^19 they take 20 bits, which leaves 12 bits of each word for the 17 of depth16 | valid << 16.
+SL_CONST int CLIP_BIAS = 1 << 19;
+
+struct ClipVertex {
+    uint x_depth;           // bits 0-19: x + CLIP_BIAS; 20-31: depth16 bits 0-11
+    uint y_depth;           // bits 0-19: y + CLIP_BIAS; 20-23: depth16 bits 12-15; 24: valid
+    uint radius;            // floatBits(projected radius, pixels)
+};
+
+struct ShadedVertex {
+    float r, g, b;          // outgoing radiance of the vertex (shade.comp.glsl)
+};
+
+// From the unpacked form: x, y screen position << SUBPIXEL_BITS; z depth16 | valid << 16;
+// w floatBits(radius px).
+SL_FN7 ClipVertex pack_clip(ivec4 d) {
+    uint z = uint(d.z);
+    ClipVertex c;
+    c.x_depth = uint(d.x + CLIP_BIAS) | ((z & 0xFFFu) << 20);
+    c.y_depth = uint(d.y + CLIP_BIAS) | ((z >> 12) << 20);
+    c.radius = uint(d.w);
+    return c;
+}
+
+SL_FN7 ivec4 clip_data(ClipVertex c) {
+    return ivec4(int(c.x_depth & 0xFFFFFu) - CLIP_BIAS, int(c.y_depth & 0xFFFFFu) - CLIP_BIAS,
+                 int((c.x_depth >> 20) | ((c.y_depth >> 20) << 12)), int(c.radius));
+}
+
+SL_FN7 vec3 shaded_rgb(ShadedVertex s) { return vec3(s.r, s.g, s.b); }
+
+SL_FN7 ShadedVertex make_shaded(vec3 rgb) {
+    ShadedVertex s;
+    s.r = rgb.x;
+    s.g = rgb.y;
+    s.b = rgb.z;
+    return s;
+}
+
+SL_NAMESPACE_END
+#undef SL_FN7
+#endif
