@@ -130,11 +130,10 @@ void Renderer::upload_static() {
     }
     setup_.models = groom_models_;
     size_t nv = std::max<size_t>(pos.size(), 1);
-    gpu::upload(ctx_, res_->create("positions", nv * 16), pos);
-    gpu::upload(ctx_, res_->create("vertex_flags", nv * 4), flags);
-    const size_t drawn = std::max<uint64_t>(setup_.drawn_vertex_capacity, 1);
-    res_->create("clip_vertices", drawn * sizeof(ClipVertex));
-    res_->create("shaded", drawn * sizeof(ShadedVertex));
+    gpu::upload(ctx_, res_->create("positions", BufferSize{SizeUnit::GroomVertex, pos.size(), 16}), pos);
+    gpu::upload(ctx_, res_->create("vertex_flags", BufferSize{SizeUnit::GroomVertex, pos.size(), 4}), flags);
+    res_->create("clip_vertices", drawn_vertices(setup_, sizeof(ClipVertex)));
+    res_->create("shaded", drawn_vertices(setup_, sizeof(ShadedVertex)));
     create_vertex_list_buffers(*res_, setup_);
 
     // Meshes: one triangle list.
@@ -157,18 +156,18 @@ void Renderer::upload_static() {
     gpu::upload(ctx_, res_->create("mesh_indices", std::max<size_t>(idx.size(), 1) * 4), idx);
 
     size_t pixels = size_t(setup_.resolution.x) * setup_.resolution.y;
-    res_->create("mesh_vis", pixels * 8);
-    res_->create("mesh_color", pixels * 16);
-    res_->create("mesh_depth", pixels * 4);
-    res_->create("out_color", pixels * 16);
-    res_->create("out_depth", pixels * 4);  // composed view depth: meshes, then hair where it is dense enough
+    res_->create("mesh_vis", BufferSize{SizeUnit::ScreenPixel, pixels, 8});
+    res_->create("mesh_color", BufferSize{SizeUnit::ScreenPixel, pixels, 16});
+    res_->create("mesh_depth", BufferSize{SizeUnit::ScreenPixel, pixels, 4});
+    res_->create("out_color", BufferSize{SizeUnit::ScreenPixel, pixels, 16});
+    res_->create("out_depth", BufferSize{SizeUnit::ScreenPixel, pixels, 4});  // composed view depth: meshes, then hair where it is dense enough
     // The compose pass's items (a header, then hair models and transparent objects) and the
     // transparents' quads, rewritten each frame (billboards face the camera).
     size_t quads = 0;
     for (const TransparentDesc& t : scene_.transparents) quads += t.quad_count();
     res_->create("compose_items", (1 + assets_.grooms.size() + scene_.transparents.size()) * 16);
     res_->create("transparents", std::max<size_t>(quads, 1) * sizeof(TransparentGpu));
-    res_->create("atlas", size_t(setup_.atlas_pixels) * 4 * (ATLAS_LAYERS + 1));
+    res_->create("atlas", BufferSize{SizeUnit::AtlasPixel, setup_.atlas_pixels, 4 * (ATLAS_LAYERS + 1)});
     res_->create("frame", sizeof(FrameGpu));
     res_->create("models", std::max<size_t>(setup_.models.size(), 1) * sizeof(ModelGpu));
 
@@ -363,6 +362,7 @@ RenderResult Renderer::render_at(float frame) {
     for (auto& [name, bytes] : res_->sizes()) {
         r.memory[name] = bytes;
         r.memory_owner[name] = res_->owner(name);
+        r.memory_rule[name] = res_->size_rule(name);
     }
     for (auto& m : setup_.models) r.segments += m.segment_count;
     r.pass_names = graph_.pass_names();

@@ -49,6 +49,7 @@ struct RenderResult {
     double gpu_frame_ms_min = 0, gpu_frame_ms_max = 0;  // their spread
     std::map<std::string, uint64_t> memory;   // bytes per GPU buffer
     std::map<std::string, std::string> memory_owner;  // who created each buffer ("pipeline", "effect:NAME", "method")
+    std::map<std::string, BufferSize> memory_rule;    // what each buffer's size follows (Resources::size_rule)
     uint64_t segments = 0;                    // segments submitted to the rasterizer
     std::vector<std::string> pass_names;
     std::vector<std::string> dropped_passes;  // passes whose outputs nothing read (PassGraph::compile)

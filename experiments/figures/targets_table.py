@@ -13,10 +13,25 @@ from pathlib import Path
 
 MIB = 2.0**20
 MB = 1e6
-# The hair's render data (the talk's 62 / 90 MB): the per-vertex buffers and the atlas. The
-# testbed's own opaque frame (mesh_*, out_color) and the method's data are listed apart.
-HAIR_BUFFERS = ["atlas", "clip_vertices", "shaded", "vertex_flags", "positions", "vertex_list",
-                "cull_list", "raster_list", "segment_bucket", "light_visibility"]
+# The hair's render data (the talk's 62 / 90 MB) is what the caps fix: the buffers sized per
+# drawn vertex and per atlas pixel (each buffer's `memory_rule` in the render JSON). Groom
+# data follows the assets (the talk's "resource-dependent memory"); screen-pixel buffers are
+# the frame's images. JSONs older than `memory_rule` are classified by name (LEGACY_HAIR).
+CLASS_OF_UNIT = {"drawn vertex": "render data", "atlas pixel": "render data", "groom vertex": "groom data",
+                 "screen pixel": "frame image"}
+LEGACY_HAIR = ["atlas", "clip_vertices", "shaded", "vertex_flags", "positions", "vertex_list",
+               "cull_list", "raster_list", "segment_bucket", "light_visibility"]
+
+
+def memory_class(j, name):
+    rules = j.get("memory_rule")
+    if rules is None:
+        return "render data" if name in LEGACY_HAIR else ""
+    return CLASS_OF_UNIT.get(rules.get(name, {}).get("unit"), "")
+
+
+def render_data(j):
+    return sum(v for k, v in j["memory"].items() if memory_class(j, k) == "render data")
 
 
 def load(d: Path, name: str):
@@ -58,12 +73,12 @@ def main(d: Path):
     out = []
     gpu = (d / "gpu.txt").read_text().strip().splitlines() if (d / "gpu.txt").exists() else []
     out.append(f"GPU: {gpu[-1] if gpu else 'unknown'} (nvidia-smi: name, driver, max SM clock)\n")
-    out.append("| render | device | segments drawn | gpu_frame_ms | method passes ms | hair render data MiB |")
+    out.append("| render | device | segments drawn | gpu_frame_ms | method passes ms | render data MiB |")
     out.append("| --- | --- | ---: | ---: | ---: | ---: |")
     names = sorted(p.stem for p in d.glob("*.json"))
     for n in names:
         j = load(d, n)
-        hair = sum(v for k, v in j["memory"].items() if k in HAIR_BUFFERS) / MIB
+        hair = render_data(j) / MIB
         out.append(f"| {n} | {j['device']} | {j['segments']:,} | {j['gpu_frame_ms']:.3f} | "
                    f"{owner_ms(j, 'method'):.3f} | {hair:.1f} |")
     out.append("")
@@ -125,27 +140,40 @@ def main(d: Path):
         row("crowd <= 1.2x the hero frame (unshadowed, hero with LOD)",
             f"{c['gpu_frame_ms']:.3f} / {hl['gpu_frame_ms']:.3f} ms = {c['gpu_frame_ms'] / hl['gpu_frame_ms']:.2f}x",
             c["gpu_frame_ms"] <= 1.2 * hl["gpu_frame_ms"])
-    if h:
-        hair = sum(v for k, v in h["memory"].items() if k in HAIR_BUFFERS)
-        row("render data at the 2M cap <= 90 MB (hero, all segments)",
-            f"{hair / MB:.1f} MB ({', '.join(k for k in HAIR_BUFFERS if k in h['memory'])})", hair <= 90 * MB)
-        out += memory_table(h)
+    # At the cap: hero with LOD (its buffers sized to the 2M-segment cap), else all of hero.
+    m = hl or h
+    if m:
+        hair = render_data(m)
+        which = "hero with LOD" if m is hl else "hero, all segments"
+        names = ", ".join(k for k in sorted(m["memory"]) if memory_class(m, k) == "render data")
+        row(f"render data at the 2M cap <= 90 MB ({which})", f"{hair / MB:.1f} MB ({names})", hair <= 90 * MB)
+        out += memory_table(m, which)
     print("\n".join(out))
 
 
-def memory_table(j):
-    """Every GPU buffer of a render, largest first: MiB, bytes per hair vertex where the size
-    is a whole multiple, who created it, and whether it counts as the hair's render data."""
+def rule_text(j, name, vertices):
+    r = j.get("memory_rule", {}).get(name)
+    if r is None:  # an older JSON: bytes per vertex where the size is a whole multiple
+        b = j["memory"][name]
+        return f"{b // vertices} B x vertex" if vertices and b >= vertices and b % vertices == 0 else ""
+    return "" if r["unit"] == "bytes" else f"{r['bytes_each']} B x {r['count']:,} {r['unit']}"
+
+
+def memory_table(j, which):
+    """Every GPU buffer of a render, largest first: MiB, its size rule, who created it and its
+    class; then each class's total."""
     vertices = j.get("shaded_vertices", {}).get("of", 0)
     owners = j.get("memory_owner", {})
-    out = ["", "## Render data per buffer (hero, all segments)", "",
-           f"{j['segments']:,} segments, {vertices:,} vertices. The talk: 62 MB (low spec), 90 MB (high spec).", "",
-           "| buffer | MiB | bytes per vertex | owner | hair render data |", "| --- | ---: | ---: | --- | --- |"]
+    out = ["", f"## Memory per buffer ({which})", "",
+           f"{j['segments']:,} segments drawn. The talk's render data: 62 MB (low spec), 90 MB (high spec).", "",
+           "| buffer | MiB | size rule | owner | class |", "| --- | ---: | --- | --- | --- |"]
     for name, b in sorted(j["memory"].items(), key=lambda kv: -kv[1]):
-        per = f"{b // vertices}" if vertices and b >= vertices and b % vertices == 0 else ""
-        out.append(f"| {name} | {b / MIB:.2f} | {per} | {owners.get(name, '')} | {'yes' if name in HAIR_BUFFERS else ''} |")
-    hair = sum(v for k, v in j["memory"].items() if k in HAIR_BUFFERS)
-    out.append(f"| **hair render data** | {hair / MIB:.2f} ({hair / MB:.1f} MB) | | | |")
+        out.append(f"| {name} | {b / MIB:.2f} | {rule_text(j, name, vertices)} | {owners.get(name, '')} | "
+                   f"{memory_class(j, name)} |")
+    for cls in ["render data", "groom data", "frame image"]:
+        total = sum(v for k, v in j["memory"].items() if memory_class(j, k) == cls)
+        if total:
+            out.append(f"| **{cls}** | {total / MIB:.2f} ({total / MB:.1f} MB) | | | |")
     out.append(f"| **all buffers** | {sum(j['memory'].values()) / MIB:.2f} | | | |")
     return out
 

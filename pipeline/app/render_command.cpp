@@ -80,6 +80,11 @@ nlohmann::json run_render(const RenderRequest& req) {
     j["gpu_frame_ms"] = r.gpu_frame_ms;  // median of the measured frames
     j["memory"] = r.memory;
     j["memory_owner"] = r.memory_owner;
+    // Each buffer's size rule: unit, units, bytes each (Resources::create).
+    nlohmann::json rules = nlohmann::json::object();
+    for (const auto& [name, rule] : r.memory_rule)
+        rules[name] = {{"unit", size_unit_name(rule.unit)}, {"count", rule.count}, {"bytes_each", rule.each}};
+    j["memory_rule"] = rules;
     uint64_t total = 0;
     for (auto& [k, v] : r.memory) total += v;
     j["memory_total_bytes"] = total;

@@ -6,9 +6,9 @@ void MotionVectorsEffect::prepare(EffectSetup& s) {
     full_ = s.scene.motion_vectors.full_precision;
     for (auto& g : s.assets.grooms) vertices_ += uint32_t(g.vertex_count());
     size_t pixels = size_t(s.setup.resolution.x) * s.setup.resolution.y;
-    s.res.create("motion", std::max<size_t>(pixels, 1) * 16);
+    s.res.create("motion", BufferSize{SizeUnit::ScreenPixel, pixels, 16});
     cache_bytes_ = uint64_t(vertices_) * (full_ ? 8 : 4);
-    auto& cache = s.res.create("motion_cache", std::max<uint64_t>(2 * cache_bytes_, 4));
+    auto& cache = s.res.create("motion_cache", BufferSize{SizeUnit::GroomVertex, vertices_, 2u * (full_ ? 8 : 4)});  // two frames
     gpu::fill(s.gpu, cache, 0u);
 }
 

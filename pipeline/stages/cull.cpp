@@ -20,13 +20,12 @@ void create_cull_buffers(Resources& res, const FrameSetup& setup) {
     size_t models = std::max<size_t>(setup.models.size(), 1);
     uint32_t b = shader::OCCLUSION_BLOCK;
     size_t blocks = size_t((setup.resolution.x + b - 1) / b) * ((setup.resolution.y + b - 1) / b);
-    size_t list = std::max<uint64_t>(setup.drawn_vertex_capacity, 1) * 4;  // drawn-vertex slots (ModelGpu.render)
     res.create("cull_state", 16 + models * sizeof(shader::CullModelGpu));
     // One word per 32 segments, each model starting on a word (cull.comp.glsl).
     res.create("segment_visible", (vertices / 32 + models + 2) * 4);
-    res.create("cull_list", list);
-    res.create("segment_bucket", list);
-    res.create("raster_list", list);
+    res.create("cull_list", drawn_vertices(setup, 4));  // drawn-vertex slots (ModelGpu.render)
+    res.create("segment_bucket", drawn_vertices(setup, 4));
+    res.create("raster_list", drawn_vertices(setup, 4));
     res.create("sort_hist", models * sort_buckets(setup.resolution).y * 4);
     res.create("sort_cursor", models * sort_buckets(setup.resolution).y * 4);
     res.create("occ_depth", std::max<size_t>(blocks, 1) * 4);

@@ -25,13 +25,34 @@ gpu::Buffer& Resources::put(const std::string& name, gpu::Buffer b, bool shared)
     }
     owners_[name] = owner_;
     shared_[name] = shared;
+    rules_.erase(name);  // create() declares its rule after
     auto it = buffers_.find(name);
     if (it != buffers_.end()) gpu::destroy_buffer(ctx_, it->second);
     return buffers_[name] = b;
 }
 
-gpu::Buffer& Resources::create(const std::string& name, VkDeviceSize bytes) {
-    return put(name, gpu::create_buffer(ctx_, bytes, name));
+const char* size_unit_name(SizeUnit u) {
+    switch (u) {
+        case SizeUnit::Bytes: return "bytes";
+        case SizeUnit::DrawnVertex: return "drawn vertex";
+        case SizeUnit::GroomVertex: return "groom vertex";
+        case SizeUnit::ScreenPixel: return "screen pixel";
+        case SizeUnit::AtlasPixel: return "atlas pixel";
+    }
+    return "bytes";
+}
+
+gpu::Buffer& Resources::create(const std::string& name, BufferSize size) {
+    gpu::Buffer& b = put(name, gpu::create_buffer(ctx_, size.bytes(), name));
+    rules_[name] = size;
+    return b;
+}
+
+BufferSize Resources::size_rule(const std::string& name) const {
+    auto it = rules_.find(name);
+    if (it != rules_.end()) return it->second;
+    auto b = buffers_.find(name);
+    return {SizeUnit::Bytes, b == buffers_.end() ? 0 : b->second.size, 1};
 }
 
 gpu::Buffer& Resources::create_shared(const std::string& name, VkDeviceSize bytes) {

@@ -3,6 +3,7 @@
 // write by their SPIR-V (pipeline/gpu/program.h), plus what it touches outside programs
 // (fills, copies). The graph derives barriers from that; a dispatch binds by the same names.
 #pragma once
+#include <algorithm>
 #include <deque>
 #include <initializer_list>
 #include <map>
@@ -37,8 +38,26 @@ struct FrameSetup {
     std::vector<ModelInfo> models;
 };
 
+// What a buffer's size follows, declared where it is created and reported with it (the
+// render JSON's `memory_rule`; the memory table of experiments/figures/targets_table.py).
+// Drawn-vertex buffers and the atlas are the hair's render data, fixed by the caps (the
+// talk's 62 / 90 MB); groom-vertex buffers follow the assets (the talk's "resource-dependent
+// memory"); screen-pixel buffers are the frame's images.
+enum class SizeUnit { Bytes, DrawnVertex, GroomVertex, ScreenPixel, AtlasPixel };
+const char* size_unit_name(SizeUnit u);  // "bytes", "drawn vertex", "groom vertex", ...
+
+struct BufferSize {
+    SizeUnit unit = SizeUnit::Bytes;
+    uint64_t count = 0;  // units (at least one is allocated)
+    uint64_t each = 1;   // bytes per unit
+    VkDeviceSize bytes() const { return std::max<uint64_t>(count, 1) * each; }
+};
+inline BufferSize drawn_vertices(const FrameSetup& s, uint64_t each) {
+    return {SizeUnit::DrawnVertex, s.drawn_vertex_capacity, each};
+}
+
 // Named GPU buffers (and sampled images) of a renderer, each with the owner that created it
-// last ("pipeline", "effect:NAME", "method": the owner tags of the pass graph).
+// last ("pipeline", "effect:NAME", "method": the owner tags of the pass graph) and its size rule.
 class Resources {
 public:
     explicit Resources(gpu::Context& ctx) : ctx_(ctx) {}
@@ -51,7 +70,8 @@ public:
     // may create it again, e.g. larger). Only a shared resource, one that several owners can
     // provide (the density volume: create_shared), is replaced by the last owner to create it,
     // whose passes then produce it (PassGraph::compile).
-    gpu::Buffer& create(const std::string& name, VkDeviceSize bytes);
+    gpu::Buffer& create(const std::string& name, BufferSize size);
+    gpu::Buffer& create(const std::string& name, VkDeviceSize bytes) { return create(name, BufferSize{SizeUnit::Bytes, bytes, 1}); }
     gpu::Buffer& create_shared(const std::string& name, VkDeviceSize bytes);
     // A sampled 3D image under `name` (gpu::create_image3d), replacing its owner's earlier one.
     gpu::Buffer& create_image3d(const std::string& name, VkExtent3D extent, VkFormat format, uint32_t texel_bytes);
@@ -61,6 +81,8 @@ public:
     // binding (gpu::Program::unused): a push-descriptor layout needs every binding written.
     gpu::Buffer& unused_binding();
     std::map<std::string, VkDeviceSize> sizes() const;
+    // The size rule `name` was created with (SizeUnit::Bytes for images and plain sizes).
+    BufferSize size_rule(const std::string& name) const;
 
 private:
     // Replaces (and destroys) one of that name; `shared`: any owner may.
@@ -69,6 +91,7 @@ private:
     std::map<std::string, gpu::Buffer> buffers_;
     std::map<std::string, std::string> owners_;
     std::map<std::string, bool> shared_;
+    std::map<std::string, BufferSize> rules_;
     std::string owner_ = "pipeline";
 };
 

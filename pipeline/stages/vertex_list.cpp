@@ -9,7 +9,7 @@
 namespace strandlab {
 
 void create_vertex_list_buffers(Resources& res, const FrameSetup& setup) {
-    res.create("vertex_list", std::max<uint64_t>(setup.drawn_vertex_capacity, 1) * 4);
+    res.create("vertex_list", drawn_vertices(setup, 4));
     res.create("vertex_list_args", std::max<size_t>(setup.models.size(), 1) * 16);
 }
 

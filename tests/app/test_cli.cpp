@@ -85,6 +85,14 @@ TEST(Cli, RenderWritesReportWithEveryPassTimed) {
     EXPECT_GT(disk["memory"]["atlas"].get<uint64_t>(), 0u);
     EXPECT_EQ(disk["memory_owner"]["atlas"], "pipeline");
     EXPECT_EQ(disk["memory_owner"].size(), disk["memory"].size());
+    // Each buffer's size rule, whose units times bytes each are its size.
+    EXPECT_EQ(disk["memory_rule"]["clip_vertices"]["unit"], "drawn vertex");
+    EXPECT_EQ(disk["memory_rule"]["positions"]["unit"], "groom vertex");
+    EXPECT_EQ(disk["memory_rule"]["atlas"]["unit"], "atlas pixel");
+    for (const char* b : {"clip_vertices", "shaded", "positions", "atlas", "out_color"})
+        EXPECT_EQ(disk["memory_rule"][b]["count"].get<uint64_t>() * disk["memory_rule"][b]["bytes_each"].get<uint64_t>(),
+                  disk["memory"][b].get<uint64_t>())
+            << b;
     EXPECT_TRUE(disk["dropped_passes"].empty());
     EXPECT_EQ(disk["segments"].get<uint64_t>(), 2048u * 16u);
     // Every strand's vertices end a drawn segment: all of them are listed for shading.

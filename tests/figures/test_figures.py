@@ -616,22 +616,36 @@ class TargetsTable(unittest.TestCase):
         self.assertIn("fastest variant 'rule64, flattened + subgroup stack, sorted + Morton' 1.50x (0.600 ms) | yes |", out)
         self.assertIn("naive 1.200 ms, fastest stack 0.600 ms: 2.00x | yes |", out)
         self.assertIn("| hero-lod-baked-sh | Synthetic GPU 9000 | 453,824 | 0.900 | 0.100 | 40.0 |", out)
-        # The per-buffer table of hero's render: largest first, hair data marked, totals.
-        table = out[out.index("## Render data per buffer"):]
+        # The per-buffer table of hero's render (an older JSON without size rules: classed by
+        # name): largest first, render data marked, totals.
+        table = out[out.index("## Memory per buffer (hero, all segments)"):]
         self.assertLess(table.index("| mesh_color | 99.00 |"), table.index("| atlas | 30.00 |"))
-        self.assertIn("| atlas | 30.00 |  |  | yes |", table)
+        self.assertIn("| atlas | 30.00 |  |  | render data |", table)
         self.assertIn("| mesh_color | 99.00 |  |  |  |", table)
-        self.assertIn("| **hair render data** | 40.00 (41.9 MB) |", table)
+        self.assertIn("| **render data** | 40.00 (41.9 MB) |", table)
         self.assertIn("| **all buffers** | 139.00 |", table)
 
-    def test_memory_table_gives_bytes_per_vertex_and_owners(self):
+    def test_size_rules_class_the_buffers_and_hero_with_lod_is_at_the_cap(self):
+        rule = lambda unit, count, each: {"unit": unit, "count": count, "bytes_each": each}
         j = {"device": "d", "segments": 10, "gpu_frame_ms": 1.0, "passes": [],
-             "memory": {"shaded": 16 * 1000, "frame": 300}, "memory_owner": {"shaded": "pipeline", "frame": "pipeline"},
-             "shaded_vertices": {"of": 1000}}
-        (self.tmp / "hero-unshadowed.json").write_text(json.dumps(j))
+             "memory": {"shaded": 12 * 1000, "positions": 16 * 2000, "out_color": 16 * 500, "atlas": 16 * 3000,
+                        "frame": 300},
+             "memory_owner": {"shaded": "pipeline", "frame": "pipeline"},
+             "memory_rule": {"shaded": rule("drawn vertex", 1000, 12), "positions": rule("groom vertex", 2000, 16),
+                             "out_color": rule("screen pixel", 500, 16), "atlas": rule("atlas pixel", 3000, 16),
+                             "frame": rule("bytes", 300, 1)}}
+        (self.tmp / "hero-lod-unshadowed.json").write_text(json.dumps(j))
+        big = dict(j, memory={"shaded": 99 * 2**20})
+        (self.tmp / "hero-unshadowed.json").write_text(json.dumps(big))
         out = self.run_table().stdout
-        self.assertIn("| shaded | 0.02 | 16 | pipeline | yes |", out)
-        self.assertIn("| frame | 0.00 |  | pipeline |  |", out)  # smaller than one byte per vertex
+        self.assertIn("## Memory per buffer (hero with LOD)", out)
+        self.assertIn("| shaded | 0.01 | 12 B x 1,000 drawn vertex | pipeline | render data |", out)
+        self.assertIn("| positions | 0.03 | 16 B x 2,000 groom vertex |  | groom data |", out)
+        self.assertIn("| out_color | 0.01 | 16 B x 500 screen pixel |  | frame image |", out)
+        self.assertIn("| frame | 0.00 |  | pipeline |  |", out)
+        self.assertIn("| **render data** | 0.06 (0.1 MB) |", out)  # shaded + atlas, not positions
+        self.assertIn("| **groom data** | 0.03 (0.0 MB) |", out)
+        self.assertIn("render data at the 2M cap <= 90 MB (hero with LOD) | 0.1 MB (atlas, shaded) | yes |", out)
 
     def test_bad_json_names_the_file(self):
         (self.tmp / "hero-unshadowed.json").write_text("{not json")

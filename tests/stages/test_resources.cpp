@@ -37,3 +37,25 @@ TEST(Resources, OneOwnerPerBufferUnlessShared) {
     res.set_owner("effect:lod");
     EXPECT_THROW(res.create("density", 64), Error);  // shared only through create_shared
 }
+
+TEST(Resources, EachBufferKeepsTheSizeRuleItWasCreatedWith) {
+    gpu::Context ctx({"", true});
+    Resources res(ctx);
+    FrameSetup setup;
+    setup.drawn_vertex_capacity = 1000;
+    res.create("shaded", drawn_vertices(setup, 12));
+    EXPECT_EQ(res.get("shaded").size, 12000u);
+    EXPECT_EQ(res.size_rule("shaded").unit, SizeUnit::DrawnVertex);
+    EXPECT_EQ(res.size_rule("shaded").count, 1000u);
+    res.create("positions", BufferSize{SizeUnit::GroomVertex, 0, 16});  // an empty scene still gets one entry
+    EXPECT_EQ(res.get("positions").size, 16u);
+    res.create("frame", 300);
+    EXPECT_EQ(res.size_rule("frame").unit, SizeUnit::Bytes);
+    EXPECT_EQ(res.size_rule("frame").count, 300u);
+    // Created again under another rule: the new rule, not the old one.
+    res.create("shaded", 64);
+    EXPECT_EQ(res.size_rule("shaded").unit, SizeUnit::Bytes);
+    res.create_shared("density", 256);
+    EXPECT_EQ(res.size_rule("density").count, 256u);
+    EXPECT_STREQ(size_unit_name(SizeUnit::AtlasPixel), "atlas pixel");
+}
