@@ -1,6 +1,6 @@
 #version 460
 // density pass, splat: every segment of one model deposits its projected fibre area
-// (2 r l) into the groom's grid, split into voxel-sized steps, each spread trilinearly
+// (2 r l, times the strands it stands for under LOD) into the groom's grid, split into voxel-sized steps, each spread trilinearly
 // over the 8 nearest voxel centres. Units: crossings per voxel length (2 r l / voxel^2)
 // as fixed point (DENSITY_FIXED_SCALE); density_resolve turns them into floats.
 #extension GL_GOOGLE_include_directive : require
@@ -38,7 +38,11 @@ void main() {
     if (!(len > 0.0) || !(radius > 0.0) || isinf(len)) return;  // degenerate or non-finite segment
     float voxel = g.origin_voxel.w;
     uint steps = uint(clamp(ceil(len / voxel), 1.0, 4096.0));
-    float per_step = 2.0 * radius * (len / float(steps)) / (voxel * voxel);
+    // Under LOD a drawn strand stands for total / kept strands (lod.x = sqrt of that, the
+    // radius scale): its crossings count that many times, so the density stays an unbiased
+    // estimate of the whole groom's (the authored radius is splatted, not the widened one).
+    float stands_for = m.lod.x > 0.0 ? m.lod.x * m.lod.x : 1.0;
+    float per_step = stands_for * 2.0 * radius * (len / float(steps)) / (voxel * voxel);
     for (uint s = 0u; s < steps; ++s) {
         vec3 p = a.xyz + d * ((float(s) + 0.5) / float(steps));
         vec3 u = (p - g.origin_voxel.xyz) / voxel - 0.5;

@@ -146,6 +146,37 @@ TEST(DensityVolume, IntegralEqualsTotalProjectedFibreArea) {
     EXPECT_NEAR(sum / area, 1.0, 0.02) << "volume integral " << sum << " vs projected area " << area;
 }
 
+TEST(DensityVolume, UnderLodEachDrawnStrandStandsForTheStrandsItReplaces) {
+    // A quarter of the strands drawn: the volume still integrates to the whole groom's
+    // projected fibre area (strands are shuffled, so the prefix is a fair sample), not a
+    // quarter of it, and to exactly 4x the drawn prefix's.
+    Scene scene = load_scene(scene_path("small.json"),
+                             {"resolution=64,64", "effects=[\"lod\"]", "lod={\"min_strands\":10,\"tile_budget\":1e9}"});
+    const uint32_t kept = uint32_t(load_assets(scene).grooms[0].strand_count() / 4);
+    scene = load_scene(scene_path("small.json"),
+                       {"resolution=64,64", "effects=[\"lod\"]",
+                        "lod={\"min_strands\":10,\"tile_budget\":1e9,\"max_strands\":" + std::to_string(kept) + "}"});
+    SceneAssets assets = load_assets(scene);
+    MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 96}, {"steps", 4}});
+    ASSERT_EQ(run.renderer->models()[0].vertices.y, assets.grooms[0].strand_offsets[kept]);
+    auto grids = run.volume().download(context(), run.renderer->resources());
+    const VoxelGrid& g = grids[0];
+    double sum = 0;
+    for (float v : g.values) sum += double(v) * g.voxel_size * g.voxel_size * g.voxel_size;
+    const Groom& gr = assets.grooms[0];
+    const float r = scene.grooms[0].material.radius;
+    double all = 0, drawn = 0;
+    for (size_t s = 0; s < gr.strand_count(); ++s)
+        for (uint32_t v = gr.strand_offsets[s]; v + 1 < gr.strand_offsets[s + 1]; ++v) {
+            const double a = 2.0 * r * glm::length(gr.positions[v + 1] - gr.positions[v]);
+            all += a;
+            if (s < kept) drawn += a;
+        }
+    const double stands_for = double(gr.strand_count()) / kept;
+    EXPECT_NEAR(sum / (stands_for * drawn), 1.0, 0.02);
+    EXPECT_NEAR(sum / all, 1.0, 0.05);
+}
+
 TEST(DensityVolume, OneStrandGivesAboutOneCrossingAndDensityScalesLinearly) {
     // A fibre one voxel wide along x: a perpendicular ray through its axis crosses it once.
     const int res = 34;
