@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <spdlog/spdlog.h>
+
 #include "methods/sg_gram.h"
 #include "pipeline/core/error.h"
 #include "pipeline/stages/vertex_list.h"
@@ -84,7 +86,10 @@ ParamTable ProbesMethod::parameters() const {
             integer("grid_resolution", 128, 2, DENSITY_MAX_RESOLUTION, "voxels along each groom's longest axis (256^3 floats = 64 MiB)"),
             integer("steps", 24, 1, 1024, "samples per grid a ray crosses, from start_offset to the grid exit"),
             real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the probe before sampling (limits self-occlusion; 0 was best on the training scenes)"),
-            integer("seed", 1, 0, UINT32_MAX, "seeds the per-probe ray rotations and sample jitter (the same every frame)")};
+            integer("seed", 1, 0, UINT32_MAX, "seeds the per-probe ray rotations and sample jitter (the same every frame)"),
+            flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
+                                        "trilinear filter instead of interpolating 8 buffer reads per sample (falls "
+                                        "back to the buffer, with a warning, where the device cannot hold the image)")};
 }
 
 void ProbesMethod::prepare(MethodSetup& s) {
@@ -93,6 +98,15 @@ void ProbesMethod::prepare(MethodSetup& s) {
     basis_ = probes_basis_from_name(params_["basis"].get<std::string>());
 
     volume_.prepare(s, uint32_t(res));
+    atlas_ = params_["density_image"].get<bool>();
+    if (atlas_) {
+        const std::string why = volume_.atlas_unsupported(s.gpu);
+        if (!why.empty()) {
+            spdlog::warn("probes: density_image: {}; the trace reads the density buffer instead", why);
+            atlas_ = false;
+        }
+    }
+    if (atlas_) volume_.create_atlas(s);
     std::vector<const Groom*> grooms;
     std::vector<uint32_t> first;
     vertex_count_ = 0;
@@ -124,8 +138,9 @@ void ProbesMethod::prepare(MethodSetup& s) {
 namespace {
 class TracePass : public Pass {
 public:
-    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, ProbesTracePush push)
-        : Pass(ctx), push_(push), prog_(program("probes_trace", {rays, steps, basis})) {}
+    // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
+    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, bool atlas, ProbesTracePush push)
+        : Pass(ctx), push_(push), prog_(program(atlas ? "probes_trace_atlas" : "probes_trace", {rays, steps, basis})) {}
     std::string name() const override { return "probes_trace"; }
     void record(PassContext& pc) override {
         // Chunks within the 65535 work groups every device dispatches along x.
@@ -168,8 +183,9 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
     ProbesTracePush push{0, probe_count_, params_["seed"].get<uint32_t>(), sharpness, params_["start_offset"].get<float>()};
     std::vector<PassPtr> p;
     p.push_back(volume_.make_pass(ctx));
+    if (atlas_) p.push_back(volume_.make_atlas_pass());
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
-                                            basis_, push));
+                                            basis_, atlas_, push));
     p.push_back(std::make_unique<LookupPass>(ctx, basis_, probe_count_, sharpness));
     return p;
 }
@@ -187,7 +203,15 @@ nlohmann::json ProbesMethod::report() const {
                          {"density_grids", volume_.grids().size() * sizeof(DensityGridGpu)},
                          {"light_visibility", visibility_bytes_}};
     j["volume"] = volume_.report();
-    j["per_frame"] = {"density (clear, splat, resolve)", "probes_trace", "probes_lookup"};
+    j["density_read"] = atlas_ ? "3D image, hardware trilinear" : "buffer, trilinear in the shader";
+    if (atlas_) {
+        const VkExtent3D e = volume_.atlas_extent();
+        j["memory_bytes"]["density_atlas"] = uint64_t(e.width) * e.height * e.depth * 4;
+        j["density_atlas"] = {e.width, e.height, e.depth};
+    }
+    j["per_frame"] = atlas_ ? nlohmann::json{"density (clear, splat, resolve)", "density_atlas (copy)", "probes_trace",
+                                             "probes_lookup"}
+                            : nlohmann::json{"density (clear, splat, resolve)", "probes_trace", "probes_lookup"};
     j["notes"] = "hair only: the head mesh does not enter the volume and casts no shadow; probes store visibility "
                  "towards infinity, so point and spot lights use their direction only; rays: a Fibonacci set turned "
                  "per probe by a seeded random rotation, samples jittered per ray, the same every frame";

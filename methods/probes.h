@@ -71,6 +71,7 @@ private:
     DensityVolume volume_;
     uint32_t basis_ = shader::PROBES_SH2, probe_count_ = 0;
     uint64_t vertex_count_ = 0, visibility_bytes_ = 0;
+    bool atlas_ = false;  // the trace samples the density_atlas image (density_image)
 };
 
 }  // namespace strandlab

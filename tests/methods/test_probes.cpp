@@ -410,3 +410,34 @@ TEST(Probes, BadParametersGiveClearErrors) {
     EXPECT_THROW(m->configure({{"basis", 2}}), Error);
     EXPECT_THROW(m->configure({{"resolution", 64}}), Error) << "resolution is a scene key, not a parameter";
 }
+
+// The trace samples the density from the 3D image copy (density_image, the default) or from
+// the buffer: the visibility bytes agree within the texture filter's precision, with two
+// grids in the atlas (a wrong origin would move whole shadows, not a few bytes).
+TEST(Probes, DensityImageMatchesTheBufferWithinTheFiltersPrecision) {
+    Scene scene = load_scene(scene_path("small-overflow.json"), {"resolution=64,64"});
+    SceneAssets assets = load_assets(scene);
+    ASSERT_EQ(assets.grooms.size(), 2u);
+    std::vector<uint32_t> vis[2];
+    for (int image = 0; image < 2; ++image) {
+        MethodRun run(scene, assets, "probes", {{"grid_resolution", 48}, {"density_image", image == 1}});
+        vis[image] = run.get<uint32_t>("light_visibility");
+        auto report = run.method->report();
+        EXPECT_EQ(report["memory_bytes"].contains("density_atlas"), image == 1);
+        EXPECT_EQ(report["per_frame"].size(), image == 1 ? 4u : 3u);
+    }
+    ASSERT_EQ(vis[0].size(), vis[1].size());
+    int worst = 0;
+    double sum = 0, lit = 0;
+    for (size_t i = 0; i < vis[0].size(); ++i)
+        for (int k = 0; k < 4; ++k) {
+            const int a = int((vis[0][i] >> (8 * k)) & 255u), b = int((vis[1][i] >> (8 * k)) & 255u);
+            worst = std::max(worst, std::abs(a - b));
+            sum += std::abs(a - b);
+            if (k == 0) lit += a / 255.0;
+        }
+    // Hardware trilinear weights have 8 fractional bits on most GPUs (lavapipe: exact).
+    EXPECT_LE(worst, 4) << "largest byte difference";
+    EXPECT_LT(sum / (4.0 * vis[0].size()), 0.25) << "mean byte difference";
+    EXPECT_LT(lit / vis[0].size(), 0.97) << "the scene has shadows to compare";
+}

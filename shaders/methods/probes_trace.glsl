@@ -1,0 +1,86 @@
+// probes_trace (shared by probes_trace.comp.glsl, which reads the density buffer, and
+// probes_trace_atlas.comp.glsl, which samples the `density_atlas` 3D image with the texture
+// unit's trilinear filter): per visibility probe (a hair vertex every `spacing` along its strand),
+// RAYS stochastic directions (a spherical Fibonacci set turned by a per-probe random
+// rotation, methods/probes_basis.h) march the density volume; the visibility of a ray is
+// the transmittance prod_g t_g^tau_g over every groom's grid it crosses (tau: expected fibre
+// crossings, STEPS samples per grid from start_offset voxels off the probe to the grid
+// exit, one per-ray jitter). The visibility function is projected into the basis and
+// written as COEFFS floats per probe to `probe_coeffs`. The talk: "a fixed amount of ray
+// traces stochastically to get a spherical visibility function for each shading point and
+// encode it into spherical harmonic or spherical gaussian".
+#ifndef STRANDLAB_PROBES_TRACE_GLSL
+#define STRANDLAB_PROBES_TRACE_GLSL
+#include "shared/common.glsl"
+#include "shared/push_constants.h"
+#include "methods/density_grid.h"
+#include "methods/probes_basis.h"
+layout(local_size_x = 64) in;
+layout(constant_id = 0) const uint RAYS = 32;
+layout(constant_id = 1) const uint STEPS = 24;
+layout(constant_id = 2) const uint BASIS = 0;
+
+layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
+layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
+layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
+layout(std430, binding = 3) readonly buffer DensityGrids { DensityGridGpu grids[]; };
+#ifdef DENSITY_ATLAS
+layout(binding = 4) uniform sampler3D density_atlas;
+#else
+layout(std430, binding = 4) readonly buffer Density { float density[]; };
+#endif
+layout(std430, binding = 5) readonly buffer ProbeVertex { uint probe_vertex[]; };
+layout(std430, binding = 6) readonly buffer ProbesGramInverse { float gram_inverse[]; };  // 9x9, row-major (sg)
+layout(std430, binding = 7) writeonly buffer ProbeCoeffs { float probe_coeffs[]; };
+#include "methods/density_sample.glsl"
+layout(push_constant) uniform Push { ProbesTracePush pc; };
+
+// Transmittance from p along wi out of every grid; `jitter` in [0, 1) places the samples.
+float transmittance_along(vec3 p, vec3 wi, float jitter) {
+    float T = 1.0;
+    for (uint s = 0u; s < frame.screen.w; ++s) {
+        DensityGridGpu g = grids[models[s].vertices.w];
+        vec2 t = density_ray_interval(g, p, wi);
+        float t0 = max(t.x, pc.start_offset * g.origin_voxel.w), t1 = t.y;
+        if (!(t1 > t0)) continue;
+        float dt = (t1 - t0) / float(STEPS), sum = 0.0, t_fibre = models[s].shadow.x;
+        // Stop once the result would round to 0 in 8 bits.
+        float sum_cut = t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * dt) : 1e30;
+        for (uint k = 0u; k < STEPS && sum <= sum_cut; ++k)
+            sum += density_sample(g, p + wi * (t0 + (float(k) + jitter) * dt));
+        T *= crossings_to_transmittance(sum * dt, t_fibre);
+        if (T < 0.5 / 255.0) return 0.0;
+    }
+    return T;
+}
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.probe_count) return;
+    uint probe = pc.first_probe + i;
+    vec3 p = positions[probe_vertex[probe]].xyz;
+    vec4 q = probes_rotation(probe, pc.seed);
+    float S[9], Q[9], b[9];
+    for (uint k = 0u; k < PROBES_MAX_COEFFS; ++k) { S[k] = 0.0; Q[k] = 0.0; }
+    float M = 0.0;
+    for (uint j = 0u; j < RAYS; ++j) {
+        vec3 wi = probes_ray_direction(q, j, RAYS);
+        float jitter = probes_unit(probes_hash(probe * RAYS + j + pc.seed * 0x632BE5ABu));
+        float V = transmittance_along(p, wi, jitter);
+        if (!(V >= 0.0)) V = 1.0;  // a non-finite vertex: keep it lit rather than spread NaN
+        probes_basis_eval(BASIS, pc.sharpness, wi, b);
+        for (uint k = 0u; k < PROBES_MAX_COEFFS; ++k) { S[k] += b[k] * V; Q[k] += b[k]; }
+        M += V;
+    }
+    probes_projection(BASIS, pc.sharpness, S, Q, M, RAYS, b);
+    uint n = probes_coeff_count(BASIS);
+    for (uint r = 0u; r < n; ++r) {
+        float c = b[r];
+        if (BASIS == PROBES_SG) {
+            c = 0.0;
+            for (uint k = 0u; k < n; ++k) c += gram_inverse[r * 9u + k] * b[k];
+        }
+        probe_coeffs[probe * n + r] = c;
+    }
+}
+#endif
