@@ -27,6 +27,9 @@ const ParamTable& pipeline_params() {
         flag("every_vertex", false,
              "shade and run the methods' per-vertex passes on every vertex of the drawn prefix, not only the visible "
              "ones (per-vertex metrics read every vertex's transmittance)"),
+        choice("shaded_format", "float", {"float", "rgb9e5"},
+               "each drawn vertex's radiance in `shaded`: three floats (12 B, exact) or RGB9E5 (4 B, a 9-bit mantissa "
+               "per channel and a shared exponent: lossy)"),
     };
     return table;
 }
@@ -36,6 +39,8 @@ void apply_pipeline_params(RenderOptions& o, const nlohmann::json& overrides) {
     if (overrides.contains("alpha_degree")) o.alpha_degree = v["alpha_degree"].get<uint32_t>();
     if (overrides.contains("atlas_tiles")) o.atlas_tiles = v["atlas_tiles"].get<uint32_t>();
     if (overrides.contains("every_vertex")) o.every_vertex = v["every_vertex"].get<bool>();
+    if (overrides.contains("shaded_format"))
+        o.shaded_format = v["shaded_format"].get<std::string>() == "rgb9e5" ? SHADED_RGB9E5 : SHADED_FLOAT;
 }
 
 namespace {
@@ -133,7 +138,7 @@ void Renderer::upload_static() {
     gpu::upload(ctx_, res_->create("positions", BufferSize{SizeUnit::GroomVertex, pos.size(), 16}), pos);
     gpu::upload(ctx_, res_->create("vertex_flags", BufferSize{SizeUnit::GroomVertex, pos.size(), 4}), flags);
     res_->create("clip_vertices", drawn_vertices(setup_, sizeof(ClipVertex)));
-    res_->create("shaded", drawn_vertices(setup_, sizeof(ShadedVertex)));
+    res_->create("shaded", drawn_vertices(setup_, opt_.shaded_format == SHADED_RGB9E5 ? 4 : sizeof(ShadedVertex)));
     create_vertex_list_buffers(*res_, setup_);
 
     // Meshes: one triangle list.
@@ -196,7 +201,7 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
     uint32_t n = uint32_t(lights.size());
     std::copy(lights.begin(), lights.end(), f.light);
     f.environment = glm::vec4(env, 0.f);
-    f.lights = glm::uvec4(n, setup_.triangle_count, 0, 0);
+    f.lights = glm::uvec4(n, setup_.triangle_count, opt_.shaded_format, 0);
 
     // Composition order (pipeline/composition.h): hair models and transparents back to
     // front. Model slots follow the hair's order; each model gets the depth range of its

@@ -33,10 +33,13 @@ struct RenderOptions {
     // Shade and the methods' per-vertex passes run on every vertex of the drawn prefix, not
     // only on the visible ones (per-vertex metrics read every vertex's transmittance).
     bool every_vertex = false;
+    // `shaded`'s entries: shader::SHADED_FLOAT (three floats, exact) or SHADED_RGB9E5 (one
+    // shared-exponent word, 4 bytes instead of 12: lossy, pipeline.shaded_format=rgb9e5).
+    uint32_t shaded_format = 0;
 };
 
 // The pipeline's options a user sets (`--set pipeline.KEY=VALUE`, listed by `strandlab
-// effects`): alpha_degree, atlas_tiles, every_vertex, described once here.
+// effects`): alpha_degree, atlas_tiles, every_vertex, shaded_format, described once here.
 const ParamTable& pipeline_params();
 // Applies `overrides` (KEY -> value, checked against pipeline_params()) to `o`.
 void apply_pipeline_params(RenderOptions& o, const nlohmann::json& overrides);

@@ -56,7 +56,7 @@ struct FrameGpu {
     mat4 inv_view_proj;
     vec4 eye_focal;         // xyz: camera position; w: focal length in pixels
     uvec4 screen;           // x, y: resolution; z: atlas capacity in tiles; w: model count
-    uvec4 lights;           // x: light count; y: mesh triangle count
+    uvec4 lights;           // x: light count; y: mesh triangle count; z: `shaded`'s format (SHADED_*)
     vec4 environment;       // xyz: uniform environment radiance (background)
     LightGpu light[MAX_LIGHTS];
     mat4 hat_box;           // world -> hat box space, where the exclusion box is [-1, 1]^3

@@ -18,7 +18,7 @@ layout(constant_id = 0) const uint ALPHA_DEGREE = 2;
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer ClipVertices { ClipVertex clip[]; };
-layout(std430, binding = 3) readonly buffer Shaded { ShadedVertex shaded[]; };
+layout(std430, binding = 3) readonly buffer Shaded { uint shaded[]; };  // words: see shared/drawn_vertex.h
 layout(std430, binding = 4) readonly buffer Atlas { uint atlas[]; };
 layout(std430, binding = 5) readonly buffer MeshColor { vec4 mesh_color[]; };
 layout(std430, binding = 6) writeonly buffer OutColor { vec4 out_color[]; };
@@ -28,6 +28,12 @@ layout(std430, binding = 9) readonly buffer ComposeItems { uvec4 items[]; };
 layout(std430, binding = 10) readonly buffer Transparents { TransparentGpu quads[]; };
 layout(std430, binding = 11) writeonly buffer OutDepth { float out_depth[]; };
 layout(push_constant) uniform Push { ComposePush pc; };
+
+// A drawn vertex's radiance from `shaded` in the frame's format.
+vec3 shaded_at(uint slot) {
+    if (frame.lights.z == SHADED_RGB9E5) return unpack_rgb9e5(shaded[slot]);
+    return uintBitsToFloat(uvec3(shaded[3u * slot], shaded[3u * slot + 1u], shaded[3u * slot + 2u]));
+}
 
 void main() {
     uvec2 pix = gl_GlobalInvocationID.xy;
@@ -78,7 +84,7 @@ void main() {
             PixelSample s = segment_pixel(a, b, uint(c0.z) & 0xFFFFu, uint(c1.z) & 0xFFFFu, r, len, int(mp.x), int(mp.y));
             if (n == 0u) near16 = s.depth16;
             cov[n] = s.coverage;
-            rad[n] = mix(shaded_rgb(shaded[slot]), shaded_rgb(shaded[slot + span]), s.t);
+            rad[n] = mix(shaded_at(slot), shaded_at(slot + span), s.t);
             ++n;
         }
         vec4 hair = compose_pixel(n, cov, rad[0], rad[1], rad[2], float(additive) / float(COVERAGE_SCALE), ALPHA_DEGREE);

@@ -20,7 +20,7 @@ layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 3) readonly buffer VertexFlags { uint vertex_flags[]; };
 layout(std430, binding = 4) readonly buffer LightVisibility { uint light_visibility[]; };  // 4 x unorm8 per uint
-layout(std430, binding = 5) writeonly buffer Shaded { ShadedVertex shaded[]; };
+layout(std430, binding = 5) writeonly buffer Shaded { uint shaded[]; };  // words: see shared/drawn_vertex.h
 layout(std430, binding = 6) readonly buffer DualScattering { DualScatteringBin ds_table[]; };  // DS_BINS per groom
 layout(push_constant) uniform Push { ModelPush pc; };
 
@@ -60,5 +60,12 @@ void main() {
         }
         radiance += s * ls.irradiance * cos_i;
     }
-    shaded[m.render.x + i] = make_shaded(radiance);
+    uint slot = m.render.x + i;
+    if (frame.lights.z == SHADED_RGB9E5) {
+        shaded[slot] = pack_rgb9e5(radiance);
+    } else {
+        shaded[3u * slot] = floatBitsToUint(radiance.x);
+        shaded[3u * slot + 1u] = floatBitsToUint(radiance.y);
+        shaded[3u * slot + 2u] = floatBitsToUint(radiance.z);
+    }
 }

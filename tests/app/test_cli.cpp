@@ -137,7 +137,7 @@ TEST(Cli, MethodsAndEffectsListTheirParameterTables) {
         EXPECT_TRUE(names.count(n)) << n;
     EXPECT_EQ(sections, (std::set<std::string>{"hat", "lod", "motion_vectors", "shadow_maps", "simulation",
                                                "skin_shadows", "wind"}));
-    ASSERT_EQ(effects["pipeline"].size(), 3u);
+    ASSERT_EQ(effects["pipeline"].size(), 4u);  // alpha_degree, atlas_tiles, every_vertex, shaded_format
     EXPECT_EQ(effects["pipeline"][0]["name"], "alpha_degree");
 }
 

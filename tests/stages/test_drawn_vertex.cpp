@@ -41,3 +41,24 @@ TEST(DrawnVertex, FieldsDoNotBleedIntoEachOther) {
     const ShadedVertex s = make_shaded(glm::vec3(1.f, -2.f, 3.5f));
     EXPECT_EQ(shaded_rgb(s), glm::vec3(1.f, -2.f, 3.5f));
 }
+
+TEST(DrawnVertex, Rgb9e5KeepsEachChannelWithinHalfAUnitOfTheSharedExponent) {
+    // Exact where the value is a 9-bit mantissa times a power of two.
+    for (glm::vec3 c : {glm::vec3(0.f), glm::vec3(1.f, 0.5f, 0.25f), glm::vec3(65408.f, 0.f, 128.f), glm::vec3(3.f, 7.f, 511.f)})
+        EXPECT_EQ(unpack_rgb9e5(pack_rgb9e5(c)), c) << c.x << " " << c.y << " " << c.z;
+    EXPECT_EQ(unpack_rgb9e5(pack_rgb9e5(glm::vec3(-1.f, 2.f, -0.f))), glm::vec3(0.f, 2.f, 0.f));  // negatives clamp
+    EXPECT_EQ(unpack_rgb9e5(pack_rgb9e5(glm::vec3(1e9f))), glm::vec3(65408.f));                   // so does the top
+    // A channel far below the largest one is lost (a unit of 65408's exponent is 128).
+    EXPECT_EQ(unpack_rgb9e5(pack_rgb9e5(glm::vec3(65408.f, 0.f, 1.f))), glm::vec3(65408.f, 0.f, 0.f));
+    // Elsewhere every channel is within half a unit (2^(e - 24) / 2): within 2^-9 of the
+    // largest channel, or 2^-25 below the smallest exponent, across radiances 1e-4 to 1e4.
+    uint32_t h = 12345;
+    auto next = [&] { h = h * 1664525u + 1013904223u; return float(h >> 8) / float(1u << 24); };
+    for (int i = 0; i < 20000; ++i) {
+        const float scale = std::pow(10.f, 8.f * next() - 4.f);
+        const glm::vec3 c(next() * scale, next() * scale, next() * scale);
+        const glm::vec3 d = unpack_rgb9e5(pack_rgb9e5(c));
+        const float top = std::max({c.x, c.y, c.z});
+        for (int k = 0; k < 3; ++k) ASSERT_LE(std::abs(d[k] - c[k]), std::max(top / 512.f, std::ldexp(1.f, -25))) << i << " " << k;
+    }
+}

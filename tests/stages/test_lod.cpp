@@ -257,3 +257,32 @@ TEST(LodFrame, DrawnVertexBuffersHoldTheCapNotTheGrooms) {
         }
     EXPECT_GT(lit, size_t(g1.vertices.y) / 4);
 }
+
+TEST(DrawnVertexFrame, Rgb9e5ShadedTakesFourBytesAndKeepsTheRadianceWithinItsPrecision) {
+    RenderOptions exact, packed;
+    exact.every_vertex = packed.every_vertex = true;
+    packed.shaded_format = shader::SHADED_RGB9E5;
+    FrameRun a(scene_path("small.json"), {"resolution=128,128"}, exact), b(scene_path("small.json"), {"resolution=128,128"}, packed);
+    const uint64_t slots = b.renderer->setup().drawn_vertex_capacity;
+    EXPECT_EQ(b.renderer->resources().get("shaded").size, slots * 4);
+    EXPECT_EQ(a.renderer->resources().get("shaded").size, slots * 12);
+    auto f = a.get<glm::vec3>("shaded");
+    auto w = b.get<uint32_t>("shaded");
+    size_t lit = 0;
+    for (size_t v = 0; v < slots; ++v) {
+        const glm::vec3 d = shader::unpack_rgb9e5(w[v]);
+        const float top = std::max({f[v].x, f[v].y, f[v].z});
+        for (int k = 0; k < 3; ++k) ASSERT_LE(std::abs(d[k] - f[v][k]), std::max(top / 512.f, std::ldexp(1.f, -25))) << v << " " << k;
+        lit += top > 0.f;
+    }
+    EXPECT_GT(lit, slots / 2);
+    // Composed from the packed radiance: the image moves by a fraction of a percent at most.
+    Image ia = a.renderer->read_image(), ib = b.renderer->read_image();
+    double worst = 0, peak = 0;
+    for (size_t i = 0; i < ia.data.size(); ++i) {
+        worst = std::max(worst, double(std::abs(ia.data[i] - ib.data[i])));
+        peak = std::max(peak, double(ia.data[i]));
+    }
+    EXPECT_GT(peak, 0.0);
+    EXPECT_LE(worst, peak / 256.0);
+}
