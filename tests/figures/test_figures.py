@@ -646,6 +646,11 @@ class TargetsTable(unittest.TestCase):
         self.assertIn("| **render data** | 0.06 (0.1 MB) |", out)  # shaded + atlas, not positions
         self.assertIn("| **groom data** | 0.03 (0.0 MB) |", out)
         self.assertIn("render data at the 2M cap <= 90 MB (hero with LOD) | 0.1 MB (atlas, shaded) | yes |", out)
+        self.assertNotIn("rgb9e5", out)  # no such render
+        (self.tmp / "hero-lod-rgb9e5.json").write_text(json.dumps(dict(j, memory={"shaded": 95 * 10**6}, gpu_frame_ms=0.5)))
+        out = self.run_table().stdout
+        self.assertIn("| render data at the 2M cap <= 90 MB (hero with LOD, pipeline.shaded_format=rgb9e5) | "
+                      "95.0 MB; frame 0.500 ms | no |", out)
 
     def test_bad_json_names_the_file(self):
         (self.tmp / "hero-unshadowed.json").write_text("{not json")
