@@ -2,7 +2,7 @@
 # On the GPU machine (carry .gl/ and .device/ from experiments/device/pack.sh): `bench raster`
 # on hero, sintel and crowd at their own resolution (1920x1080) on the NVIDIA device: every
 # raster variant (rule64 / rule32, naive / flattened / flattened + request stacks, sorted /
-# segment order) timed in one run against the speed-of-light kernel, with whether each
+# cull order) timed in one run against the speed-of-light kernel, with whether each
 # variant's atlas equals the shipped pass's bit for bit. Writes $OUT/gpu.txt and
 # $OUT/bench_raster_<scene>.txt (SCENES and REPEAT override the defaults).
 set -uo pipefail

@@ -2,7 +2,7 @@
 // talk's rasterizer (64-bit per-fragment rule, flattened loop, bucket-sorted list, Morton
 // order per workgroup; the first row, the raster pass's default until the H200 measurement
 // chose the 32-bit rule in the naive loop, pipeline/stages/raster.h) and every variant of rule (64-bit, 32-bit incremental), loop (naive 2D,
-// flattened, flattened with pixel-request stacks) and order (sorted, segment order), against a
+// flattened, flattened with pixel-request stacks) and order (sorted, cull order), against a
 // speed-of-light kernel doing the same atomic writes to the same atlas addresses without the
 // geometry (DESIGN.md, "Performance measurement"). Ratios side by side, and whether each
 // variant's atlas equals the first row's bit for bit.
@@ -21,7 +21,6 @@
 #include "pipeline/renderer.h"
 #include "pipeline/stages/raster.h"
 #include "shared/push_constants.h"
-#include "shared/segment_visible.h"
 
 namespace strandlab {
 
@@ -78,20 +77,6 @@ void run_raster_bench(const BenchRequest& req) {
             visible += state[4 + m * 8 + 3];
             total += setup.models[m].segment_count;
         }
-    }
-    // The unsorted variants draw the visible segments in segment order (the shuffled strands'
-    // order, the talk's "all over the place"), laid out as raster_list is.
-    {
-        const auto bits = gpu::download<uint32_t>(ctx, res.get("segment_visible"));
-        std::vector<shader::ModelGpu> models(setup.models.size());
-        if (!models.empty()) gpu::download(ctx, res.get("models"), models.data(), models.size() * sizeof(shader::ModelGpu));
-        std::vector<uint32_t> list(std::max<uint64_t>(setup.drawn_vertex_capacity, 1), 0u);
-        for (const shader::ModelGpu& m : models) {
-            uint32_t k = 0;
-            for (uint32_t seg = 0; seg < m.vertices.y; ++seg)
-                if ((bits[shader::segment_visible_word(m.vertices, seg)] >> (seg % 32)) & 1u) list[m.render.x + k++] = seg;
-        }
-        gpu::upload(ctx, res.create("bench_unsorted_list", drawn_vertices(setup, 4)), list);
     }
     // Fragment capture for the speed-of-light kernel (8 bytes per fragment).
     uint64_t cap_bytes = std::min<uint64_t>(ctx.props.limits.maxStorageBufferRange, 1ull << 30);
@@ -155,9 +140,9 @@ void run_raster_bench(const BenchRequest& req) {
                 Variant v;
                 uint32_t stack = loop == kGroupStack ? kStackWorkgroup : loop == kWaveStack ? kStackSubgroup : 0;
                 v.v = {true, sorted, loop == kNaive, 0, rule32, stack};
-                v.list = sorted ? "raster_list" : "bench_unsorted_list";
+                v.list = sorted ? "raster_list" : "cull_list";
                 v.label = fmt::format("{}, {}, {}", rule32 ? "rule32" : "rule64", loop_names[loop],
-                                      sorted ? "sorted + Morton" : "unsorted (segment order)");
+                                      sorted ? "sorted + Morton" : "unsorted (cull order)");
                 variants.push_back(v);
             }
     variants.push_back({"rule64, flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"});
@@ -202,7 +187,7 @@ void run_raster_bench(const BenchRequest& req) {
     std::cout << fmt::format("{:<58} {:>10} {:>12} {:>18}  {}\n", "variant", "ms", "vs first row", "vs speed of light",
                              "atlas vs first row");
     for (size_t i = 0; i < variants.size(); ++i) {
-        bool unsorted = variants[i].list && std::string(variants[i].list) == "bench_unsorted_list";
+        bool unsorted = variants[i].list && std::string(variants[i].list) == "cull_list";
         double sol_ms = unsorted ? sol_unsorted : sol_sorted;
         auto [dl, dc] = mismatches[i];
         std::string same = dl + dc == 0 ? "identical" : fmt::format("differs: {} layer, {} coverage words", dl, dc);
@@ -211,7 +196,7 @@ void run_raster_bench(const BenchRequest& req) {
     }
     std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (sorted order)", sol_sorted,
                              sol_sorted / ms[0], 1.0);
-    std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (segment order)", sol_unsorted,
+    std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (cull order)", sol_unsorted,
                              sol_unsorted / ms[0], 1.0);
 }
 

@@ -23,7 +23,9 @@ void create_cull_buffers(Resources& res, const FrameSetup& setup) {
     res.create("cull_state", 16 + models * sizeof(shader::CullModelGpu));
     // One word per 32 segments, each model starting on a word (cull.comp.glsl).
     res.create("segment_visible", (vertices / 32 + models + 2) * 4);
-    res.create("raster_list", drawn_vertices(setup, 4));  // drawn-vertex slots (ModelGpu.render)
+    res.create("cull_list", drawn_vertices(setup, 4));  // drawn-vertex slots (ModelGpu.render)
+    res.create("segment_bucket", drawn_vertices(setup, 4));
+    res.create("raster_list", drawn_vertices(setup, 4));
     res.create("sort_hist", models * sort_buckets(setup.resolution).y * 4);
     res.create("sort_cursor", models * sort_buckets(setup.resolution).y * 4);
     res.create("occ_depth", std::max<size_t>(blocks, 1) * 4);

@@ -39,8 +39,8 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v);
 // A program of variant v; the bindings its specialization leaves alone are marked unused
 // (the list and cull state without a list, the capture buffer when not capturing).
 // Every model's dispatch, binding by name. `capture` (a capturing variant's fragments)
-// takes the raster_capture binding. With a `list` (raster_list: sorted; bench raster's
-// bench_unsorted_list: segment order) the dispatch is indirect from `cull_state` (written by the cull pass); without,
+// takes the raster_capture binding. With a `list` (raster_list: sorted, cull_list: cull
+// order) the dispatch is indirect from `cull_state` (written by the cull pass); without,
 // every segment of each model is drawn.
 void record_raster(PassContext& pc, const gpu::Program& prog, const gpu::Buffer* list,
                    const gpu::Buffer* capture = nullptr);

@@ -13,13 +13,16 @@ public:
     explicit SortPass(gpu::Context& ctx) : Pass(ctx), scan_(program("sort_scan")), scatter_(program("sort_scatter")) {}
     std::string name() const override { return "sort"; }
     void record(PassContext& pc) override {
+        auto& r = pc.res;
         uint32_t models = uint32_t(pc.setup.models.size());
         if (models == 0) return;
         dispatch_named(pc, scan_, NoPush{}, models);
         gpu::compute_barrier(pc.cmd);
-        for (uint32_t m = 0; m < models; ++m)  // a lane per drawn segment, visible or not
-            dispatch_named(pc, scatter_, shader::ModelPush{m},
-                           gpu::groups_for(pc.setup.models[m].vertex_count, scatter_.local_size[0]));
+        for (uint32_t m = 0; m < models; ++m) {
+            bind_named(pc, scatter_, shader::ModelPush{m});
+            // The visible count's dispatch (64 lanes) is the rasterizer's too.
+            vkCmdDispatchIndirect(pc.cmd, r.get("cull_state").buffer, cull_args_offset(m));
+        }
     }
 
 private:

@@ -6,9 +6,9 @@
 #ifndef STRANDLAB_VERTEX_LIST_GLSL
 #define STRANDLAB_VERTEX_LIST_GLSL
 
-// segment_visible_word: the word of a segment's visibility bit (cull.comp.glsl writes them,
-// vertex_list.comp.glsl and sort_scatter.comp.glsl read them).
-#include "shared/segment_visible.h"
+// The 32-bit word of segment `seg`'s visibility bit in `segment_visible`: each model's bits
+// start on a word boundary (cull.comp.glsl writes them, vertex_list.comp.glsl reads them).
+uint segment_visible_word(uvec4 vertices, uint seg) { return vertices.x / 32u + vertices.w + seg / 32u; }
 
 #ifdef VERTEX_LIST_BINDING
 layout(std430, binding = VERTEX_LIST_BINDING) readonly buffer VertexList { uint vertex_list[]; };

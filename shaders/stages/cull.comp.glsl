@@ -2,8 +2,8 @@
 // cull: coarse per-segment culling before rasterization (the talk, "Culling"): frustum
 // (the clip cache), occlusion against the 16x downscaled mesh depth, hat culling (a box
 // minus a preserving sphere). A visible segment raises its bit in `segment_visible` (one
-// atomicOr per subgroup and word), is counted (one atomic per subgroup) and into its screen
-// bucket for the counting sort (sort_scatter then places it from its bit), and extends the
+// atomicOr per subgroup and word), is appended to the model's compacted list (one atomic
+// per subgroup), counted into its screen bucket for the counting sort, and extends the
 // model's real screen bounds (one atomic per subgroup per side).
 // Every test is conservative with respect to the rasterizer: a culled segment would not
 // have written a fragment (GPU-vs-CPU tests hold the atlas exact with culling on); the
@@ -17,7 +17,6 @@
 #extension GL_KHR_shader_subgroup_vote : require
 #include "shared/raster_math.h"
 #include "shared/vertex_list.glsl"
-#include "stages/sort_bucket.glsl"
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint OCCLUSION = 0;
 layout(constant_id = 1) const uint HAT = 0;
@@ -31,7 +30,9 @@ layout(std430, binding = 4) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 5) readonly buffer OccDepth { float occ_depth[]; };
 layout(std430, binding = 6) buffer CullState { uvec4 cull_globals; CullModelGpu cull[]; };
 layout(std430, binding = 7) buffer SegmentVisible { uint segment_visible[]; };
-layout(std430, binding = 8) buffer SortHist { uint sort_hist[]; };
+layout(std430, binding = 8) writeonly buffer CullList { uint cull_list[]; };
+layout(std430, binding = 9) writeonly buffer SegmentBucket { uint segment_bucket[]; };
+layout(std430, binding = 10) buffer SortHist { uint sort_hist[]; };
 layout(push_constant) uniform Push { ModelPush pc; };
 
 const uint MAX_OCCLUSION_BLOCKS = 64;  // larger footprints skip the occlusion test (kept)
@@ -80,7 +81,8 @@ void main() {
             vec3 w0 = positions[v].xyz, w1 = positions[v + span].xyz;
             if (in_hat_box(w0) && in_hat_box(w1) && !in_hat_sphere(w0) && !in_hat_sphere(w1)) visible = false;
         }
-        bucket = sort_bucket(c0, c1, frame.screen.xy, frame.cull.y);
+        ivec2 mid = clamp((p0 + p1) >> 1, ivec2(0), screen - 1);
+        bucket = uint(mid.y) / SORT_BUCKET * frame.cull.y + uint(mid.x) / SORT_BUCKET;
     }
 
     // Visibility bits: one atomicOr per subgroup and 32-bit word (one word per subgroup of
@@ -97,10 +99,13 @@ void main() {
         if (word == w) pending = false;
     }
 
-    // The visible count: one atomicAdd per subgroup (sort_scatter places the segments).
-    uint n = subgroupBallotBitCount(subgroupBallot(visible));
+    // Compaction: one atomicAdd per subgroup reserves the subgroup's slots.
+    uvec4 ballot = subgroupBallot(visible);
+    uint n = subgroupBallotBitCount(ballot);
     if (n == 0u) return;  // uniform
-    if (subgroupElect()) atomicAdd(cull[pc.model].args.w, n);
+    uint base = 0u;
+    if (subgroupElect()) base = atomicAdd(cull[pc.model].args.w, n);
+    base = subgroupBroadcastFirst(base);
     ivec2 lo = subgroupMin(visible ? plo : ivec2(0x7fffffff));
     ivec2 hi = subgroupMax(visible ? phi : ivec2(-0x7fffffff));
     if (subgroupElect()) {
@@ -110,5 +115,8 @@ void main() {
         atomicMax(cull[pc.model].bounds.w, hi.y);
     }
     if (!visible) return;
+    uint slot = m.render.x + base + subgroupBallotExclusiveBitCount(ballot);
+    cull_list[slot] = seg;
+    segment_bucket[slot] = bucket;
     atomicAdd(sort_hist[pc.model * frame.cull.z + bucket], 1u);
 }
