@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include "methods/offline_services.h"
 #include "pipeline/core/error.h"
@@ -125,6 +126,17 @@ PassPtr DensityVolume::make_pass(gpu::Context& ctx) const { return std::make_uni
 std::string DensityVolume::atlas_unsupported(const gpu::Context& ctx) const {
     const std::string why = gpu::image3d_unsupported(ctx, atlas_extent_, VK_FORMAT_R32_SFLOAT);
     return why.empty() ? why : fmt::format("{} grids stacked into one 3D image of {}", grids_.size(), why);
+}
+
+bool DensityVolume::use_atlas(MethodSetup& s, bool wanted, const std::string& method) const {
+    if (!wanted) return false;
+    const std::string why = atlas_unsupported(s.gpu);
+    if (!why.empty()) {
+        spdlog::warn("{}: density_image: {}; it reads the density buffer instead", method, why);
+        return false;
+    }
+    create_atlas(s);
+    return true;
 }
 
 void DensityVolume::create_atlas(MethodSetup& s) const {

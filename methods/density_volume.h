@@ -43,6 +43,10 @@ public:
     // Why this device cannot hold the atlas (no linear filter for R32_SFLOAT, or the stack
     // exceeds maxImageDimension3D); empty when it can. After prepare().
     std::string atlas_unsupported(const gpu::Context& ctx) const;
+    // A method's `density_image` parameter: creates the atlas when `wanted` and this device
+    // can hold it; otherwise warns (naming `method` and the reason) and returns false, and the
+    // method reads the buffer. After prepare().
+    bool use_atlas(MethodSetup& s, bool wanted, const std::string& method) const;
     // The per-frame pass `density_atlas`: copies each grid of `density` into the atlas.
     PassPtr make_atlas_pass() const;
     VkExtent3D atlas_extent() const { return atlas_extent_; }

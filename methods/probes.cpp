@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include <spdlog/spdlog.h>
-
 #include "methods/sg_gram.h"
 #include "pipeline/core/error.h"
 #include "pipeline/stages/vertex_list.h"
@@ -98,15 +96,7 @@ void ProbesMethod::prepare(MethodSetup& s) {
     basis_ = probes_basis_from_name(params_["basis"].get<std::string>());
 
     volume_.prepare(s, uint32_t(res));
-    atlas_ = params_["density_image"].get<bool>();
-    if (atlas_) {
-        const std::string why = volume_.atlas_unsupported(s.gpu);
-        if (!why.empty()) {
-            spdlog::warn("probes: density_image: {}; the trace reads the density buffer instead", why);
-            atlas_ = false;
-        }
-    }
-    if (atlas_) volume_.create_atlas(s);
+    atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "probes");
     std::vector<const Groom*> grooms;
     std::vector<uint32_t> first;
     vertex_count_ = 0;

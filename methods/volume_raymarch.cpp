@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include <spdlog/spdlog.h>
-
 #include "methods/offline_services.h"
 #include "pipeline/core/error.h"
 #include "pipeline/stages/vertex_list.h"
@@ -31,15 +29,7 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     if (!vdb.empty() && !offline_services().vdb_writer) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
 
     volume_.prepare(s, uint32_t(res));
-    atlas_ = params_["density_image"].get<bool>();
-    if (atlas_) {
-        const std::string why = volume_.atlas_unsupported(s.gpu);
-        if (!why.empty()) {
-            spdlog::warn("volume-raymarch: density_image: {}; the march reads the density buffer instead", why);
-            atlas_ = false;
-        }
-    }
-    if (atlas_) volume_.create_atlas(s);
+    atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "volume-raymarch");
     uint64_t vertices = 0;
     for (auto& m : s.setup.models) vertices += m.vertex_count;
     visibility_bytes_ = std::max<uint64_t>(vertices * s.setup.visibility_stride * 4, 4);
