@@ -66,6 +66,16 @@ def bench(d: Path, scene: str):
         m = re.match(r"^(.*?)\s{2,}([0-9.]+)\s+([0-9.]+)x\s+([0-9.]+)x", line)
         if m:
             rows[m.group(1).strip()] = (float(m.group(2)), float(m.group(4)))
+    # The ratio to the speed of light from the times, not the printed (rounded) ratio: a
+    # variant at 1.504x must not pass a 1.5x target. Unsorted variants replay the cull (or
+    # segment) order's kernel.
+    sol = {k: v[0] for k, v in rows.items() if k.startswith("speed of light")}
+    sorted_sol = next((v for k, v in sol.items() if "sorted order" in k), None)
+    other_sol = next((v for k, v in sol.items() if "sorted order" not in k), None)
+    for k, (ms, ratio) in list(rows.items()):
+        ref = other_sol if "unsorted" in k else sorted_sol
+        if ref and not k.startswith("speed of light"):
+            rows[k] = (ms, ms / ref)
     return head, rows
 
 
@@ -104,10 +114,10 @@ def main(d: Path):
         variants = {k: v for k, v in rows.items() if not k.startswith("speed of light")}
         best = min(variants.items(), key=lambda kv: kv[1][0]) if variants else None
         if talk and best:
-            text = f"the talk's pass {talk[1]:.2f}x; "
+            text = f"the talk's pass {talk[1]:.3f}x; "
             if default:
-                text += f"the default (rule32, naive, sorted + Morton) {default[1]:.2f}x ({default[0]:.3f} ms); "
-            text += f"fastest variant '{best[0]}' {best[1][1]:.2f}x ({best[1][0]:.3f} ms)"
+                text += f"the default (rule32, naive, sorted + Morton) {default[1]:.3f}x ({default[0]:.3f} ms); "
+            text += f"fastest variant '{best[0]}' {best[1][1]:.3f}x ({best[1][0]:.3f} ms)"
             row(f"raster <= 1.5x speed of light ({scene})", text, best[1][1] <= 1.5)
         if scene == "hero":
             for rule in ["rule64", "rule32"]:

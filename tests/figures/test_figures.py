@@ -613,7 +613,7 @@ class TargetsTable(unittest.TestCase):
         self.assertIn("| simulation <= 0.3 ms (hero, 65,536 strands) | 0.450 ms | no |", out)
         self.assertIn("| volume-raymarch <= 2 ms on hero (all segments) | 1.700 ms | yes |", out)
         self.assertIn("3.000 / 2.000 ms = 1.50x | no |", out)
-        self.assertIn("fastest variant 'rule64, flattened + subgroup stack, sorted + Morton' 1.50x (0.600 ms) | yes |", out)
+        self.assertIn("fastest variant 'rule64, flattened + subgroup stack, sorted + Morton' 1.500x (0.600 ms) | yes |", out)
         self.assertIn("naive 1.200 ms, fastest stack 0.600 ms: 2.00x | yes |", out)
         self.assertIn("| hero-lod-baked-sh | Synthetic GPU 9000 | 453,824 | 0.900 | 0.100 | 40.0 |", out)
         # The per-buffer table of hero's render (an older JSON without size rules: classed by
@@ -651,6 +651,24 @@ class TargetsTable(unittest.TestCase):
         out = self.run_table().stdout
         self.assertIn("| render data at the 2M cap <= 90 MB (hero with LOD, pipeline.shaded_format=rgb9e5) | "
                       "95.0 MB; frame 0.500 ms | no |", out)
+
+    def test_the_speed_of_light_ratio_comes_from_the_times_not_the_rounded_print(self):
+        (self.tmp / "bench-hero.txt").write_text(
+            "raster benchmark: hero on Synthetic GPU 9000\n"
+            "variant                                    ms   vs first row  vs speed of light  atlas vs first row\n"
+            "rule64, flattened, sorted + Morton      0.602        1.00x              1.50x  identical\n"
+            "rule64, flattened, unsorted (cull order)  0.450        0.75x              1.50x  identical\n"
+            "speed of light (sorted order)           0.400        0.66x              1.00x\n"
+            "speed of light (cull order)             0.300        0.50x              1.00x\n")
+        out = self.run_table().stdout
+        # 0.602 / 0.400 = 1.505 (printed 1.50x by bench raster): missed; the unsorted row is
+        # judged against the cull order's kernel (0.450 / 0.300 = 1.5).
+        self.assertIn("fastest variant 'rule64, flattened, unsorted (cull order)' 1.500x (0.450 ms) | yes |", out)
+        (self.tmp / "bench-hero.txt").write_text(
+            (self.tmp / "bench-hero.txt").read_text().replace("unsorted (cull order)  0.450", "unsorted (cull order)  0.460"))
+        out = self.run_table().stdout
+        self.assertIn("fastest variant 'rule64, flattened, unsorted (cull order)' 1.533x (0.460 ms) | no |", out)
+        self.assertIn("the talk's pass 1.505x", out)
 
     def test_bad_json_names_the_file(self):
         (self.tmp / "hero-unshadowed.json").write_text("{not json")
