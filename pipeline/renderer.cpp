@@ -268,7 +268,6 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
     uint64_t render_slots = 0;
     for (uint32_t slot : slot_of_groom) {
         models_[slot].render = glm::uvec4(uint32_t(render_slots), 0u, 0u, 0u);
-        setup_.models[slot].render_first = uint32_t(render_slots);
         render_slots += models_[slot].vertices.y;
     }
     if (render_slots > setup_.drawn_vertex_capacity)

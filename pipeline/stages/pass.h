@@ -20,8 +20,6 @@ namespace strandlab {
 
 struct ModelInfo {
     uint32_t first_vertex = 0, vertex_count = 0, segment_count = 0;
-    // First slot of the model's drawn prefix in the drawn-vertex buffers (ModelGpu.render.x).
-    uint32_t render_first = 0;
 };
 
 // What the passes of one frame need to know on the CPU (sizes, counts); the per-frame

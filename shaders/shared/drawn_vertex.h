@@ -33,8 +33,10 @@ struct ClipVertex {
     uint radius;            // floatBits(projected radius, pixels)
 };
 
+// SHADED_FLOAT's entry: the three float words shade.comp.glsl writes a vertex (the shaders
+// index them as uint words, so one buffer layout serves both formats).
 struct ShadedVertex {
-    float r, g, b;          // outgoing radiance of the vertex (shade.comp.glsl)
+    float r, g, b;          // outgoing radiance of the vertex
 };
 
 // From the unpacked form: x, y screen position << SUBPIXEL_BITS; z depth16 | valid << 16;
@@ -51,16 +53,6 @@ SL_FN7 ClipVertex pack_clip(ivec4 d) {
 SL_FN7 ivec4 clip_data(ClipVertex c) {
     return ivec4(int(c.x_depth & 0xFFFFFu) - CLIP_BIAS, int(c.y_depth & 0xFFFFFu) - CLIP_BIAS,
                  int((c.x_depth >> 20) | ((c.y_depth >> 20) << 12)), int(c.radius));
-}
-
-SL_FN7 vec3 shaded_rgb(ShadedVertex s) { return vec3(s.r, s.g, s.b); }
-
-SL_FN7 ShadedVertex make_shaded(vec3 rgb) {
-    ShadedVertex s;
-    s.r = rgb.x;
-    s.g = rgb.y;
-    s.b = rgb.z;
-    return s;
 }
 
 // RGB9E5 as EXT_texture_shared_exponent defines it (N = 9 mantissa bits, bias B = 15,

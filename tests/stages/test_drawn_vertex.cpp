@@ -38,8 +38,6 @@ TEST(DrawnVertex, FieldsDoNotBleedIntoEachOther) {
     EXPECT_EQ(clip_data(pack_clip(depth)), depth);
     EXPECT_EQ(clip_data(pack_clip(xy)), xy);
     EXPECT_EQ(clip_data(pack_clip(glm::ivec4(0, 0, 0, -1))), glm::ivec4(0, 0, 0, -1));
-    const ShadedVertex s = make_shaded(glm::vec3(1.f, -2.f, 3.5f));
-    EXPECT_EQ(shaded_rgb(s), glm::vec3(1.f, -2.f, 3.5f));
 }
 
 TEST(DrawnVertex, Rgb9e5KeepsEachChannelWithinHalfAUnitOfTheSharedExponent) {
