@@ -1,11 +1,19 @@
 // Reading the density volume (shaders/methods/density_grid.h) from GLSL: trilinear samples
-// and the interval of a ray over which they can be non-zero. Include after declaring
-//   layout(std430, binding = N) readonly buffer Density { float density[]; };
-// or, with DENSITY_ATLAS defined, the volume's 3D image (each grid at its atlas_origin):
-//   layout(binding = N) uniform sampler3D density_atlas;
+// and the interval of a ray over which they can be non-zero. Define DENSITY_BINDING to have
+// the volume declared at that binding: the buffer `density`, or with DENSITY_ATLAS defined
+// its 3D image `density_atlas` (each grid at its atlas_origin). Otherwise include after
+// declaring one of them yourself.
 #ifndef STRANDLAB_DENSITY_SAMPLE_GLSL
 #define STRANDLAB_DENSITY_SAMPLE_GLSL
 #include "methods/density_grid.h"
+
+#ifdef DENSITY_BINDING
+#ifdef DENSITY_ATLAS
+layout(binding = DENSITY_BINDING) uniform sampler3D density_atlas;
+#else
+layout(std430, binding = DENSITY_BINDING) readonly buffer Density { float density[]; };
+#endif
+#endif
 
 #ifdef DENSITY_ATLAS
 // The texture unit's trilinear filter (8 bits of sub-texel weight on most GPUs). Texels no

@@ -24,15 +24,11 @@ layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 3) readonly buffer DensityGrids { DensityGridGpu grids[]; };
-#ifdef DENSITY_ATLAS
-layout(binding = 4) uniform sampler3D density_atlas;
-#else
-layout(std430, binding = 4) readonly buffer Density { float density[]; };
-#endif
+#define DENSITY_BINDING 4  // the density buffer, or its 3D image (methods/density_sample.glsl)
+#include "methods/density_sample.glsl"
 layout(std430, binding = 5) readonly buffer ProbeVertex { uint probe_vertex[]; };
 layout(std430, binding = 6) readonly buffer ProbesGramInverse { float gram_inverse[]; };  // 9x9, row-major (sg)
 layout(std430, binding = 7) writeonly buffer ProbeCoeffs { float probe_coeffs[]; };
-#include "methods/density_sample.glsl"
 layout(push_constant) uniform Push { ProbesTracePush pc; };
 
 // Transmittance from p along wi out of every grid; `jitter` in [0, 1) places the samples.

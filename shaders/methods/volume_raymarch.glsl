@@ -25,14 +25,10 @@ layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 3) readonly buffer DensityGrids { DensityGridGpu grids[]; };
-#ifdef DENSITY_ATLAS
-layout(binding = 4) uniform sampler3D density_atlas;
-#else
-layout(std430, binding = 4) readonly buffer Density { float density[]; };
-#endif
+#define DENSITY_BINDING 4  // the density buffer, or its 3D image (methods/density_sample.glsl)
+#include "methods/density_sample.glsl"
 // Read back too: a light sharing an earlier group's direction copies that light's byte.
 layout(std430, binding = 5) buffer LightVisibility { uint light_visibility[]; };
-#include "methods/density_sample.glsl"
 layout(push_constant) uniform Push { RaymarchPush pc; };
 
 float transmittance_towards(vec3 p, vec3 wi, float light_distance) {
