@@ -18,7 +18,7 @@ const char* atlas_fit_name(AtlasFit f) {
     return "?";
 }
 
-AtlasFrame atlas_frame(const std::vector<shader::ModelGpu>& models, const std::vector<uint32_t>& slot_groom,
+AtlasFrame atlas_frame(const std::vector<shader::ModelAtlasGpu>& models, const std::vector<uint32_t>& slot_groom,
                        const Scene& scene, uint32_t capacity_tiles) {
     if (models.size() != slot_groom.size() || models.size() != scene.grooms.size())
         fail("atlas report: {} models read back, {} slots, {} grooms in the scene", models.size(), slot_groom.size(),
@@ -27,7 +27,7 @@ AtlasFrame atlas_frame(const std::vector<shader::ModelGpu>& models, const std::v
     f.capacity_tiles = capacity_tiles;
     f.models.resize(models.size());
     for (size_t slot = 0; slot < models.size(); ++slot) {
-        const shader::ModelGpu& m = models[slot];
+        const shader::ModelAtlasGpu& m = models[slot];
         const uint32_t g = slot_groom[slot];
         if (g >= f.models.size()) fail("atlas report: slot {} names groom {} of {}", slot, g, f.models.size());
         ModelAtlasFit& r = f.models[g];

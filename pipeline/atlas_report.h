@@ -38,7 +38,7 @@ struct AtlasFrame {
 };
 
 // From the model table read back after a frame (slot order) and the groom of each slot.
-AtlasFrame atlas_frame(const std::vector<shader::ModelGpu>& models, const std::vector<uint32_t>& slot_groom,
+AtlasFrame atlas_frame(const std::vector<shader::ModelAtlasGpu>& models, const std::vector<uint32_t>& slot_groom,
                        const Scene& scene, uint32_t capacity_tiles);
 nlohmann::json to_json(const AtlasFrame& f);
 

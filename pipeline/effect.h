@@ -17,15 +17,6 @@
 
 namespace strandlab {
 
-// Where an effect's passes go in the frame.
-enum class PassSlot {
-    BeforeTransform,  // simulate, skin: produce the world-space `positions`
-    BeforeMeshShade,  // skin shadows: after mesh_raster (reads mesh_vis), before mesh_shade
-                      // (which multiplies in what these passes write)
-    AfterTransform,   // cull, sort: after clip-space positions, before the atlas allocation
-    AfterCompose,     // motion vectors
-};
-
 struct EffectSetup {
     gpu::Context& gpu;
     Resources& res;
@@ -68,7 +59,9 @@ public:
     virtual uint64_t drawn_vertex_bound(const Scene&, const SceneAssets&) const { return 0; }
     virtual void prepare(EffectSetup&) {}
     virtual void update_frame(FrameUpdate&) {}
-    virtual std::vector<PassPtr> passes(gpu::Context&, PassSlot) { return {}; }
+    // The effect's passes. Where they run in the frame follows from the resources they read
+    // and write (PassGraph::compile), not from the effect.
+    virtual std::vector<PassPtr> passes(gpu::Context&) { return {}; }
 };
 
 using EffectFactory = std::function<std::unique_ptr<Effect>()>;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <functional>
 #include <map>
+#include <random>
 #include <set>
+#include <tuple>
 
 #include "methods/visibility_method.h"
 #include "pipeline/core/error.h"
@@ -53,12 +55,13 @@ void PassGraph::compile(const std::vector<std::string>& kept, const Resources* r
     auto has = [](const std::vector<std::string>& v, const std::string& s) {
         return std::find(v.begin(), v.end(), s) != v.end();
     };
-    // The producers of each resource: passes that write it without reading it, or clear it
-    // (a fill declared with touches() comes before their programs' reads).
-    std::map<std::string, std::vector<size_t>> producers;
+    // Each resource's writers, in two kinds: producers write it without reading an earlier
+    // value (or clear it first: a fill declared with touches()), modifiers read and write it
+    // (atomics into it, a state carried over from the last frame).
+    std::map<std::string, std::vector<size_t>> producers, modifiers;
     for (size_t i = 0; i < n; ++i)
         for (auto& r : out[i])
-            if (!has(in[i], r) || passes_[i]->clears(r)) producers[r].push_back(i);
+            (!has(in[i], r) || passes_[i]->clears(r) ? producers : modifiers)[r].push_back(i);
     // Shared producers: where several owners' passes produce a resource, the resource's
     // owner's stay; a pass all of whose outputs another owner provides so is dropped.
     std::vector<bool> shared_out(n, false);
@@ -73,38 +76,59 @@ void PassGraph::compile(const std::vector<std::string>& kept, const Resources* r
                 if (owners_[j] != owner) ++provided[j];
         }
         for (size_t i = 0; i < n; ++i) shared_out[i] = provided[i] > 0 && provided[i] == int(out[i].size());
-        for (auto& [r, list] : producers)
-            list.erase(std::remove_if(list.begin(), list.end(), [&](size_t j) { return shared_out[j]; }), list.end());
+        for (auto* writers : {&producers, &modifiers})
+            for (auto& [r, list] : *writers)
+                list.erase(std::remove_if(list.begin(), list.end(), [&](size_t j) { return shared_out[j]; }),
+                           list.end());
     }
-
-    std::vector<size_t> order;
-    std::vector<int> state(n, 0);  // 0: waiting, 1: being placed, 2: placed
-    std::set<std::string> written;
-    std::function<void(size_t)> place = [&](size_t i) {
-        if (state[i] == 2) return;
-        state[i] = 1;
+    // The order comes from the data alone: a resource's producer runs before its modifier,
+    // and both before its readers. Two writers of one kind leave the order undefined, so
+    // they are refused (the fix is a resource for each: what ModelGpu's GPU-written fields
+    // became, shared/gpu_types.h).
+    auto name_of = [&](size_t i) { return passes_[i]->name() + " (" + owners_[i] + ")"; };
+    for (auto* writers : {&producers, &modifiers})
+        for (auto& [r, list] : *writers)
+            if (list.size() > 1)
+                fail("internal: the pass graph cannot order '{}' and '{}': both {} '{}'", name_of(list[0]),
+                     name_of(list[1]), writers == &producers ? "produce" : "read and write", r);
+    std::vector<std::set<size_t>> after(n);  // after[i]: the passes i must follow
+    for (size_t i = 0; i < n; ++i) {
+        if (shared_out[i]) continue;
+        auto follow = [&](const std::map<std::string, std::vector<size_t>>& writers, const std::string& r) {
+            auto w = writers.find(r);
+            if (w == writers.end()) return;
+            for (size_t j : w->second)
+                if (j != i) after[i].insert(j);
+        };
         for (auto& r : in[i]) {
-            if (written.count(r) || has(out[i], r)) continue;
-            // Read before anything wrote it: the first producer not yet placed comes first.
-            auto p = producers.find(r);
-            if (p == producers.end()) continue;  // uploaded by the CPU
-            for (size_t j : p->second)
-                if (state[j] == 1)
-                    fail("internal: the pass graph has a cycle: '{}' reads '{}', which '{}' produces after it",
-                         passes_[i]->name(), r, passes_[j]->name());
-            // (One declared earlier is still waiting only when this pass was moved ahead.)
-            for (size_t j : p->second)
-                if (state[j] == 0) {
-                    place(j);
-                    break;
-                }
+            follow(producers, r);
+            if (!has(out[i], r)) follow(modifiers, r);  // a reader follows the modifier too
         }
+        for (auto& r : out[i])
+            if (has(in[i], r) && !passes_[i]->clears(r)) follow(producers, r);  // a modifier follows the producer
+    }
+    // Waves: a pass runs one wave after the last pass it follows, so the passes of one wave
+    // are independent (one barrier before each wave). Inside a wave, by name: the order does
+    // not depend on the order the passes were added in.
+    std::vector<int> wave(n, -1), state(n, 0);  // state 0: not visited, 1: on the path, 2: done
+    std::function<int(size_t)> wave_of = [&](size_t i) {
+        if (state[i] == 2) return wave[i];
+        if (state[i] == 1) fail("internal: the pass graph has a cycle through '{}'", name_of(i));
+        state[i] = 1;
+        int w = 0;
+        for (size_t j : after[i]) w = std::max(w, wave_of(j) + 1);
         state[i] = 2;
-        order.push_back(i);
-        for (auto& r : out[i]) written.insert(r);
+        return wave[i] = w;
     };
+    std::vector<size_t> order;
     for (size_t i = 0; i < n; ++i)
-        if (!shared_out[i]) place(i);
+        if (!shared_out[i]) {
+            wave_of(i);
+            order.push_back(i);
+        }
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        return std::make_tuple(wave[a], passes_[a]->name(), owners_[a]) < std::make_tuple(wave[b], passes_[b]->name(), owners_[b]);
+    });
 
     // Liveness, back to front: a pass is live when it writes a kept resource or one that a
     // later live pass reads.
@@ -173,54 +197,40 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
                             std::vector<std::unique_ptr<Effect>> effects, const Resources& res) {
     if (opt.alpha_degree != 2 && opt.alpha_degree != 5)
         fail("alpha_degree must be 2 (quadratic) or 5 (quintic), got {}", opt.alpha_degree);
-    PassGraph g;
-    auto slot = [&](PassSlot s) {
-        for (auto& e : effects)
-            for (auto& p : e->passes(ctx, s)) g.add(std::move(p), "effect:" + e->name());
-    };
-    g.add(make_clear_pass());
-    slot(PassSlot::BeforeTransform);
-    g.add(make_transform_pass(ctx));
-    // The meshes before the AfterTransform slot: occlusion culling tests against their depth.
-    g.add(make_mesh_raster_pass(ctx));
-    // Passes with their owners (for time accounting).
+    // Every pass of the frame, in no particular order: compile() orders them by the resources
+    // they read and write.
     using Owned = std::vector<std::pair<PassPtr, std::string>>;
-    auto collect = [&](PassSlot s) {
-        Owned v;
-        for (auto& e : effects)
-            for (auto& p : e->passes(ctx, s)) v.emplace_back(std::move(p), "effect:" + e->name());
-        return v;
-    };
-    auto add_all = [&](Owned& v) {
-        for (auto& [p, owner] : v)
-            if (p) g.add(std::move(p), owner);
-    };
-    Owned before_shade = collect(PassSlot::BeforeMeshShade), after_transform = collect(PassSlot::AfterTransform),
-          method_passes;
-    for (auto& p : method.passes(ctx)) method_passes.emplace_back(std::move(p), "method");
-    // The pipeline passes' variants follow the buffers the frame's passes produce, not the
+    Owned passes;
+    for (auto& e : effects)
+        for (auto& p : e->passes(ctx)) passes.emplace_back(std::move(p), "effect:" + e->name());
+    for (auto& p : method.passes(ctx)) passes.emplace_back(std::move(p), "method");
+    // The pipeline passes' variants follow the buffers the other passes produce, not the
     // names of the effects that asked for them.
     std::set<std::string> produced;
-    for (auto& p : g.passes())
+    for (auto& [p, owner] : passes)
         for (auto& o : p->outputs()) produced.insert(o);
-    for (auto* list : {&before_shade, &after_transform, &method_passes})
-        for (auto& [p, owner] : *list)
-            for (auto& o : p->outputs()) produced.insert(o);
-    add_all(before_shade);
-    g.add(make_mesh_shade_pass(ctx, produced.count("skin_shadow") > 0, produced.count("shadow_depth") > 0));
-    add_all(after_transform);
-    g.add(make_atlas_alloc_pass(ctx));
-    // When a pass sorts the visible segments (culling), the rasterizer draws that list.
-    bool culled = produced.count("raster_list") > 0;
-    g.add(make_raster_pass(ctx, culled));
-    // What shade and the methods' per-vertex passes run on: the visible vertices.
-    g.add(make_vertex_list_pass(ctx, opt.every_vertex ? shader::VERTEX_LIST_ALL
-                                     : culled         ? shader::VERTEX_LIST_VISIBLE
-                                                      : shader::VERTEX_LIST_DRAWN));
-    add_all(method_passes);
-    g.add(make_shade_pass(ctx, method.provides_visibility()));
-    g.add(make_compose_pass(ctx, opt.alpha_degree));
-    slot(PassSlot::AfterCompose);
+    // When a pass sorts the visible segments (culling), the rasterizer draws that list, the
+    // atlas space follows their bounds, and shading runs on their vertices.
+    const bool culled = produced.count("raster_list") > 0;
+    passes.emplace_back(make_clear_pass(), "pipeline");
+    passes.emplace_back(make_transform_pass(ctx), "pipeline");
+    passes.emplace_back(make_mesh_raster_pass(ctx), "pipeline");
+    passes.emplace_back(make_mesh_shade_pass(ctx, produced.count("skin_shadow") > 0, produced.count("shadow_depth") > 0),
+                        "pipeline");
+    passes.emplace_back(make_atlas_alloc_pass(ctx, culled), "pipeline");
+    passes.emplace_back(make_raster_pass(ctx, culled), "pipeline");
+    passes.emplace_back(make_vertex_list_pass(ctx, opt.every_vertex ? shader::VERTEX_LIST_ALL
+                                                   : culled         ? shader::VERTEX_LIST_VISIBLE
+                                                                    : shader::VERTEX_LIST_DRAWN),
+                        "pipeline");
+    passes.emplace_back(make_shade_pass(ctx, method.provides_visibility()), "pipeline");
+    passes.emplace_back(make_compose_pass(ctx, opt.alpha_degree), "pipeline");
+    if (opt.add_order_seed) {  // tests: the order must come from the data alone
+        std::mt19937 rng(opt.add_order_seed);
+        std::shuffle(passes.begin(), passes.end(), rng);
+    }
+    PassGraph g;
+    for (auto& [p, owner] : passes) g.add(std::move(p), owner);
     // The frame's outputs: the image and depth, the method's per-vertex answer (read back by
     // the experiments) and what the effects export.
     std::vector<std::string> kept{"out_color", "out_depth", "light_visibility"};

@@ -63,6 +63,9 @@ private:
 struct GraphOptions {
     uint32_t alpha_degree = 2;  // 2 (quadratic, shipped) or 5
     bool every_vertex = false;  // the vertex list holds every vertex (RenderOptions::every_vertex)
+    // Non-zero: the passes are handed to the graph in an order shuffled with this seed. The
+    // frame must not change (tests: the order comes from the resources alone).
+    uint32_t add_order_seed = 0;
 };
 
 // The passes the scene's effects and the method need, and nothing else. Throws for an

@@ -100,7 +100,7 @@ Renderer::Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& ass
     method_.prepare(ms);
     res_->set_owner("pipeline");
     if (!res_->has("light_visibility")) res_->create("light_visibility", 16);
-    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree, opt.every_vertex}, std::move(effects),
+    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree, opt.every_vertex, opt.graph_add_order_seed}, std::move(effects),
                                *res_);
     setup_.resolution = glm::uvec2(scene.resolution);
 }
@@ -175,6 +175,9 @@ void Renderer::upload_static() {
     res_->create("atlas", BufferSize{SizeUnit::AtlasPixel, setup_.atlas_pixels, 4 * (ATLAS_LAYERS + 1)});
     res_->create("frame", sizeof(FrameGpu));
     res_->create("models", std::max<size_t>(setup_.models.size(), 1) * sizeof(ModelGpu));
+    // What the GPU works out per model, one buffer per producer (shared/gpu_types.h).
+    res_->create("model_screen", std::max<size_t>(setup_.models.size(), 1) * sizeof(glm::ivec4));
+    res_->create("model_atlas", std::max<size_t>(setup_.models.size(), 1) * sizeof(shader::ModelAtlasGpu));
 
     // Dual-scattering tables, DS_BINS rows per groom (scene order), for the grooms that use it.
     std::vector<shader::DualScatteringBin> ds(std::max<size_t>(assets_.grooms.size(), 1) * DS_BINS);
@@ -248,7 +251,6 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
         m.material0 = glm::vec4(mat.radius, mat.beta_m, mat.beta_n, glm::radians(mat.alpha_deg));
         m.material1 = glm::vec4(hair_absorption(mat), mat.eta);
         m.lobe_scale = glm::vec4(mat.lobe_scale, 0.f);
-        m.screen_bounds = glm::ivec4(INT32_MAX, INT32_MAX, -INT32_MAX, -INT32_MAX);
         m.shadow = glm::vec4(fibre_transmittance(mat), mat.dual_scattering ? 1.f : 0.f, mat.ds_forward_density,
                              mat.ds_back_density);
         m.bounds_lo = glm::vec4(b.lo, 0.f);
@@ -274,8 +276,12 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
         fail("internal: frame {} draws {} vertices; the drawn-vertex buffers hold {}", frame, render_slots,
              setup_.drawn_vertex_capacity);
     vkCmdUpdateBuffer(cmd, res_->get("frame").buffer, 0, sizeof(FrameGpu), &f);
-    if (!models_.empty())
+    if (!models_.empty()) {
         vkCmdUpdateBuffer(cmd, res_->get("models").buffer, 0, models_.size() * sizeof(ModelGpu), models_.data());
+        // Empty screen bounds for transform's atomics to grow.
+        std::vector<glm::ivec4> empty(models_.size(), glm::ivec4(INT32_MAX, INT32_MAX, -INT32_MAX, -INT32_MAX));
+        vkCmdUpdateBuffer(cmd, res_->get("model_screen").buffer, 0, empty.size() * sizeof(glm::ivec4), empty.data());
+    }
     update_buffer(cmd, res_->get("compose_items"), items.data(), items.size() * sizeof(glm::uvec4));
     if (!transparents.quads.empty())
         update_buffer(cmd, res_->get("transparents"), transparents.quads.data(),
@@ -326,8 +332,8 @@ Image Renderer::read_image() {
 }
 
 AtlasFrame Renderer::read_atlas_frame() {
-    std::vector<ModelGpu> models(model_groom_.size());
-    gpu::download(ctx_, res_->get("models"), models.data(), models.size() * sizeof(ModelGpu));
+    std::vector<shader::ModelAtlasGpu> models(model_groom_.size());
+    gpu::download(ctx_, res_->get("model_atlas"), models.data(), models.size() * sizeof(shader::ModelAtlasGpu));
     return atlas_frame(models, model_groom_, scene_, setup_.atlas_pixels / (ATLAS_TILE * ATLAS_TILE));
 }
 

@@ -36,6 +36,8 @@ struct RenderOptions {
     // `shaded`'s entries: shader::SHADED_FLOAT (three floats, exact) or SHADED_RGB9E5 (one
     // shared-exponent word, 4 bytes instead of 12: lossy, pipeline.shaded_format=rgb9e5).
     uint32_t shaded_format = 0;
+    // Non-zero: the frame's passes reach the graph in a shuffled order (GraphOptions; tests).
+    uint32_t graph_add_order_seed = 0;
 };
 
 // The pipeline's options a user sets (`--set pipeline.KEY=VALUE`, listed by `strandlab

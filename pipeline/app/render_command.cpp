@@ -77,6 +77,11 @@ nlohmann::json run_render(const RenderRequest& req) {
     j["passes"] = nlohmann::json::array();
     for (auto& p : r.passes) j["passes"].push_back({{"name", p.name}, {"ms", p.ms}, {"owner", p.owner}});
     j["dropped_passes"] = r.dropped_passes;  // passes whose outputs nothing read
+    // The compiled graph: each pass in frame order with the resources it reads and writes,
+    // which are what ordered it (PassGraph::compile).
+    j["graph"] = nlohmann::json::array();
+    for (auto& p : renderer.graph().passes())
+        j["graph"].push_back({{"name", p->name()}, {"reads", p->inputs()}, {"writes", p->outputs()}});
     j["frame_ms"] = r.frame_ms;          // sum of the pass medians
     j["gpu_frame_ms"] = r.gpu_frame_ms;  // median of the measured frames
     j["memory"] = r.memory;

@@ -39,9 +39,8 @@ void CullingEffect::update_frame(FrameUpdate& fu) {
     fu.report["culling"] = rep;
 }
 
-std::vector<PassPtr> CullingEffect::passes(gpu::Context& ctx, PassSlot slot) {
+std::vector<PassPtr> CullingEffect::passes(gpu::Context& ctx) {
     std::vector<PassPtr> out;
-    if (slot != PassSlot::AfterTransform) return out;
     if (occlusion_) out.push_back(make_depth_downsample_pass(ctx));
     out.push_back(make_cull_pass(ctx, {occlusion_, hat_, false}));
     out.push_back(make_sort_pass(ctx));

@@ -14,7 +14,7 @@ public:
     }
     void prepare(EffectSetup& es) override;
     void update_frame(FrameUpdate& fu) override;
-    std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
+    std::vector<PassPtr> passes(gpu::Context& ctx) override;
 
 private:
     bool occlusion_ = false, hat_ = false;

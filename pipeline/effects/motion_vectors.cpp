@@ -12,9 +12,9 @@ void MotionVectorsEffect::prepare(EffectSetup& s) {
     gpu::fill(s.gpu, cache, 0u);
 }
 
-std::vector<PassPtr> MotionVectorsEffect::passes(gpu::Context& ctx, PassSlot slot) {
+std::vector<PassPtr> MotionVectorsEffect::passes(gpu::Context& ctx) {
     std::vector<PassPtr> out;
-    if (slot == PassSlot::AfterCompose) out.push_back(make_motion_pass(ctx, vertices_, full_, state_));
+    out.push_back(make_motion_pass(ctx, vertices_, full_, state_));
     return out;
 }
 

@@ -22,7 +22,7 @@ public:
     std::vector<std::string> sections() const override { return {"motion_vectors"}; }
     void prepare(EffectSetup& s) override;
     void update_frame(FrameUpdate& f) override;
-    std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
+    std::vector<PassPtr> passes(gpu::Context& ctx) override;
     std::vector<std::string> frame_outputs() const override { return {"motion"}; }  // read back per frame
 
 private:

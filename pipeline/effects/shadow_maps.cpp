@@ -153,9 +153,9 @@ void ShadowMapsEffect::prepare(EffectSetup& s) {
                {"lights_without_map", unmapped}};
 }
 
-std::vector<PassPtr> ShadowMapsEffect::passes(gpu::Context& ctx, PassSlot slot) {
+std::vector<PassPtr> ShadowMapsEffect::passes(gpu::Context& ctx) {
     std::vector<PassPtr> out;
-    if (slot == PassSlot::BeforeMeshShade) out.push_back(std::make_unique<ShadowMapPass>(ctx, frame_));
+    out.push_back(std::make_unique<ShadowMapPass>(ctx, frame_));
     return out;
 }
 

@@ -38,7 +38,7 @@ public:
     std::vector<std::string> sections() const override { return {"shadow_maps"}; }
     void prepare(EffectSetup& s) override;
     void update_frame(FrameUpdate& f) override;
-    std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
+    std::vector<PassPtr> passes(gpu::Context& ctx) override;
 
     // What prepare built (for tests and the report).
     uint32_t map_count() const { return maps_; }

@@ -100,13 +100,13 @@ void SimulationEffect::prepare(EffectSetup& s) {
              {"state_bytes", uint64_t(vertices_) * 16 * 4}};
 }
 
-std::vector<PassPtr> SimulationEffect::passes(gpu::Context& ctx, PassSlot slot) {
+std::vector<PassPtr> SimulationEffect::passes(gpu::Context& ctx) {
     std::vector<PassPtr> out;
-    if (slot == PassSlot::BeforeTransform) out.push_back(make_simulate_pass(ctx, strands_, !skinning_, longest_strand_, workgroup_memory_));
+    out.push_back(make_simulate_pass(ctx, strands_, !skinning_, longest_strand_, workgroup_memory_));
     // The density grid after skinning (world space). If the visibility method prepared its
     // own density volume later (it re-created the buffers), the graph keeps the method's pass
     // and drops this one (shared producers: PassGraph::compile).
-    if (slot == PassSlot::AfterTransform && density_) out.push_back(density_->make_pass(ctx));
+    if (density_) out.push_back(density_->make_pass(ctx));
     return out;
 }
 

@@ -25,7 +25,7 @@ public:
     std::vector<std::string> sections() const override { return {"simulation"}; }
     void prepare(EffectSetup& s) override;
     void update_frame(FrameUpdate& f) override;
-    std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
+    std::vector<PassPtr> passes(gpu::Context& ctx) override;
 
     const DenseSdf& sdf() const { return sdf_; }
 

@@ -43,10 +43,10 @@ void SkinShadowsEffect::prepare(EffectSetup& s) {
     s.res.create("skin_shadow", bytes_);
 }
 
-std::vector<PassPtr> SkinShadowsEffect::passes(gpu::Context& ctx, PassSlot slot) {
+std::vector<PassPtr> SkinShadowsEffect::passes(gpu::Context& ctx) {
     std::vector<PassPtr> out;
-    if (slot != PassSlot::BeforeMeshShade || !res_) return out;
-    // Ours, or the simulation's or method's (declared later: the graph moves it ahead).
+    if (!res_) return out;
+    // Ours, or the simulation's or method's (shared producers: PassGraph::compile).
     if (own_) out.push_back(own_->make_pass(ctx));
     out.push_back(std::make_unique<SkinShadowsPass>(ctx, params_));
     return out;

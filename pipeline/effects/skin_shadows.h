@@ -35,7 +35,7 @@ public:
     std::vector<std::string> sections() const override { return {"skin_shadows"}; }
     void prepare(EffectSetup& s) override;
     void update_frame(FrameUpdate& f) override;
-    std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
+    std::vector<PassPtr> passes(gpu::Context& ctx) override;
 
     // True when the density grid is this effect's own (nobody else built one).
     bool owns_grid() const { return own_ && res_ && res_->owner("density") == "effect:" + name(); }

@@ -66,9 +66,9 @@ void SkinningEffect::prepare(EffectSetup& s) {
                        "each); stored per mesh LOD (these meshes have one)"}};
 }
 
-std::vector<PassPtr> SkinningEffect::passes(gpu::Context& ctx, PassSlot slot) {
+std::vector<PassPtr> SkinningEffect::passes(gpu::Context& ctx) {
     std::vector<PassPtr> out;
-    if (slot == PassSlot::BeforeTransform) out.push_back(make_skin_pass(ctx, vertices_, from_simulation_));
+    out.push_back(make_skin_pass(ctx, vertices_, from_simulation_));
     return out;
 }
 

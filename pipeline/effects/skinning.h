@@ -21,7 +21,7 @@ public:
     std::vector<std::string> runs_after() const override { return {"simulation"}; }
     void prepare(EffectSetup& s) override;
     void update_frame(FrameUpdate& f) override;
-    std::vector<PassPtr> passes(gpu::Context& ctx, PassSlot slot) override;
+    std::vector<PassPtr> passes(gpu::Context& ctx) override;
 
     const std::vector<SkinBinding>& bindings() const { return bindings_; }  // per groom
 

@@ -50,17 +50,16 @@ Image cpu_compose(const CpuComposeInput& in) {
                     continue;
                 }
                 const ModelGpu& m = (*in.models)[item.y];
-                if (m.atlas.z == 0) continue;
-                uint32_t shift = m.atlas.y;
+                const ModelAtlasGpu& place = (*in.model_atlas)[item.y];
+                if (place.atlas.z == 0) continue;
+                uint32_t shift = place.atlas.y;
+                const glm::uvec4 tr = place.tile_rect;
                 glm::uvec2 t = glm::uvec2(x >> shift, y >> shift) / ATLAS_TILE;
-                if (t.x < m.tile_rect.x || t.y < m.tile_rect.y || t.x >= m.tile_rect.x + m.tile_rect.z ||
-                    t.y >= m.tile_rect.y + m.tile_rect.w)
-                    continue;
-                glm::uvec2 rect_lo = glm::uvec2(m.tile_rect.x, m.tile_rect.y) * ATLAS_TILE;
-                glm::uvec2 rect_hi = glm::min(glm::uvec2(m.tile_rect.x + m.tile_rect.z, m.tile_rect.y + m.tile_rect.w) * ATLAS_TILE - 1u,
-                                              (in.resolution - 1u) >> shift);
+                if (t.x < tr.x || t.y < tr.y || t.x >= tr.x + tr.z || t.y >= tr.y + tr.w) continue;
+                glm::uvec2 rect_lo = glm::uvec2(tr.x, tr.y) * ATLAS_TILE;
+                glm::uvec2 rect_hi = glm::min(glm::uvec2(tr.x + tr.z, tr.y + tr.w) * ATLAS_TILE - 1u, (in.resolution - 1u) >> shift);
                 glm::uvec2 mp = overflow_sample(glm::uvec2(x, y), shift, rect_lo, rect_hi);
-                uint32_t p = atlas_index(m.tile_rect, m.atlas.x, mp);
+                uint32_t p = atlas_index(tr, place.atlas.x, mp);
                 uint32_t additive = atlas.coverage[p];
                 if (additive == 0 && atlas.layers[p] == PAYLOAD_EMPTY) continue;
                 glm::vec4 cov(0.f);

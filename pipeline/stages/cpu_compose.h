@@ -13,6 +13,7 @@ struct CpuComposeInput {
     glm::uvec2 resolution;
     uint32_t alpha_degree = 2;
     const std::vector<shader::ModelGpu>* models;  // slot order: far to near
+    const std::vector<shader::ModelAtlasGpu>* model_atlas;  // as atlas_alloc left it
     const std::vector<shader::ClipVertex>* clip;
     const std::vector<glm::vec3>* shaded;  // buffer `shaded` (ShadedVertex: three floats)
     const std::vector<glm::vec4>* mesh_color;

@@ -16,12 +16,14 @@ CpuAtlas cpu_raster(const CpuRasterInput& in) {
     out.layers.assign(size_t(ATLAS_LAYERS) * in.atlas_pixels, PAYLOAD_EMPTY);
     out.coverage.assign(in.atlas_pixels, 0);
     const auto& clip = *in.clip;
-    for (const ModelGpu& m : *in.models) {
-        if (m.atlas.z == 0) continue;
-        uint32_t shift = m.atlas.y;
-        glm::ivec2 rect_lo(m.tile_rect.x * ATLAS_TILE, m.tile_rect.y * ATLAS_TILE);
-        glm::ivec2 rect_hi(int((m.tile_rect.x + m.tile_rect.z) * ATLAS_TILE) - 1,
-                           int((m.tile_rect.y + m.tile_rect.w) * ATLAS_TILE) - 1);
+    for (size_t slot = 0; slot < in.models->size(); ++slot) {
+        const ModelGpu& m = (*in.models)[slot];
+        const ModelAtlasGpu& place = (*in.model_atlas)[slot];
+        if (place.atlas.z == 0) continue;
+        uint32_t shift = place.atlas.y;
+        const glm::uvec4 tr = place.tile_rect;
+        glm::ivec2 rect_lo(tr.x * ATLAS_TILE, tr.y * ATLAS_TILE);
+        glm::ivec2 rect_hi(int((tr.x + tr.z) * ATLAS_TILE) - 1, int((tr.y + tr.w) * ATLAS_TILE) - 1);
         // Pixels beyond the screen are never composed: the rectangle stops at its edge.
         rect_hi = glm::min(rect_hi, glm::ivec2((int(in.resolution.x) - 1) >> shift, (int(in.resolution.y) - 1) >> shift));
         for (uint32_t seg = 0; seg < m.vertices.y; ++seg) {
@@ -46,7 +48,7 @@ CpuAtlas cpu_raster(const CpuRasterInput& in) {
                 int fx = x << shift, fy = y << shift;
                 if (depth16_to_view(s.depth16, m.depth_range) >= (*in.mesh_depth)[size_t(fy) * in.resolution.x + fx])
                     return;
-                uint32_t p = atlas_index(m.tile_rect, m.atlas.x, glm::uvec2(x, y));
+                uint32_t p = atlas_index(tr, place.atlas.x, glm::uvec2(x, y));
                 out.coverage[p] += uint32_t(s.coverage * float(COVERAGE_SCALE) + 0.5f);
                 // Keep the three smallest payloads, sorted.
                 uint32_t payload = make_payload(s.depth16, seg);

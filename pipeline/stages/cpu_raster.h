@@ -20,7 +20,8 @@ struct CpuAtlas {
 struct CpuRasterInput {
     glm::uvec2 resolution;
     uint32_t atlas_pixels;
-    const std::vector<shader::ModelGpu>* models;       // as the GPU left them (tiles allocated)
+    const std::vector<shader::ModelGpu>* models;
+    const std::vector<shader::ModelAtlasGpu>* model_atlas;  // as atlas_alloc left it (tiles allocated)
     const std::vector<shader::ClipVertex>* clip;
     const std::vector<uint32_t>* vertex_flags;
     const std::vector<float>* mesh_depth;

@@ -14,7 +14,9 @@ PassPtr make_mesh_raster_pass(gpu::Context& ctx);            // meshes into the 
 // of the skin-shadows effect (buffer `skin_shadow`, pipeline/effects/skin_shadows.h); with
 // shadow_maps, times the shadow-maps effect's lookups (pipeline/effects/shadow_maps.h).
 PassPtr make_mesh_shade_pass(gpu::Context& ctx, bool skin_shadows = false, bool shadow_maps = false);
-PassPtr make_atlas_alloc_pass(gpu::Context& ctx);            // atlas tiles per model (downscaled on overflow)
+// Atlas tiles per model (downscaled on overflow) from the transform's screen bounds or, with
+// `from_cull`, from the visible segments' (cull_state).
+PassPtr make_atlas_alloc_pass(gpu::Context& ctx, bool from_cull);
 // Segments into the visibility atlas: all of each model's, or (from_list) the visible ones
 // the cull pass listed, Morton-sorted per workgroup.
 PassPtr make_raster_pass(gpu::Context& ctx, bool from_list = false);

@@ -3,5 +3,5 @@
 #ifndef STRANDLAB_ATLAS_GLSL
 #define STRANDLAB_ATLAS_GLSL
 #include "shared/atlas_math.h"
-uint atlas_pixel(ModelGpu m, uvec2 pix) { return atlas_index(m.tile_rect, m.atlas.x, pix); }
+uint atlas_pixel(ModelAtlasGpu a, uvec2 pix) { return atlas_index(a.tile_rect, a.atlas.x, pix); }
 #endif

@@ -64,17 +64,16 @@ struct FrameGpu {
     uvec4 cull;             // x: CULL_* flags, y: sort buckets per row, z: sort buckets per model
 };
 
-// One hair model (groom) in the frame.
+// One hair model (groom) in the frame (buffer `models`): uploaded by the CPU each frame and
+// only read on the GPU. What the GPU works out per model lives in buffers of its own, one per
+// producer, so that the pass graph orders their writers and readers by data alone:
+// `model_screen` (transform) and `model_atlas` (atlas_alloc).
 struct ModelGpu {
     uvec4 vertices;         // x: first vertex (global), y: vertex count, z: light visibility stride (uints per vertex)
-    uvec4 tile_rect;        // x0, y0, nx, ny in tiles of the model's (possibly downscaled) space
-    uvec4 atlas;            // x: first atlas tile, y: downscale shift, z: 1 if the model is drawn,
-                            // w: tiles it needs at full resolution (0: nothing on screen)
     vec4 depth_range;       // x: nearest, y: farthest linear view depth of the model's bounds
     vec4 material0;         // x: fibre radius, y: beta_m, z: beta_n, w: cuticle tilt (radians)
     vec4 material1;         // xyz: sigma_a (per unit radius), w: eta
     vec4 lobe_scale;        // R, TT, TRT
-    ivec4 screen_bounds;    // pixel bounds of its vertices: min x, min y, max x, max y (written by transform)
     vec4 shadow;            // x: fibre transmittance t (n crossings keep t^n, pipeline/core/hair_material.h);
                             // y: 1 = dual scattering on, z: its forward density d_f, w: back density d_b
     vec4 bounds_lo;         // xyz: world-space bounds of the groom (volumes, deep opacity maps)
@@ -85,6 +84,16 @@ struct ModelGpu {
                             // shaded, vertex_list, cull_list, segment_bucket, raster_list): they hold
                             // the drawn prefixes of all models back to back, sized to the LOD's cap
 };
+
+// Where atlas_alloc placed one model in the visibility atlas (buffer `model_atlas`, per slot).
+struct ModelAtlasGpu {
+    uvec4 tile_rect;        // x0, y0, nx, ny in tiles of the model's (possibly downscaled) space
+    uvec4 atlas;            // x: first atlas tile, y: downscale shift, z: 1 if the model is drawn,
+                            // w: tiles it needs at full resolution (0: nothing on screen)
+};
+
+// Buffer `model_screen`: per slot, the pixel bounds of the model's vertices (ivec4: min x,
+// min y, max x, max y), reset by the CPU each frame (an empty box) and grown by transform.
 
 // Per model state of the cull pass (buffer `cull_state`, after one uvec4 of globals:
 // x: atlas downscale bound, y: debug count of visibility-bit atomics).

@@ -27,6 +27,7 @@ layout(std430, binding = 8) readonly buffer MeshDepth { float mesh_depth[]; };
 layout(std430, binding = 9) readonly buffer ComposeItems { uvec4 items[]; };
 layout(std430, binding = 10) readonly buffer Transparents { TransparentGpu quads[]; };
 layout(std430, binding = 11) writeonly buffer OutDepth { float out_depth[]; };
+layout(std430, binding = 12) readonly buffer ModelAtlas { ModelAtlasGpu model_atlas[]; };
 layout(push_constant) uniform Push { ComposePush pc; };
 
 // A drawn vertex's radiance from `shaded` in the frame's format.
@@ -58,14 +59,16 @@ void main() {
             }
             continue;
         }
+        ModelAtlasGpu place = model_atlas[item.y];
+        if (place.atlas.z == 0u) continue;
         ModelGpu m = models[item.y];
-        if (m.atlas.z == 0u) continue;
-        uint shift = m.atlas.y;
+        uint shift = place.atlas.y;
+        uvec4 tr = place.tile_rect;
         uvec2 t = (pix >> shift) / ATLAS_TILE;
-        if (any(lessThan(t, m.tile_rect.xy)) || any(greaterThanEqual(t, m.tile_rect.xy + m.tile_rect.zw))) continue;
-        uvec2 rect_hi = min((m.tile_rect.xy + m.tile_rect.zw) * ATLAS_TILE - 1u, (frame.screen.xy - 1u) >> shift);
-        uvec2 mp = overflow_sample(pix, shift, m.tile_rect.xy * ATLAS_TILE, rect_hi);
-        uint p = atlas_pixel(m, mp);
+        if (any(lessThan(t, tr.xy)) || any(greaterThanEqual(t, tr.xy + tr.zw))) continue;
+        uvec2 rect_hi = min((tr.xy + tr.zw) * ATLAS_TILE - 1u, (frame.screen.xy - 1u) >> shift);
+        uvec2 mp = overflow_sample(pix, shift, tr.xy * ATLAS_TILE, rect_hi);
+        uint p = atlas_pixel(place, mp);
         uint additive = atlas[3u * pc.atlas_pixels + p];
         if (additive == 0u && atlas[p] == PAYLOAD_EMPTY) continue;
         vec4 cov = vec4(0.0);

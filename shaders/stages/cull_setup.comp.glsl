@@ -8,7 +8,7 @@
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
-layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
+layout(std430, binding = 1) readonly buffer ModelScreen { ivec4 model_screen[]; };
 layout(std430, binding = 2) buffer CullState { uvec4 cull_globals; CullModelGpu cull[]; };
 
 void main() {
@@ -22,7 +22,7 @@ void main() {
     for (; shift < MAX_ATLAS_SHIFT; ++shift) {
         uint need = 0u;
         for (uint m = 0u; m < count; ++m) {
-            uvec4 r = atlas_rect_for(models[m].screen_bounds, frame.screen.xy, shift);
+            uvec4 r = atlas_rect_for(model_screen[m], frame.screen.xy, shift);
             need += r.z * r.w;
         }
         if (need <= frame.screen.z) break;

@@ -18,6 +18,7 @@ layout(std430, binding = 2) readonly buffer Atlas { uint atlas[]; };
 layout(std430, binding = 3) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 4) readonly buffer MotionCache { uint cache[]; };
 layout(std430, binding = 5) writeonly buffer Motion { vec4 motion[]; };
+layout(std430, binding = 6) readonly buffer ModelAtlas { ModelAtlasGpu model_atlas[]; };
 layout(push_constant) uniform Push { MotionPush pc; };
 
 vec2 previous(uint v, vec2 current) {
@@ -33,13 +34,13 @@ void main() {
     uint idx = pix.y * frame.screen.x + pix.x;
     int seg = -1;
     for (uint mi = 0; mi < frame.screen.w; ++mi) {
-        ModelGpu m = models[mi];
-        if (m.atlas.z == 0u) continue;
-        uvec2 mp = pix >> m.atlas.y;
+        ModelAtlasGpu place = model_atlas[mi];
+        if (place.atlas.z == 0u) continue;
+        uvec2 mp = pix >> place.atlas.y;
         uvec2 t = mp / ATLAS_TILE;
-        if (any(lessThan(t, m.tile_rect.xy)) || any(greaterThanEqual(t, m.tile_rect.xy + m.tile_rect.zw))) continue;
-        uint payload = atlas[atlas_pixel(m, mp)];
-        if (payload != PAYLOAD_EMPTY) seg = int(m.vertices.x + (payload & SEGMENT_MASK));  // nearer models come later
+        if (any(lessThan(t, place.tile_rect.xy)) || any(greaterThanEqual(t, place.tile_rect.xy + place.tile_rect.zw))) continue;
+        uint payload = atlas[atlas_pixel(place, mp)];
+        if (payload != PAYLOAD_EMPTY) seg = int(models[mi].vertices.x + (payload & SEGMENT_MASK));  // nearer models come later
     }
     if (seg < 0) {
         motion[idx] = vec4(0.0, 0.0, 0.0, -1.0);

@@ -40,6 +40,7 @@ layout(std430, binding = 4) readonly buffer MeshDepth { float mesh_depth[]; };
 layout(std430, binding = 5) buffer Atlas { uint atlas[]; };  // layers 0..2, then coverage
 layout(std430, binding = 6) readonly buffer CullState { uvec4 cull_globals; CullModelGpu cull[]; };
 layout(std430, binding = 7) readonly buffer RasterList { uint raster_list[]; };
+layout(std430, binding = 9) readonly buffer ModelAtlas { ModelAtlasGpu model_atlas[]; };
 layout(std430, binding = 8) buffer RasterCapture { uvec4 capture_header; uvec2 capture[]; };  // x: count, y: capacity
 layout(push_constant) uniform Push { RasterPush pc; };
 
@@ -57,6 +58,7 @@ shared uint s_depth_tail, s_write_tail, s_done;
 
 // The lane's segment and where its pixel loop stands.
 ModelGpu g_m;
+ModelAtlasGpu g_place;  // the model's space in the atlas
 uint g_seg, g_shift, g_da, g_db;
 ivec2 g_a, g_b, g_lo;
 int g_r;
@@ -106,7 +108,7 @@ void write_fragment(uint p, uint payload, uint cov) {
 
 void fragment(ivec2 pix, PixelSample s) {
     if (!s.hit || !in_front(s.depth16, mesh_index(pix))) return;
-    write_fragment(atlas_pixel(g_m, uvec2(pix)), make_payload(s.depth16, g_seg), coverage_fixed(s.coverage));
+    write_fragment(atlas_pixel(g_place, uvec2(pix)), make_payload(s.depth16, g_seg), coverage_fixed(s.coverage));
 }
 
 // Sets up the lane's segment; g_n stays 0 when it draws nothing.
@@ -116,7 +118,7 @@ void setup_segment(uint seg) {
     ivec4 c0 = clip_data(clip[r]), c1 = clip_data(clip[r + span]);
     if (((c0.z >> 16) & 1) == 0 || ((c1.z >> 16) & 1) == 0) return;
     g_seg = seg;
-    g_shift = g_m.atlas.y;
+    g_shift = g_place.atlas.y;
     g_a = c0.xy >> g_shift;
     g_b = c1.xy >> g_shift;
     g_r = segment_half_width(c0.w, c1.w, g_shift);
@@ -124,7 +126,7 @@ void setup_segment(uint seg) {
     g_db = uint(c1.z) & 0xFFFFu;
     const int one = 1 << SUBPIXEL_BITS;
     // The trapezoid's pixel bounds, clipped to the model's tiles and to the screen.
-    ivec2 rect_lo = ivec2(g_m.tile_rect.xy * ATLAS_TILE), rect_hi = ivec2((g_m.tile_rect.xy + g_m.tile_rect.zw) * ATLAS_TILE) - 1;
+    ivec2 rect_lo = ivec2(g_place.tile_rect.xy * ATLAS_TILE), rect_hi = ivec2((g_place.tile_rect.xy + g_place.tile_rect.zw) * ATLAS_TILE) - 1;
     rect_hi = min(rect_hi, (ivec2(frame.screen.xy) - 1) >> g_shift);
     int pad = (g_r >> (8 - SUBPIXEL_BITS)) + one;
     ivec2 lo = max((min(g_a, g_b) - pad) >> SUBPIXEL_BITS, rect_lo);
@@ -211,7 +213,7 @@ void stack_loop() {
                 cursor_advance();
                 if (s.hit) {
                     uint slot = atomicAdd(s_depth_tail, 1u) % STACK_CAP;
-                    s_depth_req[slot] = uvec4(mesh_index(pix), atlas_pixel(g_m, uvec2(pix)), make_payload(s.depth16, g_seg),
+                    s_depth_req[slot] = uvec4(mesh_index(pix), atlas_pixel(g_place, uvec2(pix)), make_payload(s.depth16, g_seg),
                                               s.depth16 | (coverage_fixed(s.coverage) << 16));
                     pushed = true;
                 }
@@ -266,7 +268,7 @@ void subgroup_stack_loop() {
         uvec4 ballot = subgroupBallot(has);
         if (has)
             s_depth_req[base + depth_n + subgroupBallotExclusiveBitCount(ballot)] =
-                uvec4(mesh_index(pix), atlas_pixel(g_m, uvec2(pix)), make_payload(s.depth16, g_seg),
+                uvec4(mesh_index(pix), atlas_pixel(g_place, uvec2(pix)), make_payload(s.depth16, g_seg),
                       s.depth16 | (coverage_fixed(s.coverage) << 16));
         depth_n += subgroupBallotBitCount(ballot);
         bool all_done = subgroupAll(done);
@@ -298,7 +300,8 @@ void subgroup_stack_loop() {
 
 void main() {
     g_m = models[pc.model];
-    if (g_m.atlas.z == 0u) return;  // uniform over the dispatch
+    g_place = model_atlas[pc.model];
+    if (g_place.atlas.z == 0u) return;  // uniform over the dispatch
     uint lane = gl_LocalInvocationID.x, gid = gl_GlobalInvocationID.x;
     uint seg = NO_SEGMENT;
     if (FROM_LIST == 1u) {

@@ -9,9 +9,10 @@
 layout(local_size_x = 256) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
-layout(std430, binding = 1) buffer Models { ModelGpu models[]; };
+layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };  // xyz, radius
 layout(std430, binding = 3) writeonly buffer ClipVertices { ClipVertex clip[]; };
+layout(std430, binding = 4) buffer ModelScreen { ivec4 model_screen[]; };
 layout(push_constant) uniform Push { ModelPush pc; };
 
 void main() {
@@ -45,9 +46,9 @@ void main() {
     ivec2 lo = subgroupMin(visible ? pix : ivec2(0x7fffffff));
     ivec2 hi = subgroupMax(visible ? pix : ivec2(-0x7fffffff));
     if (subgroupElect() && lo.x <= hi.x) {
-        atomicMin(models[pc.model].screen_bounds.x, lo.x);
-        atomicMin(models[pc.model].screen_bounds.y, lo.y);
-        atomicMax(models[pc.model].screen_bounds.z, hi.x);
-        atomicMax(models[pc.model].screen_bounds.w, hi.y);
+        atomicMin(model_screen[pc.model].x, lo.x);
+        atomicMin(model_screen[pc.model].y, lo.y);
+        atomicMax(model_screen[pc.model].z, hi.x);
+        atomicMax(model_screen[pc.model].w, hi.y);
     }
 }

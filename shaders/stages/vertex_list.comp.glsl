@@ -20,6 +20,7 @@ layout(std430, binding = 1) readonly buffer VertexFlags { uint vertex_flags[]; }
 layout(std430, binding = 2) readonly buffer SegmentVisible { uint segment_visible[]; };  // VISIBLE only
 layout(std430, binding = 3) writeonly buffer VertexList { uint vertex_list[]; };
 layout(std430, binding = 4) buffer VertexListArgs { uvec4 vertex_list_args[]; };
+layout(std430, binding = 5) readonly buffer ModelAtlas { ModelAtlasGpu model_atlas[]; };
 layout(push_constant) uniform Push { ModelPush pc; };
 
 // Whether model-local vertex s starts a listed segment, and the vertex that segment ends at.
@@ -46,7 +47,7 @@ void main() {
     if (i < m.vertices.y) {
         if (MODE == VERTEX_LIST_ALL) {
             listed = true;
-        } else if (m.atlas.z != 0u) {
+        } else if (model_atlas[pc.model].atlas.z != 0u) {
             uint stride = max(m.draw.x, 1u), end;
             uint f = vertex_flags[m.vertices.x + i];
             listed = starts_segment(m, i, stride, end);

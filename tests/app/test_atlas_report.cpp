@@ -210,7 +210,7 @@ TEST(AtlasReport, WorstFrameAndCountsOverFrames) {
     scene.grooms.resize(1);
     scene.grooms[0].name = "g";
     auto frame = [&](uint32_t drawn, uint32_t shift, uint32_t tiles_full) {
-        shader::ModelGpu m{};
+        shader::ModelAtlasGpu m{};
         m.atlas = glm::uvec4(0, shift, drawn, tiles_full);
         m.tile_rect = glm::uvec4(0, 0, drawn ? 1 : 0, drawn ? 1 : 0);
         return atlas_frame({m}, {0}, scene, 8);

@@ -440,7 +440,8 @@ const fs::path& work_dir() {
 struct Shot {
     Image image;
     std::vector<glm::vec3> shaded;
-    std::vector<shader::ModelGpu> models;  // after the frame (LOD vertex counts, atlas shift)
+    std::vector<shader::ModelGpu> models;  // after the frame (LOD vertex counts)
+    std::vector<shader::ModelAtlasGpu> placement;  // after the frame (atlas shift)
     json effect_report;
     std::vector<uint32_t> visibility;  // light_visibility: unorm8 per (vertex, light), stride uints per vertex
     uint32_t visibility_stride = 0;
@@ -461,6 +462,7 @@ Shot shoot(const Scene& scene, const SceneAssets& assets, const CaseSpec& hc, co
     s.image = r.render().image;
     s.shaded = gpu::download<glm::vec3>(ctx, r.resources().get("shaded"));
     s.models = gpu::download<shader::ModelGpu>(ctx, r.resources().get("models"));
+    s.placement = gpu::download<shader::ModelAtlasGpu>(ctx, r.resources().get("model_atlas"));
     s.effect_report = r.effect_report();
     s.visibility = gpu::download<uint32_t>(ctx, r.resources().get("light_visibility"));
     s.visibility_stride = r.setup().visibility_stride;
@@ -562,7 +564,7 @@ void check_is_what_it_says(const std::string& name, const CaseData& d) {
                 ASSERT_LT(glm::length(glm::cross(t, l)), 1e-6f) << "segment " << v << " is not along the light";
             }
     } else if (name == "atlas_overflow") {
-        const auto& m = d.unshadowed.models.at(0);
+        const auto& m = d.unshadowed.placement.at(0);
         EXPECT_EQ(m.atlas.z, 1u) << "drawn";
         EXPECT_EQ(m.atlas.y, 2u) << "downscaled 4x to fit one tile";
     } else if (name == "groom_4m_segments") {

@@ -40,12 +40,14 @@ inline AtlasComparison compare_atlas(const std::vector<uint32_t>& gpu_atlas, con
 inline Comparison compare(FrameRun& run, uint32_t alpha_degree) {
     auto models = run.get<shader::ModelGpu>("models");
     models.resize(run.renderer->setup().models.size());
+    auto placement = run.get<shader::ModelAtlasGpu>("model_atlas");
+    placement.resize(models.size());
     auto clip = run.get<shader::ClipVertex>("clip_vertices");
     auto flags = run.get<uint32_t>("vertex_flags");
     auto depth = run.get<float>("mesh_depth");
     auto gpu_atlas = run.get<uint32_t>("atlas");
     const auto& setup = run.renderer->setup();
-    CpuAtlas cpu = cpu_raster({setup.resolution, setup.atlas_pixels, &models, &clip, &flags, &depth, kRasterRule32});
+    CpuAtlas cpu = cpu_raster({setup.resolution, setup.atlas_pixels, &models, &placement, &clip, &flags, &depth, kRasterRule32});
     Comparison c;
     static_cast<AtlasComparison&>(c) = compare_atlas(gpu_atlas, cpu);
     auto shaded = run.get<glm::vec3>("shaded");
@@ -53,7 +55,7 @@ inline Comparison compare(FrameRun& run, uint32_t alpha_degree) {
     auto items = run.get<glm::uvec4>("compose_items");
     auto quads = run.get<shader::TransparentGpu>("transparents");
     auto frame = run.get<shader::FrameGpu>("frame");
-    CpuComposeInput ci{setup.resolution, alpha_degree, &models, &clip, &shaded, &mesh_color, &cpu, &flags};
+    CpuComposeInput ci{setup.resolution, alpha_degree, &models, &placement, &clip, &shaded, &mesh_color, &cpu, &flags};
     ci.items = &items, ci.transparents = &quads, ci.frame = &frame[0], ci.mesh_depth = &depth;
     Image cimg = cpu_compose(ci);
     Image gimg = run.renderer->read_image();

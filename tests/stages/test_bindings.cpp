@@ -183,9 +183,12 @@ TEST(Bindings, ByNameDispatchNamesAMissingResource) {
     EXPECT_NE(what.find("program 'atlas_alloc' binds 'frame', which no pass"), std::string::npos) << what;
     res.create("frame", 256);
     res.create("models", 256);
+    res.create("model_screen", 256);
+    res.create("cull_state", 256);
+    res.create("model_atlas", 256);
     EXPECT_NO_THROW(bind_named(pc, p, NoPush{}));
     gpu::Buffer& other = res.create("other", 256);
-    EXPECT_NO_THROW(bind_named(pc, p, NoPush{}, {{"models", &other}}));
+    EXPECT_NO_THROW(bind_named(pc, p, NoPush{}, {{"model_screen", &other}}));
     EXPECT_THROW(bind_named(pc, p, NoPush{}, {{"no_such_binding", &other}}), Error);
     // A binding the specialization leaves unused gets the 16-byte stand-in, not a resource.
     gpu::Program shade = gpu::create_program(ctx, "shade", {0u}, {"light_visibility"});

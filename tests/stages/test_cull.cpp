@@ -5,6 +5,9 @@
 #include "pipeline/stages/cull.h"
 #include "pipeline/core/error.h"
 #include "raster_compare.h"
+#include "graph_order.h"
+
+#include <algorithm>
 
 using namespace strandlab;
 using strandlab::test::compare;
@@ -44,9 +47,11 @@ TEST(Cull, OcclusionIsExactAgainstTheCpuRasterizer) {
     // The back of the groom hides behind the head: culled, and the atlas is unchanged.
     FrameRun run(scene_path("small.json"), {"resolution=320,320", "effects=[\"occlusion-culling\"]"});
     auto names = run.renderer->graph().pass_names();
-    std::vector<std::string> expected{"clear", "transform", "mesh_raster", "mesh_shade", "depth_downsample", "cull",
-                                      "sort", "atlas_alloc", "raster", "vertex_list", "shade", "compose"};
+    std::vector<std::string> expected{"atlas_alloc", "clear",      "compose", "cull",  "depth_downsample", "mesh_raster",
+                                      "mesh_shade",  "raster",     "shade",   "sort",  "transform",        "vertex_list"};
+    std::sort(names.begin(), names.end());
     EXPECT_EQ(names, expected);
+    EXPECT_EQ(test::data_order_violation(run.renderer->graph()), "");
     Visible v = read_visible(run);
     uint64_t visible = v.models[0].args.w, total = all_segments(run);
     std::printf("visible %llu of %llu segments\n", (unsigned long long)visible, (unsigned long long)total);

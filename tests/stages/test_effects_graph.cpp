@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "frame_fixture.h"
+#include "graph_order.h"
 
 using namespace strandlab;
 using namespace strandlab::test;
@@ -32,7 +33,7 @@ TEST(EffectsGraph, WindSceneSimulatesButHasNoMotionUnlessListed) {
     EXPECT_TRUE(has(effects, "simulation"));  // required by wind
 }
 
-TEST(EffectsGraph, HeadTurnRunsSimulateThenSkinAndMotionAfterCompose) {
+TEST(EffectsGraph, HeadTurnRunsSimulateThenSkinAndMotionAfterRaster) {
     FrameRun run(scene_path("head_turn.json"), {"resolution=32,32", "grooms[0].procedural.strands=128",
                                                 "simulation.sdf_resolution=24",
                                                 "effects=[\"motion-vectors\",\"skinning\",\"simulation\"]"});
@@ -40,7 +41,8 @@ TEST(EffectsGraph, HeadTurnRunsSimulateThenSkinAndMotionAfterCompose) {
     ASSERT_TRUE(has(names, "simulate") && has(names, "skin") && has(names, "motion"));
     EXPECT_LT(index_of(names, "simulate"), index_of(names, "skin"));  // whatever the scene's order
     EXPECT_LT(index_of(names, "skin"), index_of(names, "transform"));
-    EXPECT_GT(index_of(names, "motion"), index_of(names, "compose"));
+    EXPECT_GT(index_of(names, "motion"), index_of(names, "raster"));  // it reads the atlas
+    EXPECT_EQ(test::data_order_violation(run.renderer->graph()), "");
 }
 
 TEST(EffectsGraph, AnUnreadDensityVolumeIsDropped) {
@@ -61,4 +63,44 @@ TEST(EffectsGraph, AnUnreadDensityVolumeIsDropped) {
     EXPECT_EQ(vr.renderer->graph().pass_owners()[size_t(index_of(vr_names, "density"))], "method");
     EXPECT_EQ(vr.renderer->graph().dropped(),
               std::vector<std::string>{"density (effect:simulation: shared producer)"});
+}
+
+// Issue 12 item 1: the frame's order comes from the resources its passes read and write,
+// not from the order they were declared in. Every effect but the hat's, with methods that
+// add passes of their own: whatever order the passes reach the graph in, it compiles the same
+// order, and the frame (two frames: the simulation and the motion vectors carry state) is
+// the same to the bit.
+TEST(EffectsGraph, TheOrderComesFromTheDataWhateverOrderThePassesArriveIn) {
+    const std::vector<std::string> sets{
+        "resolution=48,48", "grooms[0].procedural.strands=192", "simulation.sdf_resolution=24",
+        "effects=[\"skinning\",\"simulation\",\"wind\",\"lod\",\"occlusion-culling\",\"motion-vectors\","
+        "\"skin-shadows\",\"shadow-maps\"]",
+        "wind={\"direction\":[1,0,0],\"strength\":2,\"turbulence\":0.3}"};
+    for (const char* method : {"volume-raymarch", "probes", "deep-opacity"}) {
+        std::vector<std::string> order;
+        std::vector<float> image, motion;
+        std::vector<uint32_t> visibility;
+        for (uint32_t seed : {0u, 1u, 2u}) {
+            RenderOptions opt;
+            opt.graph_add_order_seed = seed;
+            FrameRun run(scene_path("head_turn.json"), sets, opt, method);
+            run.renderer->run_frame(1.f);
+            const auto names = run.renderer->graph().pass_names();
+            EXPECT_EQ(data_order_violation(run.renderer->graph()), "") << method;
+            auto img = run.get<float>("out_color");
+            auto mv = run.get<float>("motion");
+            auto vis = run.get<uint32_t>("light_visibility");
+            if (seed == 0) {
+                ASSERT_TRUE(has(names, "cull") && has(names, "simulate") && has(names, "skin_shadows") &&
+                            has(names, "shadow_map") && has(names, "motion"))
+                    << method;
+                order = names, image = img, motion = mv, visibility = vis;
+                continue;
+            }
+            EXPECT_EQ(names, order) << method << ", seed " << seed;
+            EXPECT_TRUE(img == image) << method << ", seed " << seed << ": the image changed";
+            EXPECT_TRUE(mv == motion) << method << ", seed " << seed << ": the motion vectors changed";
+            EXPECT_TRUE(vis == visibility) << method << ", seed " << seed << ": the visibility changed";
+        }
+    }
 }

@@ -10,6 +10,7 @@
 #include "frame_fixture.h"
 #include "pipeline/core/error.h"
 #include "shared/atlas_math.h"
+#include "graph_order.h"
 
 using namespace strandlab;
 using strandlab::test::FrameRun;
@@ -20,7 +21,7 @@ TEST(Frame, SmallSceneIsFiniteAndPlausible) {
     Image img = run.renderer->read_image();
     ASSERT_EQ(img.width, 128);
     auto mesh_color = run.get<glm::vec4>("mesh_color");
-    auto models = run.get<shader::ModelGpu>("models");
+    auto models = run.get<shader::ModelAtlasGpu>("model_atlas");
     auto atlas = run.get<uint32_t>("atlas");
     uint32_t ap = run.renderer->setup().atlas_pixels;
     glm::vec3 env(0.4f, 0.45f, 0.5f);
@@ -55,9 +56,11 @@ TEST(Frame, SmallSceneIsFiniteAndPlausible) {
 
 TEST(Frame, StaticSceneRunsOnlyTheFramePasses) {
     FrameRun run(scene_path("small.json"), {"resolution=64,64"});
-    std::vector<std::string> expected{"clear", "transform", "mesh_raster", "mesh_shade", "atlas_alloc", "raster",
-                                      "vertex_list", "shade", "compose"};
+    // In waves of passes that depend on nothing later (PassGraph::compile), by name inside one.
+    std::vector<std::string> expected{"clear", "transform", "atlas_alloc", "mesh_raster", "mesh_shade",
+                                      "vertex_list", "raster", "shade", "compose"};
     EXPECT_EQ(run.renderer->graph().pass_names(), expected);
+    EXPECT_EQ(test::data_order_violation(run.renderer->graph()), "");
     auto times = run.renderer->run_frame(0);
     ASSERT_EQ(times.size(), expected.size());
     for (size_t i = 0; i < times.size(); ++i) {

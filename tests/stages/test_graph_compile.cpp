@@ -1,10 +1,11 @@
-// The pass graph's order and pruning (issue 12 item 1): PassGraph::compile keeps the order
-// passes were added in, moves a producer ahead of an earlier reader (once, with what it
-// needs), leaves a modifier of an uploaded resource where it was added, drops passes whose
-// outputs nothing kept reads, and refuses a cycle.
+// The pass graph's order and pruning (issue 12 item 1): PassGraph::compile orders the passes
+// by the resources alone (a producer before the modifier, both before the readers; the add
+// order does not matter), shares a producer, refuses two writers of one kind and a cycle, and
+// drops passes whose outputs nothing kept reads.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <random>
 
 #include "pipeline/core/error.h"
 #include "pipeline/graph.h"
@@ -14,14 +15,14 @@ using namespace strandlab;
 namespace {
 
 // Reads `reads`, produces `writes` (as a fill would); with `modifier`, also runs the
-// atlas_alloc program (reads frame, reads and writes models).
+// cull_finalize program (reads frame, reads and writes cull_state).
 class FakePass : public Pass {
 public:
     FakePass(gpu::Context& ctx, std::string name, std::vector<std::string> reads, std::vector<std::string> writes,
              bool modifier = false)
         : Pass(ctx), name_(std::move(name)) {
         touches(std::move(reads), std::move(writes));
-        if (modifier) program("atlas_alloc");
+        if (modifier) program("cull_finalize");
     }
     std::string name() const override { return name_; }
     void record(PassContext&) override {}
@@ -40,39 +41,63 @@ struct Graph {
 
 }  // namespace
 
-TEST(GraphCompile, KeepsTheOrderPassesWereAddedIn) {
-    Graph t;
-    t.add("a", {}, {"x"});
-    t.add("b", {"x"}, {"y"});
-    t.add("c", {"y"}, {"out_color"});
-    t.g.compile({"out_color"});
-    EXPECT_EQ(t.g.pass_names(), (std::vector<std::string>{"a", "b", "c"}));
-    EXPECT_TRUE(t.g.dropped().empty());
+TEST(GraphCompile, OrdersByTheDataWhateverTheOrderPassesWereAddedIn) {
+    // A frame's shape: independent chains that meet at compose.
+    struct Spec {
+        std::string name;
+        std::vector<std::string> reads, writes;
+    };
+    const std::vector<Spec> specs{{"compose", {"mesh_color", "light_visibility", "atlas"}, {"out_color"}},
+                                  {"method", {"density"}, {"light_visibility"}},
+                                  {"density", {"density_grids"}, {"density"}},
+                                  {"mesh_shade", {"skin_shadow"}, {"mesh_color"}},
+                                  {"grids", {}, {"density_grids"}},
+                                  {"skin_shadows", {"density"}, {"skin_shadow"}},
+                                  {"clear", {}, {"atlas"}}};
+    // Waves of independent passes (one barrier each), by name inside a wave.
+    const std::vector<std::string> expected{"clear", "grids", "density", "method", "skin_shadows", "mesh_shade",
+                                            "compose"};
+    std::mt19937 rng(7);
+    for (int trial = 0; trial < 8; ++trial) {
+        std::vector<Spec> order = specs;
+        std::shuffle(order.begin(), order.end(), rng);
+        Graph t;
+        for (auto& s : order) t.add(s.name, s.reads, s.writes);
+        t.g.compile({"out_color"});
+        EXPECT_EQ(t.g.pass_names(), expected) << "trial " << trial;
+    }
 }
 
-TEST(GraphCompile, AProducerMovesAheadOfAnEarlierReaderWithWhatItNeeds) {
+TEST(GraphCompile, AProducerRunsBeforeTheModifierAndBothBeforeTheReaders) {
     Graph t;
-    t.add("clear", {}, {"atlas"});
-    t.add("skin_shadows", {"density"}, {"skin_shadow"});
-    t.add("mesh_shade", {"skin_shadow"}, {"mesh_color"});
-    t.add("grids", {}, {"density_grids"});
-    t.add("density", {"density_grids"}, {"density"});
-    t.add("method", {"density"}, {"light_visibility"});
-    t.add("compose", {"mesh_color", "light_visibility", "atlas"}, {"out_color"});
+    t.add("reads_state", {"cull_state"}, {"x"});
+    t.add("modifies_state", {}, {}, true);  // cull_finalize: reads frame, reads and writes cull_state
+    t.add("out", {"x"}, {"out_color"});
+    t.add("produces_state", {"frame"}, {"cull_state"});
     t.g.compile({"out_color"});
-    // density (and the grids it reads) run before skin_shadows, once.
-    EXPECT_EQ(t.g.pass_names(), (std::vector<std::string>{"clear", "grids", "density", "skin_shadows", "mesh_shade",
-                                                          "method", "compose"}));
+    EXPECT_EQ(t.g.pass_names(), (std::vector<std::string>{"produces_state", "modifies_state", "reads_state", "out"}));
 }
 
-TEST(GraphCompile, AModifierOfAnUploadedResourceStaysWhereItWasAdded) {
-    Graph t;
-    // `models` is uploaded by the CPU; the reader before the modifier reads the upload.
-    t.add("reads_models", {"models"}, {"x"});
-    t.add("modifies_models", {}, {}, true);
-    t.add("out", {"x", "models"}, {"out_color"});
-    t.g.compile({"out_color"});
-    EXPECT_EQ(t.g.pass_names(), (std::vector<std::string>{"reads_models", "modifies_models", "out"}));
+TEST(GraphCompile, RefusesTwoWritersOfOneKindNamingBoth) {
+    for (bool modifiers : {false, true}) {
+        Graph t;
+        if (modifiers) {
+            t.add("first", {}, {}, true);
+            t.add("second", {}, {}, true);
+        } else {
+            t.add("first", {}, {"x"});
+            t.add("second", {}, {"x"});
+        }
+        t.add("out", {modifiers ? "cull_state" : "x"}, {"out_color"});
+        std::string what;
+        try {
+            t.g.compile({"out_color"});
+        } catch (const Error& e) {
+            what = e.what();
+        }
+        EXPECT_NE(what.find("'first (pipeline)' and 'second (pipeline)'"), std::string::npos) << what;
+        EXPECT_NE(what.find(modifiers ? "read and write 'cull_state'" : "produce 'x'"), std::string::npos) << what;
+    }
 }
 
 TEST(GraphCompile, DropsPassesWhoseOutputsNothingKeptReads) {
@@ -82,7 +107,7 @@ TEST(GraphCompile, DropsPassesWhoseOutputsNothingKeptReads) {
     t.add("b", {"x"}, {"out_color"});
     t.add("exported", {}, {"motion"});
     t.g.compile({"out_color", "motion"});
-    EXPECT_EQ(t.g.pass_names(), (std::vector<std::string>{"a", "b", "exported"}));
+    EXPECT_EQ(t.g.pass_names(), (std::vector<std::string>{"a", "exported", "b"}));  // waves, then names
     EXPECT_EQ(t.g.dropped(), std::vector<std::string>{"unread"});
     EXPECT_EQ(t.g.pass_owners().size(), 3u);
 }

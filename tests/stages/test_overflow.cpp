@@ -22,7 +22,7 @@ TEST(Overflow, DownscaledRenderStaysCloseToTheFullOne) {
     RenderOptions opt;
     opt.atlas_tiles = 12;
     FrameRun down(scene_path("small.json"), {"resolution=256,256"}, opt);
-    auto models = down.get<shader::ModelGpu>("models");
+    auto models = down.get<shader::ModelAtlasGpu>("model_atlas");
     ASSERT_GE(models[0].atlas.y, 1u);
     Image a = down.renderer->read_image(), b = full.renderer->read_image();
     double e = rel_mse(a, b);
@@ -61,7 +61,7 @@ TEST(Overflow, RasterWritesOnlyInsideAllocatedTiles) {
     RenderOptions opt;
     opt.atlas_tiles = 20;
     FrameRun run(scene_path("small.json"), {"resolution=256,256"}, opt);
-    auto models = run.get<shader::ModelGpu>("models");
+    auto models = run.get<shader::ModelAtlasGpu>("model_atlas");
     auto atlas = run.get<uint32_t>("atlas");
     uint32_t ap = run.renderer->setup().atlas_pixels;
     ASSERT_EQ(ap, 20u * shader::ATLAS_TILE * shader::ATLAS_TILE);

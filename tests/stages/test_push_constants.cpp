@@ -77,19 +77,19 @@ TEST(PushConstants, AWrongSizeIsRefusedNamingTheProgramAndBothSizes) {
     gpu::Buffer b = gpu::create_buffer(ctx, 256, "push_test");
     VkCommandBuffer cmd = gpu::begin_commands(ctx);
     // gx = 0: bind and push only, nothing is dispatched.
-    EXPECT_NO_THROW(gpu::dispatch_push(ctx, cmd, transform, {&b, &b, &b, &b}, shader::ModelPush{0}, 0));
-    EXPECT_NO_THROW(gpu::dispatch(ctx, cmd, alloc, {&b, &b}, 0));
+    EXPECT_NO_THROW(gpu::dispatch_push(ctx, cmd, transform, {&b, &b, &b, &b, &b}, shader::ModelPush{0}, 0));
+    EXPECT_NO_THROW(gpu::dispatch(ctx, cmd, alloc, {&b, &b, &b, &b}, 0));
     std::string what;
     try {
-        gpu::dispatch_push(ctx, cmd, transform, {&b, &b, &b, &b}, shader::RasterPush{0, 0}, 0);
+        gpu::dispatch_push(ctx, cmd, transform, {&b, &b, &b, &b, &b}, shader::RasterPush{0, 0}, 0);
     } catch (const Error& e) {
         what = e.what();
     }
     EXPECT_NE(what.find("'transform'"), std::string::npos) << what;
     EXPECT_NE(what.find("declares 4 bytes"), std::string::npos) << what;
     EXPECT_NE(what.find("but 8 were given"), std::string::npos) << what;
-    EXPECT_THROW(gpu::dispatch(ctx, cmd, transform, {&b, &b, &b, &b}, 0), Error);  // its block needs a push
-    EXPECT_THROW(gpu::dispatch_push(ctx, cmd, alloc, {&b, &b}, shader::ModelPush{0}, 0), Error);  // none declared
+    EXPECT_THROW(gpu::dispatch(ctx, cmd, transform, {&b, &b, &b, &b, &b}, 0), Error);  // its block needs a push
+    EXPECT_THROW(gpu::dispatch_push(ctx, cmd, alloc, {&b, &b, &b, &b}, shader::ModelPush{0}, 0), Error);  // none declared
     gpu::end_submit_wait(ctx, cmd);
     gpu::destroy_buffer(ctx, b);
     gpu::destroy_program(ctx, transform);

@@ -96,24 +96,27 @@ TEST(RasterVariants, DownscaledAtlasSameAtlasBits) {
     RenderOptions opt;
     opt.atlas_tiles = 12;
     FrameRun run(scene_path("small.json"), {"resolution=256,256"}, opt);
-    ASSERT_GE(run.get<shader::ModelGpu>("models")[0].atlas.y, 1u) << "expected a downscale shift";
+    ASSERT_GE(run.get<shader::ModelAtlasGpu>("model_atlas")[0].atlas.y, 1u) << "expected a downscale shift";
     expect_all_identical(run, false, nullptr, 500);
 }
 
 // Segments drawn with shifted edge functions (s > 0: longer than about 1,700 px).
-size_t shifted_segments(const std::vector<shader::ModelGpu>& models, const std::vector<shader::ClipVertex>& clip,
-                        const std::vector<uint32_t>& flags) {
+size_t shifted_segments(const std::vector<shader::ModelGpu>& models, const std::vector<shader::ModelAtlasGpu>& placement,
+                        const std::vector<shader::ClipVertex>& clip, const std::vector<uint32_t>& flags) {
     size_t n = 0;
-    for (const auto& m : models)
+    for (size_t slot = 0; slot < models.size(); ++slot) {
+        const auto& m = models[slot];
+        const uint32_t shift = placement[slot].atlas.y;
         for (uint32_t v = m.vertices.x; v < m.vertices.x + m.vertices.y; ++v) {
             uint32_t stride = std::max(m.draw.x, 1u), f0 = flags[v];
             uint32_t span = shader::segment_span(stride, f0, (stride > 1 && (f0 & shader::VERTEX_HAS_NEXT)) ? flags[v + 1] : 0u);
             if (span == 0) continue;
             const glm::ivec4 c0 = shader::clip_data(clip[v]), c1 = shader::clip_data(clip[v + span]);
-            int r = shader::segment_half_width(c0.w, c1.w, m.atlas.y);
-            glm::ivec2 a(c0.x >> m.atlas.y, c0.y >> m.atlas.y), b(c1.x >> m.atlas.y, c1.y >> m.atlas.y);
+            int r = shader::segment_half_width(c0.w, c1.w, shift);
+            glm::ivec2 a(c0.x >> shift, c0.y >> shift), b(c1.x >> shift, c1.y >> shift);
             n += shader::rule32_setup(a, b, 0, 0, r).shift > 0;
         }
+    }
     return n;
 }
 
@@ -131,13 +134,15 @@ TEST(RasterVariants, Rule32MatchesItsCpuTwin) {
         auto gpu_atlas = raster_with(run, {false, false, false, 0, true, 0}, nullptr);
         auto models = run.get<shader::ModelGpu>("models");
         models.resize(run.renderer->setup().models.size());
+        auto placement = run.get<shader::ModelAtlasGpu>("model_atlas");
+        placement.resize(models.size());
         auto clip = run.get<shader::ClipVertex>("clip_vertices");
         auto flags = run.get<uint32_t>("vertex_flags");
         auto depth = run.get<float>("mesh_depth");
         const auto& setup = run.renderer->setup();
-        CpuAtlas cpu = cpu_raster({setup.resolution, setup.atlas_pixels, &models, &clip, &flags, &depth, true});
+        CpuAtlas cpu = cpu_raster({setup.resolution, setup.atlas_pixels, &models, &placement, &clip, &flags, &depth, true});
         test::AtlasComparison c = test::compare_atlas(gpu_atlas, cpu);
-        size_t shifted = shifted_segments(models, clip, flags);
+        size_t shifted = shifted_segments(models, placement, clip, flags);
         std::printf("%s: %zu layer entries, %zu segments with s > 0\n", view.back().c_str(), c.layer_entries, shifted);
         EXPECT_GT(c.layer_entries, 20u) << view.back();
         EXPECT_EQ(c.layer_mismatches, 0u) << view.back();

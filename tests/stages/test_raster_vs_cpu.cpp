@@ -36,7 +36,7 @@ TEST(RasterVsCpu, DownscaledAtlasOnOverflowMatches) {
     RenderOptions opt;
     opt.atlas_tiles = 12;
     FrameRun run(scene_path("small.json"), {"resolution=256,256"}, opt);
-    auto models = run.get<shader::ModelGpu>("models");
+    auto models = run.get<shader::ModelAtlasGpu>("model_atlas");
     EXPECT_GE(models[0].atlas.y, 1u) << "expected a downscale shift";
     EXPECT_EQ(models[0].atlas.z, 1u);
     EXPECT_LE(models[0].tile_rect.z * models[0].tile_rect.w, 12u);

@@ -270,7 +270,6 @@ TEST(ShadowMaps, PassOnlyWhenListedAndBeforeMeshShade) {
     names = on.renderer->graph().pass_names();
     auto at = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
     ASSERT_EQ(std::count(names.begin(), names.end(), "shadow_map"), 1);
-    EXPECT_LT(at("mesh_raster"), at("shadow_map"));
     EXPECT_LT(at("shadow_map"), at("mesh_shade"));
     // small.json: one directional key light gets a map; its point light casts no shadows.
     EXPECT_EQ(on.renderer->effect_report()["shadow-maps"]["maps"], 1);

@@ -9,6 +9,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/effects/skin_shadows.h"
 #include "pipeline/io/image_io.h"
+#include "graph_order.h"
 
 using namespace strandlab;
 using strandlab::test::FrameRun;
@@ -38,10 +39,11 @@ TEST(SkinShadows, PassesOnlyWhenListedAndInOrder) {
     size_t density = index_of(names, "density"), skin = index_of(names, "skin_shadows");
     ASSERT_LT(skin, names.size());
     ASSERT_LT(density, names.size());
-    EXPECT_LT(index_of(names, "mesh_raster"), density);
+    EXPECT_LT(index_of(names, "mesh_raster"), skin);  // it reads mesh_vis
     EXPECT_LT(density, skin);
     EXPECT_LT(skin, index_of(names, "mesh_shade"));
-    EXPECT_LT(index_of(names, "mesh_shade"), index_of(names, "raster"));
+    EXPECT_LT(index_of(names, "mesh_shade"), index_of(names, "raster"));  // raster reads mesh_depth
+    EXPECT_EQ(test::data_order_violation(on.renderer->graph()), "");
     EXPECT_EQ(std::count(names.begin(), names.end(), "density"), 1);
     // Every pass that ran was timed.
     auto times = on.renderer->run_frame(0);
@@ -145,7 +147,8 @@ TEST(SkinShadows, ReusesTheMethodsDensityGrid) {
     auto names = shared.renderer->graph().pass_names();
     EXPECT_EQ(std::count(names.begin(), names.end(), "density"), 1);
     EXPECT_LT(index_of(names, "density"), index_of(names, "skin_shadows"));
-    EXPECT_LT(index_of(names, "raster"), index_of(names, "volume_raymarch"));
+    EXPECT_LT(index_of(names, "vertex_list"), index_of(names, "volume_raymarch"));
+    EXPECT_EQ(test::data_order_violation(shared.renderer->graph()), "");
     bool owns = false;
     for (auto& e : shared.renderer->graph().effects())
         if (auto* s = dynamic_cast<SkinShadowsEffect*>(e.get())) owns = s->owns_grid();
@@ -158,11 +161,12 @@ TEST(SkinShadows, ReusesTheMethodsDensityGrid) {
     EXPECT_TRUE(own.renderer->graph().dropped().empty());
     EXPECT_EQ(own.get<uint32_t>("skin_shadow"), shared.get<uint32_t>("skin_shadow"));
     EXPECT_EQ(own.get<float>("density"), shared.get<float>("density"));
-    // Without the effect the method's density pass stays where it was, after raster.
+    // Without the effect the method's density pass is there, after what it reads.
     FrameRun plain(scene_path("small.json"), {"resolution=32,32"}, {}, "volume-raymarch");
     names = plain.renderer->graph().pass_names();
-    EXPECT_LT(index_of(names, "raster"), index_of(names, "density"));
+    EXPECT_LT(index_of(names, "density"), index_of(names, "volume_raymarch"));
     EXPECT_EQ(index_of(names, "skin_shadows"), names.size());
+    EXPECT_EQ(test::data_order_violation(plain.renderer->graph()), "");
 }
 
 TEST(SkinShadows, AmbientOcclusionFollowsItsParameters) {
