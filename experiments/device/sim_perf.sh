@@ -15,11 +15,11 @@ render() {
     --frames-timed 9 --out "/tmp/sim/$name" 2>&1 | grep -v -E '[0-9]+% \(' | tail -2
   cp "/tmp/sim/$name/unshadowed.json" "$OUT/sim/$name.json" 2>/dev/null
 }
-render head_turn experiments/scenes/head_turn.json
-render wind experiments/scenes/wind.json
-render hero-simulation experiments/scenes/hero.json --set 'effects=["simulation"]'
+render head_turn experiments/scenes/head_turn.json --set 'simulation.state=workgroup'
+render wind experiments/scenes/wind.json --set 'simulation.state=workgroup'
+render hero-simulation experiments/scenes/hero.json --set 'effects=["simulation"]' --set 'simulation.state=workgroup'
 # The same solver in global memory (as before workgroup memory), side by side.
 render hero-simulation-global experiments/scenes/hero.json --set 'effects=["simulation"]' \
-  --set 'simulation={"workgroup_memory":false}'
-render head_turn-global experiments/scenes/head_turn.json --set 'simulation.workgroup_memory=false'
+  --set 'simulation={"state":"global"}'
+render head_turn-global experiments/scenes/head_turn.json --set 'simulation.state=global'
 ls -la "$OUT/sim"

@@ -386,7 +386,9 @@ SimulationParams parse_simulation(const Node& n, const std::filesystem::path& ba
     p.density_resolution = v["density_resolution"].get<uint32_t>();
     if (p.density_resolution == 1) n["density_resolution"].error("must be 0 (no grid) or in [2, 256]");
     if (n.has("sdf_file")) p.sdf_file = resolve(n["sdf_file"], base);
-    p.workgroup_memory = v["workgroup_memory"].get<bool>();
+    const std::string state = v["state"].get<std::string>();
+    p.state = state == "workgroup" ? SimState::Workgroup : state == "private" ? SimState::Private : SimState::Global;
+    p.sdf_image = v["sdf_image"].get<bool>();
     return p;
 }
 

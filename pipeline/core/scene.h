@@ -121,6 +121,9 @@ struct GroomDesc {
     bool facial = false;
 };
 
+// Where the simulation's substeps keep a strand's state (SimulationParams::state).
+enum class SimState : uint32_t { Global = 0, Workgroup = 1, Private = 2 };
+
 // `simulation` (SCENE.md): parameters of the DFTL hair simulation (Mueller et al. 2012).
 struct SimulationParams {
     uint32_t substeps = 4;          // solver steps per frame
@@ -132,10 +135,12 @@ struct SimulationParams {
     uint32_t sdf_resolution = 64;   // voxels along the longest axis of the SDF grid
     uint32_t density_resolution = 64;  // voxel density grid output (0: none)
     std::filesystem::path sdf_file;  // a baked dense SDF (`strandlab bake-sdf`); empty: build at load
-    // Substeps in workgroup memory (the same result). Off by default: on an H200 it is 1.8x
-    // faster for head_turn's 8,192 strands but 2.8x slower for hero's 65,536 (29.6 KB per
-    // 32-strand workgroup limits occupancy; results/perf/h200-2026-12-20/).
-    bool workgroup_memory = false;
+    // Where the substeps keep a strand's state (the same result; shaders/stages/simulate.glsl).
+    // Workgroup memory: on an H200 1.8x faster for head_turn's 8,192 strands but 2.8x slower
+    // for hero's 65,536 (29.6 KB per 32-strand workgroup limits occupancy;
+    // results/perf/h200-2026-12-20/).
+    SimState state = SimState::Global;
+    bool sdf_image = false;  // the head SDF from a 3D image, the texture unit's trilinear filter
 };
 
 // `wind` (SCENE.md; needs the `wind` effect): an acceleration field on the hair.

@@ -52,7 +52,8 @@ void SimulationEffect::prepare(EffectSetup& s) {
     strands_ = uint32_t(ranges.size());
     longest_strand_ = 0;
     for (auto& r : ranges) longest_strand_ = std::max(longest_strand_, r.y);
-    workgroup_memory_ = s.scene.simulation.workgroup_memory;
+    state_ = s.scene.simulation.state;
+    sdf_image_ = s.scene.simulation.sdf_image;
     vertices_ = uint32_t(rest.size());
     std::vector<glm::vec4> pos(2 * size_t(vertices_)), vel(2 * size_t(vertices_), glm::vec4(0.f));
     for (size_t v = 0; v < vertices_; ++v) pos[v] = pos[v + vertices_] = glm::vec4(glm::vec3(rest[v]), 0.f);
@@ -77,7 +78,18 @@ void SimulationEffect::prepare(EffectSetup& s) {
         sdf_.source = "none";
     }
     double sdf_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    gpu::upload(s.gpu, s.res.create("head_sdf", sdf_.values.size() * 4), sdf_.values);
+    gpu::Buffer& sdf_buffer = s.res.create("head_sdf", sdf_.values.size() * 4);
+    gpu::upload(s.gpu, sdf_buffer, sdf_.values);
+    if (sdf_image_) {  // a copy in a 3D image, once (the SDF is in head space: it never changes)
+        const VkExtent3D e{sdf_.dims.x, sdf_.dims.y, sdf_.dims.z};
+        gpu::Buffer& image = s.res.create_image3d("head_sdf_image", e, VK_FORMAT_R32_SFLOAT, 4);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = e;
+        VkCommandBuffer cmd = gpu::begin_commands(s.gpu);
+        gpu::copy_buffer_to_image(cmd, sdf_buffer, image, {region});
+        gpu::end_submit_wait(s.gpu, cmd);
+    }
 
     if (p.density_resolution > 0) {
         density_ = std::make_unique<DensityVolume>();
@@ -102,7 +114,7 @@ void SimulationEffect::prepare(EffectSetup& s) {
 
 std::vector<PassPtr> SimulationEffect::passes(gpu::Context& ctx) {
     std::vector<PassPtr> out;
-    out.push_back(make_simulate_pass(ctx, strands_, !skinning_, longest_strand_, workgroup_memory_));
+    out.push_back(make_simulate_pass(ctx, strands_, !skinning_, longest_strand_, state_, sdf_image_));
     // The density grid after skinning (world space). If the visibility method prepared its
     // own density volume later (it re-created the buffers), the graph keeps the method's pass
     // and drops this one (shared producers: PassGraph::compile).

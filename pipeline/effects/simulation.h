@@ -36,7 +36,8 @@ private:
     int collision_mesh_ = -1;
     uint32_t strands_ = 0, vertices_ = 0;
     uint32_t longest_strand_ = 0;  // vertices of the longest simulated strand
-    bool workgroup_memory_ = true;
+    SimState state_ = SimState::Global;
+    bool sdf_image_ = false;
     bool skinning_ = false;
     DenseSdf sdf_;
     std::unique_ptr<DensityVolume> density_;

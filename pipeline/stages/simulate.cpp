@@ -1,5 +1,6 @@
-// simulate: the DFTL hair simulation, one invocation per strand, its substeps in workgroup
-// memory when the longest strand fits (shaders/stages/simulate.comp.glsl).
+// simulate: the DFTL hair simulation, one invocation per strand, its substeps in global,
+// workgroup or private memory (shaders/stages/simulate.glsl), the head SDF from a buffer or
+// a 3D image.
 #include <algorithm>
 
 #include "pipeline/stages/simulate.h"
@@ -9,13 +10,18 @@ namespace {
 
 // Workgroup memory per simulated vertex: vec4 position and rest length, three floats of velocity.
 constexpr uint32_t kBytesPerVertex = 28;
+// The longest strand the private arrays hold (longer strands run in global memory).
+constexpr uint32_t kPrivateCap = 256;
 
-// Specialization {strands per group, vertices per lane, staged}: 32 strands a group (a
-// warp), fewer when long strands would not fit the device's workgroup memory, global memory
-// when even one strand does not.
-std::vector<uint32_t> simulate_spec(const gpu::Context& ctx, uint32_t longest, bool workgroup_memory) {
+// Specialization {strands per group, vertices per lane, staged}. Workgroup memory: 32
+// strands a group (a warp), fewer when long strands would not fit the device's workgroup
+// memory, global memory when even one strand does not. Private arrays: 64 a group, arrays
+// of the longest strand's vertices.
+std::vector<uint32_t> simulate_spec(const gpu::Context& ctx, uint32_t longest, SimState state) {
     const uint32_t limit = ctx.props.limits.maxComputeSharedMemorySize;
-    if (!workgroup_memory || longest == 0 || uint64_t(longest) * kBytesPerVertex > limit) return {64u, 1u, 0u};
+    if (state == SimState::Private && longest > 0 && longest <= kPrivateCap) return {64u, longest, 2u};
+    if (state != SimState::Workgroup || longest == 0 || uint64_t(longest) * kBytesPerVertex > limit)
+        return {64u, 1u, 0u};
     uint32_t lanes = 32;
     while (uint64_t(lanes) * longest * kBytesPerVertex > limit) lanes /= 2;  // ends at 1 at the latest
     return {lanes, longest, 1u};
@@ -23,12 +29,13 @@ std::vector<uint32_t> simulate_spec(const gpu::Context& ctx, uint32_t longest, b
 
 class SimulatePass : public Pass {
 public:
-    SimulatePass(gpu::Context& ctx, uint32_t strands, bool writes_positions, uint32_t longest, bool workgroup_memory)
-        : Pass(ctx), spec_(simulate_spec(ctx, longest, workgroup_memory)),
+    SimulatePass(gpu::Context& ctx, uint32_t strands, bool writes_positions, uint32_t longest, SimState state,
+                 bool sdf_image)
+        : Pass(ctx), spec_(simulate_spec(ctx, longest, state)),
           // Under skinning the simulation never writes `positions` (sim_params' flags.x is 0):
           // skin does, from sim_pos.
-          prog_(program("simulate", spec_, writes_positions ? std::vector<std::string>{}
-                                                               : std::vector<std::string>{"positions"})),
+          prog_(program(sdf_image ? "simulate_sdf_image" : "simulate", spec_,
+                        writes_positions ? std::vector<std::string>{} : std::vector<std::string>{"positions"})),
           strands_(strands) {}
     std::string name() const override { return "simulate"; }
     void record(PassContext& pc) override {
@@ -43,7 +50,7 @@ private:
 };
 }  // namespace
 PassPtr make_simulate_pass(gpu::Context& ctx, uint32_t strands, bool writes_positions, uint32_t longest,
-                           bool workgroup_memory) {
-    return std::make_unique<SimulatePass>(ctx, strands, writes_positions, longest, workgroup_memory);
+                           SimState state, bool sdf_image) {
+    return std::make_unique<SimulatePass>(ctx, strands, writes_positions, longest, state, sdf_image);
 }
 }  // namespace strandlab

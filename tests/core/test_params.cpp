@@ -133,7 +133,8 @@ TEST(Params, SectionTablesMatchTheStructDefaults) {
     EXPECT_FLOAT_EQ(s.simulation.collision_margin, sim.collision_margin);
     EXPECT_EQ(s.simulation.sdf_resolution, sim.sdf_resolution);
     EXPECT_EQ(s.simulation.density_resolution, sim.density_resolution);
-    EXPECT_EQ(s.simulation.workgroup_memory, sim.workgroup_memory);
+    EXPECT_EQ(s.simulation.state, sim.state);
+    EXPECT_EQ(s.simulation.sdf_image, sim.sdf_image);
     const Wind wind;
     ASSERT_TRUE(s.wind.has_value());
     EXPECT_FLOAT_EQ(s.wind->turbulence, wind.turbulence);

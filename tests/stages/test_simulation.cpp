@@ -37,7 +37,11 @@ const SimulationEffect& sim_effect(FrameRun& run) {
 }  // namespace
 
 TEST(Simulation, KeepsLengthsAndStaysOutOfTheHead) {
-    FrameRun run(sim_scene("sim_len"), {"resolution=64,64"});
+  for (bool image : {false, true}) {
+    SCOPED_TRACE(image ? "the SDF from its 3D image" : "the SDF from its buffer");
+    FrameRun run(sim_scene(image ? "sim_len_image" : "sim_len",
+                           [&](nlohmann::json& j) { j["simulation"]["sdf_image"] = image; }),
+                 {"resolution=64,64"});
     auto p = simulate(run, 25);  // 25 frames x 4 substeps = 100 steps
     const Groom& g = run.assets.grooms[0];
     const DenseSdf& sdf = sim_effect(run).sdf();
@@ -60,6 +64,31 @@ TEST(Simulation, KeepsLengthsAndStaysOutOfTheHead) {
     EXPECT_GT(moved, 0.01f);        // the hair did fall
     EXPECT_LT(worst_len, 0.01f);    // each segment within 1% of its rest length
     EXPECT_LT(worst_pen, 0.001f);   // no vertex more than 1 mm inside the head
+  }
+}
+
+TEST(Simulation, TheSdfImageStaysCloseToTheBuffer) {
+    // The texture unit's trilinear filter weighs with fewer bits (8 on most GPUs) than the
+    // shader's floats: the hair resting on the head must end up where the buffer puts it.
+    auto scene = [&](bool image) {
+        return sim_scene(image ? "sim_sdf_image" : "sim_sdf_buffer",
+                         [&](nlohmann::json& j) { j["simulation"]["sdf_image"] = image; });
+    };
+    FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
+    auto pa = simulate(a, 25), pb = simulate(b, 25);
+    ASSERT_EQ(pa.size(), pb.size());
+    const DenseSdf& sdf = sim_effect(b).sdf();
+    const float margin = b.scene.simulation.collision_margin;
+    double diff = 0;
+    size_t touching = 0;
+    for (size_t i = 0; i < pa.size(); ++i) {
+        diff = std::max<double>(diff, glm::length(pa[i] - pb[i]));
+        touching += sdf.sample(pb[i]) < 1.5f * margin;
+    }
+    std::printf("image vs buffer after 100 steps: max difference %.3g m; %zu of %zu vertices within 1.5 margins of the head\n",
+                diff, touching, pa.size());
+    EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
+    EXPECT_LE(diff, 1e-4);
 }
 
 TEST(Simulation, StrandsHangDownUnderGravityAlone) {
@@ -144,28 +173,29 @@ TEST(Simulation, SceneParametersAreValidated) {
     bad([](auto& j) { j["effects"] = {"wind"}; j["wind"] = {{"direction", {0, 0, 0}}}; }, "wind.direction");
 }
 
-TEST(Simulation, WorkgroupMemoryGivesTheGlobalMemoryResult) {
-    // The substeps in workgroup memory against the same solver in global
-    // memory, with wind gusts and, with 64 segments, fewer strands per workgroup (32 of 65
-    // vertices exceed lavapipe's 32 KiB).
+TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
+    // The substeps in workgroup memory and in private arrays against the same solver in
+    // global memory, with wind gusts and, with 64 segments, fewer strands per workgroup (32
+    // of 65 vertices exceed lavapipe's 32 KiB).
+    for (const char* state : {"workgroup", "private"})
     for (int segments : {16, 64}) {
-        auto scene = [&](bool wg) {
-            return sim_scene(fmt::format("sim_wg_{}_{}", segments, wg), [&](nlohmann::json& j) {
+        auto scene = [&](const std::string& st) {
+            return sim_scene(fmt::format("sim_state_{}_{}", segments, st), [&](nlohmann::json& j) {
                 j["grooms"][0]["procedural"]["segments"] = segments;
                 j["effects"] = {"simulation", "wind"};
                 j["wind"] = {{"direction", {1.0, 0.0, 0.3}}, {"strength", 3.0}, {"turbulence", 0.6}};
-                j["simulation"]["workgroup_memory"] = wg;
+                j["simulation"]["state"] = st;
             });
         };
-        FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
+        FrameRun a(scene(state), {"resolution=32,32"}), b(scene("global"), {"resolution=32,32"});
         auto pa = simulate(a, 6), pb = simulate(b, 6);
         ASSERT_EQ(pa.size(), pb.size());
         double diff = 0, moved = 0;
         for (size_t i = 0; i < pa.size(); ++i) diff = std::max<double>(diff, glm::length(pa[i] - pb[i]));
         auto first = a.get<glm::vec4>("sim_rest");
         for (size_t i = 0; i < pa.size(); ++i) moved = std::max<double>(moved, glm::length(pa[i] - glm::vec3(first[i])));
-        std::printf("%d segments: max difference %.3g m, max motion %.3g m\n", segments, diff, moved);
+        std::printf("%s, %d segments: max difference %.3g m, max motion %.3g m\n", state, segments, diff, moved);
         EXPECT_GT(moved, 1e-3) << "the hair should move";
-        EXPECT_LE(diff, 1e-6) << segments << " segments";
+        EXPECT_LE(diff, 1e-6) << state << ", " << segments << " segments";
     }
 }
