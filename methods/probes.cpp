@@ -1,5 +1,6 @@
 #include "methods/probes.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "methods/sg_gram.h"
@@ -107,6 +108,7 @@ void ProbesMethod::prepare(MethodSetup& s) {
     }
     ProbeLayout layout = probes_layout(grooms, first, uint32_t(spacing));
     probe_count_ = uint32_t(layout.probe_vertex.size());
+    probe_vertex_ = layout.probe_vertex;
     uint64_t coeff_bytes = uint64_t(probe_count_) * coeff_count() * 4;
     uint64_t limit = s.gpu.props.limits.maxStorageBufferRange;
     if (coeff_bytes > limit)
@@ -129,22 +131,35 @@ namespace {
 class TracePass : public Pass {
 public:
     // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
-    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, bool atlas, ProbesTracePush push)
-        : Pass(ctx), push_(push), prog_(program(atlas ? "probes_trace_atlas" : "probes_trace", {rays, steps, basis})) {}
+    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, bool atlas, ProbesTracePush push,
+              const std::vector<uint32_t>& probe_vertex)
+        : Pass(ctx), push_(push), probe_vertex_(probe_vertex),
+          prog_(program(atlas ? "probes_trace_atlas" : "probes_trace", {rays, steps, basis})) {}
     std::string name() const override { return "probes_trace"; }
     void record(PassContext& pc) override {
-        // Chunks within the 65535 work groups every device dispatches along x.
-        const uint32_t chunk = 65535u * prog_.local_size[0];
-        for (uint32_t first = 0; first < push_.probe_count; first += chunk) {
-            ProbesTracePush p = push_;
-            p.first_probe = first;
-            p.probe_count = std::min(chunk, push_.probe_count - first);
-            dispatch_named(pc, prog_, p, gpu::groups_for(p.probe_count, prog_.local_size[0]));
+        // Only the probes of the strands the frame draws: a model's drawn vertices are a prefix
+        // of its vertices (LOD keeps whole strands), and its probes ascend with their vertices,
+        // so they are a prefix of its probes. Probes of undrawn strands are never looked up.
+        for (const ModelInfo& m : pc.setup.models) {
+            auto lo = std::lower_bound(probe_vertex_.begin(), probe_vertex_.end(), m.first_vertex);
+            auto hi = std::lower_bound(lo, probe_vertex_.end(), m.first_vertex + m.vertex_count);
+            trace(pc, uint32_t(lo - probe_vertex_.begin()), uint32_t(hi - lo));
         }
     }
 
 private:
+    void trace(PassContext& pc, uint32_t first, uint32_t count) {
+        // Chunks within the 65535 work groups every device dispatches along x.
+        const uint32_t chunk = 65535u * prog_.local_size[0];
+        for (uint32_t done = 0; done < count; done += chunk) {
+            ProbesTracePush p = push_;
+            p.first_probe = first + done;
+            p.probe_count = std::min(chunk, count - done);
+            dispatch_named(pc, prog_, p, gpu::groups_for(p.probe_count, prog_.local_size[0]));
+        }
+    }
     ProbesTracePush push_;
+    std::vector<uint32_t> probe_vertex_;
     const gpu::Program& prog_;
 };
 
@@ -175,7 +190,7 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
     p.push_back(volume_.make_pass(ctx));
     if (atlas_) p.push_back(volume_.make_atlas_pass());
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
-                                            basis_, atlas_, push));
+                                            basis_, atlas_, push, probe_vertex_));
     p.push_back(std::make_unique<LookupPass>(ctx, basis_, probe_count_, sharpness));
     return p;
 }

@@ -70,6 +70,7 @@ public:
 private:
     DensityVolume volume_;
     uint32_t basis_ = shader::PROBES_SH2, probe_count_ = 0;
+    std::vector<uint32_t> probe_vertex_;  // each probe's vertex, ascending (probes_layout)
     uint64_t vertex_count_ = 0, visibility_bytes_ = 0;
     bool atlas_ = false;  // the trace samples the density_atlas image (density_image)
 };

@@ -441,3 +441,35 @@ TEST(Probes, DensityImageMatchesTheBufferWithinTheFiltersPrecision) {
     EXPECT_LT(sum / (4.0 * vis[0].size()), 0.25) << "mean byte difference";
     EXPECT_LT(lit / vis[0].size(), 0.97) << "the scene has shadows to compare";
 }
+
+TEST(Probes, UnderLodOnlyTheDrawnStrandsProbesAreTracedAndTheyAreAllTheLookupReads) {
+    // LOD keeps 600 of small's 2048 strands. Every probe coefficient is overwritten with NaN
+    // between two frames: the second frame's trace rewrites those of the drawn strands, and
+    // every drawn vertex's probe (and its neighbour, which the lookup interpolates) must be
+    // among them.
+    Scene scene = load_scene(scene_path("small.json"),
+                             {"resolution=64,64", "effects=[\"lod\"]", "lod.max_strands=600", "lod.min_strands=0"});
+    SceneAssets assets = load_assets(scene);
+    MethodRun run(scene, assets, "probes", {{"grid_resolution", 48}});
+    const ModelInfo m = run.renderer->setup().models.at(0);
+    ASSERT_LT(m.vertex_count, assets.grooms[0].vertex_count() / 2) << "LOD should draw a fraction of the strands";
+    auto coeffs = run.get<float>("probe_coeffs");
+    std::vector<float> nan(coeffs.size(), std::nanf(""));
+    gpu::upload(context(), run.renderer->resources().get("probe_coeffs"), nan);
+    run.renderer->run_frame(0);
+    coeffs = run.get<float>("probe_coeffs");
+    auto vertex_probe = run.get<uint32_t>("vertex_probe");
+    const uint32_t n = run.method->report()["coefficients_per_probe"].get<uint32_t>();
+    auto traced = [&](uint32_t probe) { return std::isfinite(coeffs[size_t(probe) * n]); };
+    size_t untraced = 0, probes = coeffs.size() / n;
+    for (uint32_t p = 0; p < probes; ++p) untraced += !traced(p);
+    for (uint32_t v = m.first_vertex; v < m.first_vertex + m.vertex_count; ++v) {
+        const uint32_t p = vertex_probe[v];
+        ASSERT_TRUE(traced(p)) << "drawn vertex " << v << " reads probe " << p << ", which was not traced";
+        if (p + 1 < probes && vertex_probe[v] == vertex_probe[std::min<size_t>(v + 1, vertex_probe.size() - 1)])
+            ASSERT_TRUE(traced(p + 1)) << "drawn vertex " << v << " interpolates towards probe " << p + 1;
+    }
+    std::printf("%zu of %zu probes traced\n", probes - untraced, probes);
+    EXPECT_GT(untraced, probes / 2) << "the undrawn strands' probes should be skipped";
+    for (const Image& img = run.renderer->read_image(); float x : img.data) ASSERT_TRUE(std::isfinite(x));
+}
