@@ -96,28 +96,24 @@ private:
     const gpu::Program &splat_, &resolve_;
 };
 
-// Copies the resolved grids into the atlas image (a transfer, no shader: the texel layout
-// is the buffer's, x fastest).
+// Stores the resolved grids into the atlas image (shaders/methods/density_atlas.comp.glsl),
+// one dispatch per grid.
 class DensityAtlasPass : public Pass {
 public:
-    explicit DensityAtlasPass(const std::vector<DensityGridGpu>& grids) {
-        touches({"density"}, {"density_atlas"});  // a copy
-        for (auto& g : grids) {
-            VkBufferImageCopy c{};
-            c.bufferOffset = VkDeviceSize(g.dims_offset.w) * 4;
-            c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-            c.imageOffset = {int32_t(g.atlas_origin.x), int32_t(g.atlas_origin.y), int32_t(g.atlas_origin.z)};
-            c.imageExtent = {g.dims_offset.x, g.dims_offset.y, g.dims_offset.z};
-            regions_.push_back(c);
-        }
-    }
+    DensityAtlasPass(gpu::Context& ctx, const std::vector<DensityGridGpu>& grids)
+        : Pass(ctx), grids_(grids), prog_(program("density_atlas")) {}
     std::string name() const override { return "density_atlas"; }
     void record(PassContext& pc) override {
-        gpu::copy_buffer_to_image(pc.cmd, pc.res.get("density"), pc.res.get("density_atlas"), regions_);
+        for (uint32_t g = 0; g < grids_.size(); ++g) {
+            const glm::uvec4 d = grids_[g].dims_offset;
+            dispatch_named(pc, prog_, shader::DensityResolvePush{g}, gpu::groups_for(d.x, prog_.local_size[0]),
+                           gpu::groups_for(d.y, prog_.local_size[1]), gpu::groups_for(d.z, prog_.local_size[2]));
+        }
     }
 
 private:
-    std::vector<VkBufferImageCopy> regions_;  // one per grid, the same every frame
+    std::vector<DensityGridGpu> grids_;
+    const gpu::Program& prog_;
 };
 }  // namespace
 
@@ -143,7 +139,7 @@ void DensityVolume::create_atlas(MethodSetup& s) const {
     s.res.create_image3d("density_atlas", atlas_extent_, VK_FORMAT_R32_SFLOAT, 4);
 }
 
-PassPtr DensityVolume::make_atlas_pass() const { return std::make_unique<DensityAtlasPass>(grids_); }
+PassPtr DensityVolume::make_atlas_pass(gpu::Context& ctx) const { return std::make_unique<DensityAtlasPass>(ctx, grids_); }
 
 nlohmann::json DensityVolume::report() const {
     nlohmann::json grids = nlohmann::json::array();

@@ -47,8 +47,8 @@ public:
     // can hold it; otherwise warns (naming `method` and the reason) and returns false, and the
     // method reads the buffer. After prepare().
     bool use_atlas(MethodSetup& s, bool wanted, const std::string& method) const;
-    // The per-frame pass `density_atlas`: copies each grid of `density` into the atlas.
-    PassPtr make_atlas_pass() const;
+    // The per-frame pass `density_atlas`: stores each grid of `density` into the atlas.
+    PassPtr make_atlas_pass(gpu::Context& ctx) const;
     VkExtent3D atlas_extent() const { return atlas_extent_; }
 
     const std::vector<shader::DensityGridGpu>& grids() const { return grids_; }

@@ -188,7 +188,7 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
     ProbesTracePush push{0, probe_count_, params_["seed"].get<uint32_t>(), sharpness, params_["start_offset"].get<float>()};
     std::vector<PassPtr> p;
     p.push_back(volume_.make_pass(ctx));
-    if (atlas_) p.push_back(volume_.make_atlas_pass());
+    if (atlas_) p.push_back(volume_.make_atlas_pass(ctx));
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
                                             basis_, atlas_, push, probe_vertex_));
     p.push_back(std::make_unique<LookupPass>(ctx, basis_, probe_count_, sharpness));
@@ -214,7 +214,7 @@ nlohmann::json ProbesMethod::report() const {
         j["memory_bytes"]["density_atlas"] = uint64_t(e.width) * e.height * e.depth * 4;
         j["density_atlas"] = {e.width, e.height, e.depth};
     }
-    j["per_frame"] = atlas_ ? nlohmann::json{"density (clear, splat, resolve)", "density_atlas (copy)", "probes_trace",
+    j["per_frame"] = atlas_ ? nlohmann::json{"density (clear, splat, resolve)", "density_atlas (stores)", "probes_trace",
                                              "probes_lookup"}
                             : nlohmann::json{"density (clear, splat, resolve)", "probes_trace", "probes_lookup"};
     j["notes"] = "hair only: the head mesh does not enter the volume and casts no shadow; probes store visibility "

@@ -61,7 +61,7 @@ private:
 std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     std::vector<PassPtr> p;
     p.push_back(volume_.make_pass(ctx));
-    if (atlas_) p.push_back(volume_.make_atlas_pass());
+    if (atlas_) p.push_back(volume_.make_atlas_pass(ctx));
     p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(), params_["start_offset"].get<float>(),
                                                atlas_, params_["early_stop"].get<bool>(),
                                                params_["share_directions"].get<bool>()));
@@ -87,7 +87,7 @@ nlohmann::json VolumeRaymarchMethod::report() const {
     }
     j["volume"] = volume_.report();
     j["per_frame"] = atlas_
-                         ? nlohmann::json{"density (clear, splat, resolve)", "density_atlas (copy)", "volume_raymarch"}
+                         ? nlohmann::json{"density (clear, splat, resolve)", "density_atlas (stores)", "volume_raymarch"}
                          : nlohmann::json{"density (clear, splat, resolve)", "volume_raymarch"};
     j["notes"] = "hair only: the head mesh does not enter the volume and casts no shadow; each groom's grid "
                  "the ray crosses contributes t_groom^tau; step = (grid exit or light - start) / steps, no jitter";

@@ -17,9 +17,9 @@ struct Buffer {
     VkDeviceSize size = 0;
     void* mapped = nullptr;   // only for staging buffers
     std::string name;
-    // A sampled 3D image instead of a buffer (create_image3d; `buffer` is null): a program
-    // binds it as a combined image sampler. It rests in SHADER_READ_ONLY_OPTIMAL;
-    // copy_buffer_to_image moves it to TRANSFER_DST_OPTIMAL and back around its copies.
+    // A 3D image instead of a buffer (create_image3d; `buffer` is null): a program binds it
+    // as a combined image sampler (sampled) or a storage image (imageStore). It rests in
+    // GENERAL; copy_buffer_to_image moves it to TRANSFER_DST_OPTIMAL and back around its copies.
     VkImage image = VK_NULL_HANDLE;
     VkImageView view = VK_NULL_HANDLE;
     VkSampler sampler = VK_NULL_HANDLE;

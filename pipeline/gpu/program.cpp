@@ -171,8 +171,9 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
         auto s = set.find(id);
         if (s != set.end() && s->second != 0) fail_file(where, "descriptor set {} used; only set 0 is supported", s->second);
         info.bindings.push_back(b);
-        // A UniformConstant pointer to OpTypeSampledImage is a combined image sampler; any
-        // other image or sampler kind (or an array of them) is refused, buffers are storage buffers.
+        // A UniformConstant pointer to OpTypeSampledImage is a combined image sampler, to an
+        // OpTypeImage of Sampled = 2 a storage image; any other image or sampler kind (or an
+        // array of them) is refused, buffers are storage buffers.
         VkDescriptorType t = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         auto var = variable_type.find(id);
         auto pt = var == variable_type.end() ? pointee.end() : pointee.find(var->second);
@@ -180,19 +181,24 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
         if (ty != types.types.end()) {
             const uint32_t op = ty->second.first;
             if (op == 27 /*OpTypeSampledImage*/) t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+            else if (op == 25 /*OpTypeImage*/ && ty->second.second.size() >= 7 && ty->second.second[5] == 2)
+                t = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
             else if (op == 25 /*OpTypeImage*/ || op == 26 /*OpTypeSampler*/ || op == 28 /*OpTypeArray*/ ||
                      op == 29 /*OpTypeRuntimeArray*/)
-                fail_file(where, "binding {} is a separate image, sampler or an array of them; only storage buffers and "
-                                 "single combined image samplers are supported", b);
+                fail_file(where, "binding {} is a separate image, sampler or an array of them; only storage buffers, "
+                                 "storage images and single combined image samplers are supported", b);
         }
         type_of[b] = t;
-        // The resource's name: a sampler's variable name; a buffer block's type name in snake case.
+        // The resource's name: an image's variable name; a buffer block's type name in snake case.
         std::string name;
         bool ro = non_writable.count(id) > 0, wo = non_readable.count(id) > 0;
         if (t == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER) {
             auto n = names.find(id);
             if (n != names.end()) name = n->second;
             ro = true;
+        } else if (t == VK_DESCRIPTOR_TYPE_STORAGE_IMAGE) {
+            auto n = names.find(id);
+            if (n != names.end()) name = n->second;  // access: the variable's NonWritable / NonReadable
         } else if (pt != pointee.end()) {
             auto n = names.find(pt->second);
             if (n != names.end()) name = snake_case(n->second);
@@ -322,11 +328,12 @@ void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buf
         writes[i].descriptorCount = 1;
         writes[i].descriptorType = p.bindings[i].type;
         const bool sampled = p.bindings[i].type == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-        if (sampled != (buffers[i]->image != VK_NULL_HANDLE))
+        const bool image = sampled || p.bindings[i].type == VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+        if (image != (buffers[i]->image != VK_NULL_HANDLE))
             fail("program '{}' binding {} ('{}') {} but '{}' is {}", p.name, i, p.bindings[i].name,
-                 sampled ? "samples an image" : "is a buffer", buffers[i]->name, buffers[i]->image ? "an image" : "a buffer");
-        if (sampled) {
-            images[i] = {buffers[i]->sampler, buffers[i]->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+                 image ? "is an image" : "is a buffer", buffers[i]->name, buffers[i]->image ? "an image" : "a buffer");
+        if (image) {  // images rest in GENERAL (create_image3d)
+            images[i] = {sampled ? buffers[i]->sampler : VK_NULL_HANDLE, buffers[i]->view, VK_IMAGE_LAYOUT_GENERAL};
             writes[i].pImageInfo = &images[i];
         } else {
             infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};

@@ -91,6 +91,15 @@ TEST(Bindings, ReflectedNamesAndAccessOfTheShadeProgram) {
     };
     EXPECT_EQ(at(r, "atlas"), gpu::Access::ReadWrite);
     EXPECT_EQ(at(reflect("volume_raymarch_atlas"), "density_atlas"), gpu::Access::Read);
+    // A storage image is named by its variable and written where it is writeonly.
+    const gpu::SpirvInfo a = reflect("density_atlas");
+    ASSERT_EQ(a.names, (std::vector<std::string>{"density_grids", "density", "density_atlas"}));
+    EXPECT_EQ(a.types[2], VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
+    EXPECT_EQ(a.access[2], gpu::Access::Write);
+    const gpu::SpirvInfo v = reflect("volume_raymarch_atlas");
+    const size_t sampler = size_t(std::find(v.names.begin(), v.names.end(), "density_atlas") - v.names.begin());
+    ASSERT_LT(sampler, v.types.size());
+    EXPECT_EQ(v.types[sampler], VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
 }
 
 TEST(Bindings, EveryProgramNamesEachBindingOnce) {

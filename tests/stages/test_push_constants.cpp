@@ -39,6 +39,7 @@ TEST(PushConstants, ReflectedSizeOfEveryBlockIsItsSharedStructsSize) {
         {"skin", sizeof(SkinPush)},
         {"skin_shadows", sizeof(SkinShadowsPush)},
         {"density_resolve", sizeof(DensityResolvePush)},
+        {"density_atlas", sizeof(DensityResolvePush)},
         {"volume_raymarch_lights", sizeof(RaymarchPush)},
         {"volume_raymarch_atlas", sizeof(RaymarchPush)},
         {"probes_trace", sizeof(ProbesTracePush)},
@@ -122,7 +123,7 @@ TEST(Descriptors, ReflectedTypesAndABufferForASamplerIsRefused) {
     } catch (const Error& e) {
         what = e.what();
     }
-    EXPECT_NE(what.find("binding 4 ('density_atlas') samples an image but 'buf' is a buffer"), std::string::npos) << what;
+    EXPECT_NE(what.find("binding 4 ('density_atlas') is an image but 'buf' is a buffer"), std::string::npos) << what;
     EXPECT_THROW(gpu::dispatch_push(ctx, cmd, atlas, {&buf, &buf, &buf, &img, &img, &buf, &buf, &buf}, push, 0), Error);
     gpu::end_submit_wait(ctx, cmd);
     EXPECT_THROW(gpu::download<float>(ctx, img), Error);  // an image is not read back as a buffer
