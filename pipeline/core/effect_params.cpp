@@ -25,12 +25,12 @@ const std::map<std::string, Section>& sections() {
            integer("sdf_resolution", 64, 8, 256, "voxels along the longest axis of the head's SDF grid"),
            integer("density_resolution", 64, 0, 256, "voxel density grid the simulation writes (0: none; not 1)"),
            text("sdf_file", "", "a baked dense SDF (`strandlab bake-sdf`), against the scene's folder; empty: build at load"),
-           choice("state", "global", {"global", "workgroup", "private"},
+           choice("state", "private", {"global", "workgroup", "private"},
                   "where the substeps keep a strand's state: global memory, workgroup memory, or the lane's private "
                   "arrays (the same result; speeds: docs/scene-format.md)"),
-           flag("sdf_image", false,
-                "sample the head SDF from a 3D image with the texture unit's trilinear filter (within 1e-4 m of "
-                "the buffer's result)")},
+           flag("sdf_image", true,
+                "sample the head SDF from a 3D image with the texture unit's trilinear filter (within one collision "
+                "margin of the buffer's result)")},
           {}}},
         {"wind",
          {{real("turbulence", 0.3, 0.0, 10.0, "relative strength of the gusts (smooth noise)"),

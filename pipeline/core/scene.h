@@ -139,8 +139,11 @@ struct SimulationParams {
     // Workgroup memory: on an H200 1.8x faster for head_turn's 8,192 strands but 2.8x slower
     // for hero's 65,536 (29.6 KB per 32-strand workgroup limits occupancy;
     // results/perf/h200-2026-12-20/).
-    SimState state = SimState::Global;
-    bool sdf_image = false;  // the head SDF from a 3D image, the texture unit's trilinear filter
+    // Private arrays with the SDF from its image: chosen on the training scene training-long on
+    // an H100 (0.159 ms against 0.360 for global memory and the buffer; on hero 0.728 against
+    // 1.175; results/perf/h100-2026-12-23c/).
+    SimState state = SimState::Private;
+    bool sdf_image = true;  // the head SDF from a 3D image, the texture unit's trilinear filter
 };
 
 // `wind` (SCENE.md; needs the `wind` effect): an acceleration field on the hair.

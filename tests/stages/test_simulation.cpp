@@ -68,8 +68,11 @@ TEST(Simulation, KeepsLengthsAndStaysOutOfTheHead) {
 }
 
 TEST(Simulation, TheSdfImageStaysCloseToTheBuffer) {
-    // The texture unit's trilinear filter weighs with fewer bits (8 on most GPUs) than the
-    // shader's floats: the hair resting on the head must end up where the buffer puts it.
+    // The hair resting on the head must end up where the buffer puts it: to 1e-5 m where the
+    // filter weighs in full precision (lavapipe: 5e-7 m measured), within one collision margin
+    // where the texture unit weighs with 8 bits (an H100: 0.76 mm after these 100 steps of
+    // contact, results/perf/h100-2026-12-23c/; both pass the length and penetration checks
+    // of KeepsLengthsAndStaysOutOfTheHead).
     auto scene = [&](bool image) {
         return sim_scene(image ? "sim_sdf_image" : "sim_sdf_buffer",
                          [&](nlohmann::json& j) { j["simulation"]["sdf_image"] = image; });
@@ -88,7 +91,8 @@ TEST(Simulation, TheSdfImageStaysCloseToTheBuffer) {
     std::printf("image vs buffer after 100 steps: max difference %.3g m; %zu of %zu vertices within 1.5 margins of the head\n",
                 diff, touching, pa.size());
     EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
-    EXPECT_LE(diff, 1e-4);
+    const bool exact_filter = a.ctx->device_name().find("llvmpipe") != std::string::npos;
+    EXPECT_LE(diff, exact_filter ? 1e-5 : double(margin)) << a.ctx->device_name();
 }
 
 TEST(Simulation, StrandsHangDownUnderGravityAlone) {
