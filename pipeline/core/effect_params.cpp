@@ -28,6 +28,9 @@ const std::map<std::string, Section>& sections() {
            choice("state", "private", {"global", "workgroup", "private"},
                   "where the substeps keep a strand's state: global memory, workgroup memory, or the lane's private "
                   "arrays (the same result; speeds: docs/scene-format.md)"),
+           flag("collision_skip", false,
+                "skip the collision test of a vertex that the SDF's value at its prediction and the SDF's Lipschitz "
+                "bound prove outside the margin (the same result; that value's fetch does not wait on the chain)"),
            flag("sdf_image", true,
                 "sample the head SDF from a 3D image with the texture unit's trilinear filter (within one collision "
                 "margin of the buffer's result)")},

@@ -389,6 +389,7 @@ SimulationParams parse_simulation(const Node& n, const std::filesystem::path& ba
     const std::string state = v["state"].get<std::string>();
     p.state = state == "workgroup" ? SimState::Workgroup : state == "private" ? SimState::Private : SimState::Global;
     p.sdf_image = v["sdf_image"].get<bool>();
+    p.collision_skip = v["collision_skip"].get<bool>();
     return p;
 }
 

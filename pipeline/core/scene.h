@@ -144,6 +144,9 @@ struct SimulationParams {
     // 1.175; results/perf/h100-2026-12-23c/).
     SimState state = SimState::Private;
     bool sdf_image = true;  // the head SDF from a 3D image, the texture unit's trilinear filter
+    // Skip collisions the SDF's Lipschitz bound rules out (the same result; shaders/stages/simulate.glsl).
+    // Off until measured on the GPU.
+    bool collision_skip = false;
 };
 
 // `wind` (SCENE.md; needs the `wind` effect): an acceleration field on the hair.

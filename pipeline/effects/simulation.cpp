@@ -148,7 +148,7 @@ void SimulationEffect::update_frame(FrameUpdate& f) {
     prm.sdf_dims = glm::uvec4(sdf_.dims, collision_mesh_ >= 0 ? 1u : 0u);
     prm.collision = glm::vec4(p.collision_margin, 0.f, 0.f, 0.f);
     prm.counts = glm::uvec4(strands_, vertices_, p.substeps, commit);
-    prm.flags = glm::uvec4(skinning_ ? 0u : 1u, 1u, 0u, 0u);
+    prm.flags = glm::uvec4(skinning_ ? 0u : 1u, 1u, p.collision_skip ? 1u : 0u, 0u);
     gpu::upload(*gpu_, res_->get("sim_params"), &prm, sizeof(prm));
 
     // The hair may swing anywhere within reach of its roots (half its longest strand is a

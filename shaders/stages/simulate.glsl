@@ -186,9 +186,17 @@ void main() {
                 a += length(prm.wind.xyz) * prm.wind.w * gust(x.zxy, t);
             }
             vec3 p = x + dt * vel + dt * dt * a;
+            // collision_skip: the SDF at the prediction p does not wait on the chain (p_{i-1}),
+            // so its fetch overlaps the chain's arithmetic. The shader's trilinear interpolant of
+            // clamped distances changes by at most sqrt(3) per unit length (each axis's slope is
+            // an average of 1-Lipschitz differences), so d(p) - sqrt(3) |q - p| >= margin proves
+            // d(q) >= margin, where collide(q) returns q unchanged: the same result without the
+            // fetch at q, which waits on the chain.
+            const bool skip_test = prm.flags.z == 1u && prm.sdf_dims.w != 0u;
+            float d_pred = skip_test ? sdf_sample(p) : 0.0;
             float len = get_len(st, i, first);
             vec3 q = prev_p + len * safe_dir(p - prev_p);
-            q = collide(q);
+            if (!(skip_test && d_pred - 1.7320508 * length(q - p) >= prm.collision.x)) q = collide(q);
             q = prev_p + len * safe_dir(q - prev_p);
             vec3 d = q - p;  // d_i
             // Velocity of vertex i-1 (now that d_i is known); the root keeps zero.

@@ -177,6 +177,29 @@ TEST(Simulation, SceneParametersAreValidated) {
     bad([](auto& j) { j["effects"] = {"wind"}; j["wind"] = {{"direction", {0, 0, 0}}}; }, "wind.direction");
 }
 
+TEST(Simulation, CollisionSkipGivesTheSameResult) {
+    // Skipping the collision where the SDF's Lipschitz bound proves a vertex outside the
+    // margin changes nothing: bit for bit where the SDF is the shader's trilinear interpolant
+    // (and lavapipe's exact filter); within one margin where hardware filters weigh with 8
+    // bits (their interpolant bends the bound by a few 1/256 of a voxel's change).
+    for (bool image : {false, true}) {
+        auto scene = [&](bool skip) {
+            return sim_scene(fmt::format("sim_skip_{}_{}", image, skip), [&](nlohmann::json& j) {
+                j["simulation"]["sdf_image"] = image;
+                j["simulation"]["collision_skip"] = skip;
+            });
+        };
+        FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
+        auto pa = simulate(a, 25), pb = simulate(b, 25);
+        ASSERT_EQ(pa.size(), pb.size());
+        double diff = 0;
+        for (size_t i = 0; i < pa.size(); ++i) diff = std::max<double>(diff, glm::length(pa[i] - pb[i]));
+        std::printf("SDF from the %s: skip vs test every vertex, max difference %.3g m\n", image ? "image" : "buffer", diff);
+        const bool exact = !image || a.ctx->device_name().find("llvmpipe") != std::string::npos;
+        EXPECT_LE(diff, exact ? 0.0 : double(a.scene.simulation.collision_margin)) << (image ? "image" : "buffer");
+    }
+}
+
 TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
     // The substeps in workgroup memory and in private arrays against the same solver in
     // global memory, with wind gusts and, with 64 segments, fewer strands per workgroup (32
