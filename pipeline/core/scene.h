@@ -145,7 +145,7 @@ struct SimulationParams {
     SimState state = SimState::Private;
     bool sdf_image = true;  // the head SDF from a 3D image, the texture unit's trilinear filter
     // Skip collisions the SDF's Lipschitz bound rules out (the same result; shaders/stages/simulate.glsl).
-    // Off until measured on the GPU.
+    // Off: on an H100 it is 1.06x slower on training-long, 0.99x on hero (results/perf/h100-2026-12-23c/).
     bool collision_skip = false;
 };
 
