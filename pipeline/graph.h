@@ -21,13 +21,12 @@ public:
         passes_.push_back(std::move(p));
         owners_.push_back(std::move(owner));
     }
-    // Orders and prunes the added passes. The order of add() is the frame's order (its stages:
-    // simulate before transform, cull before atlas allocation), with one exception derived
-    // from the resources: a pass that reads what a later pass produces from scratch (writes
-    // without reading it, or clears it first) runs after that producer, which moves ahead with
-    // what it needs in turn (the density volume a method builds, read by the skin shadows
-    // before mesh shading); a producer runs once however many read it. Then every pass is
-    // dropped that writes nothing `kept` (the frame's outputs) or a later kept pass reads.
+    // Orders and prunes the added passes, whatever order they were added in. Each resource
+    // has at most one producer (writes it without reading it, or clears it first) and one
+    // modifier (reads and writes it); the producer runs before the modifier, both before its
+    // readers (two writers of one kind are refused, naming both). Passes run in waves, one
+    // after the last pass they follow, by name inside a wave. Then every pass is dropped that
+    // writes nothing `kept` (the frame's outputs) or a later kept pass reads.
     // Shared producers: where passes of several owners produce one resource (the density
     // volume of the simulation, the skin shadows and a method), only the passes of the owner
     // that created it in `res` (the last to prepare it) produce it; the others are dropped.

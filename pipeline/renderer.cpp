@@ -134,7 +134,6 @@ void Renderer::upload_static() {
         groom_models_.push_back(mi);
     }
     setup_.models = groom_models_;
-    size_t nv = std::max<size_t>(pos.size(), 1);
     gpu::upload(ctx_, res_->create("positions", BufferSize{SizeUnit::GroomVertex, pos.size(), 16}), pos);
     gpu::upload(ctx_, res_->create("vertex_flags", BufferSize{SizeUnit::GroomVertex, pos.size(), 4}), flags);
     res_->create("clip_vertices", drawn_vertices(setup_, sizeof(ClipVertex)));

@@ -4,6 +4,8 @@
 
 #include <chrono>
 
+#include <spdlog/spdlog.h>
+
 #include "pipeline/core/animation.h"
 #include "pipeline/core/error.h"
 #include "pipeline/effects/model_bounds.h"
@@ -80,8 +82,16 @@ void SimulationEffect::prepare(EffectSetup& s) {
     double sdf_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     gpu::Buffer& sdf_buffer = s.res.create("head_sdf", sdf_.values.size() * 4);
     gpu::upload(s.gpu, sdf_buffer, sdf_.values);
+    const VkExtent3D e{sdf_.dims.x, sdf_.dims.y, sdf_.dims.z};
+    if (sdf_image_) {
+        // As the density's image: a device that cannot hold it reads the buffer instead.
+        const std::string why = gpu::image3d_unsupported(s.gpu, e, VK_FORMAT_R32_SFLOAT);
+        if (!why.empty()) {
+            spdlog::warn("simulation: sdf_image: {}; it reads the SDF buffer instead", why);
+            sdf_image_ = false;
+        }
+    }
     if (sdf_image_) {  // a copy in a 3D image, once (the SDF is in head space: it never changes)
-        const VkExtent3D e{sdf_.dims.x, sdf_.dims.y, sdf_.dims.z};
         gpu::Buffer& image = s.res.create_image3d("head_sdf_image", e, VK_FORMAT_R32_SFLOAT, 4);
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};

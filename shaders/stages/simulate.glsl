@@ -168,6 +168,7 @@ void main() {
         set_x(st, i, x);
         set_v(st, i, v);
     }
+    const bool skip_test = prm.flags.z == 1u && prm.sdf_dims.w != 0u;  // collision_skip, below
     for (uint step = 0; step < prm.counts.z; ++step) {
         float t = prm.wind_time.y + float(step) * dt;
         vec3 root = rest[first].xyz;
@@ -192,7 +193,6 @@ void main() {
             // an average of 1-Lipschitz differences), so d(p) - sqrt(3) |q - p| >= margin proves
             // d(q) >= margin, where collide(q) returns q unchanged: the same result without the
             // fetch at q, which waits on the chain.
-            const bool skip_test = prm.flags.z == 1u && prm.sdf_dims.w != 0u;
             float d_pred = skip_test ? sdf_sample(p) : 0.0;
             float len = get_len(st, i, first);
             vec3 q = prev_p + len * safe_dir(p - prev_p);

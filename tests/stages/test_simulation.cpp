@@ -29,6 +29,14 @@ std::vector<glm::vec3> simulate(FrameRun& run, int frames) {
     for (size_t i = 0; i < nv; ++i) out.push_back(glm::vec3(all[nv + i]));
     return out;
 }
+// The largest distance between two runs' vertices.
+double max_difference(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+    double d = 0;
+    for (size_t i = 0; i < a.size() && i < b.size(); ++i) d = std::max<double>(d, glm::length(a[i] - b[i]));
+    return d;
+}
+// lavapipe filters images in full precision; hardware texture units weigh with 8 bits.
+bool exact_filter(FrameRun& run) { return run.ctx->device_name().find("llvmpipe") != std::string::npos; }
 const SimulationEffect& sim_effect(FrameRun& run) {
     for (auto& e : run.renderer->graph().effects())
         if (auto* s = dynamic_cast<const SimulationEffect*>(e.get())) return *s;
@@ -82,17 +90,15 @@ TEST(Simulation, TheSdfImageStaysCloseToTheBuffer) {
     ASSERT_EQ(pa.size(), pb.size());
     const DenseSdf& sdf = sim_effect(b).sdf();
     const float margin = b.scene.simulation.collision_margin;
-    double diff = 0;
+    const double diff = max_difference(pa, pb);
     size_t touching = 0;
     for (size_t i = 0; i < pa.size(); ++i) {
-        diff = std::max<double>(diff, glm::length(pa[i] - pb[i]));
         touching += sdf.sample(pb[i]) < 1.5f * margin;
     }
     std::printf("image vs buffer after 100 steps: max difference %.3g m; %zu of %zu vertices within 1.5 margins of the head\n",
                 diff, touching, pa.size());
     EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
-    const bool exact_filter = a.ctx->device_name().find("llvmpipe") != std::string::npos;
-    EXPECT_LE(diff, exact_filter ? 1e-5 : double(margin)) << a.ctx->device_name();
+    EXPECT_LE(diff, exact_filter(a) ? 1e-5 : double(margin)) << a.ctx->device_name();
 }
 
 TEST(Simulation, StrandsHangDownUnderGravityAlone) {
@@ -192,10 +198,9 @@ TEST(Simulation, CollisionSkipGivesTheSameResult) {
         FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
         auto pa = simulate(a, 25), pb = simulate(b, 25);
         ASSERT_EQ(pa.size(), pb.size());
-        double diff = 0;
-        for (size_t i = 0; i < pa.size(); ++i) diff = std::max<double>(diff, glm::length(pa[i] - pb[i]));
+        const double diff = max_difference(pa, pb);
         std::printf("SDF from the %s: skip vs test every vertex, max difference %.3g m\n", image ? "image" : "buffer", diff);
-        const bool exact = !image || a.ctx->device_name().find("llvmpipe") != std::string::npos;
+        const bool exact = !image || exact_filter(a);
         EXPECT_LE(diff, exact ? 0.0 : double(a.scene.simulation.collision_margin)) << (image ? "image" : "buffer");
     }
 }
@@ -217,8 +222,8 @@ TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
         FrameRun a(scene(state), {"resolution=32,32"}), b(scene("global"), {"resolution=32,32"});
         auto pa = simulate(a, 6), pb = simulate(b, 6);
         ASSERT_EQ(pa.size(), pb.size());
-        double diff = 0, moved = 0;
-        for (size_t i = 0; i < pa.size(); ++i) diff = std::max<double>(diff, glm::length(pa[i] - pb[i]));
+        const double diff = max_difference(pa, pb);
+        double moved = 0;
         auto first = a.get<glm::vec4>("sim_rest");
         for (size_t i = 0; i < pa.size(); ++i) moved = std::max<double>(moved, glm::length(pa[i] - glm::vec3(first[i])));
         std::printf("%s, %d segments: max difference %.3g m, max motion %.3g m\n", state, segments, diff, moved);
