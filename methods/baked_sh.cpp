@@ -79,6 +79,7 @@ BakedShSettings baked_sh_settings(const nlohmann::json& params) {
     s.rays = p.at("rays").get<uint32_t>();
     s.miss_bias = p.at("miss_bias").get<float>();
     s.mesh_crossings = p.at("mesh_crossings").get<float>();
+    s.saturate = p.at("saturate").get<float>();
     s.seed = p.at("seed").get<uint64_t>();
     s.frame = parse_baked_sh_frame(p.at("frame").get<std::string>());
 
@@ -120,6 +121,11 @@ BakedShSettings baked_sh_settings(const nlohmann::json& params) {
     if (s.rebake_budget > 0 && s.basis != shader::BAKED_BASIS_SH)
         fail("method 'baked-sh': parameter 'rebake_budget' = {} re-bakes the sh basis only (basis is {})",
              s.rebake_budget, basis);
+    // The GPU re-bake (baked_rebake_trace.comp.glsl) counts without a cap: its rebaked vertices
+    // would not follow the bake's rule.
+    if (s.rebake_budget > 0 && s.saturate > 0.f)
+        fail("method 'baked-sh': parameter 'rebake_budget' = {} cannot be combined with 'saturate' = {} (the GPU "
+             "re-bake does not cap the crossings)", s.rebake_budget, s.saturate);
     return s;
 }
 
@@ -160,6 +166,9 @@ const ParamTable& baked_sh_params() {
              "a ray that hits nothing stores -miss_bias crossings: less overshadowing at glancing angles, backlit "
              "glow kept (bake; 6 minimised the transmittance error on the training scenes)"),
         real("mesh_crossings", 8.0, 0.0, 1e4, "crossings a head-mesh hit counts: large, so t^n ~ 0 (bake)"),
+        real("saturate", 0.0, 0.0, 0.5,
+             "transmittance floor: a ray's crossings are capped where t_fibre^n falls below it (0 = off, the "
+             "shipped method); dense directions then ring less into the open ones (bake)"),
         integer("seed", 1, 0, INT64_MAX, "seed of the per-vertex ray directions (bake)"),
         choice("frame", "strand", {"strand", "root", "world"},
                "frame of the baked directions: strand moves with the hair (skinned root TBN, parallel-transported "
@@ -192,10 +201,12 @@ void BakedShMethod::prepare(MethodSetup& ms) {
         check_baked_sh(baked_, ms.scene, ms.assets, file);
         source_ = file;
         if (baked_.rays != s.rays || (s.basis != shader::BAKED_BASIS_SG && baked_.order != s.order) || baked_.miss_bias != s.miss_bias ||
-            baked_.mesh_crossings != s.mesh_crossings || baked_.seed != s.seed)
-            spdlog::info("{}: using the file's bake settings (rays {}, order {}, miss_bias {}, mesh_crossings {}, seed "
-                         "{}); the rays/order/miss_bias/mesh_crossings/seed parameters only apply to a bake",
-                         file, baked_.rays, baked_.order, baked_.miss_bias, baked_.mesh_crossings, baked_.seed);
+            baked_.mesh_crossings != s.mesh_crossings || baked_.saturate != s.saturate || baked_.seed != s.seed)
+            spdlog::info("{}: using the file's bake settings (rays {}, order {}, miss_bias {}, mesh_crossings {}, "
+                         "saturate {}, seed {}); the rays/order/miss_bias/mesh_crossings/saturate/seed parameters only "
+                         "apply to a bake",
+                         file, baked_.rays, baked_.order, baked_.miss_bias, baked_.mesh_crossings, baked_.saturate,
+                         baked_.seed);
         if (!same_baked_basis(baked_, s))
             spdlog::info("{}: the file's basis ({}) is used; basis/order/window/lobes/sharpness only apply to a bake",
                          file, baked_basis_description(baked_));
@@ -245,6 +256,10 @@ void BakedShMethod::prepare(MethodSetup& ms) {
             fail_file(file.empty() ? ms.scene.path.string() : file,
                       "parameter 'rebake_budget' re-bakes the sh basis only; the bake is {}",
                       baked_basis_description(baked_));
+        if (baked_.saturate > 0.f)
+            fail_file(file.empty() ? ms.scene.path.string() : file,
+                      "parameter 'rebake_budget' cannot re-bake a bake with saturate {} (the GPU re-bake does not cap "
+                      "the crossings)", baked_.saturate);
         rebake_grid_ = prepare_rebake_grid(ms);
         rebake_bytes_ = rebake_grid_bytes(rebake_grid_);
     }
@@ -270,7 +285,7 @@ nlohmann::json BakedShMethod::report() const {
                        {"window", baked_window_name(baked_.window)}, {"lobes", baked_.lobes},
                        {"sharpness", baked_.sharpness}, {"coefficients", baked_.coefficient_count()},
                        {"rays", baked_.rays}, {"order", baked_.order}, {"miss_bias", baked_.miss_bias},
-                       {"mesh_crossings", baked_.mesh_crossings}, {"seed", baked_.seed},
+                       {"mesh_crossings", baked_.mesh_crossings}, {"saturate", baked_.saturate}, {"seed", baked_.seed},
                        {"frame", baked_sh_frame_description(baked_.frame)}, {"frame_flags", baked_.frame},
                        {"scene_hash", baked_.scene_hash}}},
             {"memory_bytes", sh_bytes_ + visibility_bytes_ + frame_bytes_ + rebake_bytes_},

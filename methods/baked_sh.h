@@ -52,6 +52,12 @@ struct BakedShSettings {
     // Lower biases darken on average (-0.18 at 0), 6 leaks slightly (+0.046).
     float miss_bias = 6.f;
     float mesh_crossings = 8.f;
+    // A transmittance floor (0 = off, the shipped method): a ray's value is capped at the
+    // crossings n_sat = ln(floor) / ln(t_fibre) of its vertex's groom, past which t^n is below
+    // the floor anyway (the exact-visibility reference stops its rays at 0.5/255 for the same
+    // reason). Dense directions then no longer dominate the low-order fit, whose ringing the
+    // miss bias otherwise has to hold back (see saturation_cap in methods/bake/baked_sh_bake.h).
+    float saturate = 0.f;
     uint64_t seed = 1;
     // Strand by default: on a static scene it is the world frame exactly (never worse), and
     // under motion it is the only one whose shadows move with the hair.

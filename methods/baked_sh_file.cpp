@@ -202,6 +202,7 @@ void write_baked_sh(const std::filesystem::path& file, const BakedSh& b) {
     w.put(b.sharpness);
     w.put(b.miss_bias);
     w.put(b.mesh_crossings);
+    w.put(b.saturate);
     w.put(b.seed);
     w.put(b.vertex_count());
     w.put(b.bake_s);
@@ -250,6 +251,8 @@ BakedSh read_baked_sh(const std::filesystem::path& file) {
     }
     b.miss_bias = r.get<float>("miss_bias");
     b.mesh_crossings = r.get<float>("mesh_crossings");
+    // Version 4 added the saturation floor; older files are uncapped.
+    b.saturate = version >= 4 ? r.get<float>("saturate") : 0.f;
     b.seed = r.get<uint64_t>("seed");
     uint64_t vertices = r.get<uint64_t>("vertex count");
     b.bake_s = r.get<double>("bake seconds");
@@ -262,6 +265,8 @@ BakedSh read_baked_sh(const std::filesystem::path& file) {
     if (b.rays == 0) fail_file(where, "baked with 0 rays per vertex");
     if (!std::isfinite(b.miss_bias) || !std::isfinite(b.mesh_crossings))
         fail_file(where, "non-finite miss_bias or mesh_crossings in the header");
+    if (!(b.saturate >= 0.f && b.saturate < 1.f))
+        fail_file(where, "saturate {} in the header is not a transmittance floor in [0, 1)", b.saturate);
     // Reported as the method's offline_s: NaN would reach the render JSON as null.
     if (!std::isfinite(b.bake_s) || b.bake_s < 0)
         fail_file(where, "bake seconds {} in the header is not a finite duration", b.bake_s);

@@ -4,7 +4,7 @@
 // -miss_bias. Written by the offline bake (methods/bake/baked_sh_bake.h), read by the runtime
 // (methods/baked_sh.h).
 //
-// File layout (little-endian), version 3:
+// File layout (little-endian), version 4:
 //   char[8]  magic "SLBAKSH\0"
 //   u32      version, order (sh 1..3, zonal 1..8, sg 0), coefficient count, rays per vertex
 //   u32      frame: FRAME_* flags (shaders/methods/strand_frame.h) of the directions'
@@ -14,6 +14,8 @@
 //            lobes (sg only, else 0); f32 sharpness (sg only, else 0). Versions 1 and 2
 //            have none of these and are unwindowed SH.
 //   f32      miss_bias, mesh_crossings
+//   f32      saturate (the transmittance floor the crossings were capped at; 0 = none).
+//            Versions 1 to 3 have none and are uncapped.
 //   u64      seed, vertex count
 //   f64      bake seconds (wall clock, informative)
 //   char[16] scene hash (FNV-1a 64 of the scene JSON, hex; informative: camera, lights
@@ -37,8 +39,9 @@
 
 namespace strandlab {
 
-// 2 added the frame, 3 the basis; version 1 (world frame) and 2 files still load as SH.
-constexpr uint32_t kBakedShVersion = 3;
+// 2 added the frame, 3 the basis, 4 the saturation floor; version 1 (world frame) and 2
+// files still load as SH, 1 to 3 as uncapped.
+constexpr uint32_t kBakedShVersion = 4;
 constexpr uint32_t kBakedShMaxOrder = shader::BAKED_SH_MAX_ORDER;
 
 struct BakedSh {
@@ -51,6 +54,7 @@ struct BakedSh {
     uint32_t frame = 0;       // FRAME_* flags of the coefficients' frame (methods/baked_sh_frame.h); 0 = world
     float miss_bias = 0.f;
     float mesh_crossings = 0.f;
+    float saturate = 0.f;     // transmittance floor of the crossings' cap; 0 = uncapped
     uint64_t seed = 0;
     double bake_s = 0.0;
     std::string scene_hash;   // 16 hex digits

@@ -1,9 +1,15 @@
 #!/usr/bin/env python3
 """Issue 10 item 6: picks, on the TRAINING scenes only, the baked-sh configuration to hold
-against the shipped one (order 2, 16 rays, no window) on hero: among the order-2 rows of the
-training sweep (the same lookup shader and coefficient count as the shipped method, so the
-same runtime cost), the one with the lowest mean per-vertex transmittance MAE (each scene
-weighs the same), and writes the hero experiment config with both.
+against the shipped one (order 2, 16 rays, miss bias 6, no window, no saturation) on hero, and
+writes the hero experiment config with both.
+
+The candidates are the order-2 SH rows of the training sweep: the shipped lookup shader and
+coefficient count, so the same runtime cost (rays, miss_bias and saturate change the bake
+only). A candidate must dominate the shipped row on EVERY training scene, on both errors
+against exact visibility: the per-vertex transmittance MAE (t_mae) and the image relMSE
+(relmse_vis), each no higher. Among those, the lowest mean t_mae (each scene weighs the same)
+is chosen. (Until 2026-12-23 the rule was the lowest mean t_mae alone: it chose 32 rays,
+which lowered hero's MAE and raised its relMSE, results/baked-dominating/README.md.)
 
     choose_dominating.py TRAINING_RESULTS_CSV OUT_CONFIG_JSON
 """
@@ -11,6 +17,18 @@ import csv
 import json
 import sys
 from collections import defaultdict
+
+SHIPPED = {"rays": "16", "order": "2", "miss_bias": "6", "saturate": "0", "window": "none", "basis": "sh"}
+DEFAULTS = {"miss_bias": "6", "saturate": "0", "window": "none", "basis": "sh"}
+
+
+def params(p):
+    d = dict(DEFAULTS)
+    d.update(kv.split("=", 1) for kv in p.split())
+    # 6 and 6.0 are one value.
+    for k in ("miss_bias", "saturate"):
+        d[k] = f"{float(d[k]):g}"
+    return d
 
 
 def main():
@@ -26,26 +44,33 @@ def main():
         if r.get("method") != "baked-sh":
             continue
         try:
-            per[r["params"]][r["scene"]] = float(r["t_mae"])
+            per[r["params"]][r["scene"]] = (float(r["t_mae"]), float(r["relmse_vis"]))
         except (KeyError, ValueError):
-            sys.exit(f"{path}: row without a numeric t_mae: {r}")
-    scenes = {s for v in per.values() for s in v}
-    means = {p: sum(v.values()) / len(v) for p, v in per.items() if len(v) == len(scenes)}
-    if not means:
-        sys.exit(f"{path}: no baked-sh configuration measured on every scene")
-    params = lambda p: dict(kv.split("=", 1) for kv in p.split())
-    order2 = {p: m for p, m in means.items()
-              if params(p).get("order") == "2" and params(p).get("basis", "sh") == "sh"}
-    shipped = [p for p in order2 if params(p).get("rays") == "16" and params(p).get("window", "none") == "none"]
-    best = min(order2, key=order2.get)
-    print("training mean transmittance MAE (order 2):")
-    for p in sorted(order2, key=order2.get):
-        print(f"  {p:40s} {order2[p]:.4f}{'  <- chosen' if p == best else ''}{'  (shipped)' if p in shipped else ''}")
-    if shipped and best in shipped:
-        sys.exit("the shipped configuration is already the best on the training scenes: nothing to hold against it")
+            sys.exit(f"{path}: row without a numeric t_mae and relmse_vis: {r}")
+    scenes = sorted({s for v in per.values() for s in v})
+    full = {p: v for p, v in per.items() if len(v) == len(scenes)}
+    order2 = {p: v for p, v in full.items() if params(p)["order"] == "2" and params(p)["basis"] == "sh"}
+    shipped = [p for p in order2 if all(params(p)[k] == SHIPPED[k] for k in SHIPPED)]
+    if not shipped:
+        sys.exit(f"{path}: no shipped row (order 2, 16 rays, miss bias 6) measured on every scene {scenes}")
+    ship = order2[shipped[0]]
+    mean = lambda v: sum(x[0] for x in v.values()) / len(v)
+    dominates = lambda v: all(v[s][0] <= ship[s][0] and v[s][1] <= ship[s][1] for s in scenes) and v != ship
+    print(f"training scenes: {', '.join(scenes)}; per scene t_mae / relmse_vis; D: dominates the shipped row on all")
+    for p in sorted(order2, key=lambda p: mean(order2[p])):
+        v = order2[p]
+        cells = "  ".join(f"{v[s][0]:.4f}/{v[s][1]:.5f}" for s in scenes)
+        tag = "  (shipped)" if p in shipped else ("  D" if dominates(v) else "")
+        print(f"  {p:46s} {cells}  mean {mean(v):.4f}{tag}")
+    cands = [p for p in order2 if p not in shipped and dominates(order2[p])]
+    if not cands:
+        sys.exit("no order-2 configuration dominates the shipped one on every training scene")
+    best = min(cands, key=lambda p: mean(order2[p]))
+    print(f"chosen: {best} (mean t_mae {mean(order2[best]):.4f} against the shipped {mean(ship):.4f})")
     bp = params(best)
-    sweep = {"rays": [int(bp["rays"])], "order": [2]}
-    if bp.get("window", "none") != "none":
+    sweep = {"rays": [int(bp["rays"])], "order": [2], "miss_bias": [float(bp["miss_bias"])],
+             "saturate": [float(bp["saturate"])]}
+    if bp["window"] != "none":
         sweep["window"] = [bp["window"]]
     cfg = {
         "name": "baked-dominating-hero",

@@ -71,7 +71,7 @@ void add_bake_command(CLI::App& app) {
     cmd->add_option("scene", a->scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
     cmd->add_option("--method", a->method, "Method to bake")->capture_default_str();
     cmd->add_option("--out", a->out, "Baked file to write")->required();
-    cmd->add_option("--set", a->sets, "key=value: a method parameter (rays, order, miss_bias, mesh_crossings, seed) "
+    cmd->add_option("--set", a->sets, "key=value: a method parameter (rays, order, miss_bias, mesh_crossings, saturate, seed) "
                                       "or a scene key path");
     cmd->add_option("--threads", a->threads, "Threads (0 = all cores)")->capture_default_str();
     cmd->callback([a] { run_bake(*a); });

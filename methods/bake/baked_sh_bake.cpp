@@ -20,6 +20,7 @@
 #include "methods/bake/baked_basis_fit.h"
 #include "methods/reference/sampling.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/hair_material.h"
 #include "pipeline/core/progress.h"
 
 namespace strandlab {
@@ -112,9 +113,15 @@ RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const
     return c;
 }
 
-float ray_value(const RayCrossings& c, const BakedShSettings& s) {
+float saturation_cap(float floor, float t_fibre) {
+    if (!(floor > 0.f) || !(t_fibre > 0.f) || !(t_fibre < 1.f)) return floor > 0.f && t_fibre <= 0.f ? 1.f : INFINITY;
+    // At least one crossing: a fibre that already passes less than the floor still blocks.
+    return std::max(1.f, std::log(floor) / std::log(t_fibre));
+}
+
+float ray_value(const RayCrossings& c, const BakedShSettings& s, float cap) {
     if (c.miss()) return -s.miss_bias;
-    return float(c.hair) + (c.mesh ? s.mesh_crossings : 0.f);
+    return std::min(float(c.hair) + (c.mesh ? s.mesh_crossings : 0.f), cap);
 }
 
 glm::vec3 stratified_direction(uint32_t i, uint32_t n, uint64_t vertex, uint64_t seed) {
@@ -209,6 +216,7 @@ BakedSh bake_in_frames(const Scene& scene, const SceneAssets& rest, const SceneA
     b.rays = s.rays;
     b.miss_bias = s.miss_bias;
     b.mesh_crossings = s.mesh_crossings;
+    b.saturate = s.saturate;
     b.seed = s.seed;
     b.frame = frame;
     b.scene_hash = baked_sh_scene_hash(scene);
@@ -292,6 +300,8 @@ BakedSh bake_in_frames(const Scene& scene, const SceneAssets& rest, const SceneA
     uint64_t first = 0;
     for (size_t gi = 0; gi < assets.grooms.size(); ++gi) {
         const Groom& g = assets.grooms[gi];
+        // The lookup applies this groom's t_fibre to the crossings, so the cap is its own.
+        const float cap = saturation_cap(s.saturate, fibre_transmittance(scene.grooms[gi].material));
         arena.execute([&] {
             tbb::parallel_for(tbb::blocked_range<size_t>(0, g.strand_count(), 16), [&](const tbb::blocked_range<size_t>& r) {
                 std::vector<glm::vec3> dirs(s.rays);
@@ -302,7 +312,7 @@ BakedSh bake_in_frames(const Scene& scene, const SceneAssets& rest, const SceneA
                         const uint64_t global = first + v;
                         for (uint32_t i = 0; i < s.rays; ++i) {
                             dirs[i] = ray_direction(frames, i, s, global, frame != 0);
-                            values[i] = ray_value(decode_crossings(traced->seen[global * s.rays + i]), s);
+                            values[i] = ray_value(decode_crossings(traced->seen[global * s.rays + i]), s, cap);
                         }
                         // Zonal: the tangent of this pose, as the lookup computes it (baked_tangent).
                         const glm::vec3 t = shader::baked_tangent(g.positions[v > root ? v - 1 : v],
@@ -407,9 +417,15 @@ nlohmann::json bake_baked_sh_file(const VisibilityMethod& method, const Scene& s
     for (auto& g : assets.grooms) vertices += g.vertex_count();
     BakedSh basis;
     set_baked_basis(basis, settings);
-    spdlog::info("baking {} for '{}': {} vertices x {} rays, {}, miss_bias {}, mesh_crossings {}, {} frame",
+    spdlog::info("baking {} for '{}': {} vertices x {} rays, {}, miss_bias {}, mesh_crossings {}, saturate {}, {} frame",
                  method.name(), scene.name, vertices, settings.rays, baked_basis_description(basis), settings.miss_bias,
-                 settings.mesh_crossings, baked_sh_frame_description(baked_sh_bake_frame(scene, settings)));
+                 settings.mesh_crossings, settings.saturate,
+                 baked_sh_frame_description(baked_sh_bake_frame(scene, settings)));
+    for (size_t gi = 0; gi < scene.grooms.size() && settings.saturate > 0.f; ++gi) {
+        const float t = fibre_transmittance(scene.grooms[gi].material);
+        spdlog::info("  groom '{}': t_fibre {:.4f}, crossings capped at {:.2f}", scene.grooms[gi].name, t,
+                     saturation_cap(settings.saturate, t));
+    }
     BakeStats st;
     BakedSh b = bake_baked_sh(scene, assets, settings, &st, threads);
     write_baked_sh(out, b);

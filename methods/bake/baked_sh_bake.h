@@ -3,6 +3,7 @@
 // crossings along the whole ray, and fits n(direction) to the chosen basis (real SH by default;
 // methods/bake/baked_basis_fit.h, methods/baked_sh.h).
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <vector>
@@ -39,9 +40,13 @@ void enable_crossing_counts(EmbreeScene& scene);
 RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const glm::vec3& d, float mesh_clearance,
                              SkipStrand skip);
 
-// The value projected for one ray: crossings (+ mesh_crossings on a mesh hit), or
-// -miss_bias for a ray that hits nothing.
-float ray_value(const RayCrossings& c, const BakedShSettings& s);
+// The crossings past which t_fibre^n < floor: ln(floor) / ln(t_fibre), at least 1; +inf when
+// floor is 0 (off) or the fibre passes everything (t_fibre >= 1).
+float saturation_cap(float floor, float t_fibre);
+
+// The value projected for one ray: crossings (+ mesh_crossings on a mesh hit), at most `cap`
+// (saturation_cap of the vertex's groom), or -miss_bias for a ray that hits nothing.
+float ray_value(const RayCrossings& c, const BakedShSettings& s, float cap = INFINITY);
 
 // Direction `i` of `n` for a vertex: n equal-area bands in z (direction i uniform in band
 // i: jittered z, golden-ratio spiral in phi with a per-vertex random phase), i.e. a

@@ -258,6 +258,8 @@ fs::path cached_baked_sh(const Scene& scene, const SceneAssets& assets, const Ba
         if (s.basis != shader::BAKED_BASIS_SH) k += fmt::format("|basis={}", baked_basis_name(s.basis));
         if (s.window != shader::BAKED_WINDOW_NONE) k += fmt::format("|window={}", baked_window_name(s.window));
         if (s.basis == shader::BAKED_BASIS_SG) k += fmt::format("|lobes={}|sharpness={}", s.lobes, s.sharpness);
+        // Uncapped bakes keep the key they had before saturation existed.
+        if (s.saturate > 0.f) k += fmt::format("|saturate={}", s.saturate);
         return cache_dir / fmt::format("bsh-{:016x}.bsh", fnv1a(k));
     };
     const fs::path want = key_for(s.order);

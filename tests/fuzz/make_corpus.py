@@ -230,17 +230,19 @@ put("scene", "override_index_range", b'{"lights": [{"type": "environment"}]}\0li
 put("scene", "bad_override_path", b"{}\0camera..fov_y_deg=1\0grooms[x]=1\0a[99999999999999999999]=1")
 
 # ---- baked-sh files ------------------------------------------------------------------
-def baked(order, groom_vertices, coeff=0x3c00, version=1, count=None, rays=64, frame=0, basis=(0, 0, 0, 0.0)):
+def baked(order, groom_vertices, coeff=0x3c00, version=1, count=None, rays=64, frame=0, basis=(0, 0, 0, 0.0),
+          saturate=0.0):
     nv = sum(groom_vertices)
     kind, window, lobes, sharpness = basis
     per = lobes + 1 if kind == 1 else order if kind == 2 else order * order
     count = per if count is None else count
     # Version 2 adds the frame flags after the rays; version 1 files (world frame) still load.
-    # Version 3 adds basis, window, lobes (u32) and sharpness (f32) after the frame.
+    # Version 3 adds basis, window, lobes (u32) and sharpness (f32) after the frame; version 4
+    # the saturation floor (f32) after mesh_crossings.
     h = b"SLBAKSH\0" + u32(version, order, count, rays) + (u32(frame) if version >= 2 else b"")
     if version >= 3:
         h += u32(kind, window, lobes) + f32(sharpness)
-    h += f32(0.5, 1.0) + struct.pack("<QQd", 7, nv, 1.25)
+    h += f32(0.5, 1.0) + (f32(saturate) if version >= 4 else b"") + struct.pack("<QQd", 7, nv, 1.25)
     h += b"0123456789abcdef" + struct.pack("<QI", 0x1234, len(groom_vertices)) + u32(*groom_vertices)
     return h + struct.pack("<%dH" % (nv * per), *([coeff] * (nv * per)))
 
@@ -262,7 +264,9 @@ put("baked_sh", "v3_sg", baked(0, [3], version=3, frame=2, basis=(1, 0, 8, 4.0))
 put("baked_sh", "v3_zonal", baked(4, [2], version=3, basis=(2, 0, 0, 0.0)))
 put("baked_sh", "v3_zonal_framed", baked(4, [2], version=3, frame=1, basis=(2, 0, 0, 0.0)))
 put("baked_sh", "v3_window_on_sg", baked(0, [1], version=3, basis=(1, 2, 4, 4.0)))
-put("baked_sh", "v4", baked(1, [2], version=4))
+put("baked_sh", "v4_saturated", baked(2, [2, 3], version=4, frame=3, saturate=0.00196))
+put("baked_sh", "v4_bad_saturate", baked(1, [2], version=4, saturate=1.5))
+put("baked_sh", "v5", baked(1, [2], version=5))
 
 if OUT.exists():
     shutil.rmtree(OUT)

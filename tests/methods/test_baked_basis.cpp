@@ -287,7 +287,7 @@ void write_bytes(const fs::path& p, const std::string& s) {
     std::ofstream(p, std::ios::binary | std::ios::trunc).write(s.data(), std::streamsize(s.size()));
 }
 
-TEST(BakedBasisFile, Version3RoundTripOfEveryBasis) {
+TEST(BakedBasisFile, Version4RoundTripOfEveryBasis) {
     Scene scene = load_scene(kSmall, {"grooms[0].procedural.strands=32"});
     SceneAssets assets = load_assets(scene);
     const nlohmann::json bases[] = {
@@ -298,10 +298,10 @@ TEST(BakedBasisFile, Version3RoundTripOfEveryBasis) {
     for (const auto& p : bases) {
         SCOPED_TRACE(p.dump());
         const BakedSh b = random_bake(scene, assets, p, p.value("basis", "sh") == "zonal" ? 0u : FRAME_ALL);
-        const fs::path file = temp_file("v3.bsh");
+        const fs::path file = temp_file("v4.bsh");
         write_baked_sh(file, b);
         const std::string bytes = read_bytes(file);
-        EXPECT_EQ(bytes.substr(8, 4), std::string("\x03\0\0\0", 4));
+        EXPECT_EQ(bytes.substr(8, 4), std::string("\x04\0\0\0", 4));
         const BakedSh r = read_baked_sh(file);
         EXPECT_EQ(r.basis, b.basis);
         EXPECT_EQ(r.order, b.order);

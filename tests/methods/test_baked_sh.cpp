@@ -303,15 +303,17 @@ TEST(BakedShFile, RoundTripAndCorruption) {
     EXPECT_EQ(error_of([&] { read_baked_sh(temp_file("missing.bsh")); }).rfind(temp_file("missing.bsh").string(), 0), 0u);
 
     // The frame field (version 2): kept through the round trip; unknown flags, versions and a
-    // version-1 file (no frame field: world space) as the older builds wrote it. Version 3
-    // (this build) puts the basis fields (16 bytes) after the frame; version 1 and 2 files
-    // have none: they are cut out here (tests/methods/test_baked_basis.cpp has a v2 file).
+    // version-1 file (no frame field: world space) as the older builds wrote it. Version 4
+    // (this build) puts the basis fields (16 bytes) after the frame and the saturation floor
+    // (4 bytes) after mesh_crossings; version 1 files have neither: they are cut out here
+    // (tests/methods/test_baked_basis.cpp has a v2 file, test_baked_saturate.cpp a v3 one).
     BakedSh framed = b;
     framed.frame = shader::FRAME_ALL;
     write_baked_sh(file, framed);
     EXPECT_EQ(read_baked_sh(file).frame, shader::FRAME_ALL);
-    EXPECT_EQ(bytes.substr(8, 4), std::string("\x03\0\0\0", 4));  // the version
-    std::string v1 = bytes.substr(0, 24) + bytes.substr(44);  // without the frame and basis after the rays
+    EXPECT_EQ(bytes.substr(8, 4), std::string("\x04\0\0\0", 4));  // the version
+    // Without the frame and basis after the rays and the floor after mesh_crossings.
+    std::string v1 = bytes.substr(0, 24) + bytes.substr(44, 8) + bytes.substr(56);
     v1[8] = 1;
     write_bytes(bad, v1);
     BakedSh old = read_baked_sh(bad);
@@ -325,15 +327,15 @@ TEST(BakedShFile, RoundTripAndCorruption) {
     e = error_of([&] { read_baked_sh(bad); });
     EXPECT_EQ(e.rfind(bad.string(), 0), 0u) << e;
     EXPECT_NE(e.find("frame flags"), std::string::npos) << e;
-    std::string v4 = bytes;
-    v4[8] = 4;
-    write_bytes(bad, v4);
+    std::string v5 = bytes;
+    v5[8] = 5;
+    write_bytes(bad, v5);
     e = error_of([&] { read_baked_sh(bad); });
     EXPECT_EQ(e.rfind(bad.string(), 0), 0u) << e;
-    EXPECT_NE(e.find("version 4"), std::string::npos) << e;
+    EXPECT_NE(e.find("version 5"), std::string::npos) << e;
 
     // NaN or Inf in any float of the file: the header's miss_bias (offset 44), mesh_crossings
-    // (48) and bake seconds (68, a double), and a half-float coefficient (Inf, NaN). Each is
+    // (48), saturate (52) and bake seconds (72, a double), and a half-float coefficient (Inf, NaN). Each is
     // an error naming the file. A NaN bake time was accepted and reached the render JSON.
     auto patched = [&](size_t at, const void* v, size_t n) {
         std::string b = bytes;
@@ -342,12 +344,14 @@ TEST(BakedShFile, RoundTripAndCorruption) {
     };
     const float f_nan = std::numeric_limits<float>::quiet_NaN(), f_inf = std::numeric_limits<float>::infinity();
     const double d_nan = std::numeric_limits<double>::quiet_NaN(), d_inf = std::numeric_limits<double>::infinity();
-    float at44, at48;
-    double at68;
-    std::memcpy(&at44, bytes.data() + 44, 4), std::memcpy(&at48, bytes.data() + 48, 4), std::memcpy(&at68, bytes.data() + 68, 8);
+    float at44, at48, at52;
+    double at72;
+    std::memcpy(&at44, bytes.data() + 44, 4), std::memcpy(&at48, bytes.data() + 48, 4);
+    std::memcpy(&at52, bytes.data() + 52, 4), std::memcpy(&at72, bytes.data() + 72, 8);
     ASSERT_EQ(at44, b.miss_bias);
     ASSERT_EQ(at48, b.mesh_crossings);
-    ASSERT_EQ(at68, b.bake_s);
+    ASSERT_EQ(at52, b.saturate);
+    ASSERT_EQ(at72, b.bake_s);
     const uint16_t half_inf = 0x7c00, half_nan = 0xfe00;
     const struct {
         std::string bytes;
@@ -355,8 +359,9 @@ TEST(BakedShFile, RoundTripAndCorruption) {
     } non_finite[] = {
         {patched(44, &f_nan, 4), "non-finite miss_bias"},
         {patched(48, &f_inf, 4), "mesh_crossings"},
-        {patched(68, &d_nan, 8), "bake seconds"},
-        {patched(68, &d_inf, 8), "bake seconds"},
+        {patched(52, &f_nan, 4), "saturate"},
+        {patched(72, &d_nan, 8), "bake seconds"},
+        {patched(72, &d_inf, 8), "bake seconds"},
         {patched(bytes.size() - 2, &half_inf, 2), "is not finite"},
         {patched(bytes.size() - 4, &half_nan, 2), "is not finite"},
     };
