@@ -28,6 +28,11 @@ void PassGraph::record(PassContext& pc, gpu::Timer* timer) {
         bool hazard = false;
         for (auto& in : p->inputs()) hazard |= written.count(in) > 0;
         for (auto& out : p->outputs()) hazard |= written.count(out) > 0 || read.count(out) > 0;
+        // A transient sharing memory with one touched since the last barrier (its last pass
+        // may still run while this one writes or reads the same bytes under another name).
+        for (const auto* names : {&p->inputs(), &p->outputs()})
+            for (auto& r : *names)
+                for (auto& a : pc.res.aliases(r)) hazard |= written.count(a) > 0 || read.count(a) > 0;
         // The hazard sets ignore a timed record's extra barriers, so that both records
         // derive the same hazards (a redundant barrier is harmless).
         if (hazard) {
@@ -154,6 +159,35 @@ void PassGraph::compile(const std::vector<std::string>& kept, const Resources* r
     }
     passes_ = std::move(passes);
     owners_ = std::move(owners);
+}
+
+std::vector<TransientUse> PassGraph::transient_uses(const Resources& res) const {
+    std::map<std::string, TransientUse> uses;
+    const auto& passes = passes_;
+    for (uint32_t i = 0; i < passes.size(); ++i) {
+        std::vector<std::string> touched = passes[i]->inputs();
+        for (auto& o : passes[i]->outputs()) touched.push_back(o);
+        for (auto& r : touched) {
+            if (!res.transient(r)) continue;
+            auto [it, fresh] = uses.try_emplace(r, TransientUse{r, res.size_of(r), i, i});
+            if (!fresh) {
+                it->second.last = i;
+                continue;
+            }
+            // Its first pass must make it from nothing: memory shared with others holds their
+            // bytes before that pass.
+            const auto& in = passes[i]->inputs();
+            const bool reads = std::find(in.begin(), in.end(), r) != in.end();
+            const auto& out = passes[i]->outputs();
+            const bool writes = std::find(out.begin(), out.end(), r) != out.end();
+            if (!writes || (reads && !passes[i]->clears(r)))
+                fail("internal: transient buffer '{}' is {} by pass '{}' before any pass of the frame writes it",
+                     r, writes ? "read and written" : "read", passes[i]->name());
+        }
+    }
+    std::vector<TransientUse> out;
+    for (auto& [name, u] : uses) out.push_back(u);
+    return out;
 }
 
 std::vector<std::string> PassGraph::effect_names() const {

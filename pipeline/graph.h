@@ -46,6 +46,10 @@ public:
     // Barriers the hazards needed in the last record() (for tests of the derivation; the
     // extra ones of a timed record are not counted).
     int barriers() const { return barriers_; }
+    // The transients of `res` (Resources::mark_transient) that the compiled passes touch, each
+    // with its first and last pass; fails where a transient's first pass does not make it from
+    // nothing (reads it first, or reads and writes it without clearing it).
+    std::vector<TransientUse> transient_uses(const Resources& res) const;
     // The effects whose passes the graph holds (the scene's, plus what they require).
     std::vector<std::unique_ptr<Effect>>& effects() { return effects_; }
     const std::vector<std::unique_ptr<Effect>>& effects() const { return effects_; }

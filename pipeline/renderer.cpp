@@ -27,6 +27,9 @@ const ParamTable& pipeline_params() {
         flag("every_vertex", false,
              "shade and run the methods' per-vertex passes on every vertex of the drawn prefix, not only the visible "
              "ones (per-vertex metrics read every vertex's transmittance)"),
+        flag("alias_transients", true,
+             "buffers that live between two passes of a frame (the culled and sorted segment lists, the vertex "
+             "list, shaded) share memory where their lifetimes do not overlap"),
         choice("shaded_format", "float", {"float", "rgb9e5"},
                "each drawn vertex's radiance in `shaded`: three floats (12 B, exact) or RGB9E5 (4 B, a 9-bit mantissa "
                "per channel and a shared exponent: lossy)"),
@@ -39,6 +42,7 @@ void apply_pipeline_params(RenderOptions& o, const nlohmann::json& overrides) {
     if (overrides.contains("alpha_degree")) o.alpha_degree = v["alpha_degree"].get<uint32_t>();
     if (overrides.contains("atlas_tiles")) o.atlas_tiles = v["atlas_tiles"].get<uint32_t>();
     if (overrides.contains("every_vertex")) o.every_vertex = v["every_vertex"].get<bool>();
+    if (overrides.contains("alias_transients")) o.alias_transients = v["alias_transients"].get<bool>();
     if (overrides.contains("shaded_format"))
         o.shaded_format = v["shaded_format"].get<std::string>() == "rgb9e5" ? SHADED_RGB9E5 : SHADED_FLOAT;
 }
@@ -102,6 +106,9 @@ Renderer::Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& ass
     if (!res_->has("light_visibility")) res_->create("light_visibility", 16);
     graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree, opt.every_vertex, opt.graph_add_order_seed}, std::move(effects),
                                *res_);
+    // The transients whose lifetimes in the compiled order do not overlap share memory.
+    if (opt.alias_transients)
+        res_->apply_alias_plan(plan_transient_aliasing(graph_.transient_uses(*res_), gpu::buffer_alignment(ctx)));
     setup_.resolution = glm::uvec2(scene.resolution);
 }
 
@@ -138,6 +145,7 @@ void Renderer::upload_static() {
     gpu::upload(ctx_, res_->create("vertex_flags", BufferSize{SizeUnit::GroomVertex, pos.size(), 4}), flags);
     res_->create("clip_vertices", drawn_vertices(setup_, sizeof(ClipVertex)));
     res_->create("shaded", drawn_vertices(setup_, opt_.shaded_format == SHADED_RGB9E5 ? 4 : sizeof(ShadedVertex)));
+    res_->mark_transient("shaded");  // shade writes every listed vertex each frame, compose reads them
     create_vertex_list_buffers(*res_, setup_);
 
     // Meshes: one triangle list.
@@ -373,6 +381,8 @@ RenderResult Renderer::render_at(float frame) {
         r.memory_owner[name] = res_->owner(name);
         r.memory_rule[name] = res_->size_rule(name);
     }
+    r.alias_heap_bytes = res_->alias_heap_bytes();
+    for (auto& [name, offset] : res_->alias_offsets()) r.alias_offsets[name] = offset;
     for (auto& m : setup_.models) r.segments += m.segment_count;
     r.pass_names = graph_.pass_names();
     r.dropped_passes = graph_.dropped();

@@ -36,12 +36,17 @@ struct RenderOptions {
     // `shaded`'s entries: shader::SHADED_FLOAT (three floats, exact) or SHADED_RGB9E5 (one
     // shared-exponent word, 4 bytes instead of 12: lossy, pipeline.shaded_format=rgb9e5).
     uint32_t shaded_format = 0;
+    // Transients (pipeline/stages/transient_alias.h) share memory where their lifetimes in the
+    // frame do not overlap (pipeline.alias_transients). Off where a caller reads an
+    // intermediate buffer after the frame (bench raster re-reads the segment lists; the CPU
+    // twins read them back), since a later pass of the frame overwrites its bytes.
+    bool alias_transients = true;
     // Non-zero: the frame's passes reach the graph in a shuffled order (GraphOptions; tests).
     uint32_t graph_add_order_seed = 0;
 };
 
 // The pipeline's options a user sets (`--set pipeline.KEY=VALUE`, listed by `strandlab
-// effects`): alpha_degree, atlas_tiles, every_vertex, shaded_format, described once here.
+// effects`): alpha_degree, atlas_tiles, every_vertex, alias_transients, shaded_format, described once here.
 const ParamTable& pipeline_params();
 // Applies `overrides` (KEY -> value, checked against pipeline_params()) to `o`.
 void apply_pipeline_params(RenderOptions& o, const nlohmann::json& overrides);
@@ -55,6 +60,10 @@ struct RenderResult {
     std::map<std::string, uint64_t> memory;   // bytes per GPU buffer
     std::map<std::string, std::string> memory_owner;  // who created each buffer ("pipeline", "effect:NAME", "method")
     std::map<std::string, BufferSize> memory_rule;    // what each buffer's size follows (Resources::size_rule)
+    // Transient aliasing: the shared allocation's bytes and each aliased buffer's offset in it
+    // (`memory` still lists each buffer's own size; the device holds the heap once).
+    uint64_t alias_heap_bytes = 0;
+    std::map<std::string, uint64_t> alias_offsets;
     uint64_t segments = 0;                    // segments submitted to the rasterizer
     std::vector<std::string> pass_names;
     std::vector<std::string> dropped_passes;  // passes whose outputs nothing read (PassGraph::compile)

@@ -30,8 +30,25 @@ def memory_class(j, name):
     return CLASS_OF_UNIT.get(rules.get(name, {}).get("unit"), "")
 
 
+def aliased(j):
+    """The transients sharing one heap (pipeline.alias_transients): name -> offset, and the heap's bytes."""
+    a = j.get("memory_aliased") or {}
+    return a.get("offsets", {}), a.get("heap_bytes", 0)
+
+
+def class_bytes(j, cls):
+    """The device bytes of a memory class: its buffers, with the aliased ones counted once as their
+    heap (every aliased buffer must be of the class, else the heap cannot be split: an error)."""
+    offsets, heap = aliased(j)
+    own = sum(v for k, v in j["memory"].items() if memory_class(j, k) == cls and k not in offsets)
+    classes = {memory_class(j, k) for k in offsets}
+    if offsets and len(classes) != 1:
+        sys.exit(f"aliased buffers of several memory classes ({sorted(classes)}): cannot attribute the heap")
+    return own + (heap if offsets and cls in classes else 0)
+
+
 def render_data(j):
-    return sum(v for k, v in j["memory"].items() if memory_class(j, k) == "render data")
+    return class_bytes(j, "render data")
 
 
 def load(d: Path, name: str):
@@ -182,14 +199,20 @@ def memory_table(j, which):
     out = ["", f"## Memory per buffer ({which})", "",
            f"{j['segments']:,} segments drawn. The talk's render data: 62 MB (low spec), 90 MB (high spec).", "",
            "| buffer | MiB | size rule | owner | class |", "| --- | ---: | --- | --- | --- |"]
+    offsets, heap = aliased(j)
     for name, b in sorted(j["memory"].items(), key=lambda kv: -kv[1]):
-        out.append(f"| {name} | {b / MIB:.2f} | {rule_text(j, name, vertices)} | {owners.get(name, '')} | "
+        shared = f" (in the transient heap at {offsets[name] / MIB:.2f} MiB)" if name in offsets else ""
+        out.append(f"| {name} | {b / MIB:.2f} | {rule_text(j, name, vertices)}{shared} | {owners.get(name, '')} | "
                    f"{memory_class(j, name)} |")
+    if offsets:
+        out.append(f"| transient heap | {heap / MIB:.2f} | the {len(offsets)} buffers above that share it, by "
+                   f"lifetime | pipeline | {memory_class(j, next(iter(offsets)))} |")
     for cls in ["render data", "groom data", "frame image"]:
-        total = sum(v for k, v in j["memory"].items() if memory_class(j, k) == cls)
+        total = class_bytes(j, cls)
         if total:
             out.append(f"| **{cls}** | {total / MIB:.2f} ({total / MB:.1f} MB) | | | |")
-    out.append(f"| **all buffers** | {sum(j['memory'].values()) / MIB:.2f} | | | |")
+    everything = heap + sum(v for k, v in j["memory"].items() if k not in offsets)
+    out.append(f"| **all buffers** | {everything / MIB:.2f} | | | |")
     return out
 
 

@@ -63,6 +63,7 @@ void run_raster_bench(const BenchRequest& req) {
     gpu::Context ctx({req.device, false});
     auto method = create_method("unshadowed");
     RenderOptions opt;
+    opt.alias_transients = false;  // the raster variants re-read the frame's segment lists after it
     opt.atlas_tiles = req.atlas_tiles;
     opt.frame = req.frame;
     Renderer renderer(ctx, scene, assets, *method, opt);

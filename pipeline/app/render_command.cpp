@@ -91,9 +91,12 @@ nlohmann::json run_render(const RenderRequest& req) {
     for (const auto& [name, rule] : r.memory_rule)
         rules[name] = {{"unit", size_unit_name(rule.unit)}, {"count", rule.count}, {"bytes_each", rule.each}};
     j["memory_rule"] = rules;
-    uint64_t total = 0;
-    for (auto& [k, v] : r.memory) total += v;
+    // The device's bytes: the aliased transients once, as their shared heap.
+    uint64_t total = r.alias_heap_bytes;
+    for (auto& [k, v] : r.memory)
+        if (!r.alias_offsets.count(k)) total += v;
     j["memory_total_bytes"] = total;
+    j["memory_aliased"] = {{"heap_bytes", r.alias_heap_bytes}, {"offsets", r.alias_offsets}};
     j["segments"] = r.segments;
     {
         // What shade and the method's per-vertex pass ran on in the last frame (the vertex list).

@@ -1,5 +1,6 @@
 #include "pipeline/gpu/buffer.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -46,6 +47,54 @@ Buffer create_buffer(Context& ctx, VkDeviceSize size, const std::string& name, M
                         name);
     VK_CHECK(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0));
     if (mem == Memory::Staging) VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+    return b;
+}
+
+namespace {
+VkBuffer make_storage_buffer(Context& ctx, VkDeviceSize size) {
+    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bi.size = size;
+    bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateBuffer(ctx.device, &bi, nullptr, &buffer));
+    return buffer;
+}
+
+// The requirements of a storage buffer of `size` as create_buffer makes it.
+VkMemoryRequirements storage_requirements(Context& ctx, VkDeviceSize size) {
+    VkBuffer probe = make_storage_buffer(ctx, size);
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(ctx.device, probe, &req);
+    vkDestroyBuffer(ctx.device, probe, nullptr);
+    return req;
+}
+}  // namespace
+
+VkDeviceMemory allocate_buffer_heap(Context& ctx, VkDeviceSize bytes, const std::string& name) {
+    VkMemoryRequirements req = storage_requirements(ctx, 16);
+    req.size = std::max<VkDeviceSize>(bytes, 16);
+    return allocate(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name);
+}
+
+VkDeviceSize buffer_alignment(Context& ctx) {
+    return std::max<VkDeviceSize>({storage_requirements(ctx, 16).alignment,
+                                   ctx.props.limits.minStorageBufferOffsetAlignment, 256});
+}
+
+Buffer create_buffer_in(Context& ctx, VkDeviceSize size, const std::string& name, VkDeviceMemory heap,
+                        VkDeviceSize offset) {
+    Buffer b;
+    b.name = name;
+    b.size = size < 16 ? 16 : size;
+    if (b.size > ctx.props.limits.maxStorageBufferRange)
+        fail("buffer '{}' needs {} bytes, more than this device's maxStorageBufferRange ({})", name, b.size,
+             ctx.props.limits.maxStorageBufferRange);
+    b.buffer = make_storage_buffer(ctx, b.size);
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
+    if (offset % req.alignment != 0)
+        fail("internal: buffer '{}' at offset {} of its heap, which needs alignment {}", name, offset, req.alignment);
+    VK_CHECK(vkBindBufferMemory(ctx.device, b.buffer, heap, offset));
     return b;
 }
 

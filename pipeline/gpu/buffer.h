@@ -13,7 +13,7 @@ namespace strandlab::gpu {
 
 struct Buffer {
     VkBuffer buffer = VK_NULL_HANDLE;
-    VkDeviceMemory memory = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;  // null for a buffer in another's memory (create_buffer_in)
     VkDeviceSize size = 0;
     void* mapped = nullptr;   // only for staging buffers
     std::string name;
@@ -28,6 +28,15 @@ struct Buffer {
 enum class Memory { DeviceLocal, Staging };
 
 Buffer create_buffer(Context& ctx, VkDeviceSize size, const std::string& name, Memory mem = Memory::DeviceLocal);
+// Device-local memory of `bytes` that any storage buffer create_buffer makes can be bound to
+// (transient aliasing: several buffers at offsets of it, Resources::alias_transients), and the
+// alignment such a buffer's offset needs. The caller frees the memory (vkFreeMemory).
+VkDeviceMemory allocate_buffer_heap(Context& ctx, VkDeviceSize bytes, const std::string& name);
+VkDeviceSize buffer_alignment(Context& ctx);
+// A storage buffer of `size` bound at `offset` of `heap` (memory it does not own: destroy_buffer
+// leaves the heap alone).
+Buffer create_buffer_in(Context& ctx, VkDeviceSize size, const std::string& name, VkDeviceMemory heap,
+                        VkDeviceSize offset);
 void destroy_buffer(Context& ctx, Buffer& b);  // also destroys an image
 
 // Why this device cannot make create_image3d's image of `extent` and `format` (a side beyond

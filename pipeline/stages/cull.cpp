@@ -26,6 +26,9 @@ void create_cull_buffers(Resources& res, const FrameSetup& setup) {
     res.create("cull_list", drawn_vertices(setup, 4));  // drawn-vertex slots (ModelGpu.render)
     res.create("segment_bucket", drawn_vertices(setup, 4));
     res.create("raster_list", drawn_vertices(setup, 4));
+    // Made each frame by cull and sort, last read by the rasterizer: their memory is free for
+    // the passes after it (pipeline/stages/transient_alias.h).
+    for (const char* t : {"cull_list", "segment_bucket", "raster_list"}) res.mark_transient(t);
     res.create("sort_hist", models * sort_buckets(setup.resolution).y * 4);
     res.create("sort_cursor", models * sort_buckets(setup.resolution).y * 4);
     res.create("occ_depth", std::max<size_t>(blocks, 1) * 4);

@@ -8,6 +8,54 @@ namespace strandlab {
 
 Resources::~Resources() {
     for (auto& [name, b] : buffers_) gpu::destroy_buffer(ctx_, b);
+    if (heap_) vkFreeMemory(ctx_.device, heap_, nullptr);
+}
+
+VkDeviceSize Resources::size_of(const std::string& name) const {
+    auto it = buffers_.find(name);
+    return it == buffers_.end() ? 0 : it->second.size;
+}
+
+void Resources::mark_transient(const std::string& name) {
+    auto it = buffers_.find(name);
+    if (it == buffers_.end()) fail("internal: transient buffer '{}' was never created", name);
+    if (it->second.image) fail("internal: '{}' is an image; only buffers can be transient", name);
+    transient_.insert(name);
+}
+
+void Resources::apply_alias_plan(const AliasPlan& plan) {
+    if (heap_) fail("internal: the transients are already aliased");
+    if (plan.placements.empty()) return;
+    heap_ = gpu::allocate_buffer_heap(ctx_, plan.heap_bytes, "transient heap");
+    heap_bytes_ = plan.heap_bytes;
+    for (const TransientPlacement& p : plan.placements) {
+        auto it = buffers_.find(p.use.name);
+        if (it == buffers_.end() || !transient(p.use.name) || it->second.size != p.use.bytes)
+            fail("internal: the alias plan places '{}' ({} bytes), which is not a transient of that size", p.use.name,
+                 p.use.bytes);
+        // In place: passes hold references to the map's entries.
+        gpu::destroy_buffer(ctx_, it->second);
+        it->second = gpu::create_buffer_in(ctx_, p.use.bytes, p.use.name, heap_, p.offset);
+        alias_offsets_[p.use.name] = p.offset;
+        alias_uses_[p.use.name] = p.use;
+    }
+    for (const TransientPlacement& a : plan.placements)
+        for (const TransientPlacement& b : plan.placements)
+            if (&a != &b && a.offset < b.offset + b.use.bytes && b.offset < a.offset + a.use.bytes)
+                aliases_[a.use.name].push_back(b.use.name);
+}
+
+std::vector<std::string> Resources::overwritten_by(const std::string& name) const {
+    std::vector<std::string> out;
+    for (auto& a : aliases(name))
+        if (alias_uses_.at(a).first > alias_uses_.at(name).last) out.push_back(a);
+    return out;
+}
+
+const std::vector<std::string>& Resources::aliases(const std::string& name) const {
+    static const std::vector<std::string> none;
+    auto it = aliases_.find(name);
+    return it == aliases_.end() ? none : it->second;
 }
 
 std::string Resources::owner(const std::string& name) const {

@@ -8,6 +8,7 @@
 #include <initializer_list>
 #include <map>
 #include <memory>
+#include <set>
 #include <type_traits>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "pipeline/gpu/buffer.h"
 #include "pipeline/core/math.h"
 #include "pipeline/gpu/program.h"
+#include "pipeline/stages/transient_alias.h"
 
 namespace strandlab {
 
@@ -81,6 +83,24 @@ public:
     std::map<std::string, VkDeviceSize> sizes() const;
     // The size rule `name` was created with (SizeUnit::Bytes for images and plain sizes).
     BufferSize size_rule(const std::string& name) const;
+    VkDeviceSize size_of(const std::string& name) const;
+
+    // Transients (pipeline/stages/transient_alias.h): `name`'s contents are made every frame by
+    // a pass before any pass reads them, and nothing reads them after the frame (no upload, no
+    // state carried over, no readback but for debugging). Such buffers may share memory.
+    void mark_transient(const std::string& name);
+    bool transient(const std::string& name) const { return transient_.count(name) != 0; }
+    // Recreates the plan's buffers at their offsets of one device-local allocation (their
+    // contents are undefined after). Once per Resources, after every buffer is created.
+    void apply_alias_plan(const AliasPlan& plan);
+    // The buffers whose memory overlaps `name`'s (empty unless aliased).
+    const std::vector<std::string>& aliases(const std::string& name) const;
+    // Those of them whose lifetime starts after `name`'s ends: after a frame, `name`'s bytes are
+    // theirs (empty: what the frame left in `name` can be read back).
+    std::vector<std::string> overwritten_by(const std::string& name) const;
+    // The shared allocation's bytes (0 without aliasing) and each aliased buffer's offset in it.
+    VkDeviceSize alias_heap_bytes() const { return heap_bytes_; }
+    const std::map<std::string, VkDeviceSize>& alias_offsets() const { return alias_offsets_; }
 
 private:
     // Replaces (and destroys) one of that name; `shared`: any owner may.
@@ -91,6 +111,12 @@ private:
     std::map<std::string, bool> shared_;
     std::map<std::string, BufferSize> rules_;
     std::string owner_ = "pipeline";
+    std::set<std::string> transient_;
+    std::map<std::string, std::vector<std::string>> aliases_;
+    std::map<std::string, VkDeviceSize> alias_offsets_;
+    std::map<std::string, TransientUse> alias_uses_;
+    VkDeviceMemory heap_ = VK_NULL_HANDLE;
+    VkDeviceSize heap_bytes_ = 0;
 };
 
 struct PassContext {

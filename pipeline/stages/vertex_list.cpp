@@ -10,6 +10,7 @@ namespace strandlab {
 
 void create_vertex_list_buffers(Resources& res, const FrameSetup& setup) {
     res.create("vertex_list", drawn_vertices(setup, 4));
+    res.mark_transient("vertex_list");  // rebuilt every frame, read by shade and the methods
     res.create("vertex_list_args", std::max<size_t>(setup.models.size(), 1) * 16);
 }
 

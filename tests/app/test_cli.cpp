@@ -137,8 +137,9 @@ TEST(Cli, MethodsAndEffectsListTheirParameterTables) {
         EXPECT_TRUE(names.count(n)) << n;
     EXPECT_EQ(sections, (std::set<std::string>{"hat", "lod", "motion_vectors", "shadow_maps", "simulation",
                                                "skin_shadows", "wind"}));
-    ASSERT_EQ(effects["pipeline"].size(), 4u);  // alpha_degree, atlas_tiles, every_vertex, shaded_format
+    ASSERT_EQ(effects["pipeline"].size(), 5u);  // alpha_degree, atlas_tiles, every_vertex, alias_transients, shaded_format
     EXPECT_EQ(effects["pipeline"][0]["name"], "alpha_degree");
+    EXPECT_EQ(effects["pipeline"][3]["name"], "alias_transients");
 }
 
 TEST(Cli, BadInputGivesAClearMessageAndNonZeroExit) {

@@ -652,6 +652,32 @@ class TargetsTable(unittest.TestCase):
         self.assertIn("| render data at the 2M cap <= 90 MB (hero with LOD, pipeline.shaded_format=rgb9e5) | "
                       "95.0 MB; frame 0.500 ms | no |", out)
 
+    def test_aliased_transients_count_once_as_their_heap(self):
+        rule = lambda unit, count, each: {"unit": unit, "count": count, "bytes_each": each}
+        mib = 2**20
+        j = {"device": "d", "segments": 10, "gpu_frame_ms": 1.0, "passes": [],
+             "memory": {"shaded": 24 * mib, "cull_list": 8 * mib, "raster_list": 8 * mib, "atlas": 33 * mib,
+                        "positions": 30 * mib},
+             "memory_rule": {"shaded": rule("drawn vertex", 2 * mib, 12), "cull_list": rule("drawn vertex", 2 * mib, 4),
+                             "raster_list": rule("drawn vertex", 2 * mib, 4), "atlas": rule("atlas pixel", 2 * mib, 16),
+                             "positions": rule("groom vertex", 2 * mib, 15)},
+             "memory_aliased": {"heap_bytes": 24 * mib, "offsets": {"shaded": 0, "cull_list": 0,
+                                                                     "raster_list": 8 * mib}}}
+        (self.tmp / "hero-lod-unshadowed.json").write_text(json.dumps(j))
+        out = self.run_table().stdout
+        # 33 (atlas) + 24 (the heap), not 33 + 24 + 8 + 8.
+        self.assertIn("| **render data** | 57.00 (59.8 MB) |", out)
+        self.assertIn("| transient heap | 24.00 | the 3 buffers above that share it, by lifetime |", out)
+        self.assertIn("| raster_list | 8.00 | 4 B x 2,097,152 drawn vertex (in the transient heap at 8.00 MiB) |", out)
+        self.assertIn("| **all buffers** | 87.00 |", out)
+        self.assertIn("render data at the 2M cap <= 90 MB (hero with LOD) | 59.8 MB", out)
+        # A heap holding buffers of two classes cannot be attributed: a clear error.
+        j["memory_aliased"]["offsets"]["positions"] = 0
+        (self.tmp / "hero-lod-unshadowed.json").write_text(json.dumps(j))
+        bad = self.run_table()
+        self.assertNotEqual(bad.returncode, 0)
+        self.assertIn("several memory classes", bad.stderr)
+
     def test_the_speed_of_light_ratio_comes_from_the_times_not_the_rounded_print(self):
         (self.tmp / "bench-hero.txt").write_text(
             "raster benchmark: hero on Synthetic GPU 9000\n"

@@ -35,7 +35,14 @@ struct FrameRun {
         if (ctx) EXPECT_EQ(ctx->validation_messages, 0) << "Vulkan validation messages were reported";
     }
     template <typename T>
-    std::vector<T> get(const std::string& name) { return gpu::download<T>(*ctx, renderer->resources().get(name)); }
+    std::vector<T> get(const std::string& name) {
+        // A transient whose bytes a later pass of the frame took holds that pass's data.
+        const auto later = renderer->resources().overwritten_by(name);
+        if (!later.empty())
+            ADD_FAILURE() << "'" << name << "' shares memory with '" << later[0]
+                          << "', made after it (transient aliasing): read it with RenderOptions::alias_transients = false";
+        return gpu::download<T>(*ctx, renderer->resources().get(name));
+    }
 };
 
 }  // namespace strandlab::test

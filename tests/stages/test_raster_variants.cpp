@@ -88,7 +88,9 @@ TEST(RasterVariants, AllSegmentsSameAtlasBits) {
 }
 
 TEST(RasterVariants, SortedListSameAtlasBits) {
-    FrameRun run(scene_path("small.json"), {"resolution=192,160", "effects=[\"occlusion-culling\"]"});
+    RenderOptions opt;
+    opt.alias_transients = false;  // the variants re-read the frame's raster_list
+    FrameRun run(scene_path("small.json"), {"resolution=192,160", "effects=[\"occlusion-culling\"]"}, opt);
     expect_all_identical(run, true, "raster_list", 3000);
 }
 

@@ -12,6 +12,13 @@ using strandlab::test::scene_path;
 
 namespace {
 
+// The segment lists are read back after the frame: not aliased with the later passes' buffers.
+RenderOptions lists_kept() {
+    RenderOptions opt;
+    opt.alias_transients = false;
+    return opt;
+}
+
 uint32_t visible_count(FrameRun& run, uint32_t model) {
     auto state = run.get<uint32_t>("cull_state");
     return state[4 + model * 8 + 3];
@@ -32,7 +39,7 @@ uint32_t morton(glm::ivec2 p) {
 }  // namespace
 
 TEST(Sort, CountingSortOrdersBucketsAndKeepsEverySegment) {
-    FrameRun run(scene_path("small.json"), {"resolution=200,160", "effects=[\"occlusion-culling\"]"});
+    FrameRun run(scene_path("small.json"), {"resolution=200,160", "effects=[\"occlusion-culling\"]"}, lists_kept());
     auto clip = run.get<shader::ClipVertex>("clip_vertices");
     auto sorted = run.get<uint32_t>("raster_list");
     auto unsorted = run.get<uint32_t>("cull_list");
@@ -60,7 +67,7 @@ TEST(Sort, CountingSortOrdersBucketsAndKeepsEverySegment) {
 }
 
 TEST(Sort, WorkgroupsRasterizeInMortonOrder) {
-    FrameRun run(scene_path("small.json"), {"resolution=200,160", "effects=[\"occlusion-culling\"]"});
+    FrameRun run(scene_path("small.json"), {"resolution=200,160", "effects=[\"occlusion-culling\"]"}, lists_kept());
     auto& res = run.renderer->resources();
     uint32_t n = visible_count(run, 0);
     gpu::Buffer& cap = res.create("test_order", 16 + size_t(n + 64) * 8);
