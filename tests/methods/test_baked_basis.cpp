@@ -14,6 +14,7 @@
 
 #include "methods/bake/baked_basis_fit.h"
 #include "methods/bake/baked_sh_bake.h"
+#include "methods/error_text.h"
 #include "methods/offline_services.h"
 #include "methods/reference/commands.h"
 #include "methods/baked_sh.h"
@@ -38,14 +39,7 @@ fs::path temp_file(const std::string& name) {
     return dir / name;
 }
 
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
+using test::error_of;
 
 BakedShSettings settings(const nlohmann::json& overrides) {
     BakedShMethod m;

@@ -13,6 +13,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include "methods/bake/baked_sh_bake.h"
+#include "methods/error_text.h"
 #include "methods/baked_sh.h"
 #include "methods/reference/reference_cache.h"
 #include "pipeline/core/error.h"
@@ -32,14 +33,7 @@ BakedShSettings settings(const nlohmann::json& overrides) {
     return baked_sh_settings(m.params());
 }
 
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
+using test::error_of;
 
 fs::path temp_file(const std::string& name) {
     auto dir = fs::temp_directory_path() / "strandlab_test_baked_saturate";

@@ -11,6 +11,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include "methods/bake/baked_sh_bake.h"
+#include "methods/error_text.h"
 #include "methods/offline_services.h"
 #include "methods/reference/commands.h"
 #include "methods/baked_sh.h"
@@ -250,14 +251,7 @@ BakedSh sample_data(const Scene& scene, const SceneAssets& assets, uint32_t orde
     return b;
 }
 
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
+using test::error_of;
 
 TEST(BakedShFile, RoundTripAndCorruption) {
     Scene scene = load_scene(kSmall, {"grooms[0].procedural.strands=64"});

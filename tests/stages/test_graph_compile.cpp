@@ -9,27 +9,13 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/graph.h"
+#include "stages/fake_pass.h"
 
 using namespace strandlab;
 
 namespace {
 
-// Reads `reads`, produces `writes` (as a fill would); with `modifier`, also runs the
-// cull_finalize program (reads frame, reads and writes cull_state).
-class FakePass : public Pass {
-public:
-    FakePass(gpu::Context& ctx, std::string name, std::vector<std::string> reads, std::vector<std::string> writes,
-             bool modifier = false)
-        : Pass(ctx), name_(std::move(name)) {
-        touches(std::move(reads), std::move(writes));
-        if (modifier) program("cull_finalize");
-    }
-    std::string name() const override { return name_; }
-    void record(PassContext&) override {}
-
-private:
-    std::string name_;
-};
+using test::FakePass;
 
 struct Graph {
     gpu::Context ctx{{"", true}};

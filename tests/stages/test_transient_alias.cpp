@@ -10,6 +10,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/graph.h"
 #include "pipeline/stages/transient_alias.h"
+#include "stages/fake_pass.h"
 #include "stages/frame_fixture.h"
 
 using namespace strandlab;
@@ -33,22 +34,7 @@ bool clashes(const AliasPlan& p) {
     return false;
 }
 
-// Reads `reads` and makes `writes` (as a fill would); with `modifier`, also runs the
-// cull_finalize program (reads and writes cull_state without clearing it).
-class FakePass : public Pass {
-public:
-    FakePass(gpu::Context& ctx, std::string name, std::vector<std::string> reads, std::vector<std::string> writes,
-             bool modifier = false)
-        : Pass(ctx), name_(std::move(name)) {
-        touches(std::move(reads), std::move(writes));
-        if (modifier) program("cull_finalize");
-    }
-    std::string name() const override { return name_; }
-    void record(PassContext&) override {}
-
-private:
-    std::string name_;
-};
+using test::FakePass;
 
 }  // namespace
 
