@@ -6,8 +6,10 @@
 # once with `strandlab bake` on all cores, then
 #  1. the experiment renders both from their files (errors against exact visibility, whose
 #     per-vertex table this run traces; times of the same run),
-#  2. `render` times each file again, alternating A B A B after a warm-up, so that neither
-#     follows a bake (GPU clocks) and both see the same machine state.
+#  2. experiments/device/baked_timing.sh times each file again, alternating A B A B after a
+#     warm-up, so that neither follows a bake (GPU clocks) and both see the same machine state.
+# LOCAL=1 runs the bakes and 1 on this machine (lavapipe, its 2 cores: 15 and 29 min for the
+# bakes of hero; set HERO_LIMIT, the experiment's timeout in seconds): the errors; 2 needs the GPU.
 # Into $OUT/saturate/.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -15,7 +17,15 @@ OUT="${OUT:-/tmp/strandlab-out}"
 d="$OUT/saturate"
 mkdir -p "$d"
 cfg=experiments/configs/baked-dominating-hero.json
-full() { bash experiments/device/run_full.sh "$@" 2>&1 | grep -v -E '[0-9]+% \('; }
+# LOCAL=1: this machine's build (build/bin/strandlab) on lavapipe instead of the carried binary
+# on the NVIDIA device (the errors do not depend on the device; times then are lavapipe's).
+if [ "${LOCAL:-0}" = 1 ]; then
+  full() { build/bin/strandlab "$@" 2>&1 | grep -v -E '[0-9]+% \('; }
+  dev=llvmpipe
+else
+  full() { bash experiments/device/run_full.sh "$@" 2>&1 | grep -v -E '[0-9]+% \('; }
+  dev=nvidia
+fi
 # The two sweeps' parameters as --set arguments (one value each).
 sets() { python3 - "$cfg" "$1" <<'PY'
 import json, sys
@@ -38,21 +48,11 @@ json.dump(c, open(sys.argv[2], "w"), indent=2)
 PY
 cp "$d/hero-files.json" experiments/configs/.hero-files.json
 timeout "${HERO_LIMIT:-300}" bash -c "$(declare -f full); full experiment experiments/configs/.hero-files.json \
-  --device nvidia --no-plots --out /tmp/sat-hero" > "$d/hero-log.txt"
+  --device $dev --no-plots --out /tmp/sat-hero" > "$d/hero-log.txt"
 rm -f experiments/configs/.hero-files.json
 cp /tmp/sat-hero/results.csv "$d/hero.csv"
-for round in 1 2; do
-  for i in 0 1; do
-    full render experiments/scenes/hero.json --method baked-sh --set file=/tmp/bake-$i.bsh --device nvidia \
-      --frames-timed 31 --warmup 10 --warmup-s 2 --out "/tmp/sat-time-$i-$round" > "$d/time-$i-$round-log.txt"
-    cp "/tmp/sat-time-$i-$round/baked-sh.json" "$d/time-$i-$round.json"
-  done
-done
-python3 - "$d" <<'PY'
-import json, sys, glob, os
-for f in sorted(glob.glob(os.path.join(sys.argv[1], "time-*.json"))):
-    j = json.load(open(f))
-    p = {q["name"]: q for q in j.get("passes", [])}
-    print(os.path.basename(f), "frame", j.get("gpu_frame_ms", j.get("frame_ms")), "lookup",
-          p.get("baked_sh_visibility", {}).get("ms"))
-PY
+# Then the lookups timed again, alternately (experiments/device/baked_timing.sh), unless TIMING=0
+# (short calls: the experiment's own times are side by side).
+[ "${TIMING:-1}" = 0 ] && exit 0
+[ "${LOCAL:-0}" = 1 ] && { echo "baked_saturate.sh: the timing runs on the GPU machine only" >&2; exit 0; }
+OUT="$OUT" bash experiments/device/baked_timing.sh /tmp/bake-0.bsh /tmp/bake-1.bsh shipped chosen

@@ -12,12 +12,17 @@ if ! ldconfig -p | grep -q libvulkan.so.1 || ! ldconfig -p | grep -q libGLdispat
 fi
 root=/tmp/strandlab-root
 source "$(dirname "$0")/unpack.sh"
-unpack_debs .device/debs/*.deb
+# RT=1: the runtime binary (no Embree, OpenVDB, OpenEXR: renders from baked files), whose few
+# libraries pack_full.sh puts in .device/debs-rt, for calls whose carry has no room for all.
+bin=.device/full/strandlab
+debs=.device/debs
+if [ "${RT:-0}" = 1 ]; then bin=.device/full/strandlab-rt; debs=.device/debs-rt; fi
+unpack_debs "$debs"/*.deb
 export LD_LIBRARY_PATH="$root/usr/lib/x86_64-linux-gnu:$root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
-if ldd .device/full/strandlab | grep -q "not found"; then
-  echo "run_full.sh: unresolved libraries:" >&2; ldd .device/full/strandlab | grep "not found" >&2; exit 1
+if ldd "$bin" | grep -q "not found"; then
+  echo "run_full.sh: unresolved libraries:" >&2; ldd "$bin" | grep "not found" >&2; exit 1
 fi
-if ! .device/full/strandlab info 2>/dev/null | grep -qi nvidia; then
+if ! "$bin" info 2>/dev/null | grep -qi nvidia; then
   export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
 fi
-exec .device/full/strandlab "$@"
+exec "$bin" "$@"
