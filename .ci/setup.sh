@@ -9,7 +9,7 @@ PACKAGES=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools spirv-tools
   libglm-dev nlohmann-json3-dev libcli11-dev libfmt-dev libspdlog-dev libstb-dev libtinyobjloader-dev
   libembree-dev libopenvdb-dev libboost-iostreams-dev libopenexr-dev libtbb-dev libassimp-dev
-  libgtest-dev libbenchmark-dev python3-matplotlib python3-numpy
+  libgtest-dev libbenchmark-dev python3-matplotlib python3-numpy python3-pil
   clang llvm libclang-rt-dev
 )
 missing=()

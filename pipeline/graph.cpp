@@ -163,10 +163,10 @@ void PassGraph::compile(const std::vector<std::string>& kept, const Resources* r
 
 std::vector<TransientUse> PassGraph::transient_uses(const Resources& res) const {
     std::map<std::string, TransientUse> uses;
-    const auto& passes = passes_;
-    for (uint32_t i = 0; i < passes.size(); ++i) {
-        std::vector<std::string> touched = passes[i]->inputs();
-        for (auto& o : passes[i]->outputs()) touched.push_back(o);
+    for (uint32_t i = 0; i < passes_.size(); ++i) {
+        const Pass& p = *passes_[i];
+        std::vector<std::string> touched = p.inputs();
+        touched.insert(touched.end(), p.outputs().begin(), p.outputs().end());
         for (auto& r : touched) {
             if (!res.transient(r)) continue;
             auto [it, fresh] = uses.try_emplace(r, TransientUse{r, res.size_of(r), i, i});
@@ -176,13 +176,11 @@ std::vector<TransientUse> PassGraph::transient_uses(const Resources& res) const 
             }
             // Its first pass must make it from nothing: memory shared with others holds their
             // bytes before that pass.
-            const auto& in = passes[i]->inputs();
-            const bool reads = std::find(in.begin(), in.end(), r) != in.end();
-            const auto& out = passes[i]->outputs();
-            const bool writes = std::find(out.begin(), out.end(), r) != out.end();
-            if (!writes || (reads && !passes[i]->clears(r)))
+            const bool reads = std::find(p.inputs().begin(), p.inputs().end(), r) != p.inputs().end();
+            const bool writes = std::find(p.outputs().begin(), p.outputs().end(), r) != p.outputs().end();
+            if (!writes || (reads && !p.clears(r)))
                 fail("internal: transient buffer '{}' is {} by pass '{}' before any pass of the frame writes it",
-                     r, writes ? "read and written" : "read", passes[i]->name());
+                     r, writes ? "read and written" : "read", p.name());
         }
     }
     std::vector<TransientUse> out;

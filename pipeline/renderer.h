@@ -38,8 +38,8 @@ struct RenderOptions {
     uint32_t shaded_format = 0;
     // Transients (pipeline/stages/transient_alias.h) share memory where their lifetimes in the
     // frame do not overlap (pipeline.alias_transients). Off where a caller reads an
-    // intermediate buffer after the frame (bench raster re-reads the segment lists; the CPU
-    // twins read them back), since a later pass of the frame overwrites its bytes.
+    // intermediate buffer after the frame whose bytes a later pass takes (bench raster re-reads
+    // the segment lists; the sort tests read them back).
     bool alias_transients = true;
     // Non-zero: the frame's passes reach the graph in a shuffled order (GraphOptions; tests).
     uint32_t graph_add_order_seed = 0;

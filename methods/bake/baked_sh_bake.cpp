@@ -114,7 +114,8 @@ RayCrossings count_crossings(const EmbreeScene& scene, const glm::vec3& o, const
 }
 
 float saturation_cap(float floor, float t_fibre) {
-    if (!(floor > 0.f) || !(t_fibre > 0.f) || !(t_fibre < 1.f)) return floor > 0.f && t_fibre <= 0.f ? 1.f : INFINITY;
+    if (!(floor > 0.f) || t_fibre >= 1.f) return INFINITY;  // off, or a fibre that passes everything
+    if (!(t_fibre > 0.f)) return 1.f;                        // an opaque fibre: one crossing blocks
     // At least one crossing: a fibre that already passes less than the floor still blocks.
     return std::max(1.f, std::log(floor) / std::log(t_fibre));
 }

@@ -27,30 +27,8 @@ static VkDeviceMemory allocate(Context& ctx, const VkMemoryRequirements& req, Vk
     return memory;
 }
 
-Buffer create_buffer(Context& ctx, VkDeviceSize size, const std::string& name, Memory mem) {
-    Buffer b;
-    b.name = name;
-    b.size = size < 16 ? 16 : size;
-    if (b.size > ctx.props.limits.maxStorageBufferRange && mem == Memory::DeviceLocal)
-        fail("buffer '{}' needs {} bytes, more than this device's maxStorageBufferRange ({})", name, b.size,
-             ctx.props.limits.maxStorageBufferRange);
-    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-    bi.size = b.size;
-    bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-    VK_CHECK(vkCreateBuffer(ctx.device, &bi, nullptr, &b.buffer));
-    VkMemoryRequirements req;
-    vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
-    b.memory = allocate(ctx, req,
-                        mem == Memory::DeviceLocal
-                            ? VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT
-                            : VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                        name);
-    VK_CHECK(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0));
-    if (mem == Memory::Staging) VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
-    return b;
-}
-
 namespace {
+// Every buffer has the same usage, so one heap's memory type suits them all (transients).
 VkBuffer make_storage_buffer(Context& ctx, VkDeviceSize size) {
     VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     bi.size = size;
@@ -69,6 +47,27 @@ VkMemoryRequirements storage_requirements(Context& ctx, VkDeviceSize size) {
     return req;
 }
 }  // namespace
+
+Buffer create_buffer(Context& ctx, VkDeviceSize size, const std::string& name, Memory mem) {
+    Buffer b;
+    b.name = name;
+    b.size = size < 16 ? 16 : size;
+    if (b.size > ctx.props.limits.maxStorageBufferRange && mem == Memory::DeviceLocal)
+        fail("buffer '{}' needs {} bytes, more than this device's maxStorageBufferRange ({})", name, b.size,
+             ctx.props.limits.maxStorageBufferRange);
+    b.buffer = make_storage_buffer(ctx, b.size);
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
+    b.memory = allocate(ctx, req,
+                        mem == Memory::DeviceLocal
+                            ? VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT
+                            : VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                        name);
+    VK_CHECK(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0));
+    if (mem == Memory::Staging) VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+    return b;
+}
+
 
 VkDeviceMemory allocate_buffer_heap(Context& ctx, VkDeviceSize bytes, const std::string& name) {
     VkMemoryRequirements req = storage_requirements(ctx, 16);

@@ -29,7 +29,7 @@ enum class Memory { DeviceLocal, Staging };
 
 Buffer create_buffer(Context& ctx, VkDeviceSize size, const std::string& name, Memory mem = Memory::DeviceLocal);
 // Device-local memory of `bytes` that any storage buffer create_buffer makes can be bound to
-// (transient aliasing: several buffers at offsets of it, Resources::alias_transients), and the
+// (transient aliasing: several buffers at offsets of it, Resources::apply_alias_plan), and the
 // alignment such a buffer's offset needs. The caller frees the memory (vkFreeMemory).
 VkDeviceMemory allocate_buffer_heap(Context& ctx, VkDeviceSize bytes, const std::string& name);
 VkDeviceSize buffer_alignment(Context& ctx);

@@ -26,6 +26,7 @@ PLOT_MOTION = REPO / "experiments" / "figures" / "plot_baked_motion.py"
 PLOT_REBAKE = REPO / "experiments" / "figures" / "plot_dynamic_rebake.py"
 PLOT_SCALING = REPO / "experiments" / "figures" / "plot_scaling.py"
 TARGETS_TABLE = REPO / "experiments" / "figures" / "targets_table.py"
+COMPARE_CROPS = REPO / "experiments" / "figures" / "compare_crops.py"
 sys.path.insert(0, str(PLOT.parent))
 
 try:
@@ -575,6 +576,42 @@ class ScalingPlot(unittest.TestCase):
         p = self.run_plot(self.tmp)
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("different devices", p.stderr)
+
+
+class CompareCrops(unittest.TestCase):
+    """compare_crops.py: the reference, each row's crop over its heatmap, in CSV order."""
+
+    def test_lays_out_each_row_and_names_a_missing_image(self):
+        from PIL import Image
+        tmp = pathlib.Path(tempfile.mkdtemp())
+        (tmp / "images").mkdir()
+        colours = {"ref.png": (255, 0, 0), "a.png": (0, 255, 0), "a_heat.png": (0, 0, 255),
+                   "b.png": (255, 255, 0), "b_heat.png": (0, 255, 255)}
+        for name, c in colours.items():
+            Image.new("RGB", (64, 32), c).save(tmp / "images" / name)
+        (tmp / "manifest.json").write_text(json.dumps(
+            {"scenes": [{"label": "s", "reference_visibility_image": "ref.png"}]}))
+        write_csv(tmp / "results.csv", [
+            {"scene": "s", "method": "m", "params": "file=/x.bsh k=1", "image": "a.png", "heatmap": "a_heat.png"},
+            {"scene": "s", "method": "m", "params": "k=2", "image": "b.png", "heatmap": "b_heat.png"}],
+            columns=["scene", "method", "params", "image", "heatmap"])
+        out = tmp / "out.jpg"
+        r = subprocess.run([sys.executable, str(COMPARE_CROPS), str(tmp), str(out), "--width", "100"],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        img = Image.open(out).convert("RGB")
+        self.assertEqual(img.size, (300, 2 * (50 + 30)))
+        near = lambda p, c: all(abs(a - b) < 40 for a, b in zip(img.getpixel(p), c))
+        self.assertTrue(near((50, 55), colours["ref.png"]))      # top row: reference, a, b
+        self.assertTrue(near((150, 55), colours["a.png"]))
+        self.assertTrue(near((250, 55), colours["b.png"]))
+        self.assertTrue(near((150, 135), colours["a_heat.png"]))  # under each, its heatmap
+        self.assertTrue(near((250, 135), colours["b_heat.png"]))
+        self.assertTrue(near((50, 135), (255, 255, 255)))         # nothing under the reference
+        (tmp / "images" / "b_heat.png").unlink()
+        bad = subprocess.run([sys.executable, str(COMPARE_CROPS), str(tmp), str(out)], capture_output=True, text=True)
+        self.assertNotEqual(bad.returncode, 0)
+        self.assertIn("b_heat.png", bad.stderr)
 
 
 class TargetsTable(unittest.TestCase):
