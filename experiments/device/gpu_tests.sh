@@ -16,7 +16,8 @@ if ! ldconfig -p | grep -q libvulkan.so.1 || ! ldconfig -p | grep -q libGLdispat
 fi
 root=/tmp/strandlab-root
 source experiments/device/unpack.sh
-unpack_debs .device/debs/*.deb .device/tests/*.deb
+# DEBS=.device/debs-rt: the runtime's few packages, all the test executables link.
+unpack_debs "${DEBS:-.device/debs}"/*.deb .device/tests/*.deb
 export LD_LIBRARY_PATH="$root/usr/lib/x86_64-linux-gnu:$root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
 export VK_LAYER_PATH="$root/usr/share/vulkan/explicit_layer.d"
 export STRANDLAB_SHADERS="$PWD/.device/full/shaders" STRANDLAB_VALIDATION=1

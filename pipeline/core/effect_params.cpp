@@ -31,6 +31,9 @@ const std::map<std::string, Section>& sections() {
            flag("collision_skip", false,
                 "skip the collision test of a vertex that the SDF's value at its prediction and the SDF's Lipschitz "
                 "bound prove outside the margin (the same result; that value's fetch does not wait on the chain)"),
+           flag("sdf_gradient", false,
+                "the SDF grid holds each voxel's gradient beside its distance: one sample per collision step "
+                "instead of seven (central differences); within one collision margin of them"),
            flag("sdf_image", true,
                 "sample the head SDF from a 3D image with the texture unit's trilinear filter (within one collision "
                 "margin of the buffer's result)")},

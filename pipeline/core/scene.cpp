@@ -390,6 +390,7 @@ SimulationParams parse_simulation(const Node& n, const std::filesystem::path& ba
     p.state = state == "workgroup" ? SimState::Workgroup : state == "private" ? SimState::Private : SimState::Global;
     p.sdf_image = v["sdf_image"].get<bool>();
     p.collision_skip = v["collision_skip"].get<bool>();
+    p.sdf_gradient = v["sdf_gradient"].get<bool>();
     return p;
 }
 

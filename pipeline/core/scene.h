@@ -147,6 +147,9 @@ struct SimulationParams {
     // Skip collisions the SDF's Lipschitz bound rules out (the same result; shaders/stages/simulate.glsl).
     // Off: on an H100 it is 1.06x slower on training-long, 0.99x on hero (results/perf/h100-2026-12-23c/).
     bool collision_skip = false;
+    // The SDF grid holds each voxel's gradient beside its distance (DenseSdf::with_gradient): a
+    // collision step takes one sample instead of seven (central differences). Image or buffer.
+    bool sdf_gradient = false;
 };
 
 // `wind` (SCENE.md; needs the `wind` effect): an acceleration field on the hair.

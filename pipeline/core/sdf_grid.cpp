@@ -30,6 +30,18 @@ glm::vec3 DenseSdf::gradient(const glm::vec3& p) const {
            (2.f * h);
 }
 
+std::vector<glm::vec4> DenseSdf::with_gradient() const {
+    std::vector<glm::vec4> out(values.size());
+    for (uint32_t k = 0; k < dims.z; ++k)
+        for (uint32_t j = 0; j < dims.y; ++j)
+            for (uint32_t i = 0; i < dims.x; ++i) {
+                size_t v = i + dims.x * (j + size_t(dims.y) * k);
+                glm::vec3 centre = origin + (glm::vec3(i, j, k) + 0.5f) * voxel;
+                out[v] = glm::vec4(values[v], gradient(centre));
+            }
+    return out;
+}
+
 SdfLayout sdf_layout(const Bounds& region, uint32_t resolution, float band) {
     if (region.empty()) fail("sdf: empty region");
     if (resolution < 8 || resolution > 512) fail("sdf: resolution {} is outside 8..512", resolution);

@@ -29,6 +29,9 @@ struct DenseSdf {
     // Trilinear sample at a world point (clamped to the grid).
     float sample(const glm::vec3& p) const;
     glm::vec3 gradient(const glm::vec3& p) const;  // central differences of sample()
+    // Per voxel (distance, gradient() at its centre), in `values`' order: a grid whose trilinear
+    // sample gives a collision step's distance and direction at once.
+    std::vector<glm::vec4> with_gradient() const;
 };
 
 struct SdfLayout {

@@ -80,19 +80,23 @@ void SimulationEffect::prepare(EffectSetup& s) {
         sdf_.source = "none";
     }
     double sdf_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    gpu::Buffer& sdf_buffer = s.res.create("head_sdf", sdf_.values.size() * 4);
-    gpu::upload(s.gpu, sdf_buffer, sdf_.values);
+    // One float a voxel, or four with the gradient (the shader's SDF_GRADIENT).
+    sdf_gradient_ = p.sdf_gradient;
+    gpu::Buffer& sdf_buffer = s.res.create("head_sdf", sdf_.values.size() * (sdf_gradient_ ? 16 : 4));
+    if (sdf_gradient_) gpu::upload(s.gpu, sdf_buffer, sdf_.with_gradient());
+    else gpu::upload(s.gpu, sdf_buffer, sdf_.values);
     const VkExtent3D e{sdf_.dims.x, sdf_.dims.y, sdf_.dims.z};
+    const VkFormat format = sdf_gradient_ ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT;
     if (sdf_image_) {
         // As the density's image: a device that cannot hold it reads the buffer instead.
-        const std::string why = gpu::image3d_unsupported(s.gpu, e, VK_FORMAT_R32_SFLOAT);
+        const std::string why = gpu::image3d_unsupported(s.gpu, e, format);
         if (!why.empty()) {
             spdlog::warn("simulation: sdf_image: {}; it reads the SDF buffer instead", why);
             sdf_image_ = false;
         }
     }
     if (sdf_image_) {  // a copy in a 3D image, once (the SDF is in head space: it never changes)
-        gpu::Buffer& image = s.res.create_image3d("head_sdf_image", e, VK_FORMAT_R32_SFLOAT, 4);
+        gpu::Buffer& image = s.res.create_image3d("head_sdf_image", e, format, sdf_gradient_ ? 16 : 4);
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = e;
@@ -118,13 +122,15 @@ void SimulationEffect::prepare(EffectSetup& s) {
                       {"voxel", sdf_.voxel},
                       {"band", sdf_.band},
                       {"seconds", sdf_s},
-                      {"bytes", sdf_.values.size() * 4}}},
+                      {"bytes", sdf_.values.size() * (sdf_gradient_ ? 16 : 4)},
+                      {"gradient", sdf_gradient_},
+                      {"image", sdf_image_}}},
              {"state_bytes", uint64_t(vertices_) * 16 * 4}};
 }
 
 std::vector<PassPtr> SimulationEffect::passes(gpu::Context& ctx) {
     std::vector<PassPtr> out;
-    out.push_back(make_simulate_pass(ctx, strands_, !skinning_, longest_strand_, state_, sdf_image_));
+    out.push_back(make_simulate_pass(ctx, strands_, !skinning_, longest_strand_, state_, sdf_image_, sdf_gradient_));
     // The density grid after skinning (world space). If the visibility method prepared its
     // own density volume later (it re-created the buffers), the graph keeps the method's pass
     // and drops this one (shared producers: PassGraph::compile).

@@ -38,6 +38,7 @@ private:
     uint32_t longest_strand_ = 0;  // vertices of the longest simulated strand
     SimState state_ = SimState::Global;
     bool sdf_image_ = false;
+    bool sdf_gradient_ = false;  // the SDF's voxels hold (distance, gradient)
     bool skinning_ = false;
     DenseSdf sdf_;
     std::unique_ptr<DensityVolume> density_;

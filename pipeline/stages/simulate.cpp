@@ -13,7 +13,7 @@ constexpr uint32_t kBytesPerVertex = 28;
 // The longest strand the private arrays hold (longer strands run in global memory).
 constexpr uint32_t kPrivateCap = 256;
 
-// Specialization {strands per group, vertices per lane, staged}. Workgroup memory: 32
+// Specialization {strands per group, vertices per lane, staged} (the gradient flag follows). Workgroup memory: 32
 // strands a group (a warp), fewer when long strands would not fit the device's workgroup
 // memory, global memory when even one strand does not. Private arrays: 64 a group, arrays
 // of the longest strand's vertices.
@@ -27,11 +27,16 @@ std::vector<uint32_t> simulate_spec(const gpu::Context& ctx, uint32_t longest, S
     return {lanes, longest, 1u};
 }
 
+std::vector<uint32_t> spec_with_gradient(std::vector<uint32_t> spec, bool sdf_gradient) {
+    spec.push_back(sdf_gradient ? 1u : 0u);
+    return spec;
+}
+
 class SimulatePass : public Pass {
 public:
     SimulatePass(gpu::Context& ctx, uint32_t strands, bool writes_positions, uint32_t longest, SimState state,
-                 bool sdf_image)
-        : Pass(ctx), spec_(simulate_spec(ctx, longest, state)),
+                 bool sdf_image, bool sdf_gradient)
+        : Pass(ctx), spec_(spec_with_gradient(simulate_spec(ctx, longest, state), sdf_gradient)),
           // Under skinning the simulation never writes `positions` (sim_params' flags.x is 0):
           // skin does, from sim_pos.
           prog_(program(sdf_image ? "simulate_sdf_image" : "simulate", spec_,
@@ -50,7 +55,7 @@ private:
 };
 }  // namespace
 PassPtr make_simulate_pass(gpu::Context& ctx, uint32_t strands, bool writes_positions, uint32_t longest,
-                           SimState state, bool sdf_image) {
-    return std::make_unique<SimulatePass>(ctx, strands, writes_positions, longest, state, sdf_image);
+                           SimState state, bool sdf_image, bool sdf_gradient) {
+    return std::make_unique<SimulatePass>(ctx, strands, writes_positions, longest, state, sdf_image, sdf_gradient);
 }
 }  // namespace strandlab

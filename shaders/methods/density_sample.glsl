@@ -2,7 +2,8 @@
 // and the interval of a ray over which they can be non-zero. Define DENSITY_BINDING to have
 // the volume declared at that binding: the buffer `density`, or with DENSITY_ATLAS defined
 // its 3D image `density_atlas` (each grid at its atlas_origin). Otherwise include after
-// declaring one of them yourself.
+// declaring one of them yourself. Define DENSITY_TRANSMITTANCE, with `frame`, `models` and
+// `grids` declared before the include, to have density_transmittance.
 #ifndef STRANDLAB_DENSITY_SAMPLE_GLSL
 #define STRANDLAB_DENSITY_SAMPLE_GLSL
 #include "methods/density_grid.h"
@@ -44,6 +45,17 @@ float density_sample(DensityGridGpu g, vec3 p) {
 }
 #endif
 
+// The sum of density samples at p + wi (t0 + (k + offset) dt), k < steps, stopped once it
+// exceeds sum_cut. The test runs after every 4 samples, so that 4 fetches are in flight where
+// a test after each one waits for every fetch in turn; the samples past the cut this adds
+// only lower a transmittance that is already below the cut's (the callers return 0 there).
+float density_march(DensityGridGpu g, vec3 p, vec3 wi, float t0, float dt, float offset, uint steps, float sum_cut) {
+    float sum = 0.0;
+    for (uint k = 0u; k < steps && sum <= sum_cut; k += 4u)
+        for (uint j = k; j < min(k + 4u, steps); ++j) sum += density_sample(g, p + wi * (t0 + (float(j) + offset) * dt));
+    return sum;
+}
+
 // [t0, t1] of the ray o + t d (t >= 0) inside the box where samples can be non-zero: the
 // grid's box grown by half a voxel, so a march across it integrates every voxel's full
 // trilinear footprint. Empty when t1 <= t0.
@@ -58,4 +70,25 @@ vec2 density_ray_interval(DensityGridGpu g, vec3 o, vec3 d) {
     float t1 = min(min(tmax.x, tmax.y), tmax.z);
     return vec2(t0, t1);
 }
+
+#ifdef DENSITY_TRANSMITTANCE
+// Transmittance from p along w up to t_max through every groom's grid: prod_g t_g^tau_g
+// (tau_g: expected fibre crossings, `steps` samples at (k + offset) dt from start_offset
+// voxels off p to where the ray leaves the grid). With early_stop a march ends once its
+// result would round to 0 in 8 bits (dense hair: most rays end early) and the result is 0.
+float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offset, bool early_stop, float start_offset) {
+    float T = 1.0;
+    for (uint s = 0u; s < frame.screen.w; ++s) {
+        DensityGridGpu g = grids[models[s].vertices.w];
+        vec2 t = density_ray_interval(g, p, w);
+        float t0 = max(t.x, start_offset * g.origin_voxel.w), t1 = min(t.y, t_max);
+        if (!(t1 > t0)) continue;
+        float dt = (t1 - t0) / float(steps), t_fibre = models[s].shadow.x;
+        float sum_cut = early_stop && t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * dt) : 1e30;
+        T *= crossings_to_transmittance(density_march(g, p, w, t0, dt, offset, steps, sum_cut) * dt, t_fibre);
+        if (early_stop && T < 0.5 / 255.0) return 0.0;
+    }
+    return T;
+}
+#endif
 #endif

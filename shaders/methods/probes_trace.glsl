@@ -25,30 +25,12 @@ layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 3) readonly buffer DensityGrids { DensityGridGpu grids[]; };
 #define DENSITY_BINDING 4  // the density buffer, or its 3D image (methods/density_sample.glsl)
+#define DENSITY_TRANSMITTANCE
 #include "methods/density_sample.glsl"
 layout(std430, binding = 5) readonly buffer ProbeVertex { uint probe_vertex[]; };
 layout(std430, binding = 6) readonly buffer ProbesGramInverse { float gram_inverse[]; };  // 9x9, row-major (sg)
 layout(std430, binding = 7) writeonly buffer ProbeCoeffs { float probe_coeffs[]; };
 layout(push_constant) uniform Push { ProbesTracePush pc; };
-
-// Transmittance from p along wi out of every grid; `jitter` in [0, 1) places the samples.
-float transmittance_along(vec3 p, vec3 wi, float jitter) {
-    float T = 1.0;
-    for (uint s = 0u; s < frame.screen.w; ++s) {
-        DensityGridGpu g = grids[models[s].vertices.w];
-        vec2 t = density_ray_interval(g, p, wi);
-        float t0 = max(t.x, pc.start_offset * g.origin_voxel.w), t1 = t.y;
-        if (!(t1 > t0)) continue;
-        float dt = (t1 - t0) / float(STEPS), sum = 0.0, t_fibre = models[s].shadow.x;
-        // Stop once the result would round to 0 in 8 bits.
-        float sum_cut = t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * dt) : 1e30;
-        for (uint k = 0u; k < STEPS && sum <= sum_cut; ++k)
-            sum += density_sample(g, p + wi * (t0 + (float(k) + jitter) * dt));
-        T *= crossings_to_transmittance(sum * dt, t_fibre);
-        if (T < 0.5 / 255.0) return 0.0;
-    }
-    return T;
-}
 
 void main() {
     uint i = gl_GlobalInvocationID.x;
@@ -62,7 +44,7 @@ void main() {
     for (uint j = 0u; j < RAYS; ++j) {
         vec3 wi = probes_ray_direction(q, j, RAYS);
         float jitter = probes_unit(probes_hash(probe * RAYS + j + pc.seed * 0x632BE5ABu));
-        float V = transmittance_along(p, wi, jitter);
+        float V = density_transmittance(p, wi, 1e30, STEPS, jitter, true, pc.start_offset);
         if (!(V >= 0.0)) V = 1.0;  // a non-finite vertex: keep it lit rather than spread NaN
         probes_basis_eval(BASIS, pc.sharpness, wi, b);
         for (uint k = 0u; k < PROBES_MAX_COEFFS; ++k) { S[k] += b[k] * V; Q[k] += b[k]; }

@@ -26,28 +26,11 @@ layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 3) readonly buffer DensityGrids { DensityGridGpu grids[]; };
 #define DENSITY_BINDING 4  // the density buffer, or its 3D image (methods/density_sample.glsl)
+#define DENSITY_TRANSMITTANCE
 #include "methods/density_sample.glsl"
 // Read back too: a light sharing an earlier group's direction copies that light's byte.
 layout(std430, binding = 5) buffer LightVisibility { uint light_visibility[]; };
 layout(push_constant) uniform Push { RaymarchPush pc; };
-
-float transmittance_towards(vec3 p, vec3 wi, float light_distance) {
-    float T = 1.0;
-    for (uint s = 0u; s < frame.screen.w; ++s) {
-        DensityGridGpu g = grids[models[s].vertices.w];
-        vec2 t = density_ray_interval(g, p, wi);
-        float t0 = max(t.x, pc.start_offset * g.origin_voxel.w), t1 = min(t.y, light_distance);
-        if (!(t1 > t0)) continue;
-        float dt = (t1 - t0) / float(STEPS), sum = 0.0, t_fibre = models[s].shadow.x;
-        // Stop once the result would round to 0 in 8 bits (dense hair: most rays end early).
-        float sum_cut = EARLY_STOP && t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * dt) : 1e30;
-        for (uint k = 0u; k < STEPS && sum <= sum_cut; ++k)
-            sum += density_sample(g, p + wi * (t0 + (float(k) + 0.5) * dt));
-        T *= crossings_to_transmittance(sum * dt, t_fibre);
-        if (EARLY_STOP && T < 0.5 / 255.0) return 0.0;
-    }
-    return T;
-}
 
 // The first light k <= j whose shadow rays from any point are light j's: both cast shadows,
 // and both are directional with one direction, or both positional at one position. The
@@ -86,7 +69,7 @@ void main() {
             if (!ls.shadows) continue;
             uint k = SHARE_DIRECTIONS ? share_source[l0 + j] : l0 + j;
             if (k == l0 + j) {
-                vis[j] = transmittance_towards(p, ls.wi, ls.distance);
+                vis[j] = density_transmittance(p, ls.wi, ls.distance, STEPS, 0.5, EARLY_STOP, pc.start_offset);
                 // A non-finite vertex gives NaN, which would pack to an undefined byte: keep it lit.
                 if (!(vis[j] >= 0.0)) vis[j] = 1.0;
             } else if (k >= l0) {

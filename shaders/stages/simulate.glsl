@@ -8,7 +8,9 @@
 // per frame and out once. A strand longer than LANE_CAP vertices runs in global memory (the
 // same arithmetic, same result). The head SDF is read from the buffer `head_sdf` (trilinear
 // in the shader) or, with SDF_IMAGE defined, from the 3D image `head_sdf_image` (the texture
-// unit's trilinear filter: one fetch per sample instead of eight loads).
+// unit's trilinear filter: one fetch per sample instead of eight loads). With SDF_GRADIENT the
+// grid's voxels hold the distance and its gradient (DenseSdf::with_gradient), so each collision
+// step takes one sample where central differences take seven.
 // Per substep: predict p = x + dt v + dt^2 a (gravity, wind, air drag); follow the leader
 // p_i <- p_{i-1} + L_i (p_i - p_{i-1}) / |p_i - p_{i-1}|, with the head SDF pushing p_i
 // out (then projected back on the length sphere); its correction is d_i = p_i(after) - p_i(before);
@@ -20,6 +22,7 @@
 layout(local_size_x_id = 0) in;             // strands per workgroup (simulate.cpp picks them)
 layout(constant_id = 1) const uint LANE_CAP = 1;  // vertices per lane in workgroup memory
 layout(constant_id = 2) const uint STAGED = 0;    // 1: workgroup memory, 2: private arrays
+layout(constant_id = 3) const uint SDF_GRADIENT = 0;  // 1: the SDF's voxels are (distance, gradient)
 
 layout(std430, binding = 0) readonly buffer SimParams { SimParamsGpu prm; };
 layout(std430, binding = 1) readonly buffer SimRanges { uvec2 ranges[]; };    // first vertex, count
@@ -27,7 +30,7 @@ layout(std430, binding = 2) readonly buffer SimRest { vec4 rest[]; };         //
 #ifdef SDF_IMAGE
 layout(binding = 3) uniform sampler3D head_sdf_image;
 #else
-layout(std430, binding = 3) readonly buffer HeadSdf { float sdf[]; };
+layout(std430, binding = 3) readonly buffer HeadSdf { float sdf[]; };  // 1 or 4 floats a voxel
 #endif
 layout(std430, binding = 4) buffer SimPos { vec4 sim_pos[]; };             // 2 halves (ping-pong)
 layout(std430, binding = 5) buffer SimVel { vec4 sim_vel[]; };
@@ -45,29 +48,33 @@ vec3 l_v[PRIVATE_CAP];
 
 // The state of vertex i of the lane's strand this frame: staged (workgroup memory or the
 // private arrays), else the frame's half of sim_pos / sim_vel (g = dst + first + i).
-struct Strand { bool staged; uint base; uint g; };
+// Workgroup memory is vertex-major (slot i * lanes + lane): the lanes of a warp, at the same
+// vertex of their strands, touch consecutive words, where strand-major slots 33 vec4 apart
+// put 8 lanes on each bank.
+struct Strand { bool staged; uint lane; uint g; };
+uint slot(Strand st, uint i) { return i * gl_WorkGroupSize.x + st.lane; }
 vec3 get_x(Strand st, uint i) {
     if (!st.staged) return sim_pos[st.g + i].xyz;
-    return STAGED == 2u ? l_p[i].xyz : s_p[st.base + i].xyz;
+    return STAGED == 2u ? l_p[i].xyz : s_p[slot(st, i)].xyz;
 }
 vec3 get_v(Strand st, uint i) {
     if (!st.staged) return sim_vel[st.g + i].xyz;
     if (STAGED == 2u) return l_v[i];
-    uint k = 3u * (st.base + i);
+    uint k = 3u * slot(st, i);
     return vec3(s_v[k], s_v[k + 1u], s_v[k + 2u]);
 }
 float get_len(Strand st, uint i, uint first) {
     if (!st.staged) return rest[first + i].w;
-    return STAGED == 2u ? l_p[i].w : s_p[st.base + i].w;
+    return STAGED == 2u ? l_p[i].w : s_p[slot(st, i)].w;
 }
 void set_len(Strand st, uint i, float len) {
     if (STAGED == 2u) l_p[i].w = len;
-    else s_p[st.base + i].w = len;
+    else s_p[slot(st, i)].w = len;
 }
 void set_x(Strand st, uint i, vec3 x) {
     if (!st.staged) sim_pos[st.g + i] = vec4(x, 0.0);
     else if (STAGED == 2u) l_p[i].xyz = x;
-    else s_p[st.base + i].xyz = x;
+    else s_p[slot(st, i)].xyz = x;
 }
 void set_v(Strand st, uint i, vec3 v) {
     if (!st.staged) {
@@ -75,37 +82,41 @@ void set_v(Strand st, uint i, vec3 v) {
     } else if (STAGED == 2u) {
         l_v[i] = v;
     } else {
-        uint k = 3u * (st.base + i);
+        uint k = 3u * slot(st, i);
         s_v[k] = v.x;
         s_v[k + 1u] = v.y;
         s_v[k + 2u] = v.z;
     }
 }
 
+// sdf_sample4: (distance, gradient) with SDF_GRADIENT, (distance, 0, 0, *) without.
 #ifdef SDF_IMAGE
 // Clamped to the outermost texel centres, as the buffer's version clamps its grid coordinate.
-float sdf_sample(vec3 p) {
+vec4 sdf_sample4(vec3 p) {
     vec3 dims = vec3(prm.sdf_dims.xyz);
     vec3 u = clamp((p - prm.sdf_origin_voxel.xyz) / prm.sdf_origin_voxel.w, vec3(0.5), dims - 0.5);
-    return textureLod(head_sdf_image, u / dims, 0.0).r;
+    return textureLod(head_sdf_image, u / dims, 0.0);
 }
 #else
-float sdf_at(ivec3 i) {
+vec4 sdf_at(ivec3 i) {
     ivec3 d = ivec3(prm.sdf_dims.xyz);
     i = clamp(i, ivec3(0), d - 1);
-    return sdf[i.x + d.x * (i.y + d.y * i.z)];
+    uint k = uint(i.x + d.x * (i.y + d.y * i.z));
+    if (SDF_GRADIENT == 0u) return vec4(sdf[k], 0.0, 0.0, 0.0);
+    return vec4(sdf[4u * k], sdf[4u * k + 1u], sdf[4u * k + 2u], sdf[4u * k + 3u]);
 }
-float sdf_sample(vec3 p) {
+vec4 sdf_sample4(vec3 p) {
     vec3 g = clamp((p - prm.sdf_origin_voxel.xyz) / prm.sdf_origin_voxel.w - 0.5, vec3(0.0), vec3(prm.sdf_dims.xyz) - 1.0);
     ivec3 i0 = min(ivec3(g), ivec3(prm.sdf_dims.xyz) - 2);
     vec3 f = g - vec3(i0);
-    float c00 = mix(sdf_at(i0), sdf_at(i0 + ivec3(1, 0, 0)), f.x);
-    float c01 = mix(sdf_at(i0 + ivec3(0, 1, 0)), sdf_at(i0 + ivec3(1, 1, 0)), f.x);
-    float c10 = mix(sdf_at(i0 + ivec3(0, 0, 1)), sdf_at(i0 + ivec3(1, 0, 1)), f.x);
-    float c11 = mix(sdf_at(i0 + ivec3(0, 1, 1)), sdf_at(i0 + ivec3(1, 1, 1)), f.x);
+    vec4 c00 = mix(sdf_at(i0), sdf_at(i0 + ivec3(1, 0, 0)), f.x);
+    vec4 c01 = mix(sdf_at(i0 + ivec3(0, 1, 0)), sdf_at(i0 + ivec3(1, 1, 0)), f.x);
+    vec4 c10 = mix(sdf_at(i0 + ivec3(0, 0, 1)), sdf_at(i0 + ivec3(1, 0, 1)), f.x);
+    vec4 c11 = mix(sdf_at(i0 + ivec3(0, 1, 1)), sdf_at(i0 + ivec3(1, 1, 1)), f.x);
     return mix(mix(c00, c01, f.y), mix(c10, c11, f.y), f.z);
 }
 #endif
+float sdf_sample(vec3 p) { return sdf_sample4(p).x; }
 vec3 sdf_gradient(vec3 p) {
     float h = 0.5 * prm.sdf_origin_voxel.w;
     return vec3(sdf_sample(p + vec3(h, 0, 0)) - sdf_sample(p - vec3(h, 0, 0)),
@@ -116,9 +127,10 @@ vec3 sdf_gradient(vec3 p) {
 vec3 collide(vec3 p) {
     if (prm.sdf_dims.w == 0u) return p;
     for (int k = 0; k < 3; ++k) {
-        float d = sdf_sample(p);
+        vec4 s = sdf_sample4(p);
+        float d = s.x;
         if (d >= prm.collision.x) break;
-        vec3 g = sdf_gradient(p);
+        vec3 g = SDF_GRADIENT == 1u ? s.yzw : sdf_gradient(p);
         float gl = length(g);
         if (gl < 1e-12) break;
         p += (prm.collision.x - d) * g / gl;
@@ -137,6 +149,24 @@ vec3 gust(vec3 p, float t) {
                 sin(f * p.x + 1.9 * t + 2.0) * cos(f * 0.9 * p.y + 1.3 * t));
 }
 
+// Vertex i's state before the step and its prediction p = x + dt v + dt^2 a, with the SDF at p
+// when collision_skip tests it.
+struct Ahead { vec3 x; vec3 p; float len; float d_pred; };
+Ahead predict(Strand st, uint i, uint first, float t, float drag, bool skip_test) {
+    float dt = prm.gravity_dt.w;
+    vec3 x = get_x(st, i);
+    vec3 vel = get_v(st, i) * drag;
+    vec3 a = prm.gravity_dt.xyz;
+    // Without wind the gusts add exact zeros: skip their twelve sines and cosines.
+    // (Added one term at a time: the sum rounds as (gravity + steady) + gusts did.)
+    if (any(notEqual(prm.wind.xyz, vec3(0.0)))) {
+        a += prm.wind.xyz * (1.0 + prm.wind.w * gust(x, t).x);
+        a += length(prm.wind.xyz) * prm.wind.w * gust(x.zxy, t);
+    }
+    vec3 p = x + dt * vel + dt * dt * a;
+    return Ahead(x, p, get_len(st, i, first), skip_test ? sdf_sample(p) : 0.0);
+}
+
 void main() {
     uint s = gl_GlobalInvocationID.x;
     if (s >= prm.counts.x) return;  // no barriers below: each lane owns its slice
@@ -146,7 +176,7 @@ void main() {
     // A new frame first commits the last result; a repeated frame re-runs from the same
     // committed state, so warm-up and timing repeats give identical results.
     uint dst = nv;
-    Strand st = Strand(STAGED != 0u && n <= LANE_CAP, gl_LocalInvocationID.x * LANE_CAP, dst + first);
+    Strand st = Strand(STAGED != 0u && n <= LANE_CAP, gl_LocalInvocationID.x, dst + first);
     float dt = prm.gravity_dt.w;
     float damping = prm.wind_time.z;
     float drag = exp(-prm.wind_time.w * dt);
@@ -176,28 +206,21 @@ void main() {
         set_v(st, 0u, vec3(0.0));
         vec3 prev_p = root;          // p_{i-1} after the constraint
         vec3 prev_x = root;          // x_{i-1} before the step
+        // A vertex's prediction does not wait on the chain (p_{i-1}): it is made one vertex
+        // ahead, so its loads (and collision_skip's fetch) overlap the chain step before it.
+        Ahead next = n > 1u ? predict(st, 1u, first, t, drag, skip_test) : Ahead(vec3(0.0), vec3(0.0), 0.0, 0.0);
         for (uint i = 1; i < n; ++i) {
-            vec3 x = get_x(st, i);
-            vec3 vel = get_v(st, i) * drag;
-            vec3 a = prm.gravity_dt.xyz;
-            // Without wind the gusts add exact zeros: skip their twelve sines and cosines.
-            // (Added one term at a time: the sum rounds as (gravity + steady) + gusts did.)
-            if (any(notEqual(prm.wind.xyz, vec3(0.0)))) {
-                a += prm.wind.xyz * (1.0 + prm.wind.w * gust(x, t).x);
-                a += length(prm.wind.xyz) * prm.wind.w * gust(x.zxy, t);
-            }
-            vec3 p = x + dt * vel + dt * dt * a;
-            // collision_skip: the SDF at the prediction p does not wait on the chain (p_{i-1}),
-            // so its fetch overlaps the chain's arithmetic. The shader's trilinear interpolant of
-            // clamped distances changes by at most sqrt(3) per unit length (each axis's slope is
-            // an average of 1-Lipschitz differences), so d(p) - sqrt(3) |q - p| >= margin proves
-            // d(q) >= margin, where collide(q) returns q unchanged: the same result without the
-            // fetch at q, which waits on the chain.
-            float d_pred = skip_test ? sdf_sample(p) : 0.0;
-            float len = get_len(st, i, first);
-            vec3 q = prev_p + len * safe_dir(p - prev_p);
-            if (!(skip_test && d_pred - 1.7320508 * length(q - p) >= prm.collision.x)) q = collide(q);
-            q = prev_p + len * safe_dir(q - prev_p);
+            Ahead cur = next;
+            if (i + 1u < n) next = predict(st, i + 1u, first, t, drag, skip_test);
+            vec3 x = cur.x, p = cur.p;
+            // collision_skip: the shader's trilinear interpolant of clamped distances changes
+            // by at most sqrt(3) per unit length (each axis's slope is an average of
+            // 1-Lipschitz differences), so d(p) - sqrt(3) |q - p| >= margin proves
+            // d(q) >= margin, where collide(q) returns q unchanged: the same result without
+            // the fetch at q, which waits on the chain.
+            vec3 q = prev_p + cur.len * safe_dir(p - prev_p);
+            if (!(skip_test && cur.d_pred - 1.7320508 * length(q - p) >= prm.collision.x)) q = collide(q);
+            q = prev_p + cur.len * safe_dir(q - prev_p);
             vec3 d = q - p;  // d_i
             // Velocity of vertex i-1 (now that d_i is known); the root keeps zero.
             if (i > 1) set_v(st, i - 1u, (prev_p - prev_x) / dt - damping * d / dt);

@@ -33,24 +33,13 @@ layout(std430, binding = 5) readonly buffer MeshVis { uvec2 mesh_vis[]; };  // l
 layout(std430, binding = 6) readonly buffer DensityGrids { DensityGridGpu grids[]; };
 layout(std430, binding = 7) readonly buffer Density { float density[]; };
 layout(std430, binding = 8) writeonly buffer SkinShadow { uint skin_shadow[]; };
+#define DENSITY_TRANSMITTANCE
 #include "methods/density_sample.glsl"
 layout(push_constant) uniform Push { SkinShadowsPush pc; };
 
 // Transmittance along p + t w, t in [start_offset voxels, t_max], through every groom's grid.
 float transmittance(vec3 p, vec3 w, float t_max, uint steps) {
-    float T = 1.0;
-    for (uint s = 0u; s < frame.screen.w; ++s) {
-        DensityGridGpu g = grids[models[s].vertices.w];
-        vec2 t = density_ray_interval(g, p, w);
-        float t0 = max(t.x, pc.start_offset * g.origin_voxel.w), t1 = min(t.y, t_max);
-        if (!(t1 > t0)) continue;
-        float dt = (t1 - t0) / float(steps), sum = 0.0, t_fibre = models[s].shadow.x;
-        // Stop once the result would round to 0 in 8 bits.
-        float sum_cut = t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * dt) : 1e30;
-        for (uint k = 0u; k < steps && sum <= sum_cut; ++k) sum += density_sample(g, p + w * (t0 + (float(k) + 0.5) * dt));
-        T *= crossings_to_transmittance(sum * dt, t_fibre);
-        if (T < 0.5 / 255.0) return 0.0;
-    }
+    float T = density_transmittance(p, w, t_max, steps, 0.5, true, pc.start_offset);
     return T >= 0.0 ? T : 1.0;  // a non-finite surface point stays lit
 }
 

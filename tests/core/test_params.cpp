@@ -135,6 +135,7 @@ TEST(Params, SectionTablesMatchTheStructDefaults) {
     EXPECT_EQ(s.simulation.density_resolution, sim.density_resolution);
     EXPECT_EQ(s.simulation.state, sim.state);
     EXPECT_EQ(s.simulation.sdf_image, sim.sdf_image);
+    EXPECT_EQ(s.simulation.sdf_gradient, sim.sdf_gradient);
     EXPECT_EQ(s.simulation.collision_skip, sim.collision_skip);
     const Wind wind;
     ASSERT_TRUE(s.wind.has_value());

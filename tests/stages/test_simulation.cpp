@@ -45,10 +45,15 @@ const SimulationEffect& sim_effect(FrameRun& run) {
 }  // namespace
 
 TEST(Simulation, KeepsLengthsAndStaysOutOfTheHead) {
-  for (bool image : {false, true}) {
-    SCOPED_TRACE(image ? "the SDF from its 3D image" : "the SDF from its buffer");
-    FrameRun run(sim_scene(image ? "sim_len_image" : "sim_len",
-                           [&](nlohmann::json& j) { j["simulation"]["sdf_image"] = image; }),
+  for (bool image : {false, true})
+  for (bool gradient : {false, true}) {
+    SCOPED_TRACE(fmt::format("the SDF from its {}, {}", image ? "3D image" : "buffer",
+                             gradient ? "its gradient channels" : "central differences"));
+    FrameRun run(sim_scene(fmt::format("sim_len_{}_{}", image, gradient),
+                           [&](nlohmann::json& j) {
+                               j["simulation"]["sdf_image"] = image;
+                               j["simulation"]["sdf_gradient"] = gradient;
+                           }),
                  {"resolution=64,64"});
     auto p = simulate(run, 25);  // 25 frames x 4 substeps = 100 steps
     const Groom& g = run.assets.grooms[0];
@@ -99,6 +104,62 @@ TEST(Simulation, TheSdfImageStaysCloseToTheBuffer) {
                 diff, touching, pa.size());
     EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
     EXPECT_LE(diff, exact_filter(a) ? 1e-5 : double(margin)) << a.ctx->device_name();
+}
+
+TEST(Simulation, TheSdfGradientStaysCloseToCentralDifferences) {
+    // The gradient the grid stores (its voxels' central differences, interpolated) against
+    // central differences of the interpolated distance: the same push-out direction up to the
+    // interpolation, so the resting hair ends within one collision margin of it. A wrong
+    // gradient channel fails KeepsLengthsAndStaysOutOfTheHead's penetration bound instead.
+    for (bool image : {false, true}) {
+        auto scene = [&](bool gradient) {
+            return sim_scene(fmt::format("sim_grad_{}_{}", image, gradient), [&](nlohmann::json& j) {
+                j["simulation"]["sdf_image"] = image;
+                j["simulation"]["sdf_gradient"] = gradient;
+            });
+        };
+        FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
+        auto pa = simulate(a, 25), pb = simulate(b, 25);
+        ASSERT_EQ(pa.size(), pb.size());
+        const DenseSdf& sdf = sim_effect(b).sdf();
+        const float margin = b.scene.simulation.collision_margin;
+        size_t touching = 0;
+        for (size_t i = 0; i < pb.size(); ++i) touching += sdf.sample(pb[i]) < 1.5f * margin;
+        const double diff = max_difference(pa, pb);
+        std::printf("SDF from the %s: gradient channels vs central differences, max difference %.3g m; %zu of %zu "
+                    "vertices within 1.5 margins of the head\n",
+                    image ? "image" : "buffer", diff, touching, pa.size());
+        EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
+        EXPECT_GT(diff, 0.0) << "the gradient channels were not read";
+        EXPECT_LE(diff, double(margin)) << (image ? "image" : "buffer");
+    }
+}
+
+TEST(Simulation, SdfWithGradientHoldsCentralDifferences) {
+    // A linear field: central differences are exact inside, one-sided halves at the borders
+    // (where sample() clamps to the outermost centres).
+    DenseSdf sdf;
+    sdf.origin = glm::vec3(-1.f, 0.f, 2.f);
+    sdf.voxel = 0.25f;
+    sdf.dims = glm::uvec3(5, 4, 3);
+    const glm::vec3 slope(0.3f, -0.8f, 0.5f);
+    for (uint32_t k = 0; k < sdf.dims.z; ++k)
+        for (uint32_t j = 0; j < sdf.dims.y; ++j)
+            for (uint32_t i = 0; i < sdf.dims.x; ++i)
+                sdf.values.push_back(glm::dot(slope, sdf.origin + (glm::vec3(i, j, k) + 0.5f) * sdf.voxel));
+    const auto g = sdf.with_gradient();
+    ASSERT_EQ(g.size(), sdf.values.size());
+    for (uint32_t k = 0; k < sdf.dims.z; ++k)
+        for (uint32_t j = 0; j < sdf.dims.y; ++j)
+            for (uint32_t i = 0; i < sdf.dims.x; ++i) {
+                const size_t v = i + sdf.dims.x * (j + sdf.dims.y * k);
+                EXPECT_EQ(g[v].x, sdf.values[v]);
+                const glm::uvec3 c(i, j, k);
+                for (int a = 0; a < 3; ++a) {
+                    const bool border = c[a] == 0 || c[a] + 1 == sdf.dims[a];
+                    EXPECT_NEAR(g[v][a + 1], (border ? 0.5f : 1.f) * slope[a], 1e-5f) << i << j << k << " axis " << a;
+                }
+            }
 }
 
 TEST(Simulation, StrandsHangDownUnderGravityAlone) {
