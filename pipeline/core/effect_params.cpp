@@ -25,9 +25,10 @@ const std::map<std::string, Section>& sections() {
            integer("sdf_resolution", 64, 8, 256, "voxels along the longest axis of the head's SDF grid"),
            integer("density_resolution", 64, 0, 256, "voxel density grid the simulation writes (0: none; not 1)"),
            text("sdf_file", "", "a baked dense SDF (`strandlab bake-sdf`), against the scene's folder; empty: build at load"),
-           choice("state", "private", {"global", "workgroup", "private"},
-                  "where the substeps keep a strand's state: global memory, workgroup memory, or the lane's private "
-                  "arrays (the same result; speeds: docs/scene-format.md)"),
+           choice("state", "private", {"global", "workgroup", "private", "wavefront"},
+                  "where the substeps keep a strand's state: global memory, workgroup memory, the lane's private "
+                  "arrays, or a wavefront of lanes, one substep each, passing it on (the same result; speeds: "
+                  "docs/scene-format.md)"),
            flag("collision_skip", false,
                 "skip the collision test of a vertex that the SDF's value at its prediction and the SDF's Lipschitz "
                 "bound prove outside the margin (the same result; that value's fetch does not wait on the chain)"),

@@ -122,7 +122,8 @@ struct GroomDesc {
 };
 
 // Where the simulation's substeps keep a strand's state (SimulationParams::state).
-enum class SimState : uint32_t { Global = 0, Workgroup = 1, Private = 2 };
+// Wavefront: several lanes a strand, one substep each (shaders/stages/simulate_wavefront.glsl).
+enum class SimState : uint32_t { Global = 0, Workgroup = 1, Private = 2, Wavefront = 3 };
 
 // `simulation` (SCENE.md): parameters of the DFTL hair simulation (Mueller et al. 2012).
 struct SimulationParams {

@@ -10,6 +10,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/effects/model_bounds.h"
 #include "pipeline/effects/wind.h"
+#include "pipeline/stages/simulate.h"
 #include "stages/effect_types.h"
 
 namespace strandlab {
@@ -55,6 +56,12 @@ void SimulationEffect::prepare(EffectSetup& s) {
     longest_strand_ = 0;
     for (auto& r : ranges) longest_strand_ = std::max(longest_strand_, r.y);
     state_ = s.scene.simulation.state;
+    if (state_ == SimState::Wavefront) {
+        if (const std::string why = wavefront_unsupported(s.gpu); !why.empty()) {
+            spdlog::warn("simulation: state wavefront: {}; the lanes' private arrays keep the state instead", why);
+            state_ = SimState::Private;
+        }
+    }
     sdf_image_ = s.scene.simulation.sdf_image;
     vertices_ = uint32_t(rest.size());
     std::vector<glm::vec4> pos(2 * size_t(vertices_)), vel(2 * size_t(vertices_), glm::vec4(0.f));
@@ -110,7 +117,9 @@ void SimulationEffect::prepare(EffectSetup& s) {
         MethodSetup ms{s.gpu, s.res, s.scene, s.assets, s.setup};
         density_->prepare(ms, p.density_resolution);
     }
+    static const char* const kStateNames[] = {"global", "workgroup", "private", "wavefront"};
     info_ = {{"strands", strands_},
+             {"state", kStateNames[uint32_t(state_)]},
              {"vertices", vertices_},
              {"substeps", p.substeps},
              {"dt_s", 1.0 / (p.frame_rate * p.substeps)},
@@ -130,7 +139,15 @@ void SimulationEffect::prepare(EffectSetup& s) {
 
 std::vector<PassPtr> SimulationEffect::passes(gpu::Context& ctx) {
     std::vector<PassPtr> out;
-    out.push_back(make_simulate_pass(ctx, strands_, !skinning_, longest_strand_, state_, sdf_image_, sdf_gradient_));
+    SimulateSetup setup;
+    setup.strands = strands_;
+    setup.writes_positions = !skinning_;
+    setup.longest = longest_strand_;
+    setup.substeps = scene_->simulation.substeps;
+    setup.state = state_;
+    setup.sdf_image = sdf_image_;
+    setup.sdf_gradient = sdf_gradient_;
+    out.push_back(make_simulate_pass(ctx, setup));
     // The density grid after skinning (world space). If the visibility method prepared its
     // own density volume later (it re-created the buffers), the graph keeps the method's pass
     // and drops this one (shared producers: PassGraph::compile).

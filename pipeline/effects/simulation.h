@@ -28,6 +28,7 @@ public:
     std::vector<PassPtr> passes(gpu::Context& ctx) override;
 
     const DenseSdf& sdf() const { return sdf_; }
+    SimState state() const { return state_; }  // as run (a device without the wavefront's subgroup operations falls back)
 
 private:
     gpu::Context* gpu_ = nullptr;

@@ -163,6 +163,7 @@ Context::Context(const ContextOptions& opt) {
     VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &sub};
     vkGetPhysicalDeviceProperties2(physical, &p2);
     subgroup_size = sub.subgroupSize;
+    subgroup_ops = sub.supportedOperations;
 
     uint32_t nq = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(physical, &nq, nullptr);

@@ -24,6 +24,7 @@ struct Context {
     VkPhysicalDeviceProperties props{};
     VkPhysicalDeviceMemoryProperties memory{};
     uint32_t subgroup_size = 0;
+    VkSubgroupFeatureFlags subgroup_ops = 0;  // supportedOperations
     float timestamp_period_ns = 1.f;
     bool validation = false;
     std::atomic<int> validation_messages{0};  // errors and warnings reported by the layer

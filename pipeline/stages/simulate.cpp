@@ -1,7 +1,10 @@
-// simulate: the DFTL hair simulation, one invocation per strand, its substeps in global,
-// workgroup or private memory (shaders/stages/simulate.glsl), the head SDF from a buffer or
-// a 3D image.
+// simulate: the DFTL hair simulation, one invocation per strand with its substeps in global,
+// workgroup or private memory, or a wavefront of lanes a strand, one substep each
+// (shaders/stages/simulate.glsl, simulate_wavefront.glsl); the head SDF from a buffer or a
+// 3D image, with or without its gradient.
 #include <algorithm>
+
+#include "pipeline/core/error.h"
 
 #include "pipeline/stages/simulate.h"
 
@@ -12,13 +15,41 @@ namespace {
 constexpr uint32_t kBytesPerVertex = 28;
 // The longest strand the private arrays hold (longer strands run in global memory).
 constexpr uint32_t kPrivateCap = 256;
+// The wavefront's lanes a strand at most (lavapipe's subgroups have 8 lanes); more substeps
+// run in rounds.
+constexpr uint32_t kWavefrontLanes = 8;
+constexpr uint32_t kWavefrontGroup = 64;
+constexpr VkSubgroupFeatureFlags kWavefrontOps =
+    VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_ARITHMETIC_BIT | VK_SUBGROUP_FEATURE_SHUFFLE_RELATIVE_BIT;
 
-// Specialization {strands per group, vertices per lane, staged} (the gradient flag follows). Workgroup memory: 32
-// strands a group (a warp), fewer when long strands would not fit the device's workgroup
-// memory, global memory when even one strand does not. Private arrays: 64 a group, arrays
-// of the longest strand's vertices.
-std::vector<uint32_t> simulate_spec(const gpu::Context& ctx, uint32_t longest, SimState state) {
+}  // namespace
+
+std::string wavefront_unsupported(const gpu::Context& ctx) {
+    if ((ctx.subgroup_ops & kWavefrontOps) != kWavefrontOps) return "the device lacks subgroup arithmetic or relative shuffles";
+    if (ctx.subgroup_size == 0 || ctx.subgroup_size > kWavefrontGroup || kWavefrontGroup % ctx.subgroup_size != 0)
+        return fmt::format("its subgroup size {} does not divide the {}-lane workgroup", ctx.subgroup_size, kWavefrontGroup);
+    return {};
+}
+
+namespace {
+// Lanes a strand: the largest power of two within the substeps, kWavefrontLanes and the subgroup.
+uint32_t wavefront_lanes(const gpu::Context& ctx, uint32_t substeps) {
+    uint32_t lanes = 1;
+    while (lanes * 2 <= std::min({substeps, kWavefrontLanes, ctx.subgroup_size})) lanes *= 2;
+    return lanes;
+}
+
+// Specialization {strands per group (lanes per group for the wavefront), vertices per lane
+// (lanes a strand), staged}; the gradient flag follows. Workgroup memory: 32 strands a group
+// (a warp), fewer when long strands would not fit the device's workgroup memory, global
+// memory when even one strand does not. Private arrays: 64 a group, arrays of the longest
+// strand's vertices.
+std::vector<uint32_t> simulate_spec(const gpu::Context& ctx, uint32_t longest, SimState state, uint32_t substeps) {
     const uint32_t limit = ctx.props.limits.maxComputeSharedMemorySize;
+    if (state == SimState::Wavefront) {
+        if (const std::string why = wavefront_unsupported(ctx); !why.empty()) fail("simulation: state wavefront: {}", why);
+        return {kWavefrontGroup, wavefront_lanes(ctx, substeps), 3u};
+    }
     if (state == SimState::Private && longest > 0 && longest <= kPrivateCap) return {64u, longest, 2u};
     if (state != SimState::Workgroup || longest == 0 || uint64_t(longest) * kBytesPerVertex > limit)
         return {64u, 1u, 0u};
@@ -34,18 +65,18 @@ std::vector<uint32_t> spec_with_gradient(std::vector<uint32_t> spec, bool sdf_gr
 
 class SimulatePass : public Pass {
 public:
-    SimulatePass(gpu::Context& ctx, uint32_t strands, bool writes_positions, uint32_t longest, SimState state,
-                 bool sdf_image, bool sdf_gradient)
-        : Pass(ctx), spec_(spec_with_gradient(simulate_spec(ctx, longest, state), sdf_gradient)),
+    SimulatePass(gpu::Context& ctx, const SimulateSetup& s)
+        : Pass(ctx), spec_(spec_with_gradient(simulate_spec(ctx, s.longest, s.state, s.substeps), s.sdf_gradient)),
           // Under skinning the simulation never writes `positions` (sim_params' flags.x is 0):
           // skin does, from sim_pos.
-          prog_(program(sdf_image ? "simulate_sdf_image" : "simulate", spec_,
-                        writes_positions ? std::vector<std::string>{} : std::vector<std::string>{"positions"})),
-          strands_(strands) {}
+          prog_(program(s.sdf_image ? "simulate_sdf_image" : "simulate", spec_,
+                        s.writes_positions ? std::vector<std::string>{} : std::vector<std::string>{"positions"})),
+          strands_(s.strands) {}
     std::string name() const override { return "simulate"; }
     void record(PassContext& pc) override {
-        // The local size is specialization constant 0.
-        dispatch_named(pc, prog_, NoPush{}, gpu::groups_for(strands_, spec_[0]));
+        // The local size is specialization constant 0; the wavefront runs spec_[1] lanes a strand.
+        const uint64_t lanes = spec_[2] == 3u ? uint64_t(strands_) * spec_[1] : strands_;
+        dispatch_named(pc, prog_, NoPush{}, gpu::groups_for(lanes, spec_[0]));
     }
 
 private:
@@ -54,8 +85,7 @@ private:
     uint32_t strands_;
 };
 }  // namespace
-PassPtr make_simulate_pass(gpu::Context& ctx, uint32_t strands, bool writes_positions, uint32_t longest,
-                           SimState state, bool sdf_image, bool sdf_gradient) {
-    return std::make_unique<SimulatePass>(ctx, strands, writes_positions, longest, state, sdf_image, sdf_gradient);
+PassPtr make_simulate_pass(gpu::Context& ctx, const SimulateSetup& setup) {
+    return std::make_unique<SimulatePass>(ctx, setup);
 }
 }  // namespace strandlab

@@ -6,7 +6,8 @@
 // warp's accesses to vertex i of its 32 strands coalesce where sim_pos's (a strand's
 // vertices contiguous) touch 32 lines. Staged, each lane copies its strand's state in once
 // per frame and out once. A strand longer than LANE_CAP vertices runs in global memory (the
-// same arithmetic, same result). The head SDF is read from the buffer `head_sdf` (trilinear
+// same arithmetic, same result). 3: the wavefront, several lanes a strand, one substep each
+// (stages/simulate_wavefront.glsl). The head SDF is read from the buffer `head_sdf` (trilinear
 // in the shader) or, with SDF_IMAGE defined, from the 3D image `head_sdf_image` (the texture
 // unit's trilinear filter: one fetch per sample instead of eight loads). With SDF_GRADIENT the
 // grid's voxels hold the distance and its gradient (DenseSdf::with_gradient), so each collision
@@ -17,11 +18,14 @@
 // velocity v_i = (p_i - x_i) / dt - s_damping d_{i+1} / dt (the paper's velocity correction: the leader
 // takes the reaction to the correction of its follower).
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_KHR_shader_subgroup_shuffle_relative : require
 #include "shared/common.glsl"
 #include "stages/effect_types.h"
 layout(local_size_x_id = 0) in;             // strands per workgroup (simulate.cpp picks them)
-layout(constant_id = 1) const uint LANE_CAP = 1;  // vertices per lane in workgroup memory
-layout(constant_id = 2) const uint STAGED = 0;    // 1: workgroup memory, 2: private arrays
+layout(constant_id = 1) const uint LANE_CAP = 1;  // vertices per lane staged; STAGED 3: lanes a strand
+layout(constant_id = 2) const uint STAGED = 0;    // 1: workgroup memory, 2: private arrays, 3: wavefront
 layout(constant_id = 3) const uint SDF_GRADIENT = 0;  // 1: the SDF's voxels are (distance, gradient)
 
 layout(std430, binding = 0) readonly buffer SimParams { SimParamsGpu prm; };
@@ -152,10 +156,9 @@ vec3 gust(vec3 p, float t) {
 // Vertex i's state before the step and its prediction p = x + dt v + dt^2 a, with the SDF at p
 // when collision_skip tests it.
 struct Ahead { vec3 x; vec3 p; float len; float d_pred; };
-Ahead predict(Strand st, uint i, uint first, float t, float drag, bool skip_test) {
+Ahead predict_from(vec3 x, vec3 v, Strand st, uint i, uint first, float t, float drag, bool skip_test) {
     float dt = prm.gravity_dt.w;
-    vec3 x = get_x(st, i);
-    vec3 vel = get_v(st, i) * drag;
+    vec3 vel = v * drag;
     vec3 a = prm.gravity_dt.xyz;
     // Without wind the gusts add exact zeros: skip their twelve sines and cosines.
     // (Added one term at a time: the sum rounds as (gravity + steady) + gusts did.)
@@ -166,8 +169,16 @@ Ahead predict(Strand st, uint i, uint first, float t, float drag, bool skip_test
     vec3 p = x + dt * vel + dt * dt * a;
     return Ahead(x, p, get_len(st, i, first), skip_test ? sdf_sample(p) : 0.0);
 }
+Ahead predict(Strand st, uint i, uint first, float t, float drag, bool skip_test) {
+    return predict_from(get_x(st, i), get_v(st, i), st, i, first, t, drag, skip_test);
+}
+#include "stages/simulate_wavefront.glsl"
 
 void main() {
+    if (STAGED == 3u) {
+        simulate_wavefront();
+        return;
+    }
     uint s = gl_GlobalInvocationID.x;
     if (s >= prm.counts.x) return;  // no barriers below: each lane owns its slice
     uint first = ranges[s].x, n = ranges[s].y;

@@ -267,28 +267,42 @@ TEST(Simulation, CollisionSkipGivesTheSameResult) {
 }
 
 TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
-    // The substeps in workgroup memory and in private arrays against the same solver in
-    // global memory, with wind gusts and, with 64 segments, fewer strands per workgroup (32
-    // of 65 vertices exceed lavapipe's 32 KiB).
-    for (const char* state : {"workgroup", "private"})
-    for (int segments : {16, 64}) {
+    // The substeps in workgroup memory, in private arrays and in the wavefront against the same
+    // solver in global memory, with wind gusts, a turning head (the frame change) and, with 64
+    // segments, fewer strands per workgroup (32 of 65 vertices exceed lavapipe's 32 KiB). The
+    // wavefront also with 3 substeps (2 lanes a strand, a second round of one) and 16 (8
+    // lanes, two rounds).
+    struct Case { const char* state; int segments; int substeps; };
+    const Case cases[] = {{"workgroup", 16, 4}, {"workgroup", 64, 4}, {"private", 16, 4},  {"private", 64, 4},
+                          {"wavefront", 16, 4}, {"wavefront", 64, 4}, {"wavefront", 16, 3}, {"wavefront", 16, 16}};
+    for (const Case& c : cases) {
         auto scene = [&](const std::string& st) {
-            return sim_scene(fmt::format("sim_state_{}_{}", segments, st), [&](nlohmann::json& j) {
-                j["grooms"][0]["procedural"]["segments"] = segments;
-                j["effects"] = {"simulation", "wind"};
+            return sim_scene(fmt::format("sim_state_{}_{}_{}", c.segments, c.substeps, st), [&](nlohmann::json& j) {
+                j["grooms"][0]["procedural"]["segments"] = c.segments;
+                j["effects"] = {"skinning", "simulation", "wind"};
                 j["wind"] = {{"direction", {1.0, 0.0, 0.3}}, {"strength", 3.0}, {"turbulence", 0.6}};
+                j["meshes"][0]["animation"] = {{"pivot", {0, 1.32, 0}},
+                                               {"rotate_deg", {{"keys", {{0, {0, 0, 0}}, {10, {10, 30, -5}}}}}}};
                 j["simulation"]["state"] = st;
+                j["simulation"]["substeps"] = c.substeps;
             });
         };
-        FrameRun a(scene(state), {"resolution=32,32"}), b(scene("global"), {"resolution=32,32"});
+        FrameRun a(scene(c.state), {"resolution=32,32"}), b(scene("global"), {"resolution=32,32"});
         auto pa = simulate(a, 6), pb = simulate(b, 6);
         ASSERT_EQ(pa.size(), pb.size());
+        if (std::string(c.state) == "wavefront") ASSERT_EQ(sim_effect(a).state(), SimState::Wavefront) << "fell back";
         const double diff = max_difference(pa, pb);
         double moved = 0;
         auto first = a.get<glm::vec4>("sim_rest");
         for (size_t i = 0; i < pa.size(); ++i) moved = std::max<double>(moved, glm::length(pa[i] - glm::vec3(first[i])));
-        std::printf("%s, %d segments: max difference %.3g m, max motion %.3g m\n", state, segments, diff, moved);
+        // Velocities too: the wavefront hands them from lane to lane.
+        auto va = a.get<glm::vec4>("sim_vel"), vb = b.get<glm::vec4>("sim_vel");
+        double dv = 0;
+        for (size_t i = 0; i < va.size() && i < vb.size(); ++i) dv = std::max<double>(dv, glm::length(glm::vec3(va[i] - vb[i])));
+        std::printf("%s, %d segments, %d substeps: max difference %.3g m, %.3g m/s; max motion %.3g m\n", c.state,
+                    c.segments, c.substeps, diff, dv, moved);
         EXPECT_GT(moved, 1e-3) << "the hair should move";
-        EXPECT_LE(diff, 1e-6) << state << ", " << segments << " segments";
+        EXPECT_LE(diff, 1e-6) << c.state << ", " << c.segments << " segments, " << c.substeps << " substeps";
+        EXPECT_LE(dv, 1e-5) << c.state << ", " << c.segments << " segments, " << c.substeps << " substeps";
     }
 }

@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # On the GPU machine (carry .gl/, .device/full/, .device/debs-rt/ from pack_full.sh, and the
 # runtime binary of the commit before in .device/base/: strandlab-rt and shaders/): the
-# simulation's state and SDF variants of this commit against the commit before, side by side
-# on one warm GPU. Variants: simulation.state = private or workgroup (whose slots are now
-# vertex-major), simulation.sdf_gradient = false or true (one SDF sample per collision step),
-# and collision_skip with the gradient (whose prediction fetch now runs one vertex ahead). On
-# the training scene training-long (where the defaults are chosen) and on hero (judged), the
-# simulation effect alone, unshadowed at 640x360, each pass a median of 9 frames after 3
-# warm-up frames and 2 s; the base binary first and last (drift). Writes
-# $OUT/sim-gradient/<scene>-<variant>.json and prints simulate's time.
+# simulation's variants of this commit against the commit before, side by side on one warm
+# GPU: simulation.state = private, workgroup (vertex-major slots) or wavefront (lanes a
+# strand, one substep each); simulation.sdf_gradient = false or true (one SDF sample per
+# collision step); collision_skip with the wavefront. On the training scene training-long
+# (where the defaults are chosen) and on hero (judged), the simulation effect alone,
+# unshadowed at 640x360, each pass a median of 9 frames after 3 warm-up frames and 2 s; the
+# base binary first and last (drift). Writes $OUT/sim-ab/<scene>-<variant>.json and prints
+# simulate's time.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"
-d="$OUT/sim-gradient"
+d="$OUT/sim-ab"
 mkdir -p "$d"
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$d/gpu.txt" 2>&1
 export RT=1
@@ -26,21 +26,22 @@ one() {  # name exe settings...
   for s in "$@"; do sets+=(--set "$s"); done
   "$exe" render "experiments/scenes/$scene.json" --method unshadowed --device nvidia --warmup 3 --warmup-s 2 \
     --frames-timed 9 --set resolution=640,360 --set 'effects=["simulation"]' "${sets[@]}" \
-    --out "/tmp/sim-gradient/$scene-$name" 2>&1 | grep -v -E '[0-9]+% \(' | tail -1
-  cp "/tmp/sim-gradient/$scene-$name/unshadowed.json" "$d/$scene-$name.json" 2>/dev/null ||
-    echo "sim_gradient.sh: $scene-$name produced no JSON" >&2
+    --out "/tmp/sim-ab/$scene-$name" 2>&1 | grep -v -E '[0-9]+% \(' | tail -1
+  cp "/tmp/sim-ab/$scene-$name/unshadowed.json" "$d/$scene-$name.json" 2>/dev/null ||
+    echo "sim_ab.sh: $scene-$name produced no JSON" >&2
 }
 new=.device/full/strandlab-rt base=.device/base/strandlab-rt
 for scene in training-long hero; do
   one base-private-1 $base simulation.state=private
-  for state in private workgroup; do
-    for grad in false true; do
-      one "$state-$([ $grad = true ] && echo gradient || echo differences)" $new simulation.state=$state \
-        simulation.sdf_gradient=$grad
+  one private-differences $new simulation.state=private
+  one private-gradient $new simulation.state=private simulation.sdf_gradient=true
+  one workgroup-differences $new simulation.state=workgroup
+  for grad in false true; do
+    for skip in false true; do
+      one "wavefront-$([ $grad = true ] && echo gradient || echo differences)$([ $skip = true ] && echo -skip)" $new \
+        simulation.state=wavefront simulation.sdf_gradient=$grad simulation.collision_skip=$skip
     done
   done
-  one private-gradient-skip $new simulation.state=private simulation.sdf_gradient=true simulation.collision_skip=true
-  one workgroup-gradient-skip $new simulation.state=workgroup simulation.sdf_gradient=true simulation.collision_skip=true
   one base-private-2 $base simulation.state=private
 done
 python3 - "$d" <<'PY'

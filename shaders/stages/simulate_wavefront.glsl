@@ -1,0 +1,104 @@
+// simulate, STAGED 3 (simulation.state = wavefront): LANE_CAP lanes a strand, lane k running
+// substep k of each round of LANE_CAP substeps. Vertex i's prediction in substep k needs
+// v_i of substep k - 1, which the follow-the-leader chain knows once it has corrected vertex
+// i + 1 (v_i takes -damping d_{i+1}); so lane k works on vertex t - 2k at time t, one step
+// behind lane k - 1's emission of that vertex, and a round takes n + 2 (LANE_CAP - 1) + 1
+// steps where one lane per strand takes LANE_CAP n. The state passes from lane to lane
+// through a subgroup shuffle: no per-strand arrays, every lane busy but in the ramps. The
+// arithmetic of each (substep, vertex) is simulate.glsl's, in the same order: the same result
+// (Simulation.StagedStateGivesTheGlobalMemoryResult). Rounds after the first read the
+// previous round's result from the frame's half of sim_pos / sim_vel.
+// Included by simulate.glsl after its bindings and helpers (predict needs a Strand: a
+// non-staged one reads rest lengths from `rest`, and the lanes pass x and v themselves).
+
+// Lane 0's input of round 0: vertex i of the committed state (committing the last result on a
+// new frame), moved with the head joint's frame change.
+void wavefront_read_committed(uint first, uint i, uint dst, out vec3 x, out vec3 v) {
+    uint src = prm.counts.w == 1u ? dst + first + i : first + i;
+    x = sim_pos[src].xyz;
+    v = sim_vel[src].xyz;
+    if (prm.counts.w == 1u) {
+        sim_pos[first + i] = vec4(x, 0.0);
+        sim_vel[first + i] = vec4(v, 0.0);
+    }
+    if (prm.flags.y == 1u) {
+        x = (prm.frame_change * vec4(x, 1.0)).xyz;
+        v = mat3(prm.frame_change) * v;
+    }
+}
+
+void simulate_wavefront() {
+    const uint L = LANE_CAP;  // lanes a strand (a power of two dividing the subgroup)
+    uint k = gl_SubgroupInvocationID % L;
+    uint s = gl_WorkGroupID.x * (gl_WorkGroupSize.x / L) + gl_SubgroupID * (gl_SubgroupSize / L) +
+             gl_SubgroupInvocationID / L;
+    bool live = s < prm.counts.x;
+    uint first = live ? ranges[s].x : 0u, n = live ? ranges[s].y : 0u;
+    uint dst = prm.counts.y;
+    Strand st = Strand(false, 0u, dst + first);  // predict's reads: rest lengths only
+    uint steps = subgroupMax(n) + 2u * (L - 1u) + 1u;  // uniform: every lane takes each shuffle
+    float dt = prm.gravity_dt.w;
+    float damping = prm.wind_time.z;
+    float drag = exp(-prm.wind_time.w * dt);
+    const bool skip_test = prm.flags.z == 1u && prm.sdf_dims.w != 0u;
+    vec3 root = live ? rest[first].xyz : vec3(0.0);
+    for (uint r0 = 0u; r0 < prm.counts.z; r0 += L) {
+        uint in_round = min(L, prm.counts.z - r0);
+        bool mine = live && k < in_round && n > 0u;
+        bool writer = k == in_round - 1u;
+        bool last_round = r0 + L >= prm.counts.z;
+        float t_sim = prm.wind_time.y + float(r0 + k) * dt;
+        vec3 in_x = vec3(0.0), in_v = vec3(0.0);  // lane k - 1's emission of the step before
+        vec3 prev_p = root, prev_x = root, last_v = vec3(0.0);
+        for (uint t = 0u; t < steps; ++t) {
+            int i = int(t) - 2 * int(k);
+            vec3 em_x = vec3(0.0), em_v = vec3(0.0);
+            bool emits = false;
+            if (mine && i == 0 && k == 0u && r0 == 0u) {  // the root: only its commit
+                vec3 x0, v0;
+                wavefront_read_committed(first, 0u, dst, x0, v0);
+            }
+            if (mine && i >= 1 && i < int(n)) {
+                uint u = uint(i);
+                vec3 x = in_x, v = in_v;
+                if (k == 0u) {
+                    if (r0 == 0u) {
+                        wavefront_read_committed(first, u, dst, x, v);
+                    } else {
+                        x = sim_pos[dst + first + u].xyz;
+                        v = sim_vel[dst + first + u].xyz;
+                    }
+                }
+                Ahead cur = predict_from(x, v, st, u, first, t_sim, drag, skip_test);
+                vec3 q = prev_p + cur.len * safe_dir(cur.p - prev_p);
+                if (!(skip_test && cur.d_pred - 1.7320508 * length(q - cur.p) >= prm.collision.x)) q = collide(q);
+                q = prev_p + cur.len * safe_dir(q - prev_p);
+                vec3 d = q - cur.p;
+                // Vertex i - 1 is done: its position, and its velocity now that d_i is known
+                // (the root keeps zero).
+                em_x = prev_p;
+                em_v = u > 1u ? (prev_p - prev_x) / dt - damping * d / dt : vec3(0.0);
+                emits = true;
+                prev_x = x;
+                prev_p = q;
+                if (u == n - 1u) last_v = (q - x) / dt;
+            } else if (mine && i == int(n)) {  // the last vertex (the root alone when n is 1)
+                em_x = prev_p;
+                em_v = last_v;
+                emits = true;
+            }
+            vec3 up_x = subgroupShuffleUp(em_x, 1u), up_v = subgroupShuffleUp(em_v, 1u);
+            if (emits && writer) {
+                uint u = uint(i - 1);
+                sim_pos[dst + first + u] = vec4(em_x, 0.0);
+                sim_vel[dst + first + u] = vec4(em_v, 0.0);
+                if (last_round && prm.flags.x == 1u) positions[first + u].xyz = em_x;
+            }
+            in_x = up_x;
+            in_v = up_v;
+        }
+        // The next round's lane 0 reads what this round's writers wrote.
+        subgroupMemoryBarrierBuffer();
+        subgroupBarrier();
+    }
+}
