@@ -4,7 +4,7 @@
 # runtime methods that march the density volume (volume-raymarch, probes) with the base
 # binary and this one, alternating on one warm GPU, on every segment and with the talk's LOD,
 # 1920x1080, each render a median of 9 frames after 3 warm-up frames and 2 s. METHODS
-# overrides the list. Writes $OUT/ab-methods/{base,new}-<method>-<all|lod>-<round>.json and
+# overrides the list, CFGS the configurations (all lod), ROUNDS the rounds (2). Writes $OUT/ab-methods/{base,new}-<method>-<all|lod>-<round>.json and
 # prints the method's passes.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -16,9 +16,9 @@ RT=1 bash experiments/device/run_full.sh info > /dev/null 2>&1  # unpacks the li
 export LD_LIBRARY_PATH="/tmp/strandlab-root/usr/lib/x86_64-linux-gnu:/tmp/strandlab-root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
 .device/full/strandlab-rt info 2>/dev/null | grep -qi nvidia ||
   export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-for round in 1 2; do
+for round in $(seq 1 "${ROUNDS:-2}"); do
   for m in ${METHODS:-volume-raymarch probes}; do
-    for cfg in all lod; do
+    for cfg in ${CFGS:-all lod}; do
       for bin in base new; do
         exe=.device/full/strandlab-rt
         [ "$bin" = base ] && exe=.device/base/strandlab-rt

@@ -4,7 +4,7 @@
 # simulation's variants of this commit against the commit before, side by side on one warm
 # GPU: simulation.state = private, workgroup (vertex-major slots) or wavefront (lanes a
 # strand, one substep each); simulation.sdf_gradient = false or true (one SDF sample per
-# collision step); collision_skip with the wavefront. On the training scene training-long
+# collision step); collision_skip with the wavefront and the gradient. On the training scene training-long
 # (where the defaults are chosen) and on hero (judged), the simulation effect alone,
 # unshadowed at 640x360, each pass a median of 9 frames after 3 warm-up frames and 2 s; the
 # base binary first and last (drift). Writes $OUT/sim-ab/<scene>-<variant>.json and prints
@@ -36,12 +36,9 @@ for scene in training-long hero; do
   one private-differences $new simulation.state=private
   one private-gradient $new simulation.state=private simulation.sdf_gradient=true
   one workgroup-differences $new simulation.state=workgroup
-  for grad in false true; do
-    for skip in false true; do
-      one "wavefront-$([ $grad = true ] && echo gradient || echo differences)$([ $skip = true ] && echo -skip)" $new \
-        simulation.state=wavefront simulation.sdf_gradient=$grad simulation.collision_skip=$skip
-    done
-  done
+  one wavefront-differences $new simulation.state=wavefront
+  one wavefront-gradient $new simulation.state=wavefront simulation.sdf_gradient=true
+  one wavefront-gradient-skip $new simulation.state=wavefront simulation.sdf_gradient=true simulation.collision_skip=true
   one base-private-2 $base simulation.state=private
 done
 python3 - "$d" <<'PY'
