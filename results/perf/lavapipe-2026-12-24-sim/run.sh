@@ -1,5 +1,7 @@
-cd /work/main
-d=results/perf/lavapipe-2026-12-24-sim
+#!/usr/bin/env bash
+# See README.md here. Run from anywhere; BASE names the binary of 07296f7.
+cd "$(dirname "$0")/../../.."
+d=results/perf/lavapipe-2026-12-24-sim; mkdir -p /tmp/lavapipe-sim
 one() { name=$1 exe=$2; shift 2; sets=(); for s in "$@"; do sets+=(--set "$s"); done
   $exe render experiments/scenes/$scene.json --method unshadowed --device llvmpipe --warmup 2 --frames-timed 5 --set resolution=320,180 --set 'effects=["simulation"]' "${sets[@]}" --out /tmp/lavapipe-sim/$scene-$name > /dev/null 2>&1
   cp /tmp/lavapipe-sim/$scene-$name/unshadowed.json $d/$scene-$name.json; }

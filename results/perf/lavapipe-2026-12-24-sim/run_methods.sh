@@ -1,4 +1,6 @@
-cd /work/main
+#!/usr/bin/env bash
+# See README.md here. Run from anywhere; BASE names the binary of 07296f7.
+cd "$(dirname "$0")/../../.."
 d=${D:-results/perf/lavapipe-2026-12-24-sim/methods}
 mkdir -p $d
 for m in volume-raymarch probes; do
