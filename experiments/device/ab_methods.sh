@@ -32,12 +32,4 @@ for round in $(seq 1 "${ROUNDS:-2}"); do
     done
   done
 done
-python3 - "$d" <<'PY'
-import json, pathlib, sys
-d = pathlib.Path(sys.argv[1])
-for f in sorted(d.glob("*.json")):
-    j = json.loads(f.read_text())
-    ps = {p["name"]: round(p["ms"], 3) for p in j["passes"]}
-    keep = {k: v for k, v in ps.items() if any(s in k for s in ("raymarch", "probes", "density"))}
-    print(f"{f.stem:36s} frame {j.get('gpu_frame_ms', float('nan')):.3f} ms  {keep}")
-PY
+python3 experiments/device/pass_times.py "$d" raymarch probes density

@@ -41,11 +41,4 @@ for scene in training-long hero; do
   one wavefront-gradient-skip $new simulation.state=wavefront simulation.sdf_gradient=true simulation.collision_skip=true
   one base-private-2 $base simulation.state=private
 done
-python3 - "$d" <<'PY'
-import json, pathlib, sys
-d = pathlib.Path(sys.argv[1])
-for f in sorted(d.glob("*.json")):
-    j = json.loads(f.read_text())
-    ms = [p["ms"] for p in j["passes"] if p["name"] == "simulate"]
-    print(f"{f.stem:40s} simulate {ms[0] if ms else float('nan'):.3f} ms")
-PY
+python3 experiments/device/pass_times.py "$d" simulate

@@ -740,5 +740,37 @@ class TargetsTable(unittest.TestCase):
         self.assertIn("hero-unshadowed.json", p.stderr)
 
 
+class PassTimes(unittest.TestCase):
+    """experiments/device/pass_times.py: the device scripts' summary lines."""
+
+    def setUp(self):
+        self.tmp = pathlib.Path(tempfile.mkdtemp())
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp)
+
+    def run_it(self, *keys):
+        return subprocess.run([sys.executable, str(REPO / "experiments/device/pass_times.py"), str(self.tmp), *keys],
+                              capture_output=True, text=True, check=False)
+
+    def test_prints_the_frame_and_the_matching_passes_only(self):
+        (self.tmp / "hero-a.json").write_text(json.dumps(
+            {"gpu_frame_ms": 1.25, "passes": [{"name": "simulate", "ms": 0.3456}, {"name": "raster", "ms": 0.5}]}))
+        p = self.run_it("simul")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("frame 1.250 ms", p.stdout)
+        self.assertIn("simulate 0.346", p.stdout)
+        self.assertNotIn("raster", p.stdout)
+
+    def test_an_empty_folder_and_a_bad_file_fail_naming_them(self):
+        p = self.run_it("simulate")
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("no render JSON", p.stderr)
+        (self.tmp / "broken.json").write_text("{\"passes\": 3}")
+        p = self.run_it("simulate")
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("broken.json", p.stderr)
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
