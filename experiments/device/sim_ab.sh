@@ -31,14 +31,16 @@ one() {  # name exe settings...
     echo "sim_ab.sh: $scene-$name produced no JSON" >&2
 }
 new=.device/full/strandlab-rt base=.device/base/strandlab-rt
+# QUICK=1: the base, the gradient and the wavefront with and without it only.
 for scene in training-long hero; do
   one base-private-1 $base simulation.state=private
-  one private-differences $new simulation.state=private
+  [ "${QUICK:-0}" = 1 ] || one private-differences $new simulation.state=private
   one private-gradient $new simulation.state=private simulation.sdf_gradient=true
-  one workgroup-differences $new simulation.state=workgroup
+  [ "${QUICK:-0}" = 1 ] || one workgroup-differences $new simulation.state=workgroup
   one wavefront-differences $new simulation.state=wavefront
   one wavefront-gradient $new simulation.state=wavefront simulation.sdf_gradient=true
-  one wavefront-gradient-skip $new simulation.state=wavefront simulation.sdf_gradient=true simulation.collision_skip=true
-  one base-private-2 $base simulation.state=private
+  [ "${QUICK:-0}" = 1 ] || one wavefront-gradient-skip $new simulation.state=wavefront simulation.sdf_gradient=true \
+    simulation.collision_skip=true
+  [ "${QUICK:-0}" = 1 ] || one base-private-2 $base simulation.state=private
 done
 python3 experiments/device/pass_times.py "$d" simulate
