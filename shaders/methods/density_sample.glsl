@@ -46,13 +46,12 @@ float density_sample(DensityGridGpu g, vec3 p) {
 #endif
 
 // The sum of density samples at p + wi (t0 + (k + offset) dt), k < steps, stopped once it
-// exceeds sum_cut. The test runs after every 4 samples, so that 4 fetches are in flight where
-// a test after each one waits for every fetch in turn; the samples past the cut this adds
-// only lower a transmittance that is already below the cut's (the callers return 0 there).
+// exceeds sum_cut. (Testing the cut only every 4 samples, so that 4 fetches are in flight,
+// gave the same images at 1.24-1.27x the time on lavapipe and was not measured on a GPU:
+// results/perf/lavapipe-2026-12-24-sim/.)
 float density_march(DensityGridGpu g, vec3 p, vec3 wi, float t0, float dt, float offset, uint steps, float sum_cut) {
     float sum = 0.0;
-    for (uint k = 0u; k < steps && sum <= sum_cut; k += 4u)
-        for (uint j = k; j < min(k + 4u, steps); ++j) sum += density_sample(g, p + wi * (t0 + (float(j) + offset) * dt));
+    for (uint k = 0u; k < steps && sum <= sum_cut; ++k) sum += density_sample(g, p + wi * (t0 + (float(k) + offset) * dt));
     return sum;
 }
 
