@@ -4,8 +4,8 @@
 # runtime methods that march the density volume (volume-raymarch, probes) with the base
 # binary and this one, alternating on one warm GPU, on every segment and with the talk's LOD,
 # 1920x1080, each render a median of 9 frames after 3 warm-up frames and 2 s. METHODS
-# overrides the list, CFGS the configurations (all lod), ROUNDS the rounds (2). Writes $OUT/ab-methods/{base,new}-<method>-<all|lod>-<round>.json and
-# prints the method's passes.
+# overrides the list, CFGS the configurations (all lod), ROUNDS the rounds (2). Writes
+# $OUT/ab-methods/{base,new}-<method>-<all|lod>-<round>.json and prints the method's passes.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"

@@ -109,8 +109,10 @@ TEST(Simulation, TheSdfImageStaysCloseToTheBuffer) {
 TEST(Simulation, TheSdfGradientStaysCloseToCentralDifferences) {
     // The gradient the grid stores (its voxels' central differences, interpolated) against
     // central differences of the interpolated distance: the same push-out direction up to the
-    // interpolation, so the resting hair ends within one collision margin of it. A wrong
-    // gradient channel fails KeepsLengthsAndStaysOutOfTheHead's penetration bound instead.
+    // interpolation, so the resting hair ends within one collision margin of it (1.5 mm on
+    // lavapipe; not yet run on a hardware filter, whose 8-bit weights moved the image's result
+    // 0.76 mm from the buffer's on an H100). A wrong gradient channel fails
+    // KeepsLengthsAndStaysOutOfTheHead's penetration bound instead.
     for (bool image : {false, true}) {
         auto scene = [&](bool gradient) {
             return sim_scene(fmt::format("sim_grad_{}_{}", image, gradient), [&](nlohmann::json& j) {
