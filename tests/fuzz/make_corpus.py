@@ -216,7 +216,7 @@ put("scene", "file_assets", json.dumps({
     "lights": [{"type": "spot", "position": [0, 2, 1], "direction": [0, -1, -1], "angle_deg": 40},
                {"type": "point", "position": {"keys": [[0, [0, 1, 1]], [10, [1, 1, 1]]]}, "shadows": False}],
     "effects": ["simulation", "skinning", "lod", "motion-vectors", "occlusion-culling", "skin-shadows"],
-    "simulation": {"sdf_file": "head.sdf", "gravity": [0, -9.8, 0]},
+    "simulation": {"sdf_file": "head.sdf", "gravity": [0, -9.8, 0], "state": "wavefront", "sdf_gradient": True},
     "motion_vectors": {"full_precision": True},
     "lod": {"max_strands": 1000, "min_strands": 10, "tile_budget": 100, "global_cap": 5000, "skip_distance": 2}},
     indent=1))
