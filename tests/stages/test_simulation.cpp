@@ -2,6 +2,8 @@
 // SDF, hanging under gravity, determinism, and the SDF itself (CPU fallback, file round trip).
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 
 #include "effects_fixture.h"
 #include "pipeline/core/error.h"
@@ -136,6 +138,63 @@ TEST(Simulation, TheSdfGradientStaysCloseToCentralDifferences) {
         EXPECT_LE(diff, double(margin)) << (image ? "image" : "buffer");
     }
 }
+
+TEST(Simulation, TheWavefrontKeepsStrandsOfEveryLength) {
+    // Strands of 1 to 23 segments side by side in one subgroup (a .hair file written here):
+    // each lane of the wavefront runs its own strand's length while the shuffles stay uniform.
+    const uint32_t strands = 64;
+    std::vector<uint16_t> segments(strands);
+    std::vector<float> xyz;
+    for (uint32_t s = 0; s < strands; ++s) {
+        segments[s] = uint16_t(1 + (s * 7) % 23);
+        const float a = 6.2831853f * float(s) / float(strands);
+        const glm::vec3 root(0.12f * std::cos(a), 1.6f, 0.12f * std::sin(a)), out(std::cos(a), 0.2f, std::sin(a));
+        for (uint32_t v = 0; v <= segments[s]; ++v) {
+            const glm::vec3 p = root + 0.01f * float(v) * glm::normalize(out);
+            xyz.insert(xyz.end(), {p.x, p.y, p.z});
+        }
+    }
+    const std::string hair = ::testing::TempDir() + "strandlab_sim_lengths.hair";
+    {
+        std::ofstream f(hair, std::ios::binary);
+        char header[128] = {};
+        const uint32_t words[4] = {strands, uint32_t(xyz.size() / 3), 3u /* segments, points */, 0u};
+        std::memcpy(header, "HAIR", 4);
+        std::memcpy(header + 4, words, sizeof(words));
+        f.write(header, sizeof(header));
+        f.write(reinterpret_cast<const char*>(segments.data()), std::streamsize(segments.size() * 2));
+        f.write(reinterpret_cast<const char*>(xyz.data()), std::streamsize(xyz.size() * 4));
+    }
+    for (int substeps : {4, 3}) {
+        auto scene = [&](const std::string& st) {
+            return sim_scene(fmt::format("sim_lengths_{}_{}", substeps, st), [&](nlohmann::json& j) {
+                j["grooms"][0].erase("procedural");
+                j["grooms"][0]["file"] = hair;
+                j["effects"] = {"simulation", "wind"};
+                j["wind"] = {{"direction", {1.0, 0.0, 0.3}}, {"strength", 3.0}, {"turbulence", 0.6}};
+                j["simulation"]["state"] = st;
+                j["simulation"]["substeps"] = substeps;
+            });
+        };
+        FrameRun a(scene("wavefront"), {"resolution=32,32"}), b(scene("global"), {"resolution=32,32"});
+        ASSERT_EQ(sim_effect(a).state(), SimState::Wavefront);
+        auto pa = simulate(a, 6), pb = simulate(b, 6);
+        ASSERT_EQ(pa.size(), xyz.size() / 3);
+        ASSERT_EQ(pa.size(), pb.size());
+        double moved = 0;
+        for (size_t i = 0; i < pa.size(); ++i)
+            moved = std::max<double>(moved, glm::length(pa[i] - glm::vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2])));
+        auto va = a.get<glm::vec4>("sim_vel"), vb = b.get<glm::vec4>("sim_vel");
+        double dv = 0;
+        for (size_t i = 0; i < va.size() && i < vb.size(); ++i) dv = std::max<double>(dv, glm::length(glm::vec3(va[i] - vb[i])));
+        std::printf("strands of 1 to 23 segments, %d substeps: max difference %.3g m, %.3g m/s; max motion %.3g m\n",
+                    substeps, max_difference(pa, pb), dv, moved);
+        EXPECT_GT(moved, 1e-3) << "the hair should move";
+        EXPECT_EQ(max_difference(pa, pb), 0.0) << substeps << " substeps";
+        EXPECT_EQ(dv, 0.0) << substeps << " substeps";
+    }
+}
+
 
 TEST(Simulation, SdfWithGradientHoldsCentralDifferences) {
     // A linear field: central differences are exact inside, one-sided halves at the borders
