@@ -1,6 +1,7 @@
 // simulate: Mueller et al. 2012, "Fast Simulation of Inextensible Hair and Fur" (DFTL).
-// One invocation per strand; the root is pinned to its rest position in head space. Where
-// the substeps keep the strand's state (STAGED, issue 9 item 4; SimulationParams::state):
+// One invocation per strand (the wavefront: several); the root is pinned to its rest
+// position in head space. Where the substeps keep the strand's state (STAGED, issue 9 item 4;
+// SimulationParams::state):
 // 0 global memory (sim_pos, sim_vel); 1 workgroup memory; 2 the lane's private arrays, which
 // the compiler may keep in per-lane memory that GPUs interleave across lanes, so that a
 // warp's accesses to vertex i of its 32 strands coalesce where sim_pos's (a strand's
@@ -23,7 +24,7 @@
 #extension GL_KHR_shader_subgroup_shuffle_relative : require
 #include "shared/common.glsl"
 #include "stages/effect_types.h"
-layout(local_size_x_id = 0) in;             // strands per workgroup (simulate.cpp picks them)
+layout(local_size_x_id = 0) in;             // strands per workgroup, the wavefront lanes (simulate.cpp picks them)
 layout(constant_id = 1) const uint LANE_CAP = 1;  // vertices per lane staged; STAGED 3: lanes a strand
 layout(constant_id = 2) const uint STAGED = 0;    // 1: workgroup memory, 2: private arrays, 3: wavefront
 layout(constant_id = 3) const uint SDF_GRADIENT = 0;  // 1: the SDF's voxels are (distance, gradient)
