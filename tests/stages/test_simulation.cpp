@@ -37,6 +37,13 @@ double max_difference(const std::vector<glm::vec3>& a, const std::vector<glm::ve
     for (size_t i = 0; i < a.size() && i < b.size(); ++i) d = std::max<double>(d, glm::length(a[i] - b[i]));
     return d;
 }
+// The largest difference between two runs' velocities (both halves of sim_vel).
+double max_velocity_difference(FrameRun& a, FrameRun& b) {
+    auto va = a.get<glm::vec4>("sim_vel"), vb = b.get<glm::vec4>("sim_vel");
+    double d = 0;
+    for (size_t i = 0; i < va.size() && i < vb.size(); ++i) d = std::max<double>(d, glm::length(glm::vec3(va[i] - vb[i])));
+    return d;
+}
 // lavapipe filters images in full precision; hardware texture units weigh with 8 bits.
 bool exact_filter(FrameRun& run) { return run.ctx->device_name().find("llvmpipe") != std::string::npos; }
 const SimulationEffect& sim_effect(FrameRun& run) {
@@ -184,9 +191,7 @@ TEST(Simulation, TheWavefrontKeepsStrandsOfEveryLength) {
         double moved = 0;
         for (size_t i = 0; i < pa.size(); ++i)
             moved = std::max<double>(moved, glm::length(pa[i] - glm::vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2])));
-        auto va = a.get<glm::vec4>("sim_vel"), vb = b.get<glm::vec4>("sim_vel");
-        double dv = 0;
-        for (size_t i = 0; i < va.size() && i < vb.size(); ++i) dv = std::max<double>(dv, glm::length(glm::vec3(va[i] - vb[i])));
+        const double dv = max_velocity_difference(a, b);
         std::printf("strands of 1 to 23 segments, %d substeps: max difference %.3g m, %.3g m/s; max motion %.3g m\n",
                     substeps, max_difference(pa, pb), dv, moved);
         EXPECT_GT(moved, 1e-3) << "the hair should move";
@@ -357,9 +362,7 @@ TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
         auto first = a.get<glm::vec4>("sim_rest");
         for (size_t i = 0; i < pa.size(); ++i) moved = std::max<double>(moved, glm::length(pa[i] - glm::vec3(first[i])));
         // Velocities too: the wavefront hands them from lane to lane.
-        auto va = a.get<glm::vec4>("sim_vel"), vb = b.get<glm::vec4>("sim_vel");
-        double dv = 0;
-        for (size_t i = 0; i < va.size() && i < vb.size(); ++i) dv = std::max<double>(dv, glm::length(glm::vec3(va[i] - vb[i])));
+        const double dv = max_velocity_difference(a, b);
         std::printf("%s, %d segments, %d substeps: max difference %.3g m, %.3g m/s; max motion %.3g m\n", c.state,
                     c.segments, c.substeps, diff, dv, moved);
         EXPECT_GT(moved, 1e-3) << "the hair should move";
