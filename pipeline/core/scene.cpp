@@ -387,10 +387,8 @@ SimulationParams parse_simulation(const Node& n, const std::filesystem::path& ba
     if (p.density_resolution == 1) n["density_resolution"].error("must be 0 (no grid) or in [2, 256]");
     if (n.has("sdf_file")) p.sdf_file = resolve(n["sdf_file"], base);
     const std::string state = v["state"].get<std::string>();
-    p.state = state == "workgroup"   ? SimState::Workgroup
-              : state == "private"   ? SimState::Private
-              : state == "wavefront" ? SimState::Wavefront
-                                     : SimState::Global;
+    for (uint32_t i = 0; i < std::size(kSimStateNames); ++i)  // a choice: the table refused other values
+        if (state == kSimStateNames[i]) p.state = SimState(i);
     p.sdf_image = v["sdf_image"].get<bool>();
     p.collision_skip = v["collision_skip"].get<bool>();
     p.sdf_gradient = v["sdf_gradient"].get<bool>();

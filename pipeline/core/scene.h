@@ -124,6 +124,8 @@ struct GroomDesc {
 // Where the simulation's substeps keep a strand's state (SimulationParams::state).
 // Wavefront: several lanes a strand, one substep each (shaders/stages/simulate_wavefront.glsl).
 enum class SimState : uint32_t { Global = 0, Workgroup = 1, Private = 2, Wavefront = 3 };
+// `simulation.state`'s values, indexed by SimState.
+inline constexpr const char* kSimStateNames[] = {"global", "workgroup", "private", "wavefront"};
 
 // `simulation` (SCENE.md): parameters of the DFTL hair simulation (Mueller et al. 2012).
 struct SimulationParams {

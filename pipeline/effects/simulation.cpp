@@ -117,9 +117,8 @@ void SimulationEffect::prepare(EffectSetup& s) {
         MethodSetup ms{s.gpu, s.res, s.scene, s.assets, s.setup};
         density_->prepare(ms, p.density_resolution);
     }
-    static const char* const kStateNames[] = {"global", "workgroup", "private", "wavefront"};
     info_ = {{"strands", strands_},
-             {"state", kStateNames[uint32_t(state_)]},
+             {"state", kSimStateNames[uint32_t(state_)]},
              {"vertices", vertices_},
              {"substeps", p.substeps},
              {"dt_s", 1.0 / (p.frame_rate * p.substeps)},

@@ -2,11 +2,11 @@
 // workgroup or private memory, or a wavefront of lanes a strand, one substep each
 // (shaders/stages/simulate.glsl, simulate_wavefront.glsl); the head SDF from a buffer or a
 // 3D image, with or without its gradient.
+#include "pipeline/stages/simulate.h"
+
 #include <algorithm>
 
 #include "pipeline/core/error.h"
-
-#include "pipeline/stages/simulate.h"
 
 namespace strandlab {
 namespace {

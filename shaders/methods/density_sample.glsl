@@ -45,16 +45,6 @@ float density_sample(DensityGridGpu g, vec3 p) {
 }
 #endif
 
-// The sum of density samples at p + wi (t0 + (k + offset) dt), k < steps, stopped once it
-// exceeds sum_cut. (Testing the cut only every 4 samples, so that 4 fetches are in flight,
-// gave the same images at 1.24-1.27x the time on lavapipe and was not measured on a GPU:
-// results/perf/lavapipe-2026-12-24-sim/.)
-float density_march(DensityGridGpu g, vec3 p, vec3 wi, float t0, float dt, float offset, uint steps, float sum_cut) {
-    float sum = 0.0;
-    for (uint k = 0u; k < steps && sum <= sum_cut; ++k) sum += density_sample(g, p + wi * (t0 + (float(k) + offset) * dt));
-    return sum;
-}
-
 // [t0, t1] of the ray o + t d (t >= 0) inside the box where samples can be non-zero: the
 // grid's box grown by half a voxel, so a march across it integrates every voxel's full
 // trilinear footprint. Empty when t1 <= t0.
@@ -82,9 +72,12 @@ float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offse
         vec2 t = density_ray_interval(g, p, w);
         float t0 = max(t.x, start_offset * g.origin_voxel.w), t1 = min(t.y, t_max);
         if (!(t1 > t0)) continue;
-        float dt = (t1 - t0) / float(steps), t_fibre = models[s].shadow.x;
+        float dt = (t1 - t0) / float(steps), sum = 0.0, t_fibre = models[s].shadow.x;
+        // The test after every sample: testing every 4 (4 fetches in flight) gave the same
+        // images at 1.24-1.27x the time on lavapipe (results/perf/lavapipe-2026-12-24-sim/).
         float sum_cut = early_stop && t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * dt) : 1e30;
-        T *= crossings_to_transmittance(density_march(g, p, w, t0, dt, offset, steps, sum_cut) * dt, t_fibre);
+        for (uint k = 0u; k < steps && sum <= sum_cut; ++k) sum += density_sample(g, p + w * (t0 + (float(k) + offset) * dt));
+        T *= crossings_to_transmittance(sum * dt, t_fibre);
         if (early_stop && T < 0.5 / 255.0) return 0.0;
     }
     return T;

@@ -44,6 +44,12 @@ double max_velocity_difference(FrameRun& a, FrameRun& b) {
     for (size_t i = 0; i < va.size() && i < vb.size(); ++i) d = std::max<double>(d, glm::length(glm::vec3(va[i] - vb[i])));
     return d;
 }
+// The vertices within 1.5 collision margins of the head: those the collisions hold.
+size_t resting_on_head(const std::vector<glm::vec3>& p, const DenseSdf& sdf, float margin) {
+    size_t n = 0;
+    for (const glm::vec3& v : p) n += sdf.sample(v) < 1.5f * margin;
+    return n;
+}
 // lavapipe filters images in full precision; hardware texture units weigh with 8 bits.
 bool exact_filter(FrameRun& run) { return run.ctx->device_name().find("llvmpipe") != std::string::npos; }
 const SimulationEffect& sim_effect(FrameRun& run) {
@@ -105,10 +111,7 @@ TEST(Simulation, TheSdfImageStaysCloseToTheBuffer) {
     const DenseSdf& sdf = sim_effect(b).sdf();
     const float margin = b.scene.simulation.collision_margin;
     const double diff = max_difference(pa, pb);
-    size_t touching = 0;
-    for (size_t i = 0; i < pa.size(); ++i) {
-        touching += sdf.sample(pb[i]) < 1.5f * margin;
-    }
+    const size_t touching = resting_on_head(pb, sdf, margin);
     std::printf("image vs buffer after 100 steps: max difference %.3g m; %zu of %zu vertices within 1.5 margins of the head\n",
                 diff, touching, pa.size());
     EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
@@ -134,8 +137,7 @@ TEST(Simulation, TheSdfGradientStaysCloseToCentralDifferences) {
         ASSERT_EQ(pa.size(), pb.size());
         const DenseSdf& sdf = sim_effect(b).sdf();
         const float margin = b.scene.simulation.collision_margin;
-        size_t touching = 0;
-        for (size_t i = 0; i < pb.size(); ++i) touching += sdf.sample(pb[i]) < 1.5f * margin;
+        const size_t touching = resting_on_head(pb, sdf, margin);
         const double diff = max_difference(pa, pb);
         std::printf("SDF from the %s: gradient channels vs central differences, max difference %.3g m; %zu of %zu "
                     "vertices within 1.5 margins of the head\n",
