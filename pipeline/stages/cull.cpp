@@ -20,7 +20,7 @@ void create_cull_buffers(Resources& res, const FrameSetup& setup) {
     size_t models = std::max<size_t>(setup.models.size(), 1);
     uint32_t b = shader::OCCLUSION_BLOCK;
     size_t blocks = size_t((setup.resolution.x + b - 1) / b) * ((setup.resolution.y + b - 1) / b);
-    res.create("cull_state", 16 + models * sizeof(shader::CullModelGpu));
+    res.create("cull_state", shader::CULL_HEADER_UINTS * 4 + models * sizeof(shader::CullModelGpu));
     // One word per 32 segments, each model starting on a word (cull.comp.glsl).
     res.create("segment_visible", (vertices / 32 + models + 2) * 4);
     res.create("cull_list", drawn_vertices(setup, 4));  // drawn-vertex slots (ModelGpu.render)

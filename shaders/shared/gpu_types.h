@@ -95,8 +95,11 @@ struct ModelAtlasGpu {
 // Buffer `model_screen`: per slot, the pixel bounds of the model's vertices (ivec4: min x,
 // min y, max x, max y), reset by the CPU each frame (an empty box) and grown by transform.
 
-// Per model state of the cull pass (buffer `cull_state`, after one uvec4 of globals:
-// x: atlas downscale bound, y: debug count of visibility-bit atomics).
+// Per model state of the cull pass (buffer `cull_state`, after CULL_HEADER_UINTS of
+// header: uvec4 cull_globals, x: atlas downscale bound, y: debug count of visibility-bit
+// atomics; uvec4 cull_all, xyz: one indirect dispatch of the rasterizer over every model's
+// visible segments, the models' args.x summed; w: unused).
+SL_CONST uint CULL_HEADER_UINTS = 8;
 struct CullModelGpu {
     uvec4 args;             // xyz: indirect dispatch of the rasterizer (64 lanes), w: visible segments
     ivec4 bounds;           // pixel bounds of the visible segments' vertices (min x, min y, max x, max y)

@@ -14,8 +14,9 @@ struct ModelPush {
 };
 
 // raster.comp.glsl.
+SL_CONST uint RASTER_ALL_MODELS = 0xFFFFFFFFu;  // RasterPush.model: one dispatch over every model's list
 struct RasterPush {
-    uint model;
+    uint model;  // or RASTER_ALL_MODELS
     uint atlas_pixels;
 };
 

@@ -13,7 +13,7 @@ layout(local_size_x = 1) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer ModelScreen { ivec4 model_screen[]; };
-layout(std430, binding = 2) readonly buffer CullState { uvec4 cull_globals; CullModelGpu cull[]; };
+layout(std430, binding = 2) readonly buffer CullState { CULL_STATE_MEMBERS; };
 layout(std430, binding = 3) writeonly buffer ModelAtlas { ModelAtlasGpu model_atlas[]; };
 layout(constant_id = 0) const uint FROM_CULL = 0;  // 1: the visible segments' bounds
 

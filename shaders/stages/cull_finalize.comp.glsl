@@ -1,5 +1,7 @@
 #version 460
-// cull_finalize: per model, the rasterizer's indirect dispatch from the visible count. (The
+// cull_finalize: per model, the rasterizer's indirect dispatch from the visible count, and
+// their sum, the dispatch over every model at once (cull_all; the rasterizer's workgroups
+// find their model by walking the models' group counts in order). (The
 // visible segments' bounds, cull[m].bounds, size the model's atlas space: atlas_alloc reads
 // them there.)
 #extension GL_GOOGLE_include_directive : require
@@ -7,10 +9,12 @@
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
-layout(std430, binding = 1) buffer CullState { uvec4 cull_globals; CullModelGpu cull[]; };
+layout(std430, binding = 1) buffer CullState { CULL_STATE_MEMBERS; };
 
 void main() {
     uint m = gl_GlobalInvocationID.x;
     if (m >= frame.screen.w) return;
-    cull[m].args.x = (cull[m].args.w + 63u) / 64u;
+    uint groups = (cull[m].args.w + 63u) / 64u;
+    cull[m].args.x = groups;
+    atomicAdd(cull_all.x, groups);
 }

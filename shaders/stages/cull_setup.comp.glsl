@@ -9,7 +9,7 @@ layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer ModelScreen { ivec4 model_screen[]; };
-layout(std430, binding = 2) buffer CullState { uvec4 cull_globals; CullModelGpu cull[]; };
+layout(std430, binding = 2) buffer CullState { CULL_STATE_MEMBERS; };
 
 void main() {
     uint i = gl_LocalInvocationID.x, count = frame.screen.w;
@@ -18,6 +18,7 @@ void main() {
         cull[m].bounds = ivec4(0x7fffffff, 0x7fffffff, -0x7fffffff, -0x7fffffff);
     }
     if (i != 0u) return;
+    cull_all = uvec4(0u, 1u, 1u, 0u);  // cull_finalize adds every model's groups
     uint shift = 0u;
     for (; shift < MAX_ATLAS_SHIFT; ++shift) {
         uint need = 0u;

@@ -38,7 +38,7 @@ layout(std430, binding = 2) readonly buffer ClipVertices { ClipVertex clip[]; };
 layout(std430, binding = 3) readonly buffer VertexFlags { uint vertex_flags[]; };
 layout(std430, binding = 4) readonly buffer MeshDepth { float mesh_depth[]; };
 layout(std430, binding = 5) buffer Atlas { uint atlas[]; };  // layers 0..2, then coverage
-layout(std430, binding = 6) readonly buffer CullState { uvec4 cull_globals; CullModelGpu cull[]; };
+layout(std430, binding = 6) readonly buffer CullState { CULL_STATE_MEMBERS; };
 layout(std430, binding = 7) readonly buffer RasterList { uint raster_list[]; };
 layout(std430, binding = 9) readonly buffer ModelAtlas { ModelAtlasGpu model_atlas[]; };
 layout(std430, binding = 8) buffer RasterCapture { uvec4 capture_header; uvec2 capture[]; };  // x: count, y: capacity
@@ -245,33 +245,32 @@ void stack_loop() {
 }
 
 // The talk's version: each subgroup owns 2 x its lanes of the stacks and pushes with ballots,
-// so only subgroup barriers are needed (no workgroup barrier). Entries are popped from the
-// top; the counts are subgroup-uniform registers.
+// so only subgroup barriers are needed (no workgroup barrier). Each round every lane with
+// pixels left tests one pixel, in step as in the flattened loop, and pushes it if it hits;
+// the depth tests and the atomic writes (the memory traffic) run only on full subgroups of
+// requests. (Testing until a hit, as the workgroup stacks do, lets one lane's empty pixels
+// hold up the subgroup's round: 1.68x the flattened loop on the H100, h100-2026-12-23c.)
+// Entries are popped from the top; the counts are subgroup-uniform registers.
 void subgroup_stack_loop() {
     uint sg = gl_SubgroupSize, lane = gl_SubgroupInvocationID, base = gl_SubgroupID * 2u * sg;
     uint depth_n = 0u, write_n = 0u;
-    bool done = false;
     for (;;) {
         bool has = false;
         ivec2 pix;
         PixelSample s;
-        while (!done && !has) {
-            if (g_k >= g_n) {
-                done = true;
-                break;
-            }
+        if (g_k < g_n) {
             pix = cursor_pixel();
             s = cursor_sample(pix);
             cursor_advance();
             has = s.hit;
         }
+        bool all_done = subgroupAll(g_k >= g_n);
         uvec4 ballot = subgroupBallot(has);
         if (has)
             s_depth_req[base + depth_n + subgroupBallotExclusiveBitCount(ballot)] =
                 uvec4(mesh_index(pix), atlas_pixel(g_place, uvec2(pix)), make_payload(s.depth16, g_seg),
                       s.depth16 | (coverage_fixed(s.coverage) << 16));
         depth_n += subgroupBallotBitCount(ballot);
-        bool all_done = subgroupAll(done);
         subgroupMemoryBarrierShared();
         subgroupBarrier();
         uint take = (depth_n >= sg || all_done) ? min(depth_n, sg) : 0u;
@@ -299,13 +298,20 @@ void subgroup_stack_loop() {
 }
 
 void main() {
-    g_m = models[pc.model];
-    g_place = model_atlas[pc.model];
-    if (g_place.atlas.z == 0u) return;  // uniform over the dispatch
-    uint lane = gl_LocalInvocationID.x, gid = gl_GlobalInvocationID.x;
+    uint model = pc.model, group = gl_WorkGroupID.x;
+    if (FROM_LIST == 1u && model == RASTER_ALL_MODELS) {
+        // One dispatch over every model (cull_all): the models' groups follow each other in
+        // order, so a workgroup's model is where its index falls in their running sum.
+        uint count = frame.screen.w;
+        for (model = 0u; model + 1u < count && group >= cull[model].args.x; ++model) group -= cull[model].args.x;
+    }
+    g_m = models[model];
+    g_place = model_atlas[model];
+    if (g_place.atlas.z == 0u) return;  // uniform over the workgroup
+    uint lane = gl_LocalInvocationID.x, gid = group * GROUP + lane;
     uint seg = NO_SEGMENT;
     if (FROM_LIST == 1u) {
-        if (gid < cull[pc.model].args.w) seg = raster_list[g_m.render.x + gid];
+        if (gid < cull[model].args.w) seg = raster_list[g_m.render.x + gid];
     } else if (gid < g_m.vertices.y) {
         seg = gid;
     }
@@ -336,9 +342,9 @@ void main() {
             }
         barrier();
         seg = s_seg[lane];
-        if (CAPTURE == 2u && gid < capture_header.y) capture[gid] = uvec2(s_key[lane], seg);
-    } else if (CAPTURE == 2u && gid < capture_header.y) {
-        capture[gid] = uvec2(0u, seg);
+        if (CAPTURE == 2u && gl_GlobalInvocationID.x < capture_header.y) capture[gl_GlobalInvocationID.x] = uvec2(s_key[lane], seg);
+    } else if (CAPTURE == 2u && gl_GlobalInvocationID.x < capture_header.y) {
+        capture[gl_GlobalInvocationID.x] = uvec2(0u, seg);
     }
     g_n = 0;
     g_k = 0;

@@ -8,7 +8,7 @@ layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
-layout(std430, binding = 2) readonly buffer CullState { uvec4 cull_globals; CullModelGpu cull[]; };
+layout(std430, binding = 2) readonly buffer CullState { CULL_STATE_MEMBERS; };
 layout(std430, binding = 3) readonly buffer CullList { uint cull_list[]; };
 layout(std430, binding = 4) readonly buffer SegmentBucket { uint segment_bucket[]; };
 layout(std430, binding = 5) buffer SortCursor { uint sort_cursor[]; };

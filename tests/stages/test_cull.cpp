@@ -31,7 +31,7 @@ Visible read_visible(FrameRun& run) {
     auto state = run.get<uint32_t>("cull_state");
     size_t n = run.renderer->setup().models.size();
     v.models.resize(n);
-    std::memcpy(v.models.data(), state.data() + 4, n * sizeof(shader::CullModelGpu));
+    std::memcpy(v.models.data(), state.data() + shader::CULL_HEADER_UINTS, n * sizeof(shader::CullModelGpu));
     return v;
 }
 

@@ -21,7 +21,7 @@ RenderOptions lists_kept() {
 
 uint32_t visible_count(FrameRun& run, uint32_t model) {
     auto state = run.get<uint32_t>("cull_state");
-    return state[4 + model * 8 + 3];
+    return state[shader::CULL_HEADER_UINTS + model * 8 + 3];
 }
 
 uint32_t bucket_of(const std::vector<shader::ClipVertex>& clip, uint32_t v, glm::uvec2 res) {
@@ -73,10 +73,11 @@ TEST(Sort, WorkgroupsRasterizeInMortonOrder) {
     gpu::Buffer& cap = res.create("test_order", 16 + size_t(n + 64) * 8);
     std::vector<uint32_t> header{0, n + 64, 0, 0};
     gpu::upload(*run.ctx, cap, header.data(), 16);
-    gpu::Program prog = create_raster_program(*run.ctx, {true, true, false, 2});
+    const RasterVariant order{true, true, false, 2};
+    gpu::Program prog = create_raster_program(*run.ctx, order);
     VkCommandBuffer cmd = gpu::begin_commands(*run.ctx);
     PassContext pc{*run.ctx, cmd, res, run.renderer->setup()};
-    record_raster(pc, prog, &res.get("raster_list"), &cap);
+    record_raster(pc, prog, order, &res.get("raster_list"), &cap);
     gpu::end_submit_wait(*run.ctx, cmd);
     gpu::destroy_program(*run.ctx, prog);
     auto words = run.get<uint32_t>("test_order");
