@@ -100,8 +100,8 @@ private:
 // one dispatch per grid.
 class DensityAtlasPass : public Pass {
 public:
-    DensityAtlasPass(gpu::Context& ctx, const std::vector<DensityGridGpu>& grids)
-        : Pass(ctx), grids_(grids), prog_(program("density_atlas")) {}
+    DensityAtlasPass(gpu::Context& ctx, const std::vector<DensityGridGpu>& grids, bool half)
+        : Pass(ctx), grids_(grids), prog_(program(half ? "density_atlas_half" : "density_atlas")) {}
     std::string name() const override { return "density_atlas"; }
     void record(PassContext& pc) override {
         for (uint32_t g = 0; g < grids_.size(); ++g) {
@@ -119,27 +119,39 @@ private:
 
 PassPtr DensityVolume::make_pass(gpu::Context& ctx) const { return std::make_unique<DensityPass>(ctx, grids_); }
 
-std::string DensityVolume::atlas_unsupported(const gpu::Context& ctx) const {
-    const std::string why = gpu::image3d_unsupported(ctx, atlas_extent_, VK_FORMAT_R32_SFLOAT);
+namespace {
+VkFormat atlas_format(bool half) { return half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT; }
+}  // namespace
+
+std::string DensityVolume::atlas_unsupported(const gpu::Context& ctx, bool half) const {
+    const std::string why = gpu::image3d_unsupported(ctx, atlas_extent_, atlas_format(half));
     return why.empty() ? why : fmt::format("{} grids stacked into one 3D image of {}", grids_.size(), why);
 }
 
-bool DensityVolume::use_atlas(MethodSetup& s, bool wanted, const std::string& method) const {
+bool DensityVolume::use_atlas(MethodSetup& s, bool wanted, const std::string& method, bool half) {
     if (!wanted) return false;
-    const std::string why = atlas_unsupported(s.gpu);
+    const std::string why = atlas_unsupported(s.gpu, half);
     if (!why.empty()) {
         spdlog::warn("{}: density_image: {}; it reads the density buffer instead", method, why);
         return false;
     }
-    create_atlas(s);
+    create_atlas(s, half);
     return true;
 }
 
-void DensityVolume::create_atlas(MethodSetup& s) const {
-    s.res.create_image3d("density_atlas", atlas_extent_, VK_FORMAT_R32_SFLOAT, 4);
+void DensityVolume::create_atlas(MethodSetup& s, bool half) {
+    atlas_half_ = half;
+    s.res.create_image3d("density_atlas", atlas_extent_, atlas_format(half), half ? 2 : 4);
 }
 
-PassPtr DensityVolume::make_atlas_pass(gpu::Context& ctx) const { return std::make_unique<DensityAtlasPass>(ctx, grids_); }
+std::string DensityVolume::read_description(bool atlas) const {
+    if (!atlas) return "buffer, trilinear in the shader";
+    return atlas_half_ ? "3D image of 16-bit floats, hardware trilinear" : "3D image, hardware trilinear";
+}
+
+PassPtr DensityVolume::make_atlas_pass(gpu::Context& ctx) const {
+    return std::make_unique<DensityAtlasPass>(ctx, grids_, atlas_half_);
+}
 
 nlohmann::json DensityVolume::report() const {
     nlohmann::json grids = nlohmann::json::array();

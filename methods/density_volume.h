@@ -36,20 +36,27 @@ public:
     void prepare(MethodSetup& s, uint32_t resolution);
     // The per-frame pass `density`: clear, splat every segment, resolve to float.
     PassPtr make_pass(gpu::Context& ctx) const;
-    // The 3D image `density_atlas` (R32_SFLOAT) that holds every grid at its atlas_origin,
-    // for the texture unit's trilinear filter; after prepare(). Throws (naming the reason)
-    // where atlas_unsupported gives one.
-    void create_atlas(MethodSetup& s) const;
-    // Why this device cannot hold the atlas (no linear filter for R32_SFLOAT, or the stack
+    // The 3D image `density_atlas` that holds every grid at its atlas_origin, for the texture
+    // unit's trilinear filter: R32_SFLOAT, or R16_SFLOAT with `half` (values clamped to its
+    // largest, 65504); after prepare(). Throws (naming the reason) where atlas_unsupported
+    // gives one.
+    void create_atlas(MethodSetup& s, bool half = false);
+    // Why this device cannot hold the atlas (no linear filter for the format, or the stack
     // exceeds maxImageDimension3D); empty when it can. After prepare().
-    std::string atlas_unsupported(const gpu::Context& ctx) const;
-    // A method's `density_image` parameter: creates the atlas when `wanted` and this device
-    // can hold it; otherwise warns (naming `method` and the reason) and returns false, and the
-    // method reads the buffer. After prepare().
-    bool use_atlas(MethodSetup& s, bool wanted, const std::string& method) const;
+    std::string atlas_unsupported(const gpu::Context& ctx, bool half = false) const;
+    // A method's `density_image` and `density_half` parameters: creates the atlas when
+    // `wanted` and this device can hold it; otherwise warns (naming `method` and the reason)
+    // and returns false, and the method reads the buffer. After prepare().
+    bool use_atlas(MethodSetup& s, bool wanted, const std::string& method, bool half = false);
     // The per-frame pass `density_atlas`: stores each grid of `density` into the atlas.
     PassPtr make_atlas_pass(gpu::Context& ctx) const;
     VkExtent3D atlas_extent() const { return atlas_extent_; }
+    bool atlas_half() const { return atlas_half_; }
+    uint64_t atlas_bytes() const {
+        return uint64_t(atlas_extent_.width) * atlas_extent_.height * atlas_extent_.depth * (atlas_half_ ? 2 : 4);
+    }
+    // The render report's `density_read` for a method that uses the atlas (or not).
+    std::string read_description(bool atlas) const;
 
     const std::vector<shader::DensityGridGpu>& grids() const { return grids_; }
     uint64_t voxels() const { return voxels_; }
@@ -67,6 +74,7 @@ private:
     std::vector<std::string> groom_names_;
     uint64_t voxels_ = 0;
     VkExtent3D atlas_extent_{1, 1, 1};
+    bool atlas_half_ = false;
 };
 
 // The message strandlab-rt gives when a VDB file is asked for.

@@ -88,7 +88,9 @@ ParamTable ProbesMethod::parameters() const {
             integer("seed", 1, 0, UINT32_MAX, "seeds the per-probe ray rotations and sample jitter (the same every frame)"),
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (falls "
-                                        "back to the buffer, with a warning, where the device cannot hold the image)")};
+                                        "back to the buffer, with a warning, where the device cannot hold the image)"),
+            flag("density_half", false, "with density_image: the image holds 16-bit floats (half its bytes; values clamped "
+                                       "at 65504 per metre, far above a voxel packed with fibres)")};
 }
 
 void ProbesMethod::prepare(MethodSetup& s) {
@@ -97,7 +99,7 @@ void ProbesMethod::prepare(MethodSetup& s) {
     basis_ = probes_basis_from_name(params_["basis"].get<std::string>());
 
     volume_.prepare(s, uint32_t(res));
-    atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "probes");
+    atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "probes", params_["density_half"].get<bool>());
     std::vector<const Groom*> grooms;
     std::vector<uint32_t> first;
     vertex_count_ = 0;
@@ -208,10 +210,10 @@ nlohmann::json ProbesMethod::report() const {
                          {"density_grids", volume_.grids().size() * sizeof(DensityGridGpu)},
                          {"light_visibility", visibility_bytes_}};
     j["volume"] = volume_.report();
-    j["density_read"] = atlas_ ? "3D image, hardware trilinear" : "buffer, trilinear in the shader";
+    j["density_read"] = volume_.read_description(atlas_);
     if (atlas_) {
         const VkExtent3D e = volume_.atlas_extent();
-        j["memory_bytes"]["density_atlas"] = uint64_t(e.width) * e.height * e.depth * 4;
+        j["memory_bytes"]["density_atlas"] = volume_.atlas_bytes();
         j["density_atlas"] = {e.width, e.height, e.depth};
     }
     j["per_frame"] = atlas_ ? nlohmann::json{"density (clear, splat, resolve)", "density_atlas (stores)", "probes_trace",

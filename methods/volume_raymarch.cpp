@@ -18,6 +18,8 @@ ParamTable VolumeRaymarchMethod::parameters() const {
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (the same "
                                         "error and 0.6x the march on the training scenes; falls back to the buffer, with "
                                         "a warning, where the device cannot hold the image)"),
+            flag("density_half", false, "with density_image: the image holds 16-bit floats (half its bytes; values clamped "
+                                       "at 65504 per metre, far above a voxel packed with fibres)"),
             flag("early_stop", true, "stop a march once its transmittance rounds to 0 in 8 bits"),
             flag("share_directions", true, "lights whose shadow rays coincide (one direction, or one position) march once"),
             text("dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)")};
@@ -29,7 +31,7 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     if (!vdb.empty() && !offline_services().vdb_writer) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
 
     volume_.prepare(s, uint32_t(res));
-    atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "volume-raymarch");
+    atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "volume-raymarch", params_["density_half"].get<bool>());
     uint64_t vertices = 0;
     for (auto& m : s.setup.models) vertices += m.vertex_count;
     visibility_bytes_ = std::max<uint64_t>(vertices * s.setup.visibility_stride * 4, 4);
@@ -79,10 +81,10 @@ nlohmann::json VolumeRaymarchMethod::report() const {
     j["memory_bytes"] = {{"density", volume_.voxels() * 4},
                          {"density_grids", volume_.grids().size() * sizeof(shader::DensityGridGpu)},
                          {"light_visibility", visibility_bytes_}};
-    j["density_read"] = atlas_ ? "3D image, hardware trilinear" : "buffer, trilinear in the shader";
+    j["density_read"] = volume_.read_description(atlas_);
     if (atlas_) {
         const VkExtent3D e = volume_.atlas_extent();
-        j["memory_bytes"]["density_atlas"] = uint64_t(e.width) * e.height * e.depth * 4;
+        j["memory_bytes"]["density_atlas"] = volume_.atlas_bytes();
         j["density_atlas"] = {e.width, e.height, e.depth};
     }
     j["volume"] = volume_.report();

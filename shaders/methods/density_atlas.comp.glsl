@@ -1,23 +1,6 @@
 #version 460
-// density_atlas: one grid of the resolved density (buffer `density`) into its place in the
-// 3D image `density_atlas` (at the grid's atlas_origin), one texel per invocation. A storage
-// write replaces vkCmdCopyBufferToImage, which took 0.31 ms for hero's 8 MiB grid on an H100
-// (results/perf/h100-2026-12-23b/targets/).
+// density_atlas into the 32-bit float image (methods/density_atlas.glsl).
 #extension GL_GOOGLE_include_directive : require
-#include "shared/common.glsl"
-#include "shared/push_constants.h"
-#include "methods/density_grid.h"
-layout(local_size_x = 8, local_size_y = 8, local_size_z = 4) in;
-
-layout(std430, binding = 0) readonly buffer DensityGrids { DensityGridGpu grids[]; };
-layout(std430, binding = 1) readonly buffer Density { float density[]; };
-layout(binding = 2, r32f) uniform writeonly image3D density_atlas;
-layout(push_constant) uniform Push { DensityResolvePush pc; };
-
-void main() {
-    DensityGridGpu g = grids[pc.grid];
-    uvec3 c = gl_GlobalInvocationID;
-    if (any(greaterThanEqual(c, g.dims_offset.xyz))) return;
-    float d = density[g.dims_offset.w + c.x + g.dims_offset.x * (c.y + g.dims_offset.y * c.z)];
-    imageStore(density_atlas, ivec3(g.atlas_origin.xyz + c), vec4(d));
-}
+#define DENSITY_ATLAS_FORMAT r32f
+#define DENSITY_ATLAS_MAX 3.4028235e38
+#include "methods/density_atlas.glsl"

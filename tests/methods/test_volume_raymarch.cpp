@@ -445,6 +445,31 @@ TEST(VolumeRaymarch, DensityImageMatchesTheBufferWithinTheFiltersPrecision) {
     EXPECT_LT(lit / vis[0].size(), 0.97) << "the scene has shadows to compare";
 }
 
+// density_half: the image in 16-bit floats (11 significant bits) gives the float image's
+// bytes within one, at half the image's bytes; probes take the same image.
+TEST(VolumeRaymarch, HalfDensityImageMatchesTheFloatImage) {
+    Scene scene = load_scene(scene_path("small-overflow.json"), {"resolution=64,64"});
+    SceneAssets assets = load_assets(scene);
+    std::vector<uint32_t> vis[2];
+    uint64_t bytes[2];
+    for (int half = 0; half < 2; ++half) {
+        MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 48}, {"density_half", half == 1}});
+        vis[half] = run.get<uint32_t>("light_visibility");
+        auto report = run.method->report();
+        bytes[half] = report["memory_bytes"]["density_atlas"].get<uint64_t>();
+        EXPECT_EQ(report["density_read"].get<std::string>().find("16-bit") != std::string::npos, half == 1);
+    }
+    EXPECT_EQ(bytes[1] * 2, bytes[0]);
+    auto [worst, mean] = byte_difference(vis[0], vis[1]);
+    EXPECT_LE(worst, 1) << "largest byte difference";
+    EXPECT_LT(mean, 0.05) << "mean byte difference";
+    size_t shadowed = 0;
+    for (uint32_t x : vis[0]) shadowed += (x & 255u) < 200u;
+    EXPECT_GT(shadowed, vis[0].size() / 10) << "the scene has shadows to compare";
+    MethodRun probes(scene, assets, "probes", {{"grid_resolution", 48}, {"density_half", true}});
+    EXPECT_EQ(probes.method->report()["memory_bytes"]["density_atlas"].get<uint64_t>(), bytes[1]);
+}
+
 // Early stop only skips samples once the result already rounds to 0 in 8 bits: the bytes
 // are the same with and without it, on a slab thick enough that many marches end early.
 TEST(VolumeRaymarch, EarlyStopLeavesEveryByteAsItWas) {
