@@ -36,10 +36,10 @@ public:
     void prepare(MethodSetup& s, uint32_t resolution);
     // The per-frame pass `density`: clear, splat every segment, resolve to float.
     PassPtr make_pass(gpu::Context& ctx) const;
-    // The 3D image `density_atlas` that holds every grid at its atlas_origin, for the texture
-    // unit's trilinear filter: R32_SFLOAT, or R16_SFLOAT with `half` (values clamped to its
-    // largest, 65504); after prepare(). Throws (naming the reason) where atlas_unsupported
-    // gives one.
+    // The 3D image `density_atlas` that holds every grid at its atlas_origin (density x voxel
+    // size, crossings per voxel length: in range at any scene scale), for the texture unit's
+    // trilinear filter: R32_SFLOAT, or R16_SFLOAT with `half` (clamped to its largest, 65504);
+    // after prepare(). Throws (naming the reason) where atlas_unsupported gives one.
     void create_atlas(MethodSetup& s, bool half = false);
     // Why this device cannot hold the atlas (no linear filter for the format, or the stack
     // exceeds maxImageDimension3D); empty when it can. After prepare().

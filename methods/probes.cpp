@@ -89,8 +89,8 @@ ParamTable ProbesMethod::parameters() const {
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (falls "
                                         "back to the buffer, with a warning, where the device cannot hold the image)"),
-            flag("density_half", false, "with density_image: the image holds 16-bit floats (half its bytes; values clamped "
-                                       "at 65504 per metre, far above a voxel packed with fibres)")};
+            flag("density_half", true, "with density_image: the image holds 16-bit floats (half its bytes; chosen on the "
+                                      "training scenes: the same error, 0.80x the march on an H200)")};
 }
 
 void ProbesMethod::prepare(MethodSetup& s) {

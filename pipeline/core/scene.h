@@ -144,14 +144,19 @@ struct SimulationParams {
     // results/perf/h200-2026-12-20/).
     // Private arrays with the SDF from its image: chosen on the training scene training-long on
     // an H100 (0.159 ms against 0.360 for global memory and the buffer; on hero 0.728 against
-    // 1.175; results/perf/h100-2026-12-23c/).
-    SimState state = SimState::Private;
+    // 1.175; results/perf/h100-2026-12-23c/). The wavefront since 2026-12-24, chosen on
+    // training-long on an H200: 0.195 ms against 0.434 for the private arrays of 07296f7 (on
+    // hero 0.340 against 0.614; results/perf/h200-2026-12-24b/).
+    SimState state = SimState::Wavefront;
     bool sdf_image = true;  // the head SDF from a 3D image, the texture unit's trilinear filter
     // Skip collisions the SDF's Lipschitz bound rules out (the same result; shaders/stages/simulate.glsl).
     // Off: on an H100 it is 1.06x slower on training-long, 0.99x on hero (results/perf/h100-2026-12-23c/).
     bool collision_skip = false;
     // The SDF grid holds each voxel's gradient beside its distance (DenseSdf::with_gradient): a
     // collision step takes one sample instead of seven (central differences). Image or buffer.
+    // Off: with the wavefront on an H200 0.201 against 0.195 ms on training-long, 0.412 against
+    // 0.340 on hero (the RGBA32F texels cost more than the fetches they save;
+    // results/perf/h200-2026-12-24b/).
     bool sdf_gradient = false;
 };
 

@@ -4,6 +4,10 @@
 // (results/perf/h100-2026-12-23b/targets/). Included by density_atlas.comp.glsl (R32_SFLOAT)
 // and density_atlas_half.comp.glsl (R16_SFLOAT), which define DENSITY_ATLAS_FORMAT and
 // DENSITY_ATLAS_MAX (the largest finite value of the format: the half image clamps, not inf).
+// The image holds density x voxel size (crossings per voxel length, dimensionless), which
+// does not grow as a scene shrinks: a micrometre-scale groom's density per metre is far
+// beyond 16-bit floats (HardCases scene_scale_micrometre); methods/density_sample.glsl
+// divides the voxel size out once per grid.
 #include "shared/common.glsl"
 #include "shared/push_constants.h"
 #include "methods/density_grid.h"
@@ -19,5 +23,5 @@ void main() {
     uvec3 c = gl_GlobalInvocationID;
     if (any(greaterThanEqual(c, g.dims_offset.xyz))) return;
     float d = density[g.dims_offset.w + c.x + g.dims_offset.x * (c.y + g.dims_offset.y * c.z)];
-    imageStore(density_atlas, ivec3(g.atlas_origin.xyz + c), vec4(min(d, DENSITY_ATLAS_MAX)));
+    imageStore(density_atlas, ivec3(g.atlas_origin.xyz + c), vec4(min(d * g.origin_voxel.w, DENSITY_ATLAS_MAX)));
 }

@@ -19,11 +19,13 @@ layout(std430, binding = DENSITY_BINDING) readonly buffer Density { float densit
 #ifdef DENSITY_ATLAS
 // The texture unit's trilinear filter (8 bits of sub-texel weight on most GPUs). Texels no
 // grid owns are 0 and the border is transparent black, so outside a grid's outermost
-// centres' neighbours this is 0 as the buffer's version is.
+// centres' neighbours this is 0 as the buffer's version is. In units of density_unit(g):
+// the image holds density x voxel size (methods/density_atlas.glsl).
 float density_sample(DensityGridGpu g, vec3 p) {
     vec3 u = (p - g.origin_voxel.xyz) / g.origin_voxel.w;  // voxel centres at integer + 0.5, as texel centres
     return textureLod(density_atlas, (vec3(g.atlas_origin.xyz) + u) / vec3(textureSize(density_atlas, 0)), 0.0).r;
 }
+float density_unit(DensityGridGpu g) { return 1.0 / g.origin_voxel.w; }
 #else
 float density_voxel(DensityGridGpu g, ivec3 c) {
     if (any(lessThan(c, ivec3(0))) || any(greaterThanEqual(c, ivec3(g.dims_offset.xyz)))) return 0.0;
@@ -43,6 +45,7 @@ float density_sample(DensityGridGpu g, vec3 p) {
     float c11 = mix(density_voxel(g, c + ivec3(0, 1, 1)), density_voxel(g, c + ivec3(1, 1, 1)), f.x);
     return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
 }
+float density_unit(DensityGridGpu g) { return 1.0; }  // density_sample's value in fibre area per volume
 #endif
 
 // [t0, t1] of the ray o + t d (t >= 0) inside the box where samples can be non-zero: the
@@ -73,11 +76,12 @@ float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offse
         float t0 = max(t.x, start_offset * g.origin_voxel.w), t1 = min(t.y, t_max);
         if (!(t1 > t0)) continue;
         float dt = (t1 - t0) / float(steps), sum = 0.0, t_fibre = models[s].shadow.x;
+        float crossings_per_sum = dt * density_unit(g);
         // The test after every sample: testing every 4 (4 fetches in flight) gave the same
         // images at 1.24-1.27x the time on lavapipe (results/perf/lavapipe-2026-12-24-sim/).
-        float sum_cut = early_stop && t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * dt) : 1e30;
+        float sum_cut = early_stop && t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * crossings_per_sum) : 1e30;
         for (uint k = 0u; k < steps && sum <= sum_cut; ++k) sum += density_sample(g, p + w * (t0 + (float(k) + offset) * dt));
-        T *= crossings_to_transmittance(sum * dt, t_fibre);
+        T *= crossings_to_transmittance(sum * crossings_per_sum, t_fibre);
         if (early_stop && T < 0.5 / 255.0) return 0.0;
     }
     return T;
