@@ -27,8 +27,9 @@ void record_raster(PassContext& pc, const gpu::Program& prog, const RasterVarian
     if (list) as.push_back({"raster_list", list});
     if (capture) as.push_back({"raster_capture", capture});
     if (list && !v.per_model) {
-        // One dispatch: a crowd's small models each fill a fraction of the GPU, and their
-        // dispatches' tails add up (the speed of light replays all fragments in one).
+        // One dispatch, as the speed of light replays all fragments. It was meant to spare a
+        // crowd's small models their dispatch tails; on an H200 it runs as fast as a dispatch a
+        // model (crowd 0.129 vs 0.128 ms, results/perf/h200-2026-12-24b/), with 1 command for 12.
         dispatch_named(pc, prog, shader::RasterPush{shader::RASTER_ALL_MODELS, pc.setup.atlas_pixels}, 0, 1, 1, as);
         vkCmdDispatchIndirect(pc.cmd, pc.res.get("cull_state").buffer, kCullAllArgsOffset);
         return;
