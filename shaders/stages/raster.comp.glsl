@@ -249,7 +249,9 @@ void stack_loop() {
 // pixels left tests one pixel, in step as in the flattened loop, and pushes it if it hits;
 // the depth tests and the atomic writes (the memory traffic) run only on full subgroups of
 // requests. (Testing until a hit, as the workgroup stacks do, lets one lane's empty pixels
-// hold up the subgroup's round: 1.68x the flattened loop on the H100, h100-2026-12-23c.)
+// hold up the subgroup's round: 1.68x the flattened loop on the H100, h100-2026-12-23c. One
+// pixel a round is 0.77x that on an H200 with the 64-bit rule, 1.10x with the 32-bit rule,
+// and still slower than the naive loop: results/perf/h200-2026-12-24b/.)
 // Entries are popped from the top; the counts are subgroup-uniform registers.
 void subgroup_stack_loop() {
     uint sg = gl_SubgroupSize, lane = gl_SubgroupInvocationID, base = gl_SubgroupID * 2u * sg;
