@@ -141,7 +141,7 @@ bool DensityVolume::use_atlas(MethodSetup& s, bool wanted, const std::string& me
 
 void DensityVolume::create_atlas(MethodSetup& s, bool half) {
     atlas_half_ = half;
-    s.res.create_image3d("density_atlas", atlas_extent_, atlas_format(half), half ? 2 : 4);
+    s.res.create_image3d("density_atlas", atlas_extent_, atlas_format(half), atlas_texel_bytes());
 }
 
 std::string DensityVolume::read_description(bool atlas) const {

@@ -51,9 +51,9 @@ public:
     // The per-frame pass `density_atlas`: stores each grid of `density` into the atlas.
     PassPtr make_atlas_pass(gpu::Context& ctx) const;
     VkExtent3D atlas_extent() const { return atlas_extent_; }
-    bool atlas_half() const { return atlas_half_; }
+    uint32_t atlas_texel_bytes() const { return atlas_half_ ? 2 : 4; }
     uint64_t atlas_bytes() const {
-        return uint64_t(atlas_extent_.width) * atlas_extent_.height * atlas_extent_.depth * (atlas_half_ ? 2 : 4);
+        return uint64_t(atlas_extent_.width) * atlas_extent_.height * atlas_extent_.depth * atlas_texel_bytes();
     }
     // The render report's `density_read` for a method that uses the atlas (or not).
     std::string read_description(bool atlas) const;

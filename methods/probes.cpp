@@ -90,7 +90,7 @@ ParamTable ProbesMethod::parameters() const {
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (falls "
                                         "back to the buffer, with a warning, where the device cannot hold the image)"),
             flag("density_half", true, "with density_image: the image holds 16-bit floats (half its bytes; chosen on the "
-                                      "training scenes: the same error, 0.80x the march on an H200)")};
+                                      "training scenes: the same error, 0.86x the trace on an H200)")};
 }
 
 void ProbesMethod::prepare(MethodSetup& s) {

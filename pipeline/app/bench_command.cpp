@@ -103,7 +103,7 @@ void run_raster_bench(const BenchRequest& req) {
     };
     auto run_raster = [&](const Variant& v, VkCommandBuffer cmd, gpu::Program& prog) {
         PassContext pc{ctx, cmd, res, setup};
-        record_raster(pc, prog, v.v, v.list ? &res.get(v.list) : nullptr, &capture);
+        record_raster(pc, prog, v.list ? &res.get(v.list) : nullptr, &capture);
     };
     // Captures a variant's fragments, then times the same atomics without geometry.
     auto speed_of_light = [&](const Variant& v, uint64_t* fragments) {
@@ -146,16 +146,6 @@ void run_raster_bench(const BenchRequest& req) {
                                       sorted ? "sorted + Morton" : "unsorted (cull order)");
                 variants.push_back(v);
             }
-    // The dispatch over every model against one per model (as before 2026-12-24), for the
-    // talk's pass and the default (rule32, naive, sorted + Morton).
-    for (bool rule32 : {false, true}) {
-        Variant v;
-        v.v = {true, true, rule32, 0, rule32, 0, true};
-        v.list = "raster_list";
-        v.label = fmt::format("{}, {}, sorted + Morton, a dispatch per model", rule32 ? "rule32" : "rule64",
-                              loop_names[rule32 ? kNaive : kFlattened]);
-        variants.push_back(v);
-    }
     variants.push_back({"rule64, flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"});
     variants.push_back({"rule64, flattened, no culling (all segments)", {false, false, false, 0}, nullptr});
     if (!req.only.empty()) {

@@ -21,19 +21,13 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
                                unused);
 }
 
-void record_raster(PassContext& pc, const gpu::Program& prog, const RasterVariant& v, const gpu::Buffer* list,
-                   const gpu::Buffer* capture) {
+void record_raster(PassContext& pc, const gpu::Program& prog, const gpu::Buffer* list, const gpu::Buffer* capture) {
     std::vector<BindAs> as;
     if (list) as.push_back({"raster_list", list});
     if (capture) as.push_back({"raster_capture", capture});
-    if (list && !v.per_model) {
-        // One dispatch, as the speed of light replays all fragments. It was meant to spare a
-        // crowd's small models their dispatch tails; on an H200 it runs as fast as a dispatch a
-        // model (crowd 0.129 vs 0.128 ms, results/perf/h200-2026-12-24b/), with 1 command for 12.
-        dispatch_named(pc, prog, shader::RasterPush{shader::RASTER_ALL_MODELS, pc.setup.atlas_pixels}, 0, 1, 1, as);
-        vkCmdDispatchIndirect(pc.cmd, pc.res.get("cull_state").buffer, kCullAllArgsOffset);
-        return;
-    }
+    // A dispatch a model. One indirect dispatch over every model (the models' group counts
+    // summed, each workgroup finding its model) ran no faster on an H200: crowd 0.129 against
+    // 0.128 ms (results/perf/h200-2026-12-24b/), so it was taken out again.
     for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
         shader::RasterPush push{m, pc.setup.atlas_pixels};
         uint32_t groups = list ? 0 : gpu::groups_for(pc.setup.models[m].vertex_count, prog.local_size[0]);
@@ -46,14 +40,14 @@ namespace {
 class RasterPass : public Pass {
 public:
     RasterPass(gpu::Context& ctx, bool from_list)
-        : Pass(ctx), variant_(shipped_raster_variant(from_list)), prog_(adopt(create_raster_program(ctx, variant_))) {}
+        : Pass(ctx), from_list_(from_list), prog_(adopt(create_raster_program(ctx, shipped_raster_variant(from_list)))) {}
     std::string name() const override { return "raster"; }
     void record(PassContext& pc) override {
-        record_raster(pc, prog_, variant_, variant_.from_list ? &pc.res.get("raster_list") : nullptr);
+        record_raster(pc, prog_, from_list_ ? &pc.res.get("raster_list") : nullptr);
     }
 
 private:
-    RasterVariant variant_;
+    bool from_list_;
     const gpu::Program& prog_;
 };
 }  // namespace

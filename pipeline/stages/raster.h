@@ -16,7 +16,6 @@ struct RasterVariant {
     bool rule32 = false;     // the 32-bit incremental per-fragment rule (shaders/shared/raster_rule32.h)
     uint32_t stack = 0;      // pixel-request stacks in shared memory (flattened loop; `naive` ignored):
                              // kStackWorkgroup or kStackSubgroup (the talk's: one per wave)
-    bool per_model = false;  // from_list: an indirect dispatch per model instead of one over all models
 };
 
 // The raster pass's own variant: the 32-bit rule in the naive 2D loop, over the cull pass's
@@ -40,19 +39,17 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v);
 
 // A program of variant v; the bindings its specialization leaves alone are marked unused
 // (the list and cull state without a list, the capture buffer when not capturing).
-// The dispatches of variant v, binding by name. `capture` (a capturing variant's fragments)
+// Every model's dispatch, binding by name. `capture` (a capturing variant's fragments)
 // takes the raster_capture binding. With a `list` (raster_list: sorted, cull_list: cull
-// order) the dispatch is indirect from `cull_state` (written by the cull pass): one over
-// every model's visible segments, or with v.per_model one per model; without a list,
-// one dispatch per model over all its segments.
-void record_raster(PassContext& pc, const gpu::Program& prog, const RasterVariant& v, const gpu::Buffer* list,
+// order) the dispatch is indirect from `cull_state` (written by the cull pass); without,
+// every segment of each model is drawn.
+void record_raster(PassContext& pc, const gpu::Program& prog, const gpu::Buffer* list,
                    const gpu::Buffer* capture = nullptr);
 
-// Offset of model m's VkDispatchIndirectCommand in `cull_state`, and of the one over all
-// models (shaders/shared/gpu_types.h, CullModelGpu).
+// Offset of model m's VkDispatchIndirectCommand in `cull_state` (shaders/shared/gpu_types.h,
+// CullModelGpu).
 inline VkDeviceSize cull_args_offset(uint32_t m) {
     return VkDeviceSize(shader::CULL_HEADER_UINTS) * 4 + VkDeviceSize(m) * sizeof(shader::CullModelGpu);
 }
-constexpr VkDeviceSize kCullAllArgsOffset = 16;
 
 }  // namespace strandlab

@@ -11,7 +11,7 @@ float sq(float x) { return x * x; }
 
 // The members of buffer `cull_state`'s block (header of CULL_HEADER_UINTS, shared/gpu_types.h):
 // layout(std430, binding = N) buffer CullState { CULL_STATE_MEMBERS; };
-#define CULL_STATE_MEMBERS uvec4 cull_globals; uvec4 cull_all; CullModelGpu cull[]
+#define CULL_STATE_MEMBERS uvec4 cull_globals; CullModelGpu cull[]
 
 // Linear view depth (distance along the view direction) of a world position.
 float view_depth(mat4 view, vec3 p) { return -(view * vec4(p, 1.0)).z; }

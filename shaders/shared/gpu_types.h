@@ -97,9 +97,8 @@ struct ModelAtlasGpu {
 
 // Per model state of the cull pass (buffer `cull_state`, after CULL_HEADER_UINTS of
 // header: uvec4 cull_globals, x: atlas downscale bound, y: debug count of visibility-bit
-// atomics; uvec4 cull_all, xyz: one indirect dispatch of the rasterizer over every model's
-// visible segments, the models' args.x summed; w: unused).
-SL_CONST uint CULL_HEADER_UINTS = 8;
+// atomics).
+SL_CONST uint CULL_HEADER_UINTS = 4;
 struct CullModelGpu {
     uvec4 args;             // xyz: indirect dispatch of the rasterizer (64 lanes), w: visible segments
     ivec4 bounds;           // pixel bounds of the visible segments' vertices (min x, min y, max x, max y)

@@ -14,9 +14,8 @@ struct ModelPush {
 };
 
 // raster.comp.glsl.
-SL_CONST uint RASTER_ALL_MODELS = 0xFFFFFFFFu;  // RasterPush.model: one dispatch over every model's list
 struct RasterPush {
-    uint model;  // or RASTER_ALL_MODELS
+    uint model;
     uint atlas_pixels;
 };
 

@@ -1,7 +1,5 @@
 #version 460
-// cull_finalize: per model, the rasterizer's indirect dispatch from the visible count, and
-// their sum, the dispatch over every model at once (cull_all; the rasterizer's workgroups
-// find their model by walking the models' group counts in order). (The
+// cull_finalize: per model, the rasterizer's indirect dispatch from the visible count. (The
 // visible segments' bounds, cull[m].bounds, size the model's atlas space: atlas_alloc reads
 // them there.)
 #extension GL_GOOGLE_include_directive : require
@@ -14,7 +12,5 @@ layout(std430, binding = 1) buffer CullState { CULL_STATE_MEMBERS; };
 void main() {
     uint m = gl_GlobalInvocationID.x;
     if (m >= frame.screen.w) return;
-    uint groups = (cull[m].args.w + 63u) / 64u;
-    cull[m].args.x = groups;
-    atomicAdd(cull_all.x, groups);
+    cull[m].args.x = (cull[m].args.w + 63u) / 64u;
 }

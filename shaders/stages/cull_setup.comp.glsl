@@ -18,7 +18,6 @@ void main() {
         cull[m].bounds = ivec4(0x7fffffff, 0x7fffffff, -0x7fffffff, -0x7fffffff);
     }
     if (i != 0u) return;
-    cull_all = uvec4(0u, 1u, 1u, 0u);  // cull_finalize adds every model's groups
     uint shift = 0u;
     for (; shift < MAX_ATLAS_SHIFT; ++shift) {
         uint need = 0u;

@@ -300,20 +300,13 @@ void subgroup_stack_loop() {
 }
 
 void main() {
-    uint model = pc.model, group = gl_WorkGroupID.x;
-    if (FROM_LIST == 1u && model == RASTER_ALL_MODELS) {
-        // One dispatch over every model (cull_all): the models' groups follow each other in
-        // order, so a workgroup's model is where its index falls in their running sum.
-        uint count = frame.screen.w;
-        for (model = 0u; model + 1u < count && group >= cull[model].args.x; ++model) group -= cull[model].args.x;
-    }
-    g_m = models[model];
-    g_place = model_atlas[model];
-    if (g_place.atlas.z == 0u) return;  // uniform over the workgroup
-    uint lane = gl_LocalInvocationID.x, gid = group * GROUP + lane;
+    g_m = models[pc.model];
+    g_place = model_atlas[pc.model];
+    if (g_place.atlas.z == 0u) return;  // uniform over the dispatch
+    uint lane = gl_LocalInvocationID.x, gid = gl_GlobalInvocationID.x;
     uint seg = NO_SEGMENT;
     if (FROM_LIST == 1u) {
-        if (gid < cull[model].args.w) seg = raster_list[g_m.render.x + gid];
+        if (gid < cull[pc.model].args.w) seg = raster_list[g_m.render.x + gid];
     } else if (gid < g_m.vertices.y) {
         seg = gid;
     }
@@ -344,9 +337,9 @@ void main() {
             }
         barrier();
         seg = s_seg[lane];
-        if (CAPTURE == 2u && gl_GlobalInvocationID.x < capture_header.y) capture[gl_GlobalInvocationID.x] = uvec2(s_key[lane], seg);
-    } else if (CAPTURE == 2u && gl_GlobalInvocationID.x < capture_header.y) {
-        capture[gl_GlobalInvocationID.x] = uvec2(0u, seg);
+        if (CAPTURE == 2u && gid < capture_header.y) capture[gid] = uvec2(s_key[lane], seg);
+    } else if (CAPTURE == 2u && gid < capture_header.y) {
+        capture[gid] = uvec2(0u, seg);
     }
     g_n = 0;
     g_k = 0;

@@ -27,7 +27,7 @@ std::vector<uint32_t> raster_with(FrameRun& run, const RasterVariant& v, const c
     vkCmdFillBuffer(cmd, atlas.buffer, layers, VkDeviceSize(setup.atlas_pixels) * 4, 0u);
     gpu::compute_barrier(cmd);
     PassContext pc{ctx, cmd, res, setup};
-    record_raster(pc, prog, v, list ? &res.get(list) : nullptr);
+    record_raster(pc, prog, list ? &res.get(list) : nullptr);
     gpu::end_submit_wait(ctx, cmd);
     gpu::destroy_program(ctx, prog);
     auto out = run.get<uint32_t>("atlas");
@@ -63,8 +63,6 @@ std::vector<Named> variants(bool from_list, bool morton) {
         out.push_back({rule32 ? "rule32 subgroup stack" : "rule64 subgroup stack",
                        {from_list, morton, false, 0, rule32, kStackSubgroup}});
     }
-    // From the list: one dispatch over all models (above), or one per model.
-    if (from_list) out.push_back({"rule32 naive, a dispatch per model", {from_list, morton, true, 0, true, 0, true}});
     return out;
 }
 
@@ -153,27 +151,4 @@ TEST(RasterVariants, Rule32MatchesItsCpuTwin) {
         EXPECT_LE(c.max_coverage_diff, test::kCoverageTolerance) << view.back();
         if (view.size() > 1) EXPECT_GT(shifted, 500u) << "the long-segment case lost its long segments";
     }
-}
-
-TEST(RasterVariants, OneDispatchOverEveryModelSameAtlasBits) {
-    // Three grooms of different sizes (hair, beard, eyebrows): the one dispatch's workgroups
-    // find their model by the running sum of the models' group counts.
-    RenderOptions opt;
-    opt.alias_transients = false;
-    FrameRun run(scene_path("facial-hair.json"), {"resolution=192,160", "effects=[\"occlusion-culling\"]"}, opt);
-    const size_t models = run.renderer->setup().models.size();
-    ASSERT_EQ(models, 3u);
-    auto state = run.get<uint32_t>("cull_state");
-    uint32_t groups = 0, drawn = 0;
-    for (size_t m = 0; m < models; ++m) {
-        const uint32_t* args = &state[shader::CULL_HEADER_UINTS + m * 8];
-        EXPECT_EQ(args[0], (args[3] + 63) / 64) << "model " << m;
-        groups += args[0];
-        drawn += args[3] > 64;  // more than one workgroup's worth
-    }
-    EXPECT_EQ(drawn, 3u) << "every groom should draw more than 64 segments";
-    EXPECT_EQ(state[4], groups) << "cull_all.x: the models' groups summed";
-    EXPECT_EQ(state[5], 1u);
-    EXPECT_EQ(state[6], 1u);
-    expect_all_identical(run, true, "raster_list", 1000);
 }

@@ -73,11 +73,10 @@ TEST(Sort, WorkgroupsRasterizeInMortonOrder) {
     gpu::Buffer& cap = res.create("test_order", 16 + size_t(n + 64) * 8);
     std::vector<uint32_t> header{0, n + 64, 0, 0};
     gpu::upload(*run.ctx, cap, header.data(), 16);
-    const RasterVariant order{true, true, false, 2};
-    gpu::Program prog = create_raster_program(*run.ctx, order);
+    gpu::Program prog = create_raster_program(*run.ctx, {true, true, false, 2});
     VkCommandBuffer cmd = gpu::begin_commands(*run.ctx);
     PassContext pc{*run.ctx, cmd, res, run.renderer->setup()};
-    record_raster(pc, prog, order, &res.get("raster_list"), &cap);
+    record_raster(pc, prog, &res.get("raster_list"), &cap);
     gpu::end_submit_wait(*run.ctx, cmd);
     gpu::destroy_program(*run.ctx, prog);
     auto words = run.get<uint32_t>("test_order");
