@@ -14,6 +14,7 @@
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
+#include "pipeline/app/pipeline_stats_report.h"
 #include "pipeline/app/commands.h"
 #include "pipeline/core/assets.h"
 #include "pipeline/core/error.h"
@@ -34,6 +35,7 @@ struct BenchRequest {
     float frame = 0.f;
     uint32_t atlas_tiles = 0;
     std::vector<std::string> only;  // keep the variants whose label contains one of these
+    bool pipeline_stats = false;    // print every program's compiler statistics after the table
 };
 
 struct Variant {
@@ -60,7 +62,7 @@ void run_raster_bench(const BenchRequest& req) {
     // The variants draw the cull pass's lists: culling is on whatever the scene says.
     if (!scene.traits().culls()) scene.effects.push_back("occlusion-culling");
     SceneAssets assets = load_assets(scene);
-    gpu::Context ctx({req.device, false});
+    gpu::Context ctx({req.device, false, req.pipeline_stats});
     auto method = create_method("unshadowed");
     RenderOptions opt;
     opt.alias_transients = false;  // the raster variants re-read the frame's segment lists after it
@@ -199,6 +201,7 @@ void run_raster_bench(const BenchRequest& req) {
                              sol_sorted / ms[0], 1.0);
     std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (cull order)", sol_unsorted,
                              sol_unsorted / ms[0], 1.0);
+    if (req.pipeline_stats) std::cout << pipeline_statistics_text(ctx);
 }
 
 }  // namespace
@@ -217,6 +220,9 @@ void add_bench_command(CLI::App& app) {
     raster->add_option("--only", req->only,
                        "Time only the variants whose label contains one of these (e.g. rule32 'subgroup stack'); "
                        "the first row (the talk's pass) and its unsorted twin always run");
+    raster->add_flag("--pipeline-stats", req->pipeline_stats,
+                     "Print every program's compiler statistics (register count, ...; the raster variants by their "
+                     "specialization) where the driver has VK_KHR_pipeline_executable_properties");
     raster->callback([req] { run_raster_bench(*req); });
 }
 

@@ -9,6 +9,7 @@
 #include "pipeline/app/commands.h"
 #include "pipeline/app/frame_outputs.h"
 #include "pipeline/app/output.h"
+#include "pipeline/app/pipeline_stats_report.h"
 #include "pipeline/app/set_overrides.h"
 #include "pipeline/core/assets.h"
 #include "pipeline/core/error.h"
@@ -33,7 +34,7 @@ nlohmann::json run_render(const RenderRequest& req) {
     SceneAssets assets = load_assets(scene);
     double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    gpu::Context ctx({req.device, req.validation});
+    gpu::Context ctx({req.device, req.validation, req.pipeline_stats});
     spdlog::info("rendering '{}' with {} on {} ({}x{})", scene.name, req.method, ctx.device_name(), scene.resolution.x,
                  scene.resolution.y);
     Renderer renderer(ctx, scene, assets, *method, options);
@@ -110,6 +111,7 @@ nlohmann::json run_render(const RenderRequest& req) {
     }
     j["atlas"] = atlas.json();
     j["asset_load_s"] = load_s;
+    if (req.pipeline_stats) j["pipeline_statistics"] = pipeline_statistics_json(ctx);
     j["method_report"] = method->report();
     j["effects"] = {{"ran", renderer.graph().effect_names()}, {"report", renderer.effect_report()}};
     j["composition"] = {{"order", renderer.composition_report()},
@@ -148,6 +150,9 @@ void add_render_command(CLI::App& app) {
                     "temporal stability in the JSON (default: the scene's `frames` when > 1)")
         ->check(CLI::Range(1, 100000));
     cmd->add_flag("--validation", req->validation, "Enable the Vulkan validation layer (fails on any message)");
+    cmd->add_flag("--pipeline-stats", req->pipeline_stats,
+                  "Report each compute pipeline's compiler statistics (register count, ...) where the driver has "
+                  "VK_KHR_pipeline_executable_properties");
     cmd->callback([req] { run_render(*req); });
 }
 

@@ -20,6 +20,7 @@ struct RenderRequest {
     double warmup_s = 0;  // warm-up also lasts at least this long (a GPU idle before runs at low clocks)
     int frames = 0;                 // > 0: render frames 0..frames-1 (else the scene's `frames` if > 1)
     bool validation = false;
+    bool pipeline_stats = false;  // the report's "pipeline_statistics" (gpu::ContextOptions::pipeline_stats)
 };
 
 // Renders and writes DIR/METHOD.{exr|pfm,png,json}; returns the JSON report.

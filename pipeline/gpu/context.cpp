@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "pipeline/core/error.h"
+#include "pipeline/gpu/pipeline_stats.h"
 
 namespace strandlab::gpu {
 
@@ -190,17 +191,32 @@ Context::Context(const ContextOptions& opt) {
     VkPhysicalDeviceFeatures2 e2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &e12};
     e2.features.shaderInt64 = VK_TRUE;
 
+    std::vector<const char*> exts{VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+    VkPhysicalDevicePipelineExecutablePropertiesFeaturesKHR fexec{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR};
+    if (opt.pipeline_stats) {
+        statistics_unsupported = pipeline_statistics_unsupported(physical);
+        if (statistics_unsupported.empty()) {
+            exts.push_back(VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME);
+            fexec.pipelineExecutableInfo = VK_TRUE;
+            fexec.pNext = e2.pNext;
+            e2.pNext = &fexec;
+            capture_statistics = true;
+        } else {
+            spdlog::warn("pipeline statistics: device '{}' {}; none are captured", props.deviceName, statistics_unsupported);
+        }
+    }
+
     float prio = 1.f;
     VkDeviceQueueCreateInfo qi{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
     qi.queueFamilyIndex = queue_family;
     qi.queueCount = 1;
     qi.pQueuePriorities = &prio;
-    const char* exts[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
     VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &e2};
     di.queueCreateInfoCount = 1;
     di.pQueueCreateInfos = &qi;
-    di.enabledExtensionCount = 1;
-    di.ppEnabledExtensionNames = exts;
+    di.enabledExtensionCount = uint32_t(exts.size());
+    di.ppEnabledExtensionNames = exts.data();
     VK_CHECK(vkCreateDevice(physical, &di, nullptr, &device));
     vkGetDeviceQueue(device, queue_family, 0, &queue);
     push_descriptor_set = (PFN_vkCmdPushDescriptorSetKHR)vkGetDeviceProcAddr(device, "vkCmdPushDescriptorSetKHR");

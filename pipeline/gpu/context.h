@@ -1,6 +1,7 @@
 // Headless Vulkan: one compute queue on a device picked by name (lavapipe by default).
 #pragma once
 #include <atomic>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,15 @@ namespace strandlab::gpu {
 struct ContextOptions {
     std::string device;       // case-insensitive substring of the device name; "" = lavapipe, else the first
     bool validation = false;  // Khronos validation layer; also on when STRANDLAB_VALIDATION=1
+    // Capture each pipeline's compiler statistics (VK_KHR_pipeline_executable_properties;
+    // NVIDIA's include the register count, which bounds occupancy). Without the extension,
+    // a warning and none.
+    bool pipeline_stats = false;
+};
+
+struct PipelineStatistic {
+    std::string name;  // as the driver names it ("Register Count", ...)
+    double value = 0;  // booleans as 0/1, integers converted
 };
 
 struct Context {
@@ -29,6 +39,12 @@ struct Context {
     bool validation = false;
     std::atomic<int> validation_messages{0};  // errors and warnings reported by the layer
     PFN_vkCmdPushDescriptorSetKHR push_descriptor_set = nullptr;
+    // ContextOptions::pipeline_stats on a device with the extension: create_program fills
+    // pipeline_statistics, keyed by program name and specialization ("simulate[64,4,3,0]");
+    // a program of several executables gets each one's statistics in turn.
+    bool capture_statistics = false;
+    std::string statistics_unsupported;  // why not, when they were asked for and are missing
+    std::map<std::string, std::vector<PipelineStatistic>> pipeline_statistics;
 
     Context(const ContextOptions& opt);
     ~Context();

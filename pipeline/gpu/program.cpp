@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "pipeline/core/error.h"
+#include "pipeline/gpu/pipeline_stats.h"
 
 namespace strandlab::gpu {
 
@@ -299,7 +300,9 @@ Program create_program(Context& ctx, const std::string& name, const std::vector<
     ci.stage.pName = "main";
     ci.stage.pSpecializationInfo = spec.empty() ? nullptr : &si;
     ci.layout = p.layout;
+    if (ctx.capture_statistics) ci.flags |= VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR;
     VK_CHECK(vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &ci, nullptr, &p.pipeline));
+    if (ctx.capture_statistics) record_pipeline_statistics(ctx, statistics_key(name, spec), p.pipeline);
     return p;
 }
 

@@ -102,6 +102,35 @@ TEST(Cli, RenderWritesReportWithEveryPassTimed) {
     fs::remove_all(dir);
 }
 
+// --pipeline-stats: the driver's statistics of every pipeline the frame created, or (lavapipe
+// has no VK_KHR_pipeline_executable_properties) the reason there are none; no key without it.
+TEST(Cli, PipelineStatisticsAreReportedOrTheirAbsenceIsExplained) {
+    auto dir = temp_dir("pipeline-stats");
+    strandlab::RenderRequest req;
+    req.scene = kSmall;
+    req.out_dir = dir;
+    req.sets = {"resolution=64,64"};
+    req.timed_frames = 1;
+    nlohmann::json plain = strandlab::run_render(req);
+    EXPECT_FALSE(plain.contains("pipeline_statistics"));
+    req.pipeline_stats = true;
+    nlohmann::json j = strandlab::run_render(req)["pipeline_statistics"];
+    ASSERT_TRUE(j["supported"].is_boolean());
+    if (j["supported"].get<bool>()) {
+        EXPECT_TRUE(j["why_not"].get<std::string>().empty());
+        ASSERT_FALSE(j["programs"].empty());
+        EXPECT_GE(j["programs"].size(), 5u);  // every frame pass's program at least
+        for (auto& [key, stats] : j["programs"].items()) {
+            EXPECT_NE(key.find('['), std::string::npos) << key;  // name[spec]
+            EXPECT_FALSE(stats.empty()) << key;
+        }
+    } else {
+        EXPECT_NE(j["why_not"].get<std::string>().find("VK_KHR_pipeline_executable_properties"), std::string::npos);
+        EXPECT_TRUE(j["programs"].empty());
+    }
+    fs::remove_all(dir);
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
     for (const char* sub : {"render", "info", "methods", "effects", "inspect", "fit-coverage"}) {
         CliRun r = run(std::string(sub) + " --help");
