@@ -13,6 +13,9 @@ ParamTable VolumeRaymarchMethod::parameters() const {
     return {integer("grid_resolution", 128, 2, shader::DENSITY_MAX_RESOLUTION,
                     "voxels along each groom's longest axis (256^3 floats = 64 MiB)"),
             integer("steps", 32, 1, 1024, "samples per grid crossed, evenly spaced from start_offset to the grid exit (or the light)"),
+            integer("environment_steps", 0, 0, 1024,
+                    "samples per grid crossed towards the uniform environment's directions (0: `steps`); each stands "
+                    "for an eighth of the sphere, whose visibility is smooth"),
             real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the vertex before sampling (limits self-occlusion; 0 was best on the training scenes)"),
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (the same "
@@ -43,12 +46,13 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
 namespace {
 class RaymarchPass : public Pass {
 public:
-    RaymarchPass(gpu::Context& ctx, uint32_t steps, float start_offset, bool atlas, bool early_stop, bool share)
+    RaymarchPass(gpu::Context& ctx, uint32_t steps, uint32_t environment_steps, float start_offset, bool atlas,
+                 bool early_stop, bool share)
         : Pass(ctx),
           offset_(start_offset),
           // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
           prog_(program(atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
-                        {steps, uint32_t(early_stop), uint32_t(share)})) {}
+                        {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps})) {}
     std::string name() const override { return "volume_raymarch"; }
     void record(PassContext& pc) override {
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) dispatch_listed(pc, prog_, shader::RaymarchPush{m, offset_}, m);
@@ -64,7 +68,8 @@ std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     std::vector<PassPtr> p;
     p.push_back(volume_.make_pass(ctx));
     if (atlas_) p.push_back(volume_.make_atlas_pass(ctx));
-    p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(), params_["start_offset"].get<float>(),
+    p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
+                                               params_["environment_steps"].get<uint32_t>(), params_["start_offset"].get<float>(),
                                                atlas_, params_["early_stop"].get<bool>(),
                                                params_["share_directions"].get<bool>()));
     return p;

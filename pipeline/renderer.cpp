@@ -30,9 +30,10 @@ const ParamTable& pipeline_params() {
         flag("alias_transients", true,
              "buffers that live between two passes of a frame (the culled and sorted segment lists, the vertex "
              "list, shaded) share memory where their lifetimes do not overlap"),
-        choice("shaded_format", "float", {"float", "rgb9e5"},
-               "each drawn vertex's radiance in `shaded`: three floats (12 B, exact) or RGB9E5 (4 B, a 9-bit mantissa "
-               "per channel and a shared exponent: lossy)"),
+        choice("shaded_format", "rgb9e5", {"float", "rgb9e5"},
+               "each drawn vertex's radiance in `shaded`: RGB9E5 (4 B, a 9-bit mantissa per channel and a shared "
+               "exponent: lossy, at most 1/255 on 1.3 % of the training scenes' 8-bit pixels) or three floats (12 B, "
+               "exact)"),
     };
     return table;
 }
@@ -336,6 +337,17 @@ Image Renderer::read_image() {
     for (size_t i = 0; i < img.pixel_count(); ++i)
         for (int c = 0; c < 3; ++c) img.data[i * 3 + c] = px[i][c];
     return img;
+}
+
+std::vector<glm::vec3> Renderer::read_shaded() {
+    const auto later = res_->overwritten_by("shaded");
+    if (!later.empty())
+        fail("read_shaded: 'shaded' shares memory with '{}', made after it (render with alias_transients off)", later[0]);
+    if (opt_.shaded_format != SHADED_RGB9E5) return gpu::download<glm::vec3>(ctx_, res_->get("shaded"));
+    auto words = gpu::download<uint32_t>(ctx_, res_->get("shaded"));
+    std::vector<glm::vec3> out(words.size());
+    for (size_t i = 0; i < words.size(); ++i) out[i] = shader::unpack_rgb9e5(words[i]);
+    return out;
 }
 
 AtlasFrame Renderer::read_atlas_frame() {

@@ -16,6 +16,7 @@
 #include "pipeline/core/image.h"
 #include "pipeline/core/params.h"
 #include "pipeline/graph.h"
+#include "shared/drawn_vertex.h"
 #include "shared/gpu_types.h"
 
 namespace strandlab {
@@ -35,7 +36,10 @@ struct RenderOptions {
     bool every_vertex = false;
     // `shaded`'s entries: shader::SHADED_FLOAT (three floats, exact) or SHADED_RGB9E5 (one
     // shared-exponent word, 4 bytes instead of 12: lossy, pipeline.shaded_format=rgb9e5).
-    uint32_t shaded_format = 0;
+    // RGB9E5 by default since 2026-12-24, chosen on the training scenes: at most 1/255 on 1.3 % of
+    // 8-bit pixels, HDR-FLIP <= 6e-4 against float (results/training/shaded-format/), and the
+    // render data at the 2M cap 84.5 MB where float's 92.7 MB exceeds the talk's 90.
+    uint32_t shaded_format = shader::SHADED_RGB9E5;
     // Transients (pipeline/stages/transient_alias.h) share memory where their lifetimes in the
     // frame do not overlap (pipeline.alias_transients). Off where a caller reads an
     // intermediate buffer after the frame whose bytes a later pass takes (bench raster re-reads
@@ -85,6 +89,10 @@ public:
     // time in milliseconds (one timestamp pair around the whole frame).
     double run_frame_untimed(float frame);
     Image read_image();
+    // Each drawn vertex slot's radiance in `shaded` (RGB9E5 entries unpacked): for tests and
+    // tools, after a frame; fails where a later transient took its memory (alias_transients).
+    std::vector<glm::vec3> read_shaded();
+    const RenderOptions& options() const { return opt_; }
     // What atlas_alloc did to each model in the last frame: a read-back of the model table
     // (a few hundred bytes per model, one copy and wait). Only callers that report it
     // (`strandlab render`) pay for it; render() and run_frame() never read it back.

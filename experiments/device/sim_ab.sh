@@ -7,7 +7,8 @@
 # collision step); collision_skip with the wavefront and the gradient. On the training scene training-long
 # (where the defaults are chosen) and on hero (judged), the simulation effect alone,
 # unshadowed at 640x360, each pass a median of 9 frames after 3 warm-up frames and 2 s; the
-# base binary first and last (drift). Writes $OUT/sim-ab/<scene>-<variant>.json and prints
+# base binary first and last (drift); BASE_STATE=wavefront runs the base's wavefront instead of
+# its private arrays. Writes $OUT/sim-ab/<scene>-<variant>.json and prints
 # simulate's time.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -31,9 +32,11 @@ one() {  # name exe settings...
     echo "sim_ab.sh: $scene-$name produced no JSON" >&2
 }
 new=.device/full/strandlab-rt base=.device/base/strandlab-rt
-# QUICK=1: the base, the gradient and the wavefront with and without it only.
+# BASE_STATE: the state the base binary runs (private, or wavefront to time a change to it).
+bs="${BASE_STATE:-private}"
+# QUICK=1: the base (first and last), the gradient and the wavefront with and without it only.
 for scene in training-long hero; do
-  one base-private-1 $base simulation.state=private
+  one base-$bs-1 $base simulation.state=$bs
   [ "${QUICK:-0}" = 1 ] || one private-differences $new simulation.state=private
   one private-gradient $new simulation.state=private simulation.sdf_gradient=true
   [ "${QUICK:-0}" = 1 ] || one workgroup-differences $new simulation.state=workgroup
@@ -41,6 +44,6 @@ for scene in training-long hero; do
   one wavefront-gradient $new simulation.state=wavefront simulation.sdf_gradient=true
   [ "${QUICK:-0}" = 1 ] || one wavefront-gradient-skip $new simulation.state=wavefront simulation.sdf_gradient=true \
     simulation.collision_skip=true
-  [ "${QUICK:-0}" = 1 ] || one base-private-2 $base simulation.state=private
+  one base-$bs-2 $base simulation.state=$bs
 done
 python3 experiments/device/pass_times.py "$d" simulate

@@ -2,8 +2,8 @@
 # On the GPU machine (carry .gl/ and .device/ from pack_full.sh): every target of issue 9 in
 # one call, side by side on one warm GPU, 1920x1080, each render a median of 9 frames after
 # 3 warm-up frames and 2 s:
-#   hero with the talk's LOD (lod + occlusion culling): unshadowed (also with the 4-byte
-#     shaded entries, pipeline.shaded_format=rgb9e5), baked-sh (16 rays, baked
+#   hero with the talk's LOD (lod + occlusion culling): unshadowed (also with the 12-byte
+#     float shaded entries, pipeline.shaded_format=float), baked-sh (16 rays, baked
 #     first in its own process: an in-process bake leaves the GPU at its idle clock,
 #     results/perf/h200-2026-12-20b/), volume-raymarch, probes
 #   hero without LOD: volume-raymarch and probes (the "2 ms each on hero" target), the
@@ -27,7 +27,7 @@ lod=(--set 'effects=["lod","occlusion-culling"]')
 bash experiments/device/run_full.sh bake experiments/scenes/hero.json --set rays=16 --out /tmp/targets/hero-16.bsh \
   2>&1 | grep -v -E '[0-9]+% \(' | tail -1
 render hero-lod-unshadowed hero unshadowed "${lod[@]}"
-render hero-lod-rgb9e5 hero unshadowed "${lod[@]}" --set pipeline.shaded_format=rgb9e5
+render hero-lod-float hero unshadowed "${lod[@]}" --set pipeline.shaded_format=float
 render hero-lod-baked-sh hero baked-sh "${lod[@]}" --set rays=16 --set file=/tmp/targets/hero-16.bsh
 render hero-lod-volume-raymarch hero volume-raymarch "${lod[@]}"
 render hero-lod-probes hero probes "${lod[@]}"

@@ -173,12 +173,16 @@ def main(d: Path):
         hair = render_data(m)
         which = "hero with LOD" if m is hl else "hero, all segments"
         names = ", ".join(k for k in sorted(m["memory"]) if memory_class(m, k) == "render data")
-        row(f"render data at the 2M cap <= 90 MB ({which})", f"{hair / MB:.1f} MB ({names})", hair <= 90 * MB)
-        packed = load(d, "hero-lod-rgb9e5")
-        if packed:
-            p = render_data(packed)
-            row("render data at the 2M cap <= 90 MB (hero with LOD, pipeline.shaded_format=rgb9e5)",
-                f"{p / MB:.1f} MB; frame {packed['gpu_frame_ms']:.3f} ms", p <= 90 * MB)
+        fmt = m.get("pipeline", {}).get("shaded_format", "float")  # reports before it had float only
+        row(f"render data at the 2M cap <= 90 MB ({which}, shaded {fmt})", f"{hair / MB:.1f} MB ({names})",
+            hair <= 90 * MB)
+        # The other format of `shaded`: rgb9e5 in runs before it became the default, float after.
+        for other in ("hero-lod-rgb9e5", "hero-lod-float"):
+            o = load(d, other)
+            if o:
+                p = render_data(o)
+                row(f"render data at the 2M cap <= 90 MB (hero with LOD, pipeline.shaded_format={other[9:]})",
+                    f"{p / MB:.1f} MB; frame {o['gpu_frame_ms']:.3f} ms", p <= 90 * MB)
         out += memory_table(m, which)
     print("\n".join(out))
 

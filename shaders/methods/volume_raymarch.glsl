@@ -4,7 +4,7 @@
 // (expected fibre crossings) with its own fibre transmittance: T = prod t_g^tau_g.
 // Each grid is marched in STEPS equal steps from start_offset voxels off the vertex to
 // where the ray leaves the grid (or reaches a point or spot light); samples at step
-// midpoints (no jitter); with EARLY_STOP a march stops once its result rounds to 0 in 8 bits.
+// midpoints (no jitter; ENVIRONMENT_STEPS towards the environment's directions); with EARLY_STOP a march stops once its result rounds to 0 in 8 bits.
 // With SHARE_DIRECTIONS a light whose rays are another's (directional lights of one
 // direction, point and spot lights at one position) takes that light's result unmarched.
 // Output: light_visibility, 4 x unorm8 per uint.
@@ -20,6 +20,7 @@ layout(local_size_x = VERTEX_LIST_GROUP) in;  // over the vertex list
 layout(constant_id = 0) const uint STEPS = 32;
 layout(constant_id = 1) const bool EARLY_STOP = true;
 layout(constant_id = 2) const bool SHARE_DIRECTIONS = true;
+layout(constant_id = 3) const uint ENVIRONMENT_STEPS = 32;  // towards the environment's directions
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -69,7 +70,8 @@ void main() {
             if (!ls.shadows) continue;
             uint k = SHARE_DIRECTIONS ? share_source[l0 + j] : l0 + j;
             if (k == l0 + j) {
-                vis[j] = density_transmittance(p, ls.wi, ls.distance, STEPS, 0.5, EARLY_STOP, pc.start_offset);
+                vis[j] = density_transmittance(p, ls.wi, ls.distance, ls.is_environment ? ENVIRONMENT_STEPS : STEPS,
+                                               0.5, EARLY_STOP, pc.start_offset);
                 // A non-finite vertex gives NaN, which would pack to an undefined byte: keep it lit.
                 if (!(vis[j] >= 0.0)) vis[j] = 1.0;
             } else if (k >= l0) {

@@ -682,7 +682,7 @@ class TargetsTable(unittest.TestCase):
         self.assertIn("| frame | 0.00 |  | pipeline |  |", out)
         self.assertIn("| **render data** | 0.06 (0.1 MB) |", out)  # shaded + atlas, not positions
         self.assertIn("| **groom data** | 0.03 (0.0 MB) |", out)
-        self.assertIn("render data at the 2M cap <= 90 MB (hero with LOD) | 0.1 MB (atlas, shaded) | yes |", out)
+        self.assertIn("render data at the 2M cap <= 90 MB (hero with LOD, shaded float) | 0.1 MB (atlas, shaded) | yes |", out)
         self.assertNotIn("rgb9e5", out)  # no such render
         (self.tmp / "hero-lod-rgb9e5.json").write_text(json.dumps(dict(j, memory={"shaded": 95 * 10**6}, gpu_frame_ms=0.5)))
         out = self.run_table().stdout
@@ -707,7 +707,7 @@ class TargetsTable(unittest.TestCase):
         self.assertIn("| transient heap | 24.00 | the 3 buffers above that share it, by lifetime |", out)
         self.assertIn("| raster_list | 8.00 | 4 B x 2,097,152 drawn vertex (in the transient heap at 8.00 MiB) |", out)
         self.assertIn("| **all buffers** | 87.00 |", out)
-        self.assertIn("render data at the 2M cap <= 90 MB (hero with LOD) | 59.8 MB", out)
+        self.assertIn("render data at the 2M cap <= 90 MB (hero with LOD, shaded float) | 59.8 MB", out)
         # A heap holding buffers of two classes cannot be attributed: a clear error.
         j["memory_aliased"]["offsets"]["positions"] = 0
         (self.tmp / "hero-lod-unshadowed.json").write_text(json.dumps(j))

@@ -217,11 +217,11 @@ TEST(DeepOpacity, SmallSceneIsFiniteAndDarkerThanUnshadowed) {
     auto unshadowed = create_method("unshadowed");
     Renderer r0(context(), scene, assets, *unshadowed, opt);
     Image base = r0.render().image;
-    auto base_shaded = gpu::download<glm::vec3>(context(), r0.resources().get("shaded"));
+    auto base_shaded = r0.read_shaded();
     auto method = deep_opacity({{"map_size", 256}});
     Renderer r(context(), scene, assets, *method, opt);
     RenderResult res = r.render();
-    auto shaded = gpu::download<glm::vec3>(context(), r.resources().get("shaded"));
+    auto shaded = r.read_shaded();
     EXPECT_EQ(context().validation_messages, 0);
     ASSERT_EQ(res.image.data.size(), base.data.size());
     size_t darker = 0;

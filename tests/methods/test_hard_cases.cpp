@@ -440,6 +440,7 @@ const fs::path& work_dir() {
 struct Shot {
     Image image;
     std::vector<glm::vec3> shaded;
+    bool rgb9e5 = false;  // shaded was stored as RGB9E5 (the default), each channel rounded
     std::vector<shader::ModelGpu> models;  // after the frame (LOD vertex counts)
     std::vector<shader::ModelAtlasGpu> placement;  // after the frame (atlas shift)
     json effect_report;
@@ -460,7 +461,8 @@ Shot shoot(const Scene& scene, const SceneAssets& assets, const CaseSpec& hc, co
     Renderer r(ctx, scene, assets, *method, opt);
     Shot s;
     s.image = r.render().image;
-    s.shaded = gpu::download<glm::vec3>(ctx, r.resources().get("shaded"));
+    s.shaded = r.read_shaded();
+    s.rgb9e5 = r.options().shaded_format == shader::SHADED_RGB9E5;
     s.models = gpu::download<shader::ModelGpu>(ctx, r.resources().get("models"));
     s.placement = gpu::download<shader::ModelAtlasGpu>(ctx, r.resources().get("model_atlas"));
     s.effect_report = r.effect_report();
@@ -681,15 +683,20 @@ TEST_P(HardCase, Method) {
     for (float v : s.image.data) bad_pixels += !std::isfinite(v);
     EXPECT_EQ(bad_pixels, 0u) << "non-finite pixel values";
 
-    // Per vertex: finite, in [0, unshadowed] (1e-6 slack for float rounding).
+    // Per vertex: finite, in [0, unshadowed] (1e-6 slack for float rounding; stored as RGB9E5,
+    // each channel lies within 2^-9 of its vertex's largest channel, in both images
+    // (DrawnVertexFrame.Rgb9e5ShadedTakesFourBytesAndKeepsTheRadianceWithinItsPrecision): that
+    // much more).
     size_t checked = 0, non_finite = 0, brighter = 0, negative = 0;
     std::string first;
+    auto top = [](glm::vec3 c) { return std::max({c.x, c.y, c.z}); };
     for (auto [first_vertex, count] : shaded_ranges(s))
         for (uint32_t v = first_vertex; v < first_vertex + count; ++v)
             for (int k = 0; k < 3; ++k) {
                 const float x = s.shaded[v][k], u = d.unshadowed.shaded[v][k];
+                const float slack = 1e-6f + (s.rgb9e5 ? (top(s.shaded[v]) + top(d.unshadowed.shaded[v])) / 512.f : 0.f);
                 ++checked;
-                const bool nf = !std::isfinite(x), hi = x > u + 1e-6f, lo = x < 0.f;
+                const bool nf = !std::isfinite(x), hi = x > u + slack, lo = x < 0.f;
                 non_finite += nf, brighter += hi, negative += lo;
                 if ((nf || hi || lo) && first.empty())
                     first = fmt::format("vertex {} channel {}: {} (unshadowed {})", v, k, x, u);

@@ -246,11 +246,11 @@ TEST(Probes, SmallSceneIsBoundedAndDarkerThanUnshadowed) {
     {
         MethodRun run(scene, assets, "unshadowed");
         lit = run.renderer->read_image();
-        shaded_lit = run.get<glm::vec3>("shaded");
+        shaded_lit = run.renderer->read_shaded();
     }
     MethodRun run(scene, assets, "probes");
     Image img = run.renderer->read_image();
-    auto shaded = run.get<glm::vec3>("shaded");
+    auto shaded = run.renderer->read_shaded();
     auto vis = run.get<uint32_t>("light_visibility");
     auto lights = frame_lights(scene, 0);
     uint32_t stride = run.renderer->setup().visibility_stride, nv = uint32_t(assets.grooms[0].vertex_count());

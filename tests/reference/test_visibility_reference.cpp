@@ -364,7 +364,7 @@ Image render_once(gpu::Context& ctx, const Scene& scene, const SceneAssets& asse
     Renderer r(ctx, scene, assets, method, RenderOptions{});
     r.run_frame(0.f);
     if (shaded_mean) {
-        auto shaded = gpu::download<glm::vec3>(ctx, r.resources().get("shaded"));
+        auto shaded = r.read_shaded();
         double sum = 0;
         for (auto& c : shaded) sum += c.x + c.y + c.z;
         *shaded_mean = sum / double(3 * std::max<size_t>(shaded.size(), 1));
@@ -462,7 +462,7 @@ TEST(ExactVisibilityMethod, TableIsIndexedByGlobalVertexNotModelSlot) {
     r.run_frame(0.f);
     ASSERT_EQ(r.models().size(), 2u);
     ASSERT_EQ(r.models()[0].vertices.w, 1u);  // slot 0 (farthest) is groom 1: slots are reversed
-    auto shaded = gpu::download<glm::vec3>(ctx, r.resources().get("shaded"));
+    auto shaded = r.read_shaded();
     for (uint32_t v = 0; v < n0; ++v) EXPECT_EQ(glm::vec3(shaded[v]), glm::vec3(0.f)) << "groom 0 vertex " << v;
     float lit = 0;
     for (uint32_t v = n0; v < n0 + n1; ++v) lit = std::max(lit, shaded[v].x + shaded[v].y + shaded[v].z);

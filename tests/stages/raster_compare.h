@@ -50,7 +50,7 @@ inline Comparison compare(FrameRun& run, uint32_t alpha_degree) {
     CpuAtlas cpu = cpu_raster({setup.resolution, setup.atlas_pixels, &models, &placement, &clip, &flags, &depth, kRasterRule32});
     Comparison c;
     static_cast<AtlasComparison&>(c) = compare_atlas(gpu_atlas, cpu);
-    auto shaded = run.get<glm::vec3>("shaded");
+    auto shaded = run.renderer->read_shaded();
     auto mesh_color = run.get<glm::vec4>("mesh_color");
     auto items = run.get<glm::uvec4>("compose_items");
     auto quads = run.get<shader::TransparentGpu>("transparents");

@@ -26,7 +26,9 @@ std::vector<std::string> overrides(bool on) {
 }  // namespace
 
 TEST(DualScatteringGpu, ShadePassMatchesTheCpuEvaluation) {
-    FrameRun run(scene_path("small.json"), overrides(true), {}, "deep-opacity");
+    RenderOptions exact;  // the shading itself, not its storage
+    exact.shaded_format = shader::SHADED_FLOAT;
+    FrameRun run(scene_path("small.json"), overrides(true), exact, "deep-opacity");
     auto shaded = run.get<glm::vec3>("shaded");
     auto pos = run.get<glm::vec4>("positions");
     auto flags = run.get<uint32_t>("vertex_flags");
@@ -74,7 +76,7 @@ TEST(DualScatteringGpu, ShadePassMatchesTheCpuEvaluation) {
 TEST(DualScatteringGpu, OnlyAddsLightMostInShadow) {
     FrameRun off(scene_path("small.json"), overrides(false), {}, "deep-opacity");
     FrameRun on(scene_path("small.json"), overrides(true), {}, "deep-opacity");
-    auto a = off.get<glm::vec3>("shaded"), b = on.get<glm::vec3>("shaded");
+    auto a = off.renderer->read_shaded(), b = on.renderer->read_shaded();
     auto vis = off.get<uint32_t>("light_visibility");
     const uint32_t stride = off.get<ModelGpu>("models")[0].vertices.z;
     ASSERT_EQ(a.size(), b.size());

@@ -248,7 +248,7 @@ TEST(LodFrame, DrawnVertexBuffersHoldTheCapNotTheGrooms) {
     // Shading does not depend on the strand count: each prefix vertex's colour is the one the
     // full render gives the same vertex at its global index.
     FrameRun full(scene_path("small-overflow.json"), {}, every);
-    auto shaded = run.get<glm::vec3>("shaded"), reference = full.get<glm::vec3>("shaded");
+    auto shaded = run.renderer->read_shaded(), reference = full.renderer->read_shaded();
     size_t lit = 0;
     for (const shader::ModelGpu* m : {&g0, &g1})
         for (uint32_t i = 0; i < m->vertices.y; ++i) {
@@ -261,6 +261,7 @@ TEST(LodFrame, DrawnVertexBuffersHoldTheCapNotTheGrooms) {
 TEST(DrawnVertexFrame, Rgb9e5ShadedTakesFourBytesAndKeepsTheRadianceWithinItsPrecision) {
     RenderOptions exact, packed;
     exact.every_vertex = packed.every_vertex = true;
+    exact.shaded_format = shader::SHADED_FLOAT;
     packed.shaded_format = shader::SHADED_RGB9E5;
     FrameRun a(scene_path("small.json"), {"resolution=128,128"}, exact), b(scene_path("small.json"), {"resolution=128,128"}, packed);
     const uint64_t slots = b.renderer->setup().drawn_vertex_capacity;

@@ -129,7 +129,9 @@ TEST(TransientAlias, SharedMemoryGivesTheSameFramesToTheBitWithLessRenderData) {
         "effects=[\"occlusion-culling\", \"lod\", \"simulation\", \"motion-vectors\"]"};
     RenderOptions off;
     off.alias_transients = false;
-    RenderOptions on;
+    off.shaded_format = shader::SHADED_FLOAT;  // the layout below is the 12-byte entries'
+    RenderOptions on = off;
+    on.alias_transients = true;
     FrameRun a(scene_path("small.json"), overrides, off, "volume-raymarch");
     FrameRun b(scene_path("small.json"), overrides, on, "volume-raymarch");
     for (int f = 1; f < 3; ++f) {
