@@ -34,13 +34,15 @@ one() {  # name exe settings...
 new=.device/full/strandlab-rt base=.device/base/strandlab-rt
 # BASE_STATE: the state the base binary runs (private, or wavefront to time a change to it).
 bs="${BASE_STATE:-private}"
-# QUICK=1: the base (first and last), the gradient and the wavefront with and without it only.
+# QUICK=1: the base (first and last), the gradient, the wavefront with and without it and with
+# collision_skip only.
 for scene in training-long hero; do
   one base-$bs-1 $base simulation.state=$bs
   [ "${QUICK:-0}" = 1 ] || one private-differences $new simulation.state=private
   one private-gradient $new simulation.state=private simulation.sdf_gradient=true
   [ "${QUICK:-0}" = 1 ] || one workgroup-differences $new simulation.state=workgroup
   one wavefront-differences $new simulation.state=wavefront
+  one wavefront-skip $new simulation.state=wavefront simulation.collision_skip=true
   one wavefront-gradient $new simulation.state=wavefront simulation.sdf_gradient=true
   [ "${QUICK:-0}" = 1 ] || one wavefront-gradient-skip $new simulation.state=wavefront simulation.sdf_gradient=true \
     simulation.collision_skip=true
