@@ -34,8 +34,8 @@ one() {  # name exe settings...
 new=.device/full/strandlab-rt base=.device/base/strandlab-rt
 # BASE_STATE: the state the base binary runs (private, or wavefront to time a change to it).
 bs="${BASE_STATE:-private}"
-# QUICK=1: the base (first and last), the gradient, the wavefront with and without it and with
-# collision_skip only.
+# QUICK=1: the base (first and last), the gradient, the wavefront with and without it, with
+# collision_skip, and with the SDF image in half floats (sdf_half) only.
 for scene in training-long hero; do
   one base-$bs-1 $base simulation.state=$bs
   [ "${QUICK:-0}" = 1 ] || one private-differences $new simulation.state=private
@@ -44,6 +44,8 @@ for scene in training-long hero; do
   one wavefront-differences $new simulation.state=wavefront
   one wavefront-skip $new simulation.state=wavefront simulation.collision_skip=true
   one wavefront-gradient $new simulation.state=wavefront simulation.sdf_gradient=true
+  one wavefront-half $new simulation.state=wavefront simulation.sdf_half=true
+  one wavefront-gradient-half $new simulation.state=wavefront simulation.sdf_gradient=true simulation.sdf_half=true
   [ "${QUICK:-0}" = 1 ] || one wavefront-gradient-skip $new simulation.state=wavefront simulation.sdf_gradient=true \
     simulation.collision_skip=true
   one base-$bs-2 $base simulation.state=$bs

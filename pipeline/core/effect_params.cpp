@@ -39,7 +39,10 @@ const std::map<std::string, Section>& sections() {
                 "instead of seven (central differences); within one collision margin of them"),
            flag("sdf_image", true,
                 "sample the head SDF from a 3D image with the texture unit's trilinear filter (within one collision "
-                "margin of the buffer's result)")},
+                "margin of the buffer's result)"),
+           flag("sdf_half", false,
+                "with sdf_image: the image holds 16-bit floats (R16F; RGBA16F with sdf_gradient): half its bytes, "
+                "within one collision margin of the 32-bit image's result")},
           {}}},
         {"wind",
          {{real("turbulence", 0.3, 0.0, 10.0, "relative strength of the gusts (smooth noise)"),

@@ -158,6 +158,9 @@ struct SimulationParams {
     // 0.340 on hero (the RGBA32F texels cost more than the fetches they save;
     // results/perf/h200-2026-12-24b/).
     bool sdf_gradient = false;
+    // With sdf_image: the image holds 16-bit floats (R16F, or RGBA16F with sdf_gradient), half
+    // its bytes; 64-bit texels filter at twice the rate of RGBA32F's 128-bit ones on most GPUs.
+    bool sdf_half = false;
 };
 
 // `wind` (SCENE.md; needs the `wind` effect): an acceleration field on the hair.

@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include <glm/gtc/packing.hpp>
 #include <spdlog/spdlog.h>
 
 #include "pipeline/core/animation.h"
@@ -93,7 +94,11 @@ void SimulationEffect::prepare(EffectSetup& s) {
     if (sdf_gradient_) gpu::upload(s.gpu, sdf_buffer, sdf_.with_gradient());
     else gpu::upload(s.gpu, sdf_buffer, sdf_.values);
     const VkExtent3D e{sdf_.dims.x, sdf_.dims.y, sdf_.dims.z};
-    const VkFormat format = sdf_gradient_ ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT;
+    const bool half = p.sdf_half && sdf_image_;
+    if (p.sdf_half && !sdf_image_) spdlog::warn("simulation: sdf_half has no effect without sdf_image (the buffer holds floats)");
+    const VkFormat format = sdf_gradient_ ? (half ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT)
+                                          : (half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT);
+    const uint32_t texel_bytes = (sdf_gradient_ ? 4 : 1) * (half ? 2 : 4);
     if (sdf_image_) {
         // As the density's image: a device that cannot hold it reads the buffer instead.
         const std::string why = gpu::image3d_unsupported(s.gpu, e, format);
@@ -102,14 +107,29 @@ void SimulationEffect::prepare(EffectSetup& s) {
             sdf_image_ = false;
         }
     }
+    sdf_half_ = sdf_image_ && half;
     if (sdf_image_) {  // a copy in a 3D image, once (the SDF is in head space: it never changes)
-        gpu::Buffer& image = s.res.create_image3d("head_sdf_image", e, format, sdf_gradient_ ? 16 : 4);
+        gpu::Buffer& image = s.res.create_image3d("head_sdf_image", e, format, texel_bytes);
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = e;
+        // 16-bit texels come from a staging buffer of halves (the copy does not convert).
+        gpu::Buffer staged{};
+        if (half) {
+            std::vector<float> values = sdf_.values;
+            if (sdf_gradient_) {
+                const auto g = sdf_.with_gradient();
+                values.assign(&g[0][0], &g[0][0] + 4 * g.size());
+            }
+            std::vector<uint16_t> halves(values.size());
+            for (size_t i = 0; i < values.size(); ++i) halves[i] = uint16_t(glm::packHalf1x16(values[i]));
+            staged = gpu::create_buffer(s.gpu, std::max<size_t>(halves.size() * 2, 4), "head_sdf_halves");
+            gpu::upload(s.gpu, staged, halves);
+        }
         VkCommandBuffer cmd = gpu::begin_commands(s.gpu);
-        gpu::copy_buffer_to_image(cmd, sdf_buffer, image, {region});
+        gpu::copy_buffer_to_image(cmd, half ? staged : sdf_buffer, image, {region});
         gpu::end_submit_wait(s.gpu, cmd);
+        if (half) gpu::destroy_buffer(s.gpu, staged);
     }
 
     if (p.density_resolution > 0) {
@@ -132,7 +152,8 @@ void SimulationEffect::prepare(EffectSetup& s) {
                       {"seconds", sdf_s},
                       {"bytes", sdf_.values.size() * (sdf_gradient_ ? 16 : 4)},
                       {"gradient", sdf_gradient_},
-                      {"image", sdf_image_}}},
+                      {"image", sdf_image_},
+                      {"image_half", sdf_half_}}},
              {"state_bytes", uint64_t(vertices_) * 16 * 4}};
 }
 

@@ -28,6 +28,7 @@ public:
     std::vector<PassPtr> passes(gpu::Context& ctx) override;
 
     const DenseSdf& sdf() const { return sdf_; }
+    bool sdf_image_half() const { return sdf_half_; }  // the SDF sampled from a 16-bit image, as run
     SimState state() const { return state_; }  // as run (a device without the wavefront's subgroup operations falls back)
 
 private:
@@ -40,6 +41,7 @@ private:
     SimState state_ = SimState::Global;
     bool sdf_image_ = false;
     bool sdf_gradient_ = false;  // the SDF's voxels hold (distance, gradient)
+    bool sdf_half_ = false;      // the SDF's image holds 16-bit floats
     bool skinning_ = false;
     DenseSdf sdf_;
     std::unique_ptr<DensityVolume> density_;

@@ -148,6 +148,33 @@ TEST(Simulation, TheSdfGradientStaysCloseToCentralDifferences) {
     }
 }
 
+TEST(Simulation, TheHalfSdfImageStaysCloseToTheFloatImage) {
+    // sdf_half: the image's texels in 16-bit floats (11 significant bits: near the head, where
+    // distances are millimetres, a few micrometres at most). The resting hair ends within one
+    // collision margin of the 32-bit image's, with and without the gradient channels.
+    for (bool gradient : {false, true}) {
+        auto scene = [&](bool half) {
+            return sim_scene(fmt::format("sim_half_{}_{}", gradient, half), [&](nlohmann::json& j) {
+                j["simulation"]["sdf_gradient"] = gradient;
+                j["simulation"]["sdf_half"] = half;
+            });
+        };
+        FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
+        ASSERT_TRUE(sim_effect(a).sdf_image_half());
+        ASSERT_FALSE(sim_effect(b).sdf_image_half());
+        auto pa = simulate(a, 25), pb = simulate(b, 25);
+        ASSERT_EQ(pa.size(), pb.size());
+        const float margin = b.scene.simulation.collision_margin;
+        const size_t touching = resting_on_head(pb, sim_effect(b).sdf(), margin);
+        const double diff = max_difference(pa, pb);
+        std::printf("half vs float SDF image (gradient %d): max difference %.3g m; %zu of %zu vertices within 1.5 "
+                    "margins of the head\n", int(gradient), diff, touching, pa.size());
+        EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
+        EXPECT_GT(diff, 0.0) << "the half image was not read";
+        EXPECT_LE(diff, double(margin));
+    }
+}
+
 TEST(Simulation, TheWavefrontKeepsStrandsOfEveryLength) {
     // Strands of 1 to 23 segments side by side in one subgroup (a .hair file written here):
     // each lane of the wavefront runs its own strand's length while the shuffles stay uniform.
