@@ -157,7 +157,7 @@ vec3 gust(vec3 p, float t) {
 // Vertex i's state before the step and its prediction p = x + dt v + dt^2 a, with the SDF at p
 // when collision_skip tests it.
 struct Ahead { vec3 x; vec3 p; float len; float d_pred; };
-Ahead predict_from(vec3 x, vec3 v, float len, float t, float drag, bool skip_test) {
+Ahead predict_from(vec3 x, vec3 v, Strand st, uint i, uint first, float t, float drag, bool skip_test) {
     float dt = prm.gravity_dt.w;
     vec3 vel = v * drag;
     vec3 a = prm.gravity_dt.xyz;
@@ -168,10 +168,10 @@ Ahead predict_from(vec3 x, vec3 v, float len, float t, float drag, bool skip_tes
         a += length(prm.wind.xyz) * prm.wind.w * gust(x.zxy, t);
     }
     vec3 p = x + dt * vel + dt * dt * a;
-    return Ahead(x, p, len, skip_test ? sdf_sample(p) : 0.0);
+    return Ahead(x, p, get_len(st, i, first), skip_test ? sdf_sample(p) : 0.0);
 }
 Ahead predict(Strand st, uint i, uint first, float t, float drag, bool skip_test) {
-    return predict_from(get_x(st, i), get_v(st, i), get_len(st, i, first), t, drag, skip_test);
+    return predict_from(get_x(st, i), get_v(st, i), st, i, first, t, drag, skip_test);
 }
 #include "stages/simulate_wavefront.glsl"
 

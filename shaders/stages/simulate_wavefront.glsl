@@ -8,10 +8,8 @@
 // arithmetic of each (substep, vertex) is simulate.glsl's, in the same order: the same result
 // (Simulation.StagedStateGivesTheGlobalMemoryResult). Rounds after the first read the
 // previous round's result from the frame's half of sim_pos / sim_vel.
-// A lane's steps are a dependent chain (shuffle in, prediction, the SDF fetch at the chain's
-// point, shuffle out), so the loads that do not wait on it (a vertex's rest length, and lane
-// 0's state) are issued one step ahead, where their latency overlaps the step before.
-// Included by simulate.glsl after its bindings and helpers.
+// Included by simulate.glsl after its bindings and helpers (predict needs a Strand: a
+// non-staged one reads rest lengths from `rest`, and the lanes pass x and v themselves).
 
 // Lane 0's input of round 0: vertex i of the committed state (committing the last result on a
 // new frame), moved with the head joint's frame change.
@@ -29,27 +27,6 @@ void wavefront_read_committed(uint first, uint i, uint dst, out vec3 x, out vec3
     }
 }
 
-// The loads of the step at which a lane works on vertex i (none outside [1, n)): its rest
-// length, and for lane 0 its state (committed or the round before's). Rounds after the first
-// issue their first loads after the barrier that ends the round before, and within a round
-// lane 0 reads vertex i while the writer stores a vertex behind it: no load meets a store.
-struct StepLoads { vec3 x; vec3 v; float len; };
-StepLoads wavefront_loads(int i, uint k, uint r0, bool mine, uint first, uint n, uint dst) {
-    StepLoads o = StepLoads(vec3(0.0), vec3(0.0), 0.0);
-    if (!mine || i < 1 || i >= int(n)) return o;
-    uint u = uint(i);
-    o.len = rest[first + u].w;
-    if (k == 0u) {
-        if (r0 == 0u) {
-            wavefront_read_committed(first, u, dst, o.x, o.v);
-        } else {
-            o.x = sim_pos[dst + first + u].xyz;
-            o.v = sim_vel[dst + first + u].xyz;
-        }
-    }
-    return o;
-}
-
 void simulate_wavefront() {
     const uint L = LANE_CAP;  // lanes a strand (a power of two dividing the subgroup)
     uint k = gl_SubgroupInvocationID % L;
@@ -58,6 +35,7 @@ void simulate_wavefront() {
     bool live = s < prm.counts.x;
     uint first = live ? ranges[s].x : 0u, n = live ? ranges[s].y : 0u;
     uint dst = prm.counts.y;
+    Strand st = Strand(false, 0u, dst + first);  // predict's reads: rest lengths only
     uint steps = subgroupMax(n) + 2u * (L - 1u) + 1u;  // uniform: every lane takes each shuffle
     float dt = prm.gravity_dt.w;
     float damping = prm.wind_time.z;
@@ -72,11 +50,8 @@ void simulate_wavefront() {
         float t_sim = prm.wind_time.y + float(r0 + k) * dt;
         vec3 in_x = vec3(0.0), in_v = vec3(0.0);  // lane k - 1's emission of the step before
         vec3 prev_p = root, prev_x = root, last_v = vec3(0.0);
-        StepLoads next = StepLoads(vec3(0.0), vec3(0.0), 0.0);  // step 0 works on no vertex in [1, n)
         for (uint t = 0u; t < steps; ++t) {
             int i = int(t) - 2 * int(k);
-            StepLoads ld = next;
-            next = wavefront_loads(i + 1, k, r0, mine, first, n, dst);
             vec3 em_x = vec3(0.0), em_v = vec3(0.0);
             bool emits = false;
             if (mine && i == 0 && k == 0u && r0 == 0u) {  // the root: only its commit
@@ -85,8 +60,16 @@ void simulate_wavefront() {
             }
             if (mine && i >= 1 && i < int(n)) {
                 uint u = uint(i);
-                vec3 x = k == 0u ? ld.x : in_x, v = k == 0u ? ld.v : in_v;
-                Ahead cur = predict_from(x, v, ld.len, t_sim, drag, skip_test);
+                vec3 x = in_x, v = in_v;
+                if (k == 0u) {
+                    if (r0 == 0u) {
+                        wavefront_read_committed(first, u, dst, x, v);
+                    } else {
+                        x = sim_pos[dst + first + u].xyz;
+                        v = sim_vel[dst + first + u].xyz;
+                    }
+                }
+                Ahead cur = predict_from(x, v, st, u, first, t_sim, drag, skip_test);
                 vec3 q = prev_p + cur.len * safe_dir(cur.p - prev_p);
                 if (!(skip_test && cur.d_pred - 1.7320508 * length(q - cur.p) >= prm.collision.x)) q = collide(q);
                 q = prev_p + cur.len * safe_dir(q - prev_p);
