@@ -58,15 +58,21 @@ fs::path temp_dir(const std::string& name) {
 
 const std::string kSmall = std::string(STRANDLAB_SOURCE_DIR) + "/experiments/scenes/small.json";
 
+// A render of the small scene into `dir` at `resolution` ("W,H").
+strandlab::RenderRequest small_render(const fs::path& dir, const std::string& resolution, int timed_frames) {
+    strandlab::RenderRequest req;
+    req.scene = kSmall;
+    req.out_dir = dir;
+    req.sets = {"resolution=" + resolution};
+    req.timed_frames = timed_frames;
+    return req;
+}
+
 }  // namespace
 
 TEST(Cli, RenderWritesReportWithEveryPassTimed) {
     auto dir = temp_dir("render");
-    strandlab::RenderRequest req;
-    req.scene = kSmall;
-    req.out_dir = dir;
-    req.sets = {"resolution=96,64"};
-    req.timed_frames = 2;
+    strandlab::RenderRequest req = small_render(dir, "96,64", 2);
     req.validation = true;
     nlohmann::json j = strandlab::run_render(req);
     EXPECT_TRUE(fs::exists(dir / "unshadowed.png"));
@@ -106,11 +112,7 @@ TEST(Cli, RenderWritesReportWithEveryPassTimed) {
 // has no VK_KHR_pipeline_executable_properties) the reason there are none; no key without it.
 TEST(Cli, PipelineStatisticsAreReportedOrTheirAbsenceIsExplained) {
     auto dir = temp_dir("pipeline-stats");
-    strandlab::RenderRequest req;
-    req.scene = kSmall;
-    req.out_dir = dir;
-    req.sets = {"resolution=64,64"};
-    req.timed_frames = 1;
+    strandlab::RenderRequest req = small_render(dir, "64,64", 1);
     nlohmann::json plain = strandlab::run_render(req);
     EXPECT_FALSE(plain.contains("pipeline_statistics"));
     req.pipeline_stats = true;
