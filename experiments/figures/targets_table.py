@@ -177,11 +177,11 @@ def main(d: Path):
         row(f"render data at the 2M cap <= 90 MB ({which}, shaded {fmt})", f"{hair / MB:.1f} MB ({names})",
             hair <= 90 * MB)
         # The other format of `shaded`: rgb9e5 in runs before it became the default, float after.
-        for other in ("hero-lod-rgb9e5", "hero-lod-float"):
-            o = load(d, other)
+        for other_fmt in ("rgb9e5", "float"):
+            o = load(d, f"hero-lod-{other_fmt}")
             if o:
                 p = render_data(o)
-                row(f"render data at the 2M cap <= 90 MB (hero with LOD, pipeline.shaded_format={other[9:]})",
+                row(f"render data at the 2M cap <= 90 MB (hero with LOD, pipeline.shaded_format={other_fmt})",
                     f"{p / MB:.1f} MB; frame {o['gpu_frame_ms']:.3f} ms", p <= 90 * MB)
         out += memory_table(m, which)
     print("\n".join(out))

@@ -13,13 +13,15 @@ mkdir -p "$out"
 rows=()
 for scene in small small-backlit training-long; do
   bsh="/tmp/shaded-format-$scene.bsh"
-  "$bin" bake "experiments/scenes/$scene.json" --set rays=16 --out "$bsh" > /dev/null 2>&1
+  "$bin" bake "experiments/scenes/$scene.json" --set rays=16 --out "$bsh" > /tmp/shaded-format.log 2>&1 ||
+    { tail -3 /tmp/shaded-format.log >&2; echo "shaded_format.sh: the bake of $scene failed" >&2; exit 1; }
   for method in unshadowed baked-sh; do
     extra=()
     [ "$method" = baked-sh ] && extra=(--set rays=16 --set "file=$bsh")
     for fmt in float rgb9e5; do
       "$bin" render "experiments/scenes/$scene.json" --method "$method" "${extra[@]}" --set pipeline.shaded_format=$fmt \
-        --frames-timed 3 --warmup 1 --out "/tmp/shaded-format/$scene-$method-$fmt" > /dev/null 2>&1
+        --frames-timed 3 --warmup 1 --out "/tmp/shaded-format/$scene-$method-$fmt" > /tmp/shaded-format.log 2>&1 ||
+        { tail -3 /tmp/shaded-format.log >&2; echo "shaded_format.sh: $scene $method $fmt failed" >&2; exit 1; }
     done
     a="/tmp/shaded-format/$scene-$method-rgb9e5/$method" b="/tmp/shaded-format/$scene-$method-float/$method"
     ext=exr; [ -f "$a.exr" ] || ext=pfm

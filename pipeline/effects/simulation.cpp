@@ -90,9 +90,13 @@ void SimulationEffect::prepare(EffectSetup& s) {
     double sdf_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // One float a voxel, or four with the gradient (the shader's SDF_GRADIENT).
     sdf_gradient_ = p.sdf_gradient;
-    gpu::Buffer& sdf_buffer = s.res.create("head_sdf", sdf_.values.size() * (sdf_gradient_ ? 16 : 4));
-    if (sdf_gradient_) gpu::upload(s.gpu, sdf_buffer, sdf_.with_gradient());
-    else gpu::upload(s.gpu, sdf_buffer, sdf_.values);
+    std::vector<float> texels = sdf_.values;
+    if (sdf_gradient_) {
+        const std::vector<glm::vec4> g = sdf_.with_gradient();
+        texels.assign(&g[0][0], &g[0][0] + 4 * g.size());
+    }
+    gpu::Buffer& sdf_buffer = s.res.create("head_sdf", texels.size() * 4);
+    gpu::upload(s.gpu, sdf_buffer, texels);
     const VkExtent3D e{sdf_.dims.x, sdf_.dims.y, sdf_.dims.z};
     const bool half = p.sdf_half && sdf_image_;
     if (p.sdf_half && !sdf_image_) spdlog::warn("simulation: sdf_half has no effect without sdf_image (the buffer holds floats)");
@@ -116,13 +120,8 @@ void SimulationEffect::prepare(EffectSetup& s) {
         // 16-bit texels come from a staging buffer of halves (the copy does not convert).
         gpu::Buffer staged{};
         if (half) {
-            std::vector<float> values = sdf_.values;
-            if (sdf_gradient_) {
-                const auto g = sdf_.with_gradient();
-                values.assign(&g[0][0], &g[0][0] + 4 * g.size());
-            }
-            std::vector<uint16_t> halves(values.size());
-            for (size_t i = 0; i < values.size(); ++i) halves[i] = uint16_t(glm::packHalf1x16(values[i]));
+            std::vector<uint16_t> halves(texels.size());
+            for (size_t i = 0; i < texels.size(); ++i) halves[i] = uint16_t(glm::packHalf1x16(texels[i]));
             staged = gpu::create_buffer(s.gpu, std::max<size_t>(halves.size() * 2, 4), "head_sdf_halves");
             gpu::upload(s.gpu, staged, halves);
         }
@@ -150,7 +149,7 @@ void SimulationEffect::prepare(EffectSetup& s) {
                       {"voxel", sdf_.voxel},
                       {"band", sdf_.band},
                       {"seconds", sdf_s},
-                      {"bytes", sdf_.values.size() * (sdf_gradient_ ? 16 : 4)},
+                      {"bytes", texels.size() * 4},
                       {"gradient", sdf_gradient_},
                       {"image", sdf_image_},
                       {"image_half", sdf_half_}}},

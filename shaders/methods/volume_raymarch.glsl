@@ -4,9 +4,10 @@
 // (expected fibre crossings) with its own fibre transmittance: T = prod t_g^tau_g.
 // Each grid is marched in STEPS equal steps from start_offset voxels off the vertex to
 // where the ray leaves the grid (or reaches a point or spot light); samples at step
-// midpoints (no jitter; ENVIRONMENT_STEPS towards the environment's directions); with EARLY_STOP a march stops once its result rounds to 0 in 8 bits.
-// With SHARE_DIRECTIONS a light whose rays are another's (directional lights of one
-// direction, point and spot lights at one position) takes that light's result unmarched.
+// midpoints (no jitter; ENVIRONMENT_STEPS towards the environment's directions); with
+// EARLY_STOP a march stops once its result rounds to 0 in 8 bits. With SHARE_DIRECTIONS a
+// light whose rays are another's (directional lights of one direction, point and spot lights
+// at one position, marched with as many steps) takes that light's result unmarched.
 // Output: light_visibility, 4 x unorm8 per uint.
 // Included by volume_raymarch_lights.comp.glsl (density from the buffer) and
 // volume_raymarch_atlas.comp.glsl (DENSITY_ATLAS: from the 3D image, hardware trilinear).
@@ -34,15 +35,18 @@ layout(std430, binding = 5) buffer LightVisibility { uint light_visibility[]; };
 layout(push_constant) uniform Push { RaymarchPush pc; };
 
 // The first light k <= j whose shadow rays from any point are light j's: both cast shadows,
-// and both are directional with one direction, or both positional at one position. The
-// same for every vertex (lights are per frame): main computes it once per workgroup.
+// both are directional with one direction, or both positional at one position, and both are
+// marched with as many steps (an environment direction takes ENVIRONMENT_STEPS). The same for
+// every vertex (lights are per frame): main computes it once per workgroup.
 uint shared_with(uint j) {
     LightGpu a = frame.light[j];
     bool dir_a = (uint(a.direction_type.w) & LIGHT_TYPE_MASK) == LIGHT_DIRECTIONAL;
+    bool env_a = (uint(a.direction_type.w) & LIGHT_ENV_FLAG) != 0u;
     for (uint k = 0u; k < j; ++k) {
         LightGpu b = frame.light[k];
         bool dir_b = (uint(b.direction_type.w) & LIGHT_TYPE_MASK) == LIGHT_DIRECTIONAL;
-        if (b.radiance_shadows.w > 0.5 && dir_a == dir_b &&
+        bool env_b = (uint(b.direction_type.w) & LIGHT_ENV_FLAG) != 0u;
+        if (b.radiance_shadows.w > 0.5 && dir_a == dir_b && (ENVIRONMENT_STEPS == STEPS || env_a == env_b) &&
             (dir_a ? a.direction_type.xyz == b.direction_type.xyz : a.position_cos.xyz == b.position_cos.xyz))
             return k;
     }

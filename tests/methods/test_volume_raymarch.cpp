@@ -11,6 +11,7 @@
 #include "methods/offline_services.h"
 #include "methods/volume_raymarch.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/frame_lights.h"
 #include "pipeline/core/hair_material.h"
 #include "pipeline/io/offline/vdb_io.h"
 #include "pipeline/renderer.h"
@@ -483,6 +484,33 @@ TEST(VolumeRaymarch, EarlyStopLeavesEveryByteAsItWas) {
     size_t black = 0;
     for (uint32_t x : vis[1]) black += (x & 255u) == 0u;
     EXPECT_GT(black, vis[1].size() / 5) << "the slab must stop many marches";
+}
+
+// environment_steps marches only the environment's directions with fewer samples: a
+// directional light along one of them keeps `steps` (it does not take that direction's
+// result, which share_directions would otherwise hand it), and the environment's bytes move.
+TEST(VolumeRaymarch, EnvironmentStepsChangeOnlyTheEnvironmentsDirections) {
+    Light env;
+    env.type = LightType::Environment;
+    const glm::vec3 up = environment_directions()[0];  // its rays climb through the slab's layers
+    Slab s(20, {env, directional(-up)});
+    const uint32_t key = shader::ENV_DIRECTIONS;  // the directional light follows the 8 directions
+    std::vector<uint32_t> vis[2];
+    uint32_t stride = 0;
+    for (int few = 0; few < 2; ++few) {
+        MethodRun run(s.scene, s.assets, "volume-raymarch", {{"grid_resolution", 64}, {"environment_steps", few ? 2 : 0}});
+        vis[few] = run.get<uint32_t>("light_visibility");
+        stride = run.renderer->setup().visibility_stride;
+    }
+    const uint32_t nv = uint32_t(s.assets.grooms[0].vertex_count());
+    int env_moved = 0;
+    for (uint32_t v = 0; v < nv; ++v) {
+        ASSERT_EQ(visibility(vis[1], stride, v, key), visibility(vis[0], stride, v, key)) << "vertex " << v;
+        // With as many steps the directional light shares direction 0's march: the same byte.
+        ASSERT_EQ(visibility(vis[0], stride, v, key), visibility(vis[0], stride, v, 0)) << "vertex " << v;
+        env_moved += visibility(vis[1], stride, v, 0) != visibility(vis[0], stride, v, 0);
+    }
+    EXPECT_GT(env_moved, int(nv) / 10) << "2 samples instead of 32 must move the environment's bytes";
 }
 
 // Lights whose shadow rays coincide march once: the copies (in the same group of four and
