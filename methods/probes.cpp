@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <spdlog/spdlog.h>
+
 #include "methods/sg_gram.h"
 #include "pipeline/core/error.h"
 #include "pipeline/stages/vertex_list.h"
@@ -89,6 +91,8 @@ ParamTable ProbesMethod::parameters() const {
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (falls "
                                         "back to the buffer, with a warning, where the device cannot hold the image)"),
+            flag("listed", true, "trace only the probes that the vertex list's vertices look up (culled and LOD-skipped "
+                                 "hair traces nothing; the same coefficients where they are read)"),
             flag("density_half", true, "with density_image: the image holds 16-bit floats (half its bytes; chosen on the "
                                       "training scenes: the same error, 0.86x the trace on an H200)")};
 }
@@ -125,20 +129,73 @@ void ProbesMethod::prepare(MethodSetup& s) {
     std::array<float, 81> gi{};
     if (basis_ == PROBES_SG) gi = probes_sg_gram_inverse(float(sharpness));
     gpu::upload(s.gpu, s.res.create("probes_gram_inverse", sizeof(gi)), std::vector<float>(gi.begin(), gi.end()));
+    // The listed trace's one indirect dispatch holds at most 65535 groups.
+    listed_ = params_["listed"].get<bool>();
+    if (listed_ && probe_count_ > 65535ull * PROBES_TRACE_GROUP) {
+        spdlog::warn("method 'probes': {} probes exceed one indirect dispatch; every drawn probe is traced (listed off)",
+                     probe_count_);
+        listed_ = false;
+    }
+    if (listed_) {
+        s.res.create("probe_needed", std::max<uint64_t>((uint64_t(probe_count_) + 31) / 32, 1) * 4);
+        s.res.create("probe_list", std::max<uint64_t>(probe_count_, 1) * 4);
+        s.res.create("probe_list_args", 16);
+    }
     visibility_bytes_ = std::max<uint64_t>(vertex_count_ * s.setup.visibility_stride * 4, 4);
     s.res.create("light_visibility", visibility_bytes_);
 }
 
 namespace {
+// Raises the bits of the probes that listed vertices look up (probes_mark.comp.glsl).
+class MarkPass : public Pass {
+public:
+    MarkPass(gpu::Context& ctx, uint32_t probes) : Pass(ctx), probes_(probes), prog_(program("probes_mark")) {
+        touches({}, {"probe_needed", "probe_list_args"});  // cleared here
+    }
+    std::string name() const override { return "probes_mark"; }
+    void record(PassContext& pc) override {
+        vkCmdFillBuffer(pc.cmd, pc.res.get("probe_needed").buffer, 0, VK_WHOLE_SIZE, 0u);
+        vkCmdFillBuffer(pc.cmd, pc.res.get("probe_list_args").buffer, 0, VK_WHOLE_SIZE, 0u);
+        gpu::compute_barrier(pc.cmd);
+        for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
+            dispatch_listed(pc, prog_, ProbesLookupPush{m, probes_, 0.f}, m);
+    }
+
+private:
+    uint32_t probes_;
+    const gpu::Program& prog_;
+};
+
+// Compacts the raised probes into probe_list and the trace's indirect dispatch (probes_list.comp.glsl).
+class ListPass : public Pass {
+public:
+    ListPass(gpu::Context& ctx, uint32_t probes) : Pass(ctx), probes_(probes), prog_(program("probes_list")) {}
+    std::string name() const override { return "probes_list"; }
+    void record(PassContext& pc) override {
+        dispatch_named(pc, prog_, ProbesListPush{probes_}, gpu::groups_for(probes_, prog_.local_size[0]));
+    }
+
+private:
+    uint32_t probes_;
+    const gpu::Program& prog_;
+};
+
 class TracePass : public Pass {
 public:
-    // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
-    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, bool atlas, ProbesTracePush push,
-              const std::vector<uint32_t>& probe_vertex)
-        : Pass(ctx), push_(push), probe_vertex_(probe_vertex),
-          prog_(program(atlas ? "probes_trace_atlas" : "probes_trace", {rays, steps, basis})) {}
+    // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`;
+    // `listed` traces the probes of probe_list in one indirect dispatch.
+    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, bool atlas, bool listed,
+              ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
+        : Pass(ctx), push_(push), probe_vertex_(probe_vertex), listed_(listed),
+          prog_(program(atlas ? "probes_trace_atlas" : "probes_trace", {rays, steps, basis, listed ? 1u : 0u},
+                        listed ? std::vector<std::string>{} : std::vector<std::string>{"probe_list", "probe_list_args"})) {}
     std::string name() const override { return "probes_trace"; }
     void record(PassContext& pc) override {
+        if (listed_) {
+            bind_named(pc, prog_, push_);
+            vkCmdDispatchIndirect(pc.cmd, pc.res.get("probe_list_args").buffer, 0);
+            return;
+        }
         // Only the probes of the strands the frame draws: a model's drawn vertices are a prefix
         // of its vertices (LOD keeps whole strands), and its probes ascend with their vertices,
         // so they are a prefix of its probes. Probes of undrawn strands are never looked up.
@@ -162,6 +219,7 @@ private:
     }
     ProbesTracePush push_;
     std::vector<uint32_t> probe_vertex_;
+    bool listed_;
     const gpu::Program& prog_;
 };
 
@@ -191,8 +249,12 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
     std::vector<PassPtr> p;
     p.push_back(volume_.make_pass(ctx));
     if (atlas_) p.push_back(volume_.make_atlas_pass(ctx));
+    if (listed_) {
+        p.push_back(std::make_unique<MarkPass>(ctx, probe_count_));
+        p.push_back(std::make_unique<ListPass>(ctx, probe_count_));
+    }
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
-                                            basis_, atlas_, push, probe_vertex_));
+                                            basis_, atlas_, listed_, push, probe_vertex_));
     p.push_back(std::make_unique<LookupPass>(ctx, basis_, probe_count_, sharpness));
     return p;
 }
@@ -209,6 +271,12 @@ nlohmann::json ProbesMethod::report() const {
                          {"density", volume_.voxels() * 4},
                          {"density_grids", volume_.grids().size() * sizeof(DensityGridGpu)},
                          {"light_visibility", visibility_bytes_}};
+    j["listed"] = listed_;
+    if (listed_) {
+        j["memory_bytes"]["probe_needed"] = (uint64_t(probe_count_) + 31) / 32 * 4;
+        j["memory_bytes"]["probe_list"] = uint64_t(probe_count_) * 4;
+        j["memory_bytes"]["probe_list_args"] = 16;
+    }
     j["volume"] = volume_.report();
     j["density_read"] = volume_.read_description(atlas_);
     if (atlas_) {
@@ -216,9 +284,14 @@ nlohmann::json ProbesMethod::report() const {
         j["memory_bytes"]["density_atlas"] = volume_.atlas_bytes();
         j["density_atlas"] = {e.width, e.height, e.depth};
     }
-    j["per_frame"] = atlas_ ? nlohmann::json{"density (clear, splat, resolve)", "density_atlas (stores)", "probes_trace",
-                                             "probes_lookup"}
-                            : nlohmann::json{"density (clear, splat, resolve)", "probes_trace", "probes_lookup"};
+    j["per_frame"] = nlohmann::json{"density (clear, splat, resolve)"};
+    if (atlas_) j["per_frame"].push_back("density_atlas (stores)");
+    if (listed_) {
+        j["per_frame"].push_back("probes_mark");
+        j["per_frame"].push_back("probes_list");
+    }
+    j["per_frame"].push_back("probes_trace");
+    j["per_frame"].push_back("probes_lookup");
     j["notes"] = "hair only: the head mesh does not enter the volume and casts no shadow; probes store visibility "
                  "towards infinity, so point and spot lights use their direction only; rays: a Fibonacci set turned "
                  "per probe by a seeded random rotation, samples jittered per ray, the same every frame";

@@ -152,6 +152,10 @@ struct SimulationParams {
     // Skip collisions the SDF's Lipschitz bound rules out (the same result; shaders/stages/simulate.glsl).
     // Off: on an H100 it is 1.06x slower on training-long, 0.99x on hero (results/perf/h100-2026-12-23c/).
     bool collision_skip = false;
+    // The wavefront's vertices carry a lower bound of their SDF distance across substeps and
+    // frames (sim_pos.w) and skip the fetches it makes needless (the same result;
+    // shaders/stages/simulate_wavefront.glsl).
+    bool collision_bound = false;
     // The SDF grid holds each voxel's gradient beside its distance (DenseSdf::with_gradient): a
     // collision step takes one sample instead of seven (central differences). Image or buffer.
     // Off: with the wavefront on an H200 0.201 against 0.195 ms on training-long, 0.412 against

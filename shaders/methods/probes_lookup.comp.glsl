@@ -21,22 +21,16 @@ layout(std430, binding = 4) readonly buffer VertexProbe { uint vertex_probe[]; }
 layout(std430, binding = 5) readonly buffer ProbeCoeffs { float probe_coeffs[]; };
 layout(std430, binding = 6) writeonly buffer LightVisibility { uint light_visibility[]; };
 layout(push_constant) uniform Push { ProbesLookupPush pc; };
+#include "methods/probes_pair.glsl"
 
 void main() {
     ModelGpu m = models[pc.model];
     uint i;
     if (!listed_vertex(pc.model, m.render.x, i)) return;
     uint v = m.vertices.x + i;
-    // Probe k sits at or before v on the same strand; the next probe of the strand sits at
-    // or after it (every strand's last vertex is a probe), so w > 0 only within the strand.
-    uint k = vertex_probe[v], a = probe_vertex[k];
-    float w = 0.0;
-    if (v > a && k + 1u < pc.probe_total) {
-        uint b = probe_vertex[k + 1u];
-        w = b > a ? clamp(float(v - a) / float(b - a), 0.0, 1.0) : 0.0;
-    }
+    uint k, k1;
+    float w = probes_pair(v, pc.probe_total, k, k1);
     uint n = probes_coeff_count(BASIS);
-    uint k1 = w > 0.0 ? k + 1u : k;
     float c[9] = float[9](0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     for (uint r = 0u; r < n; ++r) c[r] = mix(probe_coeffs[k * n + r], probe_coeffs[k1 * n + r], w);
     vec3 p = positions[v].xyz;

@@ -6,8 +6,10 @@
 // the transmittance prod_g t_g^tau_g over every groom's grid it crosses (tau: expected fibre
 // crossings, STEPS samples per grid from start_offset voxels off the probe to the grid
 // exit, one per-ray jitter). The visibility function is projected into the basis and
-// written as COEFFS floats per probe to `probe_coeffs`. The talk: "a fixed amount of ray
-// traces stochastically to get a spherical visibility function for each shading point and
+// written as COEFFS floats per probe to `probe_coeffs`. With LISTED, only the probes that
+// listed vertices look up (probe_list; methods/probes.h, `listed`), in an indirect dispatch.
+// The talk: "a fixed amount of ray traces stochastically to get a spherical visibility
+// function for each shading point and
 // encode it into spherical harmonic or spherical gaussian".
 #ifndef STRANDLAB_PROBES_TRACE_GLSL
 #define STRANDLAB_PROBES_TRACE_GLSL
@@ -15,10 +17,11 @@
 #include "shared/push_constants.h"
 #include "methods/density_grid.h"
 #include "methods/probes_basis.h"
-layout(local_size_x = 64) in;
+layout(local_size_x = PROBES_TRACE_GROUP) in;
 layout(constant_id = 0) const uint RAYS = 32;
 layout(constant_id = 1) const uint STEPS = 24;
 layout(constant_id = 2) const uint BASIS = 0;
+layout(constant_id = 3) const uint LISTED = 0;  // 1: the probes of probe_list (probes_list.comp.glsl)
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -30,12 +33,20 @@ layout(std430, binding = 3) readonly buffer DensityGrids { DensityGridGpu grids[
 layout(std430, binding = 5) readonly buffer ProbeVertex { uint probe_vertex[]; };
 layout(std430, binding = 6) readonly buffer ProbesGramInverse { float gram_inverse[]; };  // 9x9, row-major (sg)
 layout(std430, binding = 7) writeonly buffer ProbeCoeffs { float probe_coeffs[]; };
+layout(std430, binding = 8) readonly buffer ProbeList { uint probe_list[]; };
+layout(std430, binding = 9) readonly buffer ProbeListArgs { uvec4 probe_list_args; };
 layout(push_constant) uniform Push { ProbesTracePush pc; };
 
 void main() {
     uint i = gl_GlobalInvocationID.x;
-    if (i >= pc.probe_count) return;
-    uint probe = pc.first_probe + i;
+    uint probe;
+    if (LISTED == 1u) {
+        if (i >= probe_list_args.w) return;
+        probe = probe_list[i];
+    } else {
+        if (i >= pc.probe_count) return;
+        probe = pc.first_probe + i;
+    }
     vec3 p = positions[probe_vertex[probe]].xyz;
     vec4 q = probes_rotation(probe, pc.seed);
     float S[9], Q[9], b[9];

@@ -75,7 +75,12 @@ struct ProbesTracePush {
     float start_offset;
 };
 
-// probes_lookup.comp.glsl.
+// probes_list.comp.glsl.
+struct ProbesListPush {
+    uint probe_total;
+};
+
+// probes_lookup.comp.glsl (and probes_mark.comp.glsl).
 struct ProbesLookupPush {
     uint model;
     uint probe_total;

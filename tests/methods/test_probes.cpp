@@ -29,10 +29,11 @@ struct MethodRun {
     std::unique_ptr<VisibilityMethod> method;
     std::unique_ptr<Renderer> renderer;
     std::vector<gpu::PassTime> times;
-    MethodRun(const Scene& scene, const SceneAssets& assets, const std::string& name, const nlohmann::json& params = {}) {
+    MethodRun(const Scene& scene, const SceneAssets& assets, const std::string& name, const nlohmann::json& params = {},
+              const RenderOptions& options = {}) {
         method = create_method(name);
         method->configure(params.is_null() ? nlohmann::json::object() : params);
-        renderer = std::make_unique<Renderer>(context(), scene, assets, *method, RenderOptions{});
+        renderer = std::make_unique<Renderer>(context(), scene, assets, *method, options);
         times = renderer->run_frame(0);
     }
     ~MethodRun() { EXPECT_EQ(context().validation_messages, 0) << "Vulkan validation messages were reported"; }
@@ -424,7 +425,7 @@ TEST(Probes, DensityImageMatchesTheBufferWithinTheFiltersPrecision) {
         vis[image] = run.get<uint32_t>("light_visibility");
         auto report = run.method->report();
         EXPECT_EQ(report["memory_bytes"].contains("density_atlas"), image == 1);
-        EXPECT_EQ(report["per_frame"].size(), image == 1 ? 4u : 3u);
+        EXPECT_EQ(report["per_frame"].size(), image == 1 ? 6u : 5u);  // with probes_mark and probes_list
     }
     ASSERT_EQ(vis[0].size(), vis[1].size());
     int worst = 0;
@@ -472,4 +473,60 @@ TEST(Probes, UnderLodOnlyTheDrawnStrandsProbesAreTracedAndTheyAreAllTheLookupRea
     std::printf("%zu of %zu probes traced\n", probes - untraced, probes);
     EXPECT_GT(untraced, probes / 2) << "the undrawn strands' probes should be skipped";
     for (const Image& img = run.renderer->read_image(); float x : img.data) ASSERT_TRUE(std::isfinite(x));
+}
+
+TEST(Probes, TheListedTraceRunsOnTheProbesListedVerticesReadAndChangesNoVisibility) {
+    // Occlusion culling lists the visible vertices; `listed` traces only the probes their
+    // lookups read (probes_pair.glsl: the probe at or before a vertex, and the next one when
+    // it interpolates). The same visibility for every listed vertex and the same image as
+    // tracing every drawn probe; each read probe is in the list once; the list is shorter.
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=128,128", "effects=[\"occlusion-culling\"]",
+                                                        "camera.target=[0.25,1.45,0.0]"});
+    SceneAssets assets = load_assets(scene);
+    RenderOptions keep;
+    keep.alias_transients = false;  // the vertex list stays readable after the frame
+    MethodRun all(scene, assets, "probes", {{"grid_resolution", 48}, {"listed", false}}, keep);
+    MethodRun listed(scene, assets, "probes", {{"grid_resolution", 48}, {"listed", true}}, keep);
+    EXPECT_FALSE(all.method->report()["listed"].get<bool>());
+    ASSERT_TRUE(listed.method->report()["listed"].get<bool>());
+
+    const ModelInfo m = listed.renderer->setup().models.at(0);
+    const auto args = listed.get<glm::uvec4>("vertex_list_args");
+    const auto vertex_list = listed.get<uint32_t>("vertex_list");
+    const uint32_t count = args.at(0).w;
+    ASSERT_GT(count, 0u);
+    ASSERT_LT(count, m.vertex_count) << "the camera should cull some of small's hair";
+
+    const auto list_args = listed.get<glm::uvec4>("probe_list_args");
+    const auto probe_list = listed.get<uint32_t>("probe_list");
+    const auto vertex_probe = listed.get<uint32_t>("vertex_probe");
+    const auto probe_vertex = listed.get<uint32_t>("probe_vertex");
+    const uint32_t probes = uint32_t(probe_vertex.size()), traced = list_args[0].w;
+    EXPECT_EQ(list_args[0].x, (traced + 63) / 64);
+    std::vector<int> in_list(probes, 0);
+    for (uint32_t k = 0; k < traced; ++k) ++in_list.at(probe_list[k]);
+    for (uint32_t p = 0; p < probes; ++p) ASSERT_LE(in_list[p], 1) << "probe " << p << " is listed twice";
+
+    const auto va = all.get<uint32_t>("light_visibility"), vb = listed.get<uint32_t>("light_visibility");
+    const uint32_t stride = listed.renderer->setup().visibility_stride;
+    std::vector<char> read(probes, 0);
+    for (uint32_t k = 0; k < count; ++k) {
+        const uint32_t v = m.first_vertex + vertex_list[listed.renderer->models().at(0).render.x + k];
+        // The lookup's pair, computed here from the layout (not from the shader's helper).
+        const uint32_t p = vertex_probe[v], a = probe_vertex[p];
+        read[p] = 1;
+        if (v > a && p + 1 < probes && probe_vertex[p + 1] > a) read[p + 1] = 1;
+        for (uint32_t w = 0; w < stride; ++w)
+            ASSERT_EQ(va[size_t(v) * stride + w], vb[size_t(v) * stride + w]) << "listed vertex " << v;
+    }
+    size_t needed = 0;
+    for (uint32_t p = 0; p < probes; ++p) {
+        needed += read[p];
+        ASSERT_EQ(in_list[p], int(read[p])) << "probe " << p << (read[p] ? " is read but not traced" : " is traced but never read");
+    }
+    std::printf("%u of %u vertices listed; %u of %u probes traced\n", count, m.vertex_count, traced, probes);
+    EXPECT_EQ(needed, traced);
+    const Image ia = all.renderer->read_image(), ib = listed.renderer->read_image();
+    ASSERT_EQ(ia.data.size(), ib.data.size());
+    EXPECT_EQ(ia.data, ib.data) << "the composed images differ";
 }
