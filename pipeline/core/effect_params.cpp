@@ -31,6 +31,9 @@ const std::map<std::string, Section>& sections() {
                   "where the substeps keep a strand's state: global memory, workgroup memory, the lane's private "
                   "arrays, or a wavefront of lanes, one substep each, passing it on (the same result; speeds: "
                   "docs/scene-format.md)"),
+           integer("wavefront_lanes", 0, 0, 8,
+                   "with state wavefront: lanes a strand at most, one substep each (0: as many as the substeps, 8 and "
+                   "the subgroup allow); fewer run the substeps in more rounds with fewer warps (the same result)"),
            flag("collision_skip", false,
                 "skip the collision test of a vertex that the SDF's value at its prediction and the SDF's Lipschitz "
                 "bound prove outside the margin (the same result; that value's fetch does not wait on the chain)"),

@@ -148,6 +148,9 @@ struct SimulationParams {
     // training-long on an H200: 0.195 ms against 0.434 for the private arrays of 07296f7 (on
     // hero 0.340 against 0.614; results/perf/h200-2026-12-24b/).
     SimState state = SimState::Wavefront;
+    // The wavefront's lanes a strand at most (0: the largest power of two within the substeps,
+    // 8 and the subgroup). Fewer lanes run the substeps in more rounds with fewer warps.
+    uint32_t wavefront_lanes = 0;
     bool sdf_image = true;  // the head SDF from a 3D image, the texture unit's trilinear filter
     // Skip collisions the SDF's Lipschitz bound rules out (the same result; shaders/stages/simulate.glsl).
     // Off: on an H100 it is 1.06x slower on training-long, 0.99x on hero (results/perf/h100-2026-12-23c/).

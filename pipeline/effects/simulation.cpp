@@ -181,6 +181,7 @@ std::vector<PassPtr> SimulationEffect::passes(gpu::Context& ctx) {
     setup.writes_positions = !skinning_;
     setup.longest = longest_strand_;
     setup.substeps = scene_->simulation.substeps;
+    setup.wavefront_lanes = scene_->simulation.wavefront_lanes;
     setup.state = state_;
     setup.sdf_image = sdf_image_;
     setup.sdf_gradient = sdf_gradient_;

@@ -32,10 +32,12 @@ std::string wavefront_unsupported(const gpu::Context& ctx) {
 }
 
 namespace {
-// Lanes a strand: the largest power of two within the substeps, kWavefrontLanes and the subgroup.
-uint32_t wavefront_lanes(const gpu::Context& ctx, uint32_t substeps) {
+// Lanes a strand: the largest power of two within the substeps, kWavefrontLanes, the subgroup
+// and `most` (simulation.wavefront_lanes; 0: no further bound).
+uint32_t wavefront_lanes(const gpu::Context& ctx, uint32_t substeps, uint32_t most) {
     uint32_t lanes = 1;
-    while (lanes * 2 <= std::min({substeps, kWavefrontLanes, ctx.subgroup_size})) lanes *= 2;
+    const uint32_t cap = std::min({substeps, kWavefrontLanes, ctx.subgroup_size, most ? most : kWavefrontLanes});
+    while (lanes * 2 <= cap) lanes *= 2;
     return lanes;
 }
 
@@ -44,11 +46,12 @@ uint32_t wavefront_lanes(const gpu::Context& ctx, uint32_t substeps) {
 // (a warp), fewer when long strands would not fit the device's workgroup memory, global
 // memory when even one strand does not. Private arrays: 64 a group, arrays of the longest
 // strand's vertices.
-std::vector<uint32_t> simulate_spec(const gpu::Context& ctx, uint32_t longest, SimState state, uint32_t substeps) {
+std::vector<uint32_t> simulate_spec(const gpu::Context& ctx, uint32_t longest, SimState state, uint32_t substeps,
+                                    uint32_t most_lanes) {
     const uint32_t limit = ctx.props.limits.maxComputeSharedMemorySize;
     if (state == SimState::Wavefront) {
         if (const std::string why = wavefront_unsupported(ctx); !why.empty()) fail("simulation: state wavefront: {}", why);
-        return {kWavefrontGroup, wavefront_lanes(ctx, substeps), 3u};
+        return {kWavefrontGroup, wavefront_lanes(ctx, substeps, most_lanes), 3u};
     }
     if (state == SimState::Private && longest > 0 && longest <= kPrivateCap) return {64u, longest, 2u};
     if (state != SimState::Workgroup || longest == 0 || uint64_t(longest) * kBytesPerVertex > limit)
@@ -66,7 +69,7 @@ std::vector<uint32_t> spec_with_gradient(std::vector<uint32_t> spec, bool sdf_gr
 class SimulatePass : public Pass {
 public:
     SimulatePass(gpu::Context& ctx, const SimulateSetup& s)
-        : Pass(ctx), spec_(spec_with_gradient(simulate_spec(ctx, s.longest, s.state, s.substeps), s.sdf_gradient)),
+        : Pass(ctx), spec_(spec_with_gradient(simulate_spec(ctx, s.longest, s.state, s.substeps, s.wavefront_lanes), s.sdf_gradient)),
           // Under skinning the simulation never writes `positions` (sim_params' flags.x is 0):
           // skin does, from sim_pos.
           prog_(program(s.sdf_image ? "simulate_sdf_image" : "simulate", spec_,

@@ -417,14 +417,15 @@ TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
     // The substeps in workgroup memory, in private arrays and in the wavefront against the same
     // solver in global memory, with wind gusts, a turning head (the frame change) and, with 64
     // segments, fewer strands per workgroup (32 of 65 vertices exceed lavapipe's 32 KiB). The
-    // wavefront also with 3 substeps (2 lanes a strand, a second round of one) and 16 (8
-    // lanes, two rounds).
-    struct Case { const char* state; int segments; int substeps; };
+    // wavefront also with 3 substeps (2 lanes a strand, a second round of one), 16 (8 lanes,
+    // two rounds) and 4 on at most 2 lanes (wavefront_lanes: two rounds of two).
+    struct Case { const char* state; int segments; int substeps; int lanes = 0; };
     const Case cases[] = {{"workgroup", 16, 4}, {"workgroup", 64, 4}, {"private", 16, 4},  {"private", 64, 4},
-                          {"wavefront", 16, 4}, {"wavefront", 64, 4}, {"wavefront", 16, 3}, {"wavefront", 16, 16}};
+                          {"wavefront", 16, 4}, {"wavefront", 64, 4}, {"wavefront", 16, 3}, {"wavefront", 16, 16},
+                          {"wavefront", 16, 4, 2}};
     for (const Case& c : cases) {
         auto scene = [&](const std::string& st) {
-            return sim_scene(fmt::format("sim_state_{}_{}_{}", c.segments, c.substeps, st), [&](nlohmann::json& j) {
+            return sim_scene(fmt::format("sim_state_{}_{}_{}_{}", c.segments, c.substeps, c.lanes, st), [&](nlohmann::json& j) {
                 j["grooms"][0]["procedural"]["segments"] = c.segments;
                 j["effects"] = {"skinning", "simulation", "wind"};
                 j["wind"] = {{"direction", {1.0, 0.0, 0.3}}, {"strength", 3.0}, {"turbulence", 0.6}};
@@ -432,6 +433,7 @@ TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
                                                {"rotate_deg", {{"keys", {{0, {0, 0, 0}}, {10, {10, 30, -5}}}}}}};
                 j["simulation"]["state"] = st;
                 j["simulation"]["substeps"] = c.substeps;
+                j["simulation"]["wavefront_lanes"] = c.lanes;
             });
         };
         FrameRun a(scene(c.state), {"resolution=32,32"}), b(scene("global"), {"resolution=32,32"});
@@ -444,8 +446,8 @@ TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
         for (size_t i = 0; i < pa.size(); ++i) moved = std::max<double>(moved, glm::length(pa[i] - glm::vec3(first[i])));
         // Velocities too: the wavefront hands them from lane to lane.
         const double dv = max_velocity_difference(a, b);
-        std::printf("%s, %d segments, %d substeps: max difference %.3g m, %.3g m/s; max motion %.3g m\n", c.state,
-                    c.segments, c.substeps, diff, dv, moved);
+        std::printf("%s, %d segments, %d substeps, lanes %d: max difference %.3g m, %.3g m/s; max motion %.3g m\n",
+                    c.state, c.segments, c.substeps, c.lanes, diff, dv, moved);
         EXPECT_GT(moved, 1e-3) << "the hair should move";
         EXPECT_LE(diff, 1e-6) << c.state << ", " << c.segments << " segments, " << c.substeps << " substeps";
         EXPECT_LE(dv, 1e-5) << c.state << ", " << c.segments << " segments, " << c.substeps << " substeps";
