@@ -10,17 +10,22 @@
 #     simulation effect (the 0.3 ms target), unshadowed (memory at the cap)
 #   crowd unshadowed (its own lod and culling): the "1.2x the hero frame" target
 #   bench raster on hero and crowd: the variants against the speed-of-light kernel
-# Writes $OUT/targets/<name>.json, bench-<scene>.txt, gpu.txt (tabled here by experiments/figures/targets_table.py).
+# Writes $OUT/targets/<name>.json, bench-<scene>.txt, gpu.txt (tabled here by experiments/figures/targets_table.py),
+# and the SM clock of every render (clocks.csv, marks.txt; experiments/device/clock_report.py: clocks.txt).
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"
 d="$OUT/targets"
 mkdir -p "$d" /tmp/targets
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$d/gpu.txt" 2>&1
+source experiments/device/clocks.sh
+clock_log_start "$d"
 render() {  # name, scene, method, then arguments
   local name=$1 scene=$2 method=$3; shift 3
+  clock_mark "$name" start
   bash experiments/device/run_full.sh render "experiments/scenes/$scene.json" --method "$method" --device nvidia \
     --warmup 3 --warmup-s 2 --frames-timed 9 "$@" --out "/tmp/targets/$name" 2>&1 | grep -v -E '[0-9]+% \(' | tail -1
+  clock_mark "$name" end
   cp "/tmp/targets/$name/$method.json" "$d/$name.json" 2>/dev/null || echo "targets.sh: $name produced no JSON" >&2
 }
 lod=(--set 'effects=["lod","occlusion-culling"]')
@@ -37,7 +42,12 @@ render hero-probes hero probes
 render hero-simulation hero unshadowed --set 'effects=["simulation"]'
 render crowd-unshadowed crowd unshadowed
 for s in hero crowd; do
+  clock_mark "bench-$s" start
   bash experiments/device/run_full.sh bench raster "experiments/scenes/$s.json" --device nvidia --repeat 9 \
     > "$d/bench-$s.txt" 2>&1
+  clock_mark "bench-$s" end
 done
+clock_log_stop
+python3 experiments/device/clock_report.py "$d" > "$d/clocks.txt" 2>&1
+cat "$d/clocks.txt"
 ls -la "$d"

@@ -37,10 +37,6 @@ const std::map<std::string, Section>& sections() {
            flag("collision_skip", false,
                 "skip the collision test of a vertex that the SDF's value at its prediction and the SDF's Lipschitz "
                 "bound prove outside the margin (the same result; that value's fetch does not wait on the chain)"),
-           flag("collision_bound", false,
-                "with state wavefront: each vertex carries a lower bound of its SDF distance (from its last sample, "
-                "less the SDF's Lipschitz constant times every move since), and skips the sample where it proves the "
-                "vertex outside the margin (the same result; fewer SDF fetches)"),
            flag("sdf_gradient", false,
                 "the SDF grid holds each voxel's gradient beside its distance: one sample per collision step "
                 "instead of seven (central differences); within one collision margin of them"),

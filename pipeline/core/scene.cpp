@@ -391,7 +391,6 @@ SimulationParams parse_simulation(const Node& n, const std::filesystem::path& ba
         if (state == kSimStateNames[i]) p.state = SimState(i);
     p.sdf_image = v["sdf_image"].get<bool>();
     p.collision_skip = v["collision_skip"].get<bool>();
-    p.collision_bound = v["collision_bound"].get<bool>();
     p.wavefront_lanes = v["wavefront_lanes"].get<uint32_t>();
     p.sdf_gradient = v["sdf_gradient"].get<bool>();
     p.sdf_half = v["sdf_half"].get<bool>();

@@ -149,16 +149,13 @@ struct SimulationParams {
     // hero 0.340 against 0.614; results/perf/h200-2026-12-24b/).
     SimState state = SimState::Wavefront;
     // The wavefront's lanes a strand at most (0: the largest power of two within the substeps,
-    // 8 and the subgroup). Fewer lanes run the substeps in more rounds with fewer warps.
+    // 8 and the subgroup). Fewer lanes run the substeps in more rounds with fewer warps: on
+    // an H200 2 lanes take hero 0.558 ms against 0.350 (results/perf/h200-2026-12-24d/).
     uint32_t wavefront_lanes = 0;
     bool sdf_image = true;  // the head SDF from a 3D image, the texture unit's trilinear filter
     // Skip collisions the SDF's Lipschitz bound rules out (the same result; shaders/stages/simulate.glsl).
     // Off: on an H100 it is 1.06x slower on training-long, 0.99x on hero (results/perf/h100-2026-12-23c/).
     bool collision_skip = false;
-    // The wavefront's vertices carry a lower bound of their SDF distance across substeps and
-    // frames (sim_pos.w) and skip the fetches it makes needless (the same result;
-    // shaders/stages/simulate_wavefront.glsl).
-    bool collision_bound = false;
     // The SDF grid holds each voxel's gradient beside its distance (DenseSdf::with_gradient): a
     // collision step takes one sample instead of seven (central differences). Image or buffer.
     // Off: with the wavefront on an H200 0.201 against 0.195 ms on training-long, 0.412 against

@@ -42,22 +42,6 @@ std::vector<glm::vec4> DenseSdf::with_gradient() const {
     return out;
 }
 
-glm::vec3 sdf_axis_slopes(const DenseSdf& sdf, const std::vector<float>& values) {
-    const glm::uvec3 d = sdf.dims;
-    if (values.size() != size_t(d.x) * d.y * d.z) fail("sdf: {} values for a {}x{}x{} grid", values.size(), d.x, d.y, d.z);
-    glm::vec3 slope(0.f);
-    auto at = [&](uint32_t i, uint32_t j, uint32_t k) { return values[i + d.x * (j + size_t(d.y) * k)]; };
-    for (uint32_t k = 0; k < d.z; ++k)
-        for (uint32_t j = 0; j < d.y; ++j)
-            for (uint32_t i = 0; i < d.x; ++i) {
-                const float v = at(i, j, k);
-                if (i + 1 < d.x) slope.x = std::max(slope.x, std::abs(at(i + 1, j, k) - v));
-                if (j + 1 < d.y) slope.y = std::max(slope.y, std::abs(at(i, j + 1, k) - v));
-                if (k + 1 < d.z) slope.z = std::max(slope.z, std::abs(at(i, j, k + 1) - v));
-            }
-    return slope / sdf.voxel;
-}
-
 SdfLayout sdf_layout(const Bounds& region, uint32_t resolution, float band) {
     if (region.empty()) fail("sdf: empty region");
     if (resolution < 8 || resolution > 512) fail("sdf: resolution {} is outside 8..512", resolution);

@@ -34,13 +34,6 @@ struct DenseSdf {
     std::vector<glm::vec4> with_gradient() const;
 };
 
-// The largest change between neighbouring voxels of `values` (laid out as `sdf`'s) per unit
-// length along each axis: the trilinear interpolant of `values` is then Lipschitz with the
-// constant length(result) in the Euclidean norm (each partial derivative is an average of
-// neighbours' slopes). Computed from the values a shader samples (rounded to halves, say),
-// where sqrt(3) would assume exact 1-Lipschitz distances.
-glm::vec3 sdf_axis_slopes(const DenseSdf& sdf, const std::vector<float>& values);
-
 struct SdfLayout {
     glm::vec3 origin{0.f};
     float voxel = 1.f;

@@ -3,7 +3,6 @@
 #include "methods/offline_services.h"
 
 #include <chrono>
-#include <cmath>
 
 #include <glm/gtc/packing.hpp>
 #include <spdlog/spdlog.h>
@@ -113,21 +112,6 @@ void SimulationEffect::prepare(EffectSetup& s) {
         }
     }
     sdf_half_ = sdf_image_ && half;
-    // collision_bound's constants, from the distances as the shader samples them (halves rounded).
-    collision_bound_ = p.collision_bound && collision_mesh_ >= 0 && state_ == SimState::Wavefront;
-    if (p.collision_bound && !collision_bound_)
-        spdlog::warn("simulation: collision_bound has no effect {}",
-                     collision_mesh_ < 0 ? "without a collision mesh" : "unless state is wavefront");
-    {
-        std::vector<float> sampled = sdf_.values;
-        if (sdf_half_)
-            for (float& v : sampled) v = glm::unpackHalf1x16(glm::packHalf1x16(v));
-        sdf_lipschitz_ = glm::length(sdf_axis_slopes(sdf_, sampled));
-        // A sample's error against the interpolant of those values: texture units weigh with 8
-        // fractional bits (a coordinate off by up to 1/256 voxel an axis), and may filter
-        // 16-bit texels at about their precision.
-        sdf_sample_error_ = sdf_lipschitz_ * std::sqrt(3.f) * sdf_.voxel / 256.f + (sdf_half_ ? sdf_.band / 1024.f : 1e-6f);
-    }
     if (sdf_image_) {  // a copy in a 3D image, once (the SDF is in head space: it never changes)
         gpu::Buffer& image = s.res.create_image3d("head_sdf_image", e, format, texel_bytes);
         VkBufferImageCopy region{};
@@ -168,9 +152,7 @@ void SimulationEffect::prepare(EffectSetup& s) {
                       {"bytes", texels.size() * 4},
                       {"gradient", sdf_gradient_},
                       {"image", sdf_image_},
-                      {"image_half", sdf_half_},
-                      {"lipschitz", sdf_lipschitz_}}},
-             {"collision_bound", collision_bound_},
+                      {"image_half", sdf_half_}}},
              {"state_bytes", uint64_t(vertices_) * 16 * 4}};
 }
 
@@ -217,9 +199,9 @@ void SimulationEffect::update_frame(FrameUpdate& f) {
     prm.wind_time = glm::vec4(f.scene.wind ? f.scene.wind->frequency : 0.f, f.frame / p.frame_rate, p.damping, p.air_drag);
     prm.sdf_origin_voxel = glm::vec4(sdf_.origin, sdf_.voxel);
     prm.sdf_dims = glm::uvec4(sdf_.dims, collision_mesh_ >= 0 ? 1u : 0u);
-    prm.collision = glm::vec4(p.collision_margin, 2.f * sdf_sample_error_, sdf_lipschitz_, 0.f);
+    prm.collision = glm::vec4(p.collision_margin, 0.f, 0.f, 0.f);
     prm.counts = glm::uvec4(strands_, vertices_, p.substeps, commit);
-    prm.flags = glm::uvec4(skinning_ ? 0u : 1u, 1u, p.collision_skip ? 1u : 0u, collision_bound_ ? 1u : 0u);
+    prm.flags = glm::uvec4(skinning_ ? 0u : 1u, 1u, p.collision_skip ? 1u : 0u, 0u);
     gpu::upload(*gpu_, res_->get("sim_params"), &prm, sizeof(prm));
 
     // The hair may swing anywhere within reach of its roots (half its longest strand is a

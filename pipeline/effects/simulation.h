@@ -42,9 +42,6 @@ private:
     bool sdf_image_ = false;
     bool sdf_gradient_ = false;  // the SDF's voxels hold (distance, gradient)
     bool sdf_half_ = false;      // the SDF's image holds 16-bit floats
-    bool collision_bound_ = false;  // the wavefront carries distance bounds (SimulationParams::collision_bound)
-    float sdf_lipschitz_ = 0.f;     // of the SDF's interpolant as sampled (sdf_axis_slopes)
-    float sdf_sample_error_ = 0.f;  // a sample's error against that interpolant, at most (m)
     bool skinning_ = false;
     DenseSdf sdf_;
     std::unique_ptr<DensityVolume> density_;

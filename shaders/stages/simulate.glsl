@@ -128,17 +128,12 @@ vec3 sdf_gradient(vec3 p) {
                 sdf_sample(p + vec3(0, h, 0)) - sdf_sample(p - vec3(0, h, 0)),
                 sdf_sample(p + vec3(0, 0, h)) - sdf_sample(p - vec3(0, 0, h)));
 }
-// Pushes p out to the margin along the SDF gradient (a few Newton steps); d_last is the last
-// distance it sampled, at p_last (collision_bound's fresh bound; -1e30 without collisions).
-vec3 collide_tracked(vec3 p, out float d_last, out vec3 p_last) {
-    d_last = -1e30;
-    p_last = p;
+// Pushes p out to the margin along the SDF gradient (a few Newton steps).
+vec3 collide(vec3 p) {
     if (prm.sdf_dims.w == 0u) return p;
     for (int k = 0; k < 3; ++k) {
         vec4 s = sdf_sample4(p);
         float d = s.x;
-        d_last = d;
-        p_last = p;
         if (d >= prm.collision.x) break;
         vec3 g = SDF_GRADIENT == 1u ? s.yzw : sdf_gradient(p);
         float gl = length(g);
@@ -146,11 +141,6 @@ vec3 collide_tracked(vec3 p, out float d_last, out vec3 p_last) {
         p += (prm.collision.x - d) * g / gl;
     }
     return p;
-}
-vec3 collide(vec3 p) {
-    float d_last;
-    vec3 p_last;
-    return collide_tracked(p, d_last, p_last);
 }
 vec3 safe_dir(vec3 d) {
     float l = length(d);

@@ -10,33 +10,19 @@
 // previous round's result from the frame's half of sim_pos / sim_vel.
 // Included by simulate.glsl after its bindings and helpers (predict needs a Strand: a
 // non-staged one reads rest lengths from `rest`, and the lanes pass x and v themselves).
-//
-// collision_bound (prm.flags.w): each vertex also carries a slack b, a lower bound of
-// f(x) - margin - e, where f is the trilinear interpolant of the SDF's stored values, L its
-// Lipschitz constant (prm.collision.z, from the values themselves: sdf_axis_slopes) and e a
-// sample's error against f (texture units' 8-bit weights; prm.collision.y is 2 e). A sample
-// d at y gives b = d - margin - 2 e; a move by m keeps b - L m. Where b - L |q - x| > 0 at the
-// inextensibility step's q, collide(q)'s sample would read at least the margin and return q
-// unchanged, so the sample is skipped: the same result, without the fetch that waits on the
-// chain. b travels with x from lane to lane and from frame to frame in sim_pos.w (0: no
-// bound, so the first substep after the upload samples).
 
 // Lane 0's input of round 0: vertex i of the committed state (committing the last result on a
 // new frame), moved with the head joint's frame change.
-void wavefront_read_committed(uint first, uint i, uint dst, out vec3 x, out vec3 v, out float b) {
+void wavefront_read_committed(uint first, uint i, uint dst, out vec3 x, out vec3 v) {
     uint src = prm.counts.w == 1u ? dst + first + i : first + i;
-    vec4 xb = sim_pos[src];
-    x = xb.xyz;
-    b = xb.w;
+    x = sim_pos[src].xyz;
     v = sim_vel[src].xyz;
     if (prm.counts.w == 1u) {
-        sim_pos[first + i] = xb;
+        sim_pos[first + i] = vec4(x, 0.0);
         sim_vel[first + i] = vec4(v, 0.0);
     }
     if (prm.flags.y == 1u) {
-        vec3 moved = (prm.frame_change * vec4(x, 1.0)).xyz;
-        b -= prm.collision.z * length(moved - x);  // the head moved under the vertex
-        x = moved;
+        x = (prm.frame_change * vec4(x, 1.0)).xyz;
         v = mat3(prm.frame_change) * v;
     }
 }
@@ -55,8 +41,6 @@ void simulate_wavefront() {
     float damping = prm.wind_time.z;
     float drag = exp(-prm.wind_time.w * dt);
     const bool skip_test = prm.flags.z == 1u && prm.sdf_dims.w != 0u;
-    const bool bound = prm.flags.w == 1u && prm.sdf_dims.w != 0u;
-    const float lip = prm.collision.z;
     vec3 root = live ? rest[first].xyz : vec3(0.0);
     for (uint r0 = 0u; r0 < prm.counts.z; r0 += L) {
         uint in_round = min(L, prm.counts.z - r0);
@@ -65,74 +49,53 @@ void simulate_wavefront() {
         bool last_round = r0 + L >= prm.counts.z;
         float t_sim = prm.wind_time.y + float(r0 + k) * dt;
         vec3 in_x = vec3(0.0), in_v = vec3(0.0);  // lane k - 1's emission of the step before
-        float in_b = 0.0;
         vec3 prev_p = root, prev_x = root, last_v = vec3(0.0);
-        float prev_b = 0.0;  // the slack of prev_p (collision_bound)
         for (uint t = 0u; t < steps; ++t) {
             int i = int(t) - 2 * int(k);
             vec3 em_x = vec3(0.0), em_v = vec3(0.0);
-            float em_b = 0.0;
             bool emits = false;
             if (mine && i == 0 && k == 0u && r0 == 0u) {  // the root: only its commit
                 vec3 x0, v0;
-                float b0;
-                wavefront_read_committed(first, 0u, dst, x0, v0, b0);
+                wavefront_read_committed(first, 0u, dst, x0, v0);
             }
             if (mine && i >= 1 && i < int(n)) {
                 uint u = uint(i);
                 vec3 x = in_x, v = in_v;
-                float b = in_b;
                 if (k == 0u) {
                     if (r0 == 0u) {
-                        wavefront_read_committed(first, u, dst, x, v, b);
+                        wavefront_read_committed(first, u, dst, x, v);
                     } else {
-                        vec4 xb = sim_pos[dst + first + u];
-                        x = xb.xyz;
-                        b = xb.w;
+                        x = sim_pos[dst + first + u].xyz;
                         v = sim_vel[dst + first + u].xyz;
                     }
                 }
                 Ahead cur = predict_from(x, v, st, u, first, t_sim, drag, skip_test);
                 vec3 q = prev_p + cur.len * safe_dir(cur.p - prev_p);
-                const bool proven = bound && b - lip * length(q - x) > 0.0;
-                const bool skipped = !proven && skip_test && cur.d_pred - 1.7320508 * length(q - cur.p) >= prm.collision.x;
-                float d_last = 0.0;
-                vec3 p_last = q;
-                if (!proven && !skipped) q = collide_tracked(q, d_last, p_last);
+                if (!(skip_test && cur.d_pred - 1.7320508 * length(q - cur.p) >= prm.collision.x)) q = collide(q);
                 q = prev_p + cur.len * safe_dir(q - prev_p);
                 vec3 d = q - cur.p;
                 // Vertex i - 1 is done: its position, and its velocity now that d_i is known
                 // (the root keeps zero).
                 em_x = prev_p;
                 em_v = u > 1u ? (prev_p - prev_x) / dt - damping * d / dt : vec3(0.0);
-                em_b = prev_b;
                 emits = true;
                 prev_x = x;
                 prev_p = q;
-                if (bound) {  // q's slack: from the bound carried, or from the latest sample
-                    float fresh = proven    ? b - lip * length(q - x)
-                                  : skipped ? cur.d_pred - prm.collision.x - prm.collision.y - lip * length(q - cur.p)
-                                            : d_last - prm.collision.x - prm.collision.y - lip * length(q - p_last);
-                    prev_b = max(fresh, 0.0);
-                }
                 if (u == n - 1u) last_v = (q - x) / dt;
             } else if (mine && i == int(n)) {  // the last vertex (the root alone when n is 1)
                 em_x = prev_p;
                 em_v = last_v;
-                em_b = prev_b;
                 emits = true;
             }
             vec3 up_x = subgroupShuffleUp(em_x, 1u), up_v = subgroupShuffleUp(em_v, 1u);
-            float up_b = bound ? subgroupShuffleUp(em_b, 1u) : 0.0;
             if (emits && writer) {
                 uint u = uint(i - 1);
-                sim_pos[dst + first + u] = vec4(em_x, em_b);
+                sim_pos[dst + first + u] = vec4(em_x, 0.0);
                 sim_vel[dst + first + u] = vec4(em_v, 0.0);
                 if (last_round && prm.flags.x == 1u) positions[first + u].xyz = em_x;
             }
             in_x = up_x;
             in_v = up_v;
-            in_b = up_b;
         }
         // The next round's lane 0 reads what this round's writers wrote.
         subgroupMemoryBarrierBuffer();

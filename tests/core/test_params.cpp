@@ -137,7 +137,6 @@ TEST(Params, SectionTablesMatchTheStructDefaults) {
     EXPECT_EQ(s.simulation.sdf_image, sim.sdf_image);
     EXPECT_EQ(s.simulation.sdf_gradient, sim.sdf_gradient);
     EXPECT_EQ(s.simulation.collision_skip, sim.collision_skip);
-    EXPECT_EQ(s.simulation.collision_bound, sim.collision_bound);
     EXPECT_EQ(s.simulation.wavefront_lanes, sim.wavefront_lanes);
     const Wind wind;
     ASSERT_TRUE(s.wind.has_value());

@@ -361,58 +361,6 @@ TEST(Simulation, CollisionSkipGivesTheSameResult) {
     }
 }
 
-TEST(Simulation, CollisionBoundGivesTheSameResultAndHoldsEverywhere) {
-    // The wavefront's carried distance bounds skip only samples that would have read at least
-    // the margin: the same positions and velocities bit for bit, on a turning head (the frame
-    // change moves every bound) with wind, from the buffer, the image and the half image. And
-    // each vertex's stored slack b is a true lower bound: the interpolant at the vertex is at
-    // least margin + b; enough vertices hold one that the skipping is exercised.
-    struct Case { bool image, half; };
-    for (const Case c : {Case{false, false}, Case{true, false}, Case{true, true}}) {
-        SCOPED_TRACE(c.image ? (c.half ? "half image" : "image") : "buffer");
-        auto scene = [&](bool on) {
-            return sim_scene(fmt::format("sim_bound_{}_{}_{}", c.image, c.half, on), [&](nlohmann::json& j) {
-                j["effects"] = {"skinning", "simulation", "wind"};
-                j["wind"] = {{"direction", {1.0, 0.0, 0.3}}, {"strength", 3.0}, {"turbulence", 0.6}};
-                j["meshes"][0]["animation"] = {{"pivot", {0, 1.32, 0}},
-                                               {"rotate_deg", {{"keys", {{0, {0, 0, 0}}, {10, {10, 30, -5}}}}}}};
-                j["simulation"]["state"] = "wavefront";
-                j["simulation"]["sdf_image"] = c.image;
-                j["simulation"]["sdf_half"] = c.half;
-                j["simulation"]["collision_bound"] = on;
-            });
-        };
-        FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
-        ASSERT_EQ(sim_effect(a).state(), SimState::Wavefront) << "fell back";
-        auto pa = simulate(a, 25), pb = simulate(b, 25);
-        ASSERT_EQ(pa.size(), pb.size());
-        EXPECT_EQ(max_difference(pa, pb), 0.0);
-        EXPECT_EQ(max_velocity_difference(a, b), 0.0);
-
-        const auto sa = a.get<glm::vec4>("sim_pos"), sb = b.get<glm::vec4>("sim_pos");
-        const size_t nv = sa.size() / 2;
-        const DenseSdf& sdf = sim_effect(a).sdf();
-        const float margin = a.scene.simulation.collision_margin;
-        // The CPU's interpolant reads the float values; the half image's rounding is within e.
-        const double tol = c.half ? sdf.band / 1024.0 : 1e-6;
-        size_t held = 0;
-        double worst = 1e30;
-        for (size_t i = 0; i < nv; ++i) {
-            const glm::vec4 v = sa[nv + i];
-            ASSERT_GE(v.w, 0.f) << "vertex " << i;
-            EXPECT_EQ(sb[nv + i].w, 0.f) << "without collision_bound the state carries no bound";
-            if (v.w <= 0.f) continue;
-            ++held;
-            const double room = double(sdf.sample(glm::vec3(v))) - margin - v.w;  // >= 0 for a true bound
-            worst = std::min(worst, room);
-            EXPECT_GE(room, -tol) << "vertex " << i << " at distance " << sdf.sample(glm::vec3(v)) << " claims slack " << v.w;
-        }
-        std::printf("%s: %zu of %zu vertices hold a bound; least room %.3g m\n",
-                    c.image ? (c.half ? "half image" : "image") : "buffer", held, nv, worst);
-        EXPECT_GT(held, nv / 4) << "too few bounds to exercise the skipping";
-    }
-}
-
 TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
     // The substeps in workgroup memory, in private arrays and in the wavefront against the same
     // solver in global memory, with wind gusts, a turning head (the frame change) and, with 64
