@@ -772,5 +772,47 @@ class PassTimes(unittest.TestCase):
         self.assertIn("broken.json", p.stderr)
 
 
+
+class ClockReport(unittest.TestCase):
+    """experiments/device/clock_report.py: each render's SM clock from nvidia-smi's samples."""
+
+    def setUp(self):
+        self.tmp = pathlib.Path(tempfile.mkdtemp())
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp)
+
+    def run_it(self):
+        return subprocess.run([sys.executable, str(REPO / "experiments/device/clock_report.py"), str(self.tmp)],
+                              capture_output=True, text=True, check=False)
+
+    def test_each_render_gets_the_samples_between_its_marks(self):
+        (self.tmp / "clocks.csv").write_text(
+            "timestamp, clocks.current.sm [MHz], clocks.current.memory [MHz], power.draw [W], utilization.gpu [%]\n"
+            "2026/12/24 10:00:00.100, 1980, 2619, 300.5, 90\n"
+            "2026/12/24 10:00:00.200, 990, 2619, 120.0, 30\n"
+            "2026/12/24 10:00:00.300, 1010, 2619, 110.0, 20\n"
+            "2026/12/24 10:00:00.4\n")  # cut short when the sampler was stopped
+        (self.tmp / "marks.txt").write_text(
+            "2026/12/24 10:00:00.050 heavy start\n2026/12/24 10:00:00.150 heavy end\n"
+            "2026/12/24 10:00:00.150 light start\n2026/12/24 10:00:00.350 light end\n"
+            "2026/12/24 10:00:00.360 none start\n2026/12/24 10:00:00.370 none end\n")
+        p = self.run_it()
+        self.assertEqual(p.returncode, 0, p.stderr)
+        rows = {line.split()[0]: line.split()[1:] for line in p.stdout.splitlines()[1:]}
+        self.assertEqual(rows["heavy"][:3], ["1980", "1980", "1980"])
+        self.assertEqual(rows["light"][:3], ["1000", "990", "1010"])
+        self.assertIn("no sample", " ".join(rows["none"]))
+
+    def test_missing_or_empty_logs_fail_naming_them(self):
+        p = self.run_it()
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("clocks.csv", p.stderr)
+        (self.tmp / "clocks.csv").write_text("timestamp, clocks.current.sm [MHz]\n")
+        (self.tmp / "marks.txt").write_text("")
+        p = self.run_it()
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("no samples", p.stderr)
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
