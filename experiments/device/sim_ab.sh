@@ -6,7 +6,8 @@
 # strand, one substep each); simulation.sdf_gradient = false or true (one SDF sample per
 # collision step); collision_skip with the wavefront and the gradient. On the training scene training-long
 # (where the defaults are chosen) and on hero (judged), the simulation effect alone,
-# unshadowed at 640x360, each pass a median of 9 frames after 3 warm-up frames and 2 s; the
+# unshadowed at 640x360, each pass a median of 9 frames after 3 warm-up frames (no warm-up
+# seconds: they slowed training-long's light frames 2.5x, results/perf/h200-2026-12-24d/); the
 # base binary first and last (drift); BASE_STATE=wavefront runs the base's wavefront instead of
 # its private arrays. Writes $OUT/sim-ab/<scene>-<variant>.json and prints
 # simulate's time.
@@ -25,7 +26,7 @@ one() {  # name exe settings...
   local name=$1 exe=$2; shift 2
   local sets=()
   for s in "$@"; do sets+=(--set "$s"); done
-  "$exe" render "experiments/scenes/$scene.json" --method unshadowed --device nvidia --warmup 3 --warmup-s 2 \
+  "$exe" render "experiments/scenes/$scene.json" --method unshadowed --device nvidia --warmup 3 --warmup-s 0 \
     --frames-timed 9 --set resolution=640,360 --set 'effects=["simulation"]' "${sets[@]}" \
     --out "/tmp/sim-ab/$scene-$name" 2>&1 | grep -v -E '[0-9]+% \(' | tail -1
   cp "/tmp/sim-ab/$scene-$name/unshadowed.json" "$d/$scene-$name.json" 2>/dev/null ||

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # On the GPU machine (carry .gl/ and .device/ from pack_full.sh): every target of issue 9 in
 # one call, side by side on one warm GPU, 1920x1080, each render a median of 9 frames after
-# 3 warm-up frames and 2 s:
+# 3 warm-up frames (no warm-up seconds: after 2 s of light frames an H200 ran them at 0.4x the
+# speed it ran them at without, results/perf/h200-2026-12-24d/ "warm-up"):
 #   hero with the talk's LOD (lod + occlusion culling): unshadowed (also with the 12-byte
 #     float shaded entries, pipeline.shaded_format=float), baked-sh (16 rays, baked
 #     first in its own process: an in-process bake leaves the GPU at its idle clock,
@@ -24,7 +25,7 @@ render() {  # name, scene, method, then arguments
   local name=$1 scene=$2 method=$3; shift 3
   clock_mark "$name" start
   bash experiments/device/run_full.sh render "experiments/scenes/$scene.json" --method "$method" --device nvidia \
-    --warmup 3 --warmup-s 2 --frames-timed 9 "$@" --out "/tmp/targets/$name" 2>&1 | grep -v -E '[0-9]+% \(' | tail -1
+    --warmup 3 --warmup-s 0 --frames-timed 9 "$@" --out "/tmp/targets/$name" 2>&1 | grep -v -E '[0-9]+% \(' | tail -1
   clock_mark "$name" end
   cp "/tmp/targets/$name/$method.json" "$d/$name.json" 2>/dev/null || echo "targets.sh: $name produced no JSON" >&2
 }
