@@ -160,7 +160,8 @@ struct SimulationParams {
     // collision step takes one sample instead of seven (central differences). Image or buffer.
     // Off: with the wavefront on an H200 0.201 against 0.195 ms on training-long, 0.412 against
     // 0.340 on hero (the RGBA32F texels cost more than the fetches they save;
-    // results/perf/h200-2026-12-24b/).
+    // results/perf/h200-2026-12-24b/); timed again at full speed, 0.081 against 0.081 on
+    // training-long (results/perf/h200-2026-12-24d/: light frames after --warmup-s 2 ran slow).
     bool sdf_gradient = false;
     // With sdf_image: the image holds 16-bit floats (R16F, or RGBA16F with sdf_gradient), half
     // its bytes; 64-bit texels filter at twice the rate of RGBA32F's 128-bit ones on most GPUs.
