@@ -34,9 +34,18 @@ const std::map<std::string, Section>& sections() {
            integer("wavefront_lanes", 0, 0, 8,
                    "with state wavefront: lanes a strand at most, one substep each (0: as many as the substeps, 8 and "
                    "the subgroup allow); fewer run the substeps in more rounds with fewer warps (the same result)"),
+           integer("wavefront_strands", 1, 1, 64,
+                   "with state wavefront: strands a lane group runs back to back, each lane going on to the next "
+                   "as soon as it is done with one (the same result): the lanes' fill and drain once a group"),
            flag("collision_skip", false,
                 "skip the collision test of a vertex that the SDF's value at its prediction and the SDF's Lipschitz "
                 "bound prove outside the margin (the same result; that value's fetch does not wait on the chain)"),
+           integer("collision_steps", 3, 1, 8,
+                   "Newton steps of a collision at most: each samples the SDF where the last left the vertex and, "
+                   "inside the margin, pushes it out along the gradient"),
+           real("collision_tolerance", 0.0, 0.0, 1.0,
+                "a vertex pushed out to within this fraction of the margin of it takes no further Newton step "
+                "(0: every step until outside or collision_steps)"),
            flag("sdf_gradient", false,
                 "the SDF grid holds each voxel's gradient beside its distance: one sample per collision step "
                 "instead of seven (central differences); within one collision margin of them"),

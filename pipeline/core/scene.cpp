@@ -391,7 +391,10 @@ SimulationParams parse_simulation(const Node& n, const std::filesystem::path& ba
         if (state == kSimStateNames[i]) p.state = SimState(i);
     p.sdf_image = v["sdf_image"].get<bool>();
     p.collision_skip = v["collision_skip"].get<bool>();
+    p.collision_steps = v["collision_steps"].get<uint32_t>();
+    p.collision_tolerance = v["collision_tolerance"].get<float>();
     p.wavefront_lanes = v["wavefront_lanes"].get<uint32_t>();
+    p.wavefront_strands = v["wavefront_strands"].get<uint32_t>();
     p.sdf_gradient = v["sdf_gradient"].get<bool>();
     p.sdf_half = v["sdf_half"].get<bool>();
     return p;

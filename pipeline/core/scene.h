@@ -152,10 +152,17 @@ struct SimulationParams {
     // 8 and the subgroup). Fewer lanes run the substeps in more rounds with fewer warps: on
     // an H200 2 lanes take hero 0.558 ms against 0.350 (results/perf/h200-2026-12-24d/).
     uint32_t wavefront_lanes = 0;
+    // Strands a wavefront's lane group runs back to back (the same result): the pipeline's
+    // fill and drain once a group instead of once a strand.
+    uint32_t wavefront_strands = 1;
     bool sdf_image = true;  // the head SDF from a 3D image, the texture unit's trilinear filter
     // Skip collisions the SDF's Lipschitz bound rules out (the same result; shaders/stages/simulate.glsl).
     // Off: on an H100 it is 1.06x slower on training-long, 0.99x on hero (results/perf/h100-2026-12-23c/).
     bool collision_skip = false;
+    // Newton steps of a collision at most, and how far inside the margin (a fraction of it) a
+    // pushed-out vertex may stay without another step (shaders/stages/simulate.glsl's collide).
+    uint32_t collision_steps = 3;
+    float collision_tolerance = 0.f;
     // The SDF grid holds each voxel's gradient beside its distance (DenseSdf::with_gradient): a
     // collision step takes one sample instead of seven (central differences). Image or buffer.
     // Off: with the wavefront on an H200 0.201 against 0.195 ms on training-long, 0.412 against

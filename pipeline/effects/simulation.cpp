@@ -164,6 +164,7 @@ std::vector<PassPtr> SimulationEffect::passes(gpu::Context& ctx) {
     setup.longest = longest_strand_;
     setup.substeps = scene_->simulation.substeps;
     setup.wavefront_lanes = scene_->simulation.wavefront_lanes;
+    setup.wavefront_strands = scene_->simulation.wavefront_strands;
     setup.state = state_;
     setup.sdf_image = sdf_image_;
     setup.sdf_gradient = sdf_gradient_;
@@ -199,7 +200,7 @@ void SimulationEffect::update_frame(FrameUpdate& f) {
     prm.wind_time = glm::vec4(f.scene.wind ? f.scene.wind->frequency : 0.f, f.frame / p.frame_rate, p.damping, p.air_drag);
     prm.sdf_origin_voxel = glm::vec4(sdf_.origin, sdf_.voxel);
     prm.sdf_dims = glm::uvec4(sdf_.dims, collision_mesh_ >= 0 ? 1u : 0u);
-    prm.collision = glm::vec4(p.collision_margin, 0.f, 0.f, 0.f);
+    prm.collision = glm::vec4(p.collision_margin, p.collision_margin * (1.f - p.collision_tolerance), float(p.collision_steps), 0.f);
     prm.counts = glm::uvec4(strands_, vertices_, p.substeps, commit);
     prm.flags = glm::uvec4(skinning_ ? 0u : 1u, 1u, p.collision_skip ? 1u : 0u, 0u);
     gpu::upload(*gpu_, res_->get("sim_params"), &prm, sizeof(prm));

@@ -15,7 +15,7 @@ struct SimParamsGpu {
     vec4 wind_time;         // x: gust spatial frequency (1/m), y: time (s), z: s_damping, w: air drag (1/s)
     vec4 sdf_origin_voxel;  // xyz: SDF origin (corner); w: voxel size
     uvec4 sdf_dims;         // xyz: SDF voxels per axis; w: 1 if collisions are on
-    vec4 collision;         // x: margin (m)
+    vec4 collision;         // x: margin (m); y: a pushed-out vertex this far out is done (m); z: Newton steps at most
     uvec4 counts;           // x: strands, y: vertices, z: substeps, w: 1 = a new frame: commit the last result first
     uvec4 flags;            // x: 1 = write `positions` (no skinning); y: 1 = apply frame_change;
                             // z: 1 = skip collisions the SDF's Lipschitz bound rules out (collision_skip)

@@ -28,6 +28,7 @@ layout(local_size_x_id = 0) in;             // strands per workgroup, the wavefr
 layout(constant_id = 1) const uint LANE_CAP = 1;  // vertices per lane staged; STAGED 3: lanes a strand
 layout(constant_id = 2) const uint STAGED = 0;    // 1: workgroup memory, 2: private arrays, 3: wavefront
 layout(constant_id = 3) const uint SDF_GRADIENT = 0;  // 1: the SDF's voxels are (distance, gradient)
+layout(constant_id = 4) const uint STRANDS_A_GROUP = 1;  // STAGED 3: strands a lane group runs back to back
 
 layout(std430, binding = 0) readonly buffer SimParams { SimParamsGpu prm; };
 layout(std430, binding = 1) readonly buffer SimRanges { uvec2 ranges[]; };    // first vertex, count
@@ -128,13 +129,17 @@ vec3 sdf_gradient(vec3 p) {
                 sdf_sample(p + vec3(0, h, 0)) - sdf_sample(p - vec3(0, h, 0)),
                 sdf_sample(p + vec3(0, 0, h)) - sdf_sample(p - vec3(0, 0, h)));
 }
-// Pushes p out to the margin along the SDF gradient (a few Newton steps).
+// Pushes p out to the margin along the SDF gradient (at most collision.z Newton steps). The
+// first test is against the margin itself; after a step, a vertex within the tolerance of it
+// (collision.y) is done: with a trilinear SDF a step lands within rounding and curvature of
+// the margin, half the time just inside it, where a zero tolerance takes another step.
 vec3 collide(vec3 p) {
     if (prm.sdf_dims.w == 0u) return p;
-    for (int k = 0; k < 3; ++k) {
+    int steps = int(prm.collision.z);
+    for (int k = 0; k < steps; ++k) {
         vec4 s = sdf_sample4(p);
         float d = s.x;
-        if (d >= prm.collision.x) break;
+        if (d >= (k == 0 ? prm.collision.x : prm.collision.y)) break;
         vec3 g = SDF_GRADIENT == 1u ? s.yzw : sdf_gradient(p);
         float gl = length(g);
         if (gl < 1e-12) break;
