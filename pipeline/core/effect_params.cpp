@@ -34,9 +34,6 @@ const std::map<std::string, Section>& sections() {
            integer("wavefront_lanes", 0, 0, 8,
                    "with state wavefront: lanes a strand at most, one substep each (0: as many as the substeps, 8 and "
                    "the subgroup allow); fewer run the substeps in more rounds with fewer warps (the same result)"),
-           integer("wavefront_strands", 1, 1, 64,
-                   "with state wavefront: strands a lane group runs back to back, each lane going on to the next "
-                   "as soon as it is done with one (the same result): the lanes' fill and drain once a group"),
            flag("collision_skip", false,
                 "skip the collision test of a vertex that the SDF's value at its prediction and the SDF's Lipschitz "
                 "bound prove outside the margin (the same result; that value's fetch does not wait on the chain)"),

@@ -394,7 +394,6 @@ SimulationParams parse_simulation(const Node& n, const std::filesystem::path& ba
     p.collision_steps = v["collision_steps"].get<uint32_t>();
     p.collision_tolerance = v["collision_tolerance"].get<float>();
     p.wavefront_lanes = v["wavefront_lanes"].get<uint32_t>();
-    p.wavefront_strands = v["wavefront_strands"].get<uint32_t>();
     p.sdf_gradient = v["sdf_gradient"].get<bool>();
     p.sdf_half = v["sdf_half"].get<bool>();
     return p;

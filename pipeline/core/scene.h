@@ -152,9 +152,6 @@ struct SimulationParams {
     // 8 and the subgroup). Fewer lanes run the substeps in more rounds with fewer warps: on
     // an H200 2 lanes take hero 0.558 ms against 0.350 (results/perf/h200-2026-12-24d/).
     uint32_t wavefront_lanes = 0;
-    // Strands a wavefront's lane group runs back to back (the same result): the pipeline's
-    // fill and drain once a group instead of once a strand.
-    uint32_t wavefront_strands = 1;
     bool sdf_image = true;  // the head SDF from a 3D image, the texture unit's trilinear filter
     // Skip collisions the SDF's Lipschitz bound rules out (the same result; shaders/stages/simulate.glsl).
     // Off: on an H100 it is 1.06x slower on training-long, 0.99x on hero (results/perf/h100-2026-12-23c/).

@@ -66,7 +66,9 @@ void SimulationEffect::prepare(EffectSetup& s) {
     sdf_image_ = s.scene.simulation.sdf_image;
     vertices_ = uint32_t(rest.size());
     std::vector<glm::vec4> pos(2 * size_t(vertices_)), vel(2 * size_t(vertices_), glm::vec4(0.f));
-    for (size_t v = 0; v < vertices_; ++v) pos[v] = pos[v + vertices_] = glm::vec4(glm::vec3(rest[v]), 0.f);
+    // w: the rest length to the previous vertex, which the wavefront reads with the position
+    // (shaders/stages/simulate_wavefront.glsl); the other states read it from sim_rest.
+    for (size_t v = 0; v < vertices_; ++v) pos[v] = pos[v + vertices_] = rest[v];
     gpu::upload(s.gpu, s.res.create("sim_ranges", std::max<size_t>(ranges.size(), 1) * 8), ranges);
     gpu::upload(s.gpu, s.res.create("sim_rest", std::max<size_t>(rest.size(), 1) * 16), rest);
     gpu::upload(s.gpu, s.res.create("sim_pos", std::max<size_t>(pos.size(), 1) * 16), pos);
@@ -164,7 +166,6 @@ std::vector<PassPtr> SimulationEffect::passes(gpu::Context& ctx) {
     setup.longest = longest_strand_;
     setup.substeps = scene_->simulation.substeps;
     setup.wavefront_lanes = scene_->simulation.wavefront_lanes;
-    setup.wavefront_strands = scene_->simulation.wavefront_strands;
     setup.state = state_;
     setup.sdf_image = sdf_image_;
     setup.sdf_gradient = sdf_gradient_;

@@ -125,6 +125,7 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
     std::set<uint32_t> blocks;             // Block-decorated structs
     std::vector<uint32_t> push_pointers;   // types of the PushConstant variables
     std::map<uint32_t, uint32_t> variable_type;  // OpVariable id -> its pointer type
+    std::map<uint32_t, uint32_t> storage_class;  // OpVariable id -> its storage class
     std::map<uint32_t, std::string> names;       // OpName
     std::set<uint32_t> non_writable, non_readable;  // decorated variables
     for (size_t i = 5; i < w.size();) {
@@ -160,6 +161,7 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
         } else if (op == 59 /*OpVariable*/ && len >= 4) {
             if (w[i + 3] == 9 /*PushConstant*/) push_pointers.push_back(w[i + 1]);
             variable_type[w[i + 2]] = w[i + 1];
+            storage_class[w[i + 2]] = w[i + 3];
         } else if (op == 16 /*OpExecutionMode*/ && len >= 6 && w[i + 2] == 17 /*LocalSize*/) {
             for (int k = 0; k < 3; ++k) info.local_size[k] = w[i + 3 + k];
         }
@@ -174,14 +176,19 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
         info.bindings.push_back(b);
         // A UniformConstant pointer to OpTypeSampledImage is a combined image sampler, to an
         // OpTypeImage of Sampled = 2 a storage image; any other image or sampler kind (or an
-        // array of them) is refused, buffers are storage buffers.
+        // array of them) is refused. A block in the Uniform storage class is a uniform buffer
+        // (read through the constant cache: on NVIDIA its members are instruction operands, no
+        // loads), other buffers are storage buffers.
         VkDescriptorType t = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         auto var = variable_type.find(id);
         auto pt = var == variable_type.end() ? pointee.end() : pointee.find(var->second);
         auto ty = pt == pointee.end() ? types.types.end() : types.types.find(pt->second);
         if (ty != types.types.end()) {
             const uint32_t op = ty->second.first;
-            if (op == 27 /*OpTypeSampledImage*/) t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+            auto sc = storage_class.find(id);
+            if (op == 30 /*OpTypeStruct*/ && sc != storage_class.end() && sc->second == 2 /*Uniform*/)
+                t = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+            else if (op == 27 /*OpTypeSampledImage*/) t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
             else if (op == 25 /*OpTypeImage*/ && ty->second.second.size() >= 7 && ty->second.second[5] == 2)
                 t = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
             else if (op == 25 /*OpTypeImage*/ || op == 26 /*OpTypeSampler*/ || op == 28 /*OpTypeArray*/ ||
@@ -214,6 +221,7 @@ SpirvInfo reflect_spirv(const std::vector<uint32_t>& w, const std::string& where
                 ro |= all_ro;
                 wo |= all_wo;
             }
+            ro |= t == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;  // uniform blocks are read-only
         }
         if (name.empty()) fail_file(where, "binding {} has no name (a buffer block needs a type name)", b);
         if (ro && wo) fail_file(where, "binding {} ('{}') is both readonly and writeonly", b, name);
@@ -339,6 +347,11 @@ void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buf
             images[i] = {sampled ? buffers[i]->sampler : VK_NULL_HANDLE, buffers[i]->view, VK_IMAGE_LAYOUT_GENERAL};
             writes[i].pImageInfo = &images[i];
         } else {
+            if (p.bindings[i].type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER &&
+                buffers[i]->size > ctx.props.limits.maxUniformBufferRange)
+                fail("program '{}' binding {} ('{}') is a uniform buffer, but '{}' has {} bytes, over the device's {}",
+                     p.name, i, p.bindings[i].name, buffers[i]->name, buffers[i]->size,
+                     ctx.props.limits.maxUniformBufferRange);
             infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
             writes[i].pBufferInfo = &infos[i];
         }

@@ -186,7 +186,7 @@ void bind_named_bytes(PassContext& pc, const gpu::Program& p, const void* push, 
         for (auto& a : as)
             if (b.name == a.binding) buf = a.buffer;
         if (!buf && std::find(p.unused.begin(), p.unused.end(), b.name) != p.unused.end()) {
-            if (b.type != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+            if (b.type != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER && b.type != VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER)
                 fail("internal: program '{}' leaves image binding '{}' unused; only buffer bindings can be", p.name,
                      b.name);
             buf = &pc.res.unused_binding();

@@ -61,18 +61,15 @@ std::vector<uint32_t> simulate_spec(const gpu::Context& ctx, uint32_t longest, S
     return {lanes, longest, 1u};
 }
 
-// Then the gradient flag and the wavefront's strands a lane group (1 for the other states).
-std::vector<uint32_t> spec_with(std::vector<uint32_t> spec, bool sdf_gradient, uint32_t wavefront_strands) {
+std::vector<uint32_t> spec_with_gradient(std::vector<uint32_t> spec, bool sdf_gradient) {
     spec.push_back(sdf_gradient ? 1u : 0u);
-    spec.push_back(spec[2] == 3u ? std::max(wavefront_strands, 1u) : 1u);
     return spec;
 }
 
 class SimulatePass : public Pass {
 public:
     SimulatePass(gpu::Context& ctx, const SimulateSetup& s)
-        : Pass(ctx), spec_(spec_with(simulate_spec(ctx, s.longest, s.state, s.substeps, s.wavefront_lanes), s.sdf_gradient,
-                          s.wavefront_strands)),
+        : Pass(ctx), spec_(spec_with_gradient(simulate_spec(ctx, s.longest, s.state, s.substeps, s.wavefront_lanes), s.sdf_gradient)),
           // Under skinning the simulation never writes `positions` (sim_params' flags.x is 0):
           // skin does, from sim_pos.
           prog_(program(s.sdf_image ? "simulate_sdf_image" : "simulate", spec_,
@@ -80,9 +77,8 @@ public:
           strands_(s.strands) {}
     std::string name() const override { return "simulate"; }
     void record(PassContext& pc) override {
-        // The local size is specialization constant 0; the wavefront runs spec_[1] lanes a
-        // group of spec_[4] strands.
-        const uint64_t lanes = spec_[2] == 3u ? (uint64_t(strands_) + spec_[4] - 1) / spec_[4] * spec_[1] : strands_;
+        // The local size is specialization constant 0; the wavefront runs spec_[1] lanes a strand.
+        const uint64_t lanes = spec_[2] == 3u ? uint64_t(strands_) * spec_[1] : strands_;
         dispatch_named(pc, prog_, NoPush{}, gpu::groups_for(lanes, spec_[0]));
     }
 

@@ -12,7 +12,6 @@ struct SimulateSetup {
     uint32_t longest = 0;          // the most vertices of a simulated strand (sizes the staged state)
     uint32_t substeps = 1;         // the wavefront's lanes a strand follow them
     uint32_t wavefront_lanes = 0;  // at most this many lanes a strand (0: as many as the substeps allow)
-    uint32_t wavefront_strands = 1;  // strands a lane group runs back to back
     SimState state = SimState::Private;
     bool sdf_image = true;         // the head SDF from the 3D image `head_sdf_image`, else the buffer `head_sdf`
     bool sdf_gradient = false;     // that SDF's voxels are (distance, gradient) (DenseSdf::with_gradient)

@@ -28,9 +28,11 @@ layout(local_size_x_id = 0) in;             // strands per workgroup, the wavefr
 layout(constant_id = 1) const uint LANE_CAP = 1;  // vertices per lane staged; STAGED 3: lanes a strand
 layout(constant_id = 2) const uint STAGED = 0;    // 1: workgroup memory, 2: private arrays, 3: wavefront
 layout(constant_id = 3) const uint SDF_GRADIENT = 0;  // 1: the SDF's voxels are (distance, gradient)
-layout(constant_id = 4) const uint STRANDS_A_GROUP = 1;  // STAGED 3: strands a lane group runs back to back
 
-layout(std430, binding = 0) readonly buffer SimParams { SimParamsGpu prm; };
+// A uniform block: the loop reads some twenty of its values every step, which from a storage
+// buffer are loads (reloaded after the loop's stores, which could alias them) and from the
+// constant cache are operands.
+layout(std140, binding = 0) uniform SimParams { SimParamsGpu prm; };
 layout(std430, binding = 1) readonly buffer SimRanges { uvec2 ranges[]; };    // first vertex, count
 layout(std430, binding = 2) readonly buffer SimRest { vec4 rest[]; };         // xyz rest (head space), w: rest length to previous
 #ifdef SDF_IMAGE
@@ -38,7 +40,7 @@ layout(binding = 3) uniform sampler3D head_sdf_image;
 #else
 layout(std430, binding = 3) readonly buffer HeadSdf { float sdf[]; };  // 1 or 4 floats a voxel
 #endif
-layout(std430, binding = 4) buffer SimPos { vec4 sim_pos[]; };             // 2 halves (ping-pong)
+layout(std430, binding = 4) buffer SimPos { vec4 sim_pos[]; };             // 2 halves (ping-pong); w: rest length (wavefront)
 layout(std430, binding = 5) buffer SimVel { vec4 sim_vel[]; };
 layout(std430, binding = 6) buffer Positions { vec4 positions[]; };        // world (xyz), radius (w)
 
@@ -162,7 +164,7 @@ vec3 gust(vec3 p, float t) {
 // Vertex i's state before the step and its prediction p = x + dt v + dt^2 a, with the SDF at p
 // when collision_skip tests it.
 struct Ahead { vec3 x; vec3 p; float len; float d_pred; };
-Ahead predict_from(vec3 x, vec3 v, Strand st, uint i, uint first, float t, float drag, bool skip_test) {
+Ahead predict_from(vec3 x, vec3 v, float len, float t, float drag, bool skip_test) {
     float dt = prm.gravity_dt.w;
     vec3 vel = v * drag;
     vec3 a = prm.gravity_dt.xyz;
@@ -173,10 +175,10 @@ Ahead predict_from(vec3 x, vec3 v, Strand st, uint i, uint first, float t, float
         a += length(prm.wind.xyz) * prm.wind.w * gust(x.zxy, t);
     }
     vec3 p = x + dt * vel + dt * dt * a;
-    return Ahead(x, p, get_len(st, i, first), skip_test ? sdf_sample(p) : 0.0);
+    return Ahead(x, p, len, skip_test ? sdf_sample(p) : 0.0);
 }
 Ahead predict(Strand st, uint i, uint first, float t, float drag, bool skip_test) {
-    return predict_from(get_x(st, i), get_v(st, i), st, i, first, t, drag, skip_test);
+    return predict_from(get_x(st, i), get_v(st, i), get_len(st, i, first), t, drag, skip_test);
 }
 #include "stages/simulate_wavefront.glsl"
 

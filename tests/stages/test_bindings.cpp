@@ -102,6 +102,21 @@ TEST(Bindings, ReflectedNamesAndAccessOfTheShadeProgram) {
     EXPECT_EQ(v.types[sampler], VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
 }
 
+TEST(Bindings, AUniformBlockIsAReadOnlyUniformBuffer) {
+    // simulate's parameters are a uniform block (the constant cache), its state storage buffers.
+    for (const char* name : {"simulate", "simulate_sdf_image"}) {
+        const gpu::SpirvInfo s = reflect(name);
+        ASSERT_FALSE(s.names.empty()) << name;
+        EXPECT_EQ(s.names[0], "sim_params") << name;
+        EXPECT_EQ(s.types[0], VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) << name;
+        EXPECT_EQ(s.access[0], gpu::Access::Read) << name;
+        const size_t pos = size_t(std::find(s.names.begin(), s.names.end(), "sim_pos") - s.names.begin());
+        ASSERT_LT(pos, s.names.size()) << name;
+        EXPECT_EQ(s.types[pos], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) << name;
+        EXPECT_EQ(s.access[pos], gpu::Access::ReadWrite) << name;
+    }
+}
+
 TEST(Bindings, EveryProgramNamesEachBindingOnce) {
     int programs = 0;
     for (auto& e : std::filesystem::directory_iterator(gpu::shader_dir())) {

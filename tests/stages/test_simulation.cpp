@@ -215,9 +215,7 @@ TEST(Simulation, TheHalfSdfImageStaysCloseToTheFloatImage) {
 
 TEST(Simulation, TheWavefrontKeepsStrandsOfEveryLength) {
     // Strands of 1 to 23 segments side by side in one subgroup (a .hair file written here):
-    // each lane of the wavefront runs its own strand's length while the shuffles stay uniform;
-    // also with 3 and 5 strands a lane group back to back (wavefront_strands: groups of
-    // different total lengths, the last group short).
+    // each lane of the wavefront runs its own strand's length while the shuffles stay uniform.
     const uint32_t strands = 64;
     std::vector<uint16_t> segments(strands);
     std::vector<float> xyz;
@@ -241,18 +239,15 @@ TEST(Simulation, TheWavefrontKeepsStrandsOfEveryLength) {
         f.write(reinterpret_cast<const char*>(segments.data()), std::streamsize(segments.size() * 2));
         f.write(reinterpret_cast<const char*>(xyz.data()), std::streamsize(xyz.size() * 4));
     }
-    struct Case { int substeps; int strands_a_group; };
-    for (const Case c : {Case{4, 1}, Case{3, 1}, Case{4, 3}, Case{3, 5}}) {
-        const int substeps = c.substeps;
+    for (int substeps : {4, 3}) {
         auto scene = [&](const std::string& st) {
-            return sim_scene(fmt::format("sim_lengths_{}_{}_{}", substeps, c.strands_a_group, st), [&](nlohmann::json& j) {
+            return sim_scene(fmt::format("sim_lengths_{}_{}", substeps, st), [&](nlohmann::json& j) {
                 j["grooms"][0].erase("procedural");
                 j["grooms"][0]["file"] = hair;
                 j["effects"] = {"skinning", "simulation", "wind"};
                 j["wind"] = {{"direction", {1.0, 0.0, 0.3}}, {"strength", 3.0}, {"turbulence", 0.6}};
                 j["simulation"]["state"] = st;
                 j["simulation"]["substeps"] = substeps;
-                j["simulation"]["wavefront_strands"] = c.strands_a_group;
             });
         };
         FrameRun a(scene("wavefront"), {"resolution=32,32"}), b(scene("global"), {"resolution=32,32"});
@@ -264,11 +259,11 @@ TEST(Simulation, TheWavefrontKeepsStrandsOfEveryLength) {
         for (size_t i = 0; i < pa.size(); ++i)
             moved = std::max<double>(moved, glm::length(pa[i] - glm::vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2])));
         const double dv = max_velocity_difference(a, b);
-        std::printf("strands of 1 to 23 segments, %d substeps, %d strands a group: max difference %.3g m, %.3g m/s; "
-                    "max motion %.3g m\n", substeps, c.strands_a_group, max_difference(pa, pb), dv, moved);
+        std::printf("strands of 1 to 23 segments, %d substeps: max difference %.3g m, %.3g m/s; max motion %.3g m\n",
+                    substeps, max_difference(pa, pb), dv, moved);
         EXPECT_GT(moved, 1e-3) << "the hair should move";
-        EXPECT_EQ(max_difference(pa, pb), 0.0) << substeps << " substeps, " << c.strands_a_group << " strands a group";
-        EXPECT_EQ(dv, 0.0) << substeps << " substeps, " << c.strands_a_group << " strands a group";
+        EXPECT_EQ(max_difference(pa, pb), 0.0) << substeps << " substeps";
+        EXPECT_EQ(dv, 0.0) << substeps << " substeps";
     }
 }
 
@@ -380,8 +375,6 @@ TEST(Simulation, SceneParametersAreValidated) {
     bad([](auto& j) { j["effects"] = {"simulation"}; j["simulation"] = {{"collision_steps", 0}}; }, "simulation.collision_steps");
     bad([](auto& j) { j["effects"] = {"simulation"}; j["simulation"] = {{"collision_tolerance", 1.5}}; },
         "simulation.collision_tolerance");
-    bad([](auto& j) { j["effects"] = {"simulation"}; j["simulation"] = {{"wavefront_strands", 0}}; },
-        "simulation.wavefront_strands");
     bad([](auto& j) { j["effects"] = {"wind"}; }, "wind");
     bad([](auto& j) { j["effects"] = {"wind"}; j["wind"] = {{"strength", -1}}; }, "wind.strength");
     bad([](auto& j) { j["effects"] = {"wind"}; j["wind"] = {{"direction", {0, 0, 0}}}; }, "wind.direction");
@@ -414,16 +407,14 @@ TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
     // solver in global memory, with wind gusts, a turning head (the frame change) and, with 64
     // segments, fewer strands per workgroup (32 of 65 vertices exceed lavapipe's 32 KiB). The
     // wavefront also with 3 substeps (2 lanes a strand, a second round of one), 16 (8 lanes,
-    // two rounds) and 4 on at most 2 lanes (wavefront_lanes: two rounds of two), and with 16
-    // substeps in two rounds over 3 strands a lane group (wavefront_strands).
-    struct Case { const char* state; int segments; int substeps; int lanes = 0; int strands_a_group = 1; };
+    // two rounds) and 4 on at most 2 lanes (wavefront_lanes: two rounds of two).
+    struct Case { const char* state; int segments; int substeps; int lanes = 0; };
     const Case cases[] = {{"workgroup", 16, 4}, {"workgroup", 64, 4}, {"private", 16, 4},  {"private", 64, 4},
                           {"wavefront", 16, 4}, {"wavefront", 64, 4}, {"wavefront", 16, 3}, {"wavefront", 16, 16},
-                          {"wavefront", 16, 4, 2}, {"wavefront", 16, 16, 0, 3}};
+                          {"wavefront", 16, 4, 2}};
     for (const Case& c : cases) {
         auto scene = [&](const std::string& st) {
-            return sim_scene(fmt::format("sim_state_{}_{}_{}_{}_{}", c.segments, c.substeps, c.lanes, c.strands_a_group, st),
-                             [&](nlohmann::json& j) {
+            return sim_scene(fmt::format("sim_state_{}_{}_{}_{}", c.segments, c.substeps, c.lanes, st), [&](nlohmann::json& j) {
                 j["grooms"][0]["procedural"]["segments"] = c.segments;
                 j["effects"] = {"skinning", "simulation", "wind"};
                 j["wind"] = {{"direction", {1.0, 0.0, 0.3}}, {"strength", 3.0}, {"turbulence", 0.6}};
@@ -432,7 +423,6 @@ TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
                 j["simulation"]["state"] = st;
                 j["simulation"]["substeps"] = c.substeps;
                 j["simulation"]["wavefront_lanes"] = c.lanes;
-                j["simulation"]["wavefront_strands"] = c.strands_a_group;
             });
         };
         FrameRun a(scene(c.state), {"resolution=32,32"}), b(scene("global"), {"resolution=32,32"});
@@ -445,8 +435,8 @@ TEST(Simulation, StagedStateGivesTheGlobalMemoryResult) {
         for (size_t i = 0; i < pa.size(); ++i) moved = std::max<double>(moved, glm::length(pa[i] - glm::vec3(first[i])));
         // Velocities too: the wavefront hands them from lane to lane.
         const double dv = max_velocity_difference(a, b);
-        std::printf("%s, %d segments, %d substeps, lanes %d, %d strands a group: max difference %.3g m, %.3g m/s; "
-                    "max motion %.3g m\n", c.state, c.segments, c.substeps, c.lanes, c.strands_a_group, diff, dv, moved);
+        std::printf("%s, %d segments, %d substeps, lanes %d: max difference %.3g m, %.3g m/s; max motion %.3g m\n",
+                    c.state, c.segments, c.substeps, c.lanes, diff, dv, moved);
         EXPECT_GT(moved, 1e-3) << "the hair should move";
         EXPECT_LE(diff, 1e-6) << c.state << ", " << c.segments << " segments, " << c.substeps << " substeps";
         EXPECT_LE(dv, 1e-5) << c.state << ", " << c.segments << " segments, " << c.substeps << " substeps";
