@@ -40,7 +40,7 @@ const std::map<std::string, Section>& sections() {
            integer("collision_steps", 3, 1, 8,
                    "Newton steps of a collision at most: each samples the SDF where the last left the vertex and, "
                    "inside the margin, pushes it out along the gradient"),
-           real("collision_tolerance", 0.0, 0.0, 1.0,
+           real("collision_tolerance", 0.05, 0.0, 1.0,
                 "a vertex pushed out to within this fraction of the margin of it takes no further Newton step "
                 "(0: every step until outside or collision_steps)"),
            flag("sdf_gradient", false,

@@ -158,8 +158,13 @@ struct SimulationParams {
     bool collision_skip = false;
     // Newton steps of a collision at most, and how far inside the margin (a fraction of it) a
     // pushed-out vertex may stay without another step (shaders/stages/simulate.glsl's collide).
+    // Tolerance 0.05, chosen on training-long: as close to converged collisions (8 steps) as
+    // no tolerance (HDR-FLIP 0.0217 against 0.0209 after 12 frames on lavapipe,
+    // results/training/sim-collisions/) at 0.76x the time on an H200 (0.055 against 0.072 ms;
+    // hero 0.314 against 0.323, results/perf/h200-2026-12-24f/). One step (0.051 ms) moved
+    // further from them (0.0324).
     uint32_t collision_steps = 3;
-    float collision_tolerance = 0.f;
+    float collision_tolerance = 0.05f;
     // The SDF grid holds each voxel's gradient beside its distance (DenseSdf::with_gradient): a
     // collision step takes one sample instead of seven (central differences). Image or buffer.
     // Off: with the wavefront on an H200 0.201 against 0.195 ms on training-long, 0.412 against

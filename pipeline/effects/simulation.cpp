@@ -203,7 +203,10 @@ void SimulationEffect::update_frame(FrameUpdate& f) {
     prm.sdf_dims = glm::uvec4(sdf_.dims, collision_mesh_ >= 0 ? 1u : 0u);
     prm.collision = glm::vec4(p.collision_margin, p.collision_margin * (1.f - p.collision_tolerance), float(p.collision_steps), 0.f);
     prm.counts = glm::uvec4(strands_, vertices_, p.substeps, commit);
-    prm.flags = glm::uvec4(skinning_ ? 0u : 1u, 1u, p.collision_skip ? 1u : 0u, 0u);
+    // An unmoved head joint (a still head, a repeated frame) changes no vertex: skip the product
+    // (the same result for finite values, which x * 1 + y * 0 + z * 0 + 0 returns as x).
+    const bool moved = prm.frame_change != glm::mat4(1.f);
+    prm.flags = glm::uvec4(skinning_ ? 0u : 1u, moved ? 1u : 0u, p.collision_skip ? 1u : 0u, 0u);
     gpu::upload(*gpu_, res_->get("sim_params"), &prm, sizeof(prm));
 
     // The hair may swing anywhere within reach of its roots (half its longest strand is a

@@ -17,7 +17,7 @@ struct SimParamsGpu {
     uvec4 sdf_dims;         // xyz: SDF voxels per axis; w: 1 if collisions are on
     vec4 collision;         // x: margin (m); y: a pushed-out vertex this far out is done (m); z: Newton steps at most
     uvec4 counts;           // x: strands, y: vertices, z: substeps, w: 1 = a new frame: commit the last result first
-    uvec4 flags;            // x: 1 = write `positions` (no skinning); y: 1 = apply frame_change;
+    uvec4 flags;            // x: 1 = write `positions` (no skinning); y: 1 = apply frame_change (not the identity);
                             // z: 1 = skip collisions the SDF's Lipschitz bound rules out (collision_skip)
 };
 

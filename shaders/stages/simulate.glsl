@@ -16,7 +16,7 @@
 // Per substep: predict p = x + dt v + dt^2 a (gravity, wind, air drag); follow the leader
 // p_i <- p_{i-1} + L_i (p_i - p_{i-1}) / |p_i - p_{i-1}|, with the head SDF pushing p_i
 // out (then projected back on the length sphere); its correction is d_i = p_i(after) - p_i(before);
-// velocity v_i = (p_i - x_i) / dt - s_damping d_{i+1} / dt (the paper's velocity correction: the leader
+// velocity v_i = (p_i - x_i - s_damping d_{i+1}) / dt (the paper's velocity correction: the leader
 // takes the reaction to the correction of its follower).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
@@ -102,8 +102,8 @@ void set_v(Strand st, uint i, vec3 v) {
 // Clamped to the outermost texel centres, as the buffer's version clamps its grid coordinate.
 vec4 sdf_sample4(vec3 p) {
     vec3 dims = vec3(prm.sdf_dims.xyz);
-    vec3 u = clamp((p - prm.sdf_origin_voxel.xyz) / prm.sdf_origin_voxel.w, vec3(0.5), dims - 0.5);
-    return textureLod(head_sdf_image, u / dims, 0.0);
+    vec3 u = clamp((p - prm.sdf_origin_voxel.xyz) * (1.0 / prm.sdf_origin_voxel.w), vec3(0.5), dims - 0.5);
+    return textureLod(head_sdf_image, u * (1.0 / dims), 0.0);
 }
 #else
 vec4 sdf_at(ivec3 i) {
@@ -114,7 +114,8 @@ vec4 sdf_at(ivec3 i) {
     return vec4(sdf[4u * k], sdf[4u * k + 1u], sdf[4u * k + 2u], sdf[4u * k + 3u]);
 }
 vec4 sdf_sample4(vec3 p) {
-    vec3 g = clamp((p - prm.sdf_origin_voxel.xyz) / prm.sdf_origin_voxel.w - 0.5, vec3(0.0), vec3(prm.sdf_dims.xyz) - 1.0);
+    vec3 g = clamp((p - prm.sdf_origin_voxel.xyz) * (1.0 / prm.sdf_origin_voxel.w) - 0.5, vec3(0.0),
+                   vec3(prm.sdf_dims.xyz) - 1.0);
     ivec3 i0 = min(ivec3(g), ivec3(prm.sdf_dims.xyz) - 2);
     vec3 f = g - vec3(i0);
     vec4 c00 = mix(sdf_at(i0), sdf_at(i0 + ivec3(1, 0, 0)), f.x);
@@ -131,6 +132,9 @@ vec3 sdf_gradient(vec3 p) {
                 sdf_sample(p + vec3(0, h, 0)) - sdf_sample(p - vec3(0, h, 0)),
                 sdf_sample(p + vec3(0, 0, h)) - sdf_sample(p - vec3(0, 0, h)));
 }
+// Divisions are reciprocal products here (the parameters' reciprocals are uniform, computed once
+// a lane): GPUs divide by a reciprocal and its refinement on the special-function unit, and a
+// step took some twenty divisions.
 // Pushes p out to the margin along the SDF gradient (at most collision.z Newton steps). The
 // first test is against the margin itself; after a step, a vertex within the tolerance of it
 // (collision.y) is done: with a trilinear SDF a step lands within rounding and curvature of
@@ -143,15 +147,15 @@ vec3 collide(vec3 p) {
         float d = s.x;
         if (d >= (k == 0 ? prm.collision.x : prm.collision.y)) break;
         vec3 g = SDF_GRADIENT == 1u ? s.yzw : sdf_gradient(p);
-        float gl = length(g);
-        if (gl < 1e-12) break;
-        p += (prm.collision.x - d) * g / gl;
+        float gg = dot(g, g);
+        if (gg < 1e-24) break;
+        p += (prm.collision.x - d) * inversesqrt(gg) * g;
     }
     return p;
 }
 vec3 safe_dir(vec3 d) {
-    float l = length(d);
-    return l > 1e-12 ? d / l : vec3(0.0, -1.0, 0.0);
+    float l2 = dot(d, d);
+    return l2 > 1e-24 ? d * inversesqrt(l2) : vec3(0.0, -1.0, 0.0);
 }
 // Smooth deterministic gusts: sums of sines of position and time (no texture needed).
 vec3 gust(vec3 p, float t) {
@@ -196,7 +200,7 @@ void main() {
     // committed state, so warm-up and timing repeats give identical results.
     uint dst = nv;
     Strand st = Strand(STAGED != 0u && n <= LANE_CAP, gl_LocalInvocationID.x, dst + first);
-    float dt = prm.gravity_dt.w;
+    float dt = prm.gravity_dt.w, inv_dt = 1.0 / dt;
     float damping = prm.wind_time.z;
     float drag = exp(-prm.wind_time.w * dt);
     mat3 rot = mat3(prm.frame_change);
@@ -242,12 +246,12 @@ void main() {
             q = prev_p + cur.len * safe_dir(q - prev_p);
             vec3 d = q - p;  // d_i
             // Velocity of vertex i-1 (now that d_i is known); the root keeps zero.
-            if (i > 1) set_v(st, i - 1u, (prev_p - prev_x) / dt - damping * d / dt);
+            if (i > 1) set_v(st, i - 1u, ((prev_p - prev_x) - damping * d) * inv_dt);
             set_x(st, i - 1u, prev_p);
             prev_x = x;
             prev_p = q;
             if (i == n - 1) {
-                set_v(st, i, (q - x) / dt);
+                set_v(st, i, (q - x) * inv_dt);
                 set_x(st, i, q);
             }
         }

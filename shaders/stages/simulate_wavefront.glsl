@@ -39,7 +39,7 @@ void simulate_wavefront() {
     uint first = live ? ranges[s].x : 0u, n = live ? ranges[s].y : 0u;
     uint dst = prm.counts.y;
     uint steps = subgroupMax(n) + 2u * (L - 1u) + 1u;  // uniform: every lane takes each shuffle
-    float dt = prm.gravity_dt.w;
+    float dt = prm.gravity_dt.w, inv_dt = 1.0 / dt;
     float damping = prm.wind_time.z;
     float drag = exp(-prm.wind_time.w * dt);
     const bool skip_test = prm.flags.z == 1u && prm.sdf_dims.w != 0u;
@@ -86,13 +86,13 @@ void simulate_wavefront() {
                 // Vertex i - 1 is done: its position, and its velocity now that d_i is known
                 // (the root keeps zero).
                 em_x = prev_p;
-                em_v = u > 1u ? (prev_p - prev_x) / dt - damping * d / dt : vec3(0.0);
+                em_v = u > 1u ? ((prev_p - prev_x) - damping * d) * inv_dt : vec3(0.0);
                 em_len = prev_len;
                 emits = true;
                 prev_x = x;
                 prev_p = q;
                 prev_len = len;
-                if (u == n - 1u) last_v = (q - x) / dt;
+                if (u == n - 1u) last_v = (q - x) * inv_dt;
             } else if (mine && i == int(n)) {  // the last vertex (the root alone when n is 1)
                 em_x = prev_p;
                 em_v = last_v;

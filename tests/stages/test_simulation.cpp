@@ -125,11 +125,16 @@ TEST(Simulation, TheSdfGradientStaysCloseToCentralDifferences) {
     // lavapipe; not yet run on a hardware filter, whose 8-bit weights moved the image's result
     // 0.76 mm from the buffer's on an H100). A wrong gradient channel fails
     // KeepsLengthsAndStaysOutOfTheHead's penetration bound instead.
+    // Newton steps until outside the margin (collision_tolerance 0): with the default tolerance a
+    // first step's direction is seldom corrected by a second, so the two gradients' difference
+    // grows further (2.2 mm after these 100 steps on lavapipe at 0.05, against 1.5 mm at 0).
+    const double tolerance = 0.0;
     for (bool image : {false, true}) {
         auto scene = [&](bool gradient) {
             return sim_scene(fmt::format("sim_grad_{}_{}", image, gradient), [&](nlohmann::json& j) {
                 j["simulation"]["sdf_image"] = image;
                 j["simulation"]["sdf_gradient"] = gradient;
+                j["simulation"]["collision_tolerance"] = tolerance;
             });
         };
         FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
