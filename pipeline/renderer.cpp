@@ -131,8 +131,7 @@ void Renderer::upload_static() {
         float radius = scene_.grooms[g].material.radius;
         for (size_t s = 0; s < gr.strand_count(); ++s)
             for (uint32_t v = gr.strand_offsets[s]; v < gr.strand_offsets[s + 1]; ++v) {
-                float r = gr.thickness.empty() ? radius : gr.thickness[v];
-                pos.push_back(glm::vec4(gr.positions[v], r));
+                pos.push_back(glm::vec4(gr.positions[v], gr.radius(v, radius)));
                 uint32_t f = 0;
                 if (v + 1 < gr.strand_offsets[s + 1]) f |= VERTEX_HAS_NEXT;
                 if (v > gr.strand_offsets[s]) f |= VERTEX_HAS_PREV;

@@ -28,6 +28,8 @@ struct Groom {
     size_t vertex_count() const { return positions.size(); }
     size_t segment_count() const { return vertex_count() - strand_count(); }
     uint32_t strand_size(size_t s) const { return strand_offsets[s + 1] - strand_offsets[s]; }
+    // Vertex v's radius: its thickness, else the material's uniform radius.
+    float radius(size_t v, float material_radius) const { return thickness.empty() ? material_radius : thickness[v]; }
     Bounds bounds() const;
 
     // Throws strandlab::Error (naming `where`) if the groom is not well formed:

@@ -38,7 +38,9 @@ void SimulationEffect::prepare(EffectSetup& s) {
     // Head space is the head's rest pose in world coordinates: the assets as loaded.
     std::vector<glm::uvec2> ranges;
     std::vector<glm::vec4> rest;
-    for (const Groom& gr : s.assets.grooms) {
+    std::vector<float> radius;  // each vertex's, as `positions` holds it (Renderer::upload_static)
+    for (size_t g = 0; g < s.assets.grooms.size(); ++g) {
+        const Groom& gr = s.assets.grooms[g];
         float longest = 0.f;
         for (size_t st = 0; st < gr.strand_count(); ++st) {
             uint32_t first = uint32_t(rest.size());
@@ -48,6 +50,7 @@ void SimulationEffect::prepare(EffectSetup& s) {
                 float l = v > gr.strand_offsets[st] ? glm::length(gr.positions[v] - gr.positions[v - 1]) : 0.f;
                 len += l;
                 rest.push_back(glm::vec4(gr.positions[v], l));
+                radius.push_back(gr.radius(v, s.scene.grooms[g].material.radius));
             }
             longest = std::max(longest, len);
         }
@@ -66,9 +69,14 @@ void SimulationEffect::prepare(EffectSetup& s) {
     sdf_image_ = s.scene.simulation.sdf_image;
     vertices_ = uint32_t(rest.size());
     std::vector<glm::vec4> pos(2 * size_t(vertices_)), vel(2 * size_t(vertices_), glm::vec4(0.f));
-    // w: the rest length to the previous vertex, which the wavefront reads with the position
-    // (shaders/stages/simulate_wavefront.glsl); the other states read it from sim_rest.
-    for (size_t v = 0; v < vertices_; ++v) pos[v] = pos[v + vertices_] = rest[v];
+    // sim_pos.w: the rest length to the previous vertex; sim_vel.w: the vertex's radius. The
+    // wavefront reads both with the state and writes `positions` whole (one 16-byte store, not
+    // three 4-byte ones; shaders/stages/simulate_wavefront.glsl); the other states read the
+    // length from sim_rest and write positions.xyz.
+    for (size_t v = 0; v < vertices_; ++v) {
+        pos[v] = pos[v + vertices_] = rest[v];
+        vel[v].w = vel[v + vertices_].w = radius[v];
+    }
     gpu::upload(s.gpu, s.res.create("sim_ranges", std::max<size_t>(ranges.size(), 1) * 8), ranges);
     gpu::upload(s.gpu, s.res.create("sim_rest", std::max<size_t>(rest.size(), 1) * 16), rest);
     gpu::upload(s.gpu, s.res.create("sim_pos", std::max<size_t>(pos.size(), 1) * 16), pos);

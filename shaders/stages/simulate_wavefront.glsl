@@ -9,20 +9,22 @@
 // (Simulation.StagedStateGivesTheGlobalMemoryResult). Rounds after the first read the
 // previous round's result from the frame's half of sim_pos / sim_vel. A vertex's rest length
 // travels with it: lane 0 reads it in sim_pos.w, the lanes pass it on with x and v, and the
-// writers store it back, so no lane reads `rest` but for its strand's root.
+// writers store it back, so no lane reads `rest` but for its strand's root. So does its radius
+// in sim_vel.w, which lets the writers store `positions` whole.
 // Included by simulate.glsl after its bindings and helpers.
 
 // Lane 0's input of round 0: vertex i of the committed state (committing the last result on a
 // new frame), moved with the head joint's frame change.
-void wavefront_read_committed(uint first, uint i, uint dst, out vec3 x, out vec3 v, out float len) {
+void wavefront_read_committed(uint first, uint i, uint dst, out vec3 x, out vec3 v, out float len, out float r) {
     uint src = prm.counts.w == 1u ? dst + first + i : first + i;
-    vec4 xl = sim_pos[src];
+    vec4 xl = sim_pos[src], vr = sim_vel[src];
     x = xl.xyz;
     len = xl.w;
-    v = sim_vel[src].xyz;
+    v = vr.xyz;
+    r = vr.w;
     if (prm.counts.w == 1u) {
         sim_pos[first + i] = xl;
-        sim_vel[first + i] = vec4(v, 0.0);
+        sim_vel[first + i] = vr;
     }
     if (prm.flags.y == 1u) {
         x = (prm.frame_change * vec4(x, 1.0)).xyz;
@@ -44,6 +46,7 @@ void simulate_wavefront() {
     float drag = exp(-prm.wind_time.w * dt);
     const bool skip_test = prm.flags.z == 1u && prm.sdf_dims.w != 0u;
     vec4 root = live ? rest[first] : vec4(0.0);  // w: the root's rest length (0)
+    float root_r = live ? sim_vel[first].w : 0.0;
     for (uint r0 = 0u; r0 < prm.counts.z; r0 += L) {
         uint in_round = min(L, prm.counts.z - r0);
         bool mine = live && k < in_round && n > 0u;
@@ -51,31 +54,32 @@ void simulate_wavefront() {
         bool last_round = r0 + L >= prm.counts.z;
         float t_sim = prm.wind_time.y + float(r0 + k) * dt;
         vec3 in_x = vec3(0.0), in_v = vec3(0.0);  // lane k - 1's emission of the step before
-        float in_len = 0.0;
+        float in_len = 0.0, in_r = 0.0;
         vec3 prev_p = root.xyz, prev_x = root.xyz, last_v = vec3(0.0);
-        float prev_len = root.w;
+        float prev_len = root.w, prev_r = root_r;
         for (uint t = 0u; t < steps; ++t) {
             int i = int(t) - 2 * int(k);
             vec3 em_x = vec3(0.0), em_v = vec3(0.0);
-            float em_len = 0.0;
+            float em_len = 0.0, em_r = 0.0;
             bool emits = false;
             if (mine && i == 0 && k == 0u && r0 == 0u) {  // the root: only its commit
                 vec3 x0, v0;
-                float l0;
-                wavefront_read_committed(first, 0u, dst, x0, v0, l0);
+                float l0, rr0;
+                wavefront_read_committed(first, 0u, dst, x0, v0, l0, rr0);
             }
             if (mine && i >= 1 && i < int(n)) {
                 uint u = uint(i);
                 vec3 x = in_x, v = in_v;
-                float len = in_len;
+                float len = in_len, r = in_r;
                 if (k == 0u) {
                     if (r0 == 0u) {
-                        wavefront_read_committed(first, u, dst, x, v, len);
+                        wavefront_read_committed(first, u, dst, x, v, len, r);
                     } else {
-                        vec4 xl = sim_pos[dst + first + u];
+                        vec4 xl = sim_pos[dst + first + u], vr = sim_vel[dst + first + u];
                         x = xl.xyz;
                         len = xl.w;
-                        v = sim_vel[dst + first + u].xyz;
+                        v = vr.xyz;
+                        r = vr.w;
                     }
                 }
                 Ahead cur = predict_from(x, v, len, t_sim, drag, skip_test);
@@ -88,28 +92,32 @@ void simulate_wavefront() {
                 em_x = prev_p;
                 em_v = u > 1u ? ((prev_p - prev_x) - damping * d) * inv_dt : vec3(0.0);
                 em_len = prev_len;
+                em_r = prev_r;
                 emits = true;
                 prev_x = x;
                 prev_p = q;
                 prev_len = len;
+                prev_r = r;
                 if (u == n - 1u) last_v = (q - x) * inv_dt;
             } else if (mine && i == int(n)) {  // the last vertex (the root alone when n is 1)
                 em_x = prev_p;
                 em_v = last_v;
                 em_len = prev_len;
+                em_r = prev_r;
                 emits = true;
             }
             vec3 up_x = subgroupShuffleUp(em_x, 1u), up_v = subgroupShuffleUp(em_v, 1u);
-            float up_len = subgroupShuffleUp(em_len, 1u);
+            float up_len = subgroupShuffleUp(em_len, 1u), up_r = subgroupShuffleUp(em_r, 1u);
             if (emits && writer) {
                 uint u = uint(i - 1);
                 sim_pos[dst + first + u] = vec4(em_x, em_len);
-                sim_vel[dst + first + u] = vec4(em_v, 0.0);
-                if (last_round && prm.flags.x == 1u) positions[first + u].xyz = em_x;
+                sim_vel[dst + first + u] = vec4(em_v, em_r);
+                if (last_round && prm.flags.x == 1u) positions[first + u] = vec4(em_x, em_r);
             }
             in_x = up_x;
             in_v = up_v;
             in_len = up_len;
+            in_r = up_r;
         }
         // The next round's lane 0 reads what this round's writers wrote.
         subgroupMemoryBarrierBuffer();

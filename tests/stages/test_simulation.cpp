@@ -87,6 +87,14 @@ TEST(Simulation, KeepsLengthsAndStaysOutOfTheHead) {
             worst_len = std::max(worst_len, std::abs(glm::length(p[v] - p[v - 1]) - rest) / rest);
             worst_pen = std::max(worst_pen, -sdf.sample(p[v]));
         }
+    // Without skinning the simulation writes `positions`: its result and each vertex's radius
+    // (which the wavefront carries in sim_vel.w to store the vec4 whole).
+    auto drawn = run.get<glm::vec4>("positions");
+    ASSERT_EQ(drawn.size(), p.size());
+    size_t wrong = 0;
+    for (size_t v = 0; v < p.size(); ++v)
+        wrong += glm::vec3(drawn[v]) != p[v] || drawn[v].w != g.radius(v, run.scene.grooms[0].material.radius);
+    EXPECT_EQ(wrong, 0u) << "vertices whose `positions` entry is not the simulated position and the radius";
     std::printf("100 steps: worst segment length error %.2e (relative), deepest penetration %.2e m, largest move %.3f m\n",
                 worst_len, worst_pen, moved);
     EXPECT_GT(moved, 0.01f);        // the hair did fall
