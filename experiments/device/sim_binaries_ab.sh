@@ -16,9 +16,7 @@ OUT="${OUT:-/tmp/strandlab-out}"
 d="$OUT/sim-binaries"
 mkdir -p "$d"
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$d/gpu.txt" 2>&1
-RT=1 bash experiments/device/run_full.sh info > /dev/null 2>&1  # unpacks the libraries, finds the driver
-export LD_LIBRARY_PATH="/tmp/strandlab-root/usr/lib/x86_64-linux-gnu:/tmp/strandlab-root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
-"${1#*=}/strandlab-rt" info 2>/dev/null | grep -qi nvidia || export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+source experiments/device/rt_env.sh "${1#*=}/strandlab-rt"
 one() {  # name dir
   local name=$1 dir=$2
   STRANDLAB_SHADERS="$PWD/$dir/shaders" "$dir/strandlab-rt" render "experiments/scenes/$scene.json" --method unshadowed \

@@ -14,10 +14,7 @@ OUT="${OUT:-/tmp/strandlab-out}"
 d="$OUT/sim-params"
 mkdir -p "$d"
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$d/gpu.txt" 2>&1
-RT=1 bash experiments/device/run_full.sh info > /dev/null 2>&1  # unpacks the libraries, finds the driver
-export LD_LIBRARY_PATH="/tmp/strandlab-root/usr/lib/x86_64-linux-gnu:/tmp/strandlab-root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
-.device/full/strandlab-rt info 2>/dev/null | grep -qi nvidia ||
-  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+source experiments/device/rt_env.sh .device/full/strandlab-rt
 one() {  # name exe shaders-dir settings...
   local name=$1 exe=$2 shaders=$3; shift 3
   local sets=()
