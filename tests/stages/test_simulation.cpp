@@ -50,6 +50,18 @@ size_t resting_on_head(const std::vector<glm::vec3>& p, const DenseSdf& sdf, flo
     for (const glm::vec3& v : p) n += sdf.sample(v) < 1.5f * margin;
     return n;
 }
+// The worst relative segment-length error and the deepest penetration of the head (m).
+struct Worst { float length = 0.f, penetration = 0.f; };
+Worst worst_of(const std::vector<glm::vec3>& p, const Groom& g, const DenseSdf& sdf) {
+    Worst w;
+    for (size_t st = 0; st < g.strand_count(); ++st)
+        for (uint32_t v = g.strand_offsets[st] + 1; v < g.strand_offsets[st + 1]; ++v) {
+            float rest = glm::length(g.positions[v] - g.positions[v - 1]);
+            w.length = std::max(w.length, std::abs(glm::length(p[v] - p[v - 1]) - rest) / rest);
+            w.penetration = std::max(w.penetration, -sdf.sample(p[v]));
+        }
+    return w;
+}
 // lavapipe filters images in full precision; hardware texture units weigh with 8 bits.
 bool exact_filter(FrameRun& run) { return run.ctx->device_name().find("llvmpipe") != std::string::npos; }
 const SimulationEffect& sim_effect(FrameRun& run) {
@@ -74,19 +86,16 @@ TEST(Simulation, KeepsLengthsAndStaysOutOfTheHead) {
     const Groom& g = run.assets.grooms[0];
     const DenseSdf& sdf = sim_effect(run).sdf();
     ASSERT_EQ(sdf.source, "cpu");  // the runtime library: no OpenVDB builder installed
-    float worst_len = 0.f, worst_pen = 0.f, moved = 0.f;
-    for (size_t st = 0; st < g.strand_count(); ++st)
+    float moved = 0.f;
+    for (size_t st = 0; st < g.strand_count(); ++st) {
+        EXPECT_EQ(p[g.strand_offsets[st]], g.positions[g.strand_offsets[st]]);  // roots pinned
         for (uint32_t v = g.strand_offsets[st]; v < g.strand_offsets[st + 1]; ++v) {
             ASSERT_TRUE(finite(p[v]));
             moved = std::max(moved, glm::length(p[v] - g.positions[v]));
-            if (v == g.strand_offsets[st]) {
-                EXPECT_EQ(p[v], g.positions[v]);  // roots pinned
-                continue;
-            }
-            float rest = glm::length(g.positions[v] - g.positions[v - 1]);
-            worst_len = std::max(worst_len, std::abs(glm::length(p[v] - p[v - 1]) - rest) / rest);
-            worst_pen = std::max(worst_pen, -sdf.sample(p[v]));
         }
+    }
+    const Worst w = worst_of(p, g, sdf);
+    const float worst_len = w.length, worst_pen = w.penetration;
     // Without skinning the simulation writes `positions`: its result and each vertex's radius
     // (which the wavefront carries in sim_vel.w to store the vec4 whole).
     auto drawn = run.get<glm::vec4>("positions");
@@ -161,10 +170,11 @@ TEST(Simulation, TheSdfGradientStaysCloseToCentralDifferences) {
     }
 }
 
-TEST(Simulation, FewerCollisionStepsStayCloseToTheDefault) {
-    // One Newton step a collision, or a tolerance that ends the steps just inside the margin:
-    // the resting hair ends within one margin of the default's (3 steps, no tolerance), keeps
-    // its lengths and stays out of the head (KeepsLengthsAndStaysOutOfTheHead's bounds).
+TEST(Simulation, FewerCollisionStepsStayCloseToFullSteps) {
+    // One Newton step a collision, or a tolerance that ends the steps just inside the margin
+    // (0.05 is the default): the resting hair ends within one margin of 3 steps without a
+    // tolerance, keeps its lengths and stays out of the head (KeepsLengthsAndStaysOutOfTheHead's
+    // bounds).
     struct Case { int steps; double tolerance; };
     for (const Case c : {Case{1, 0.0}, Case{3, 0.05}}) {
         auto scene = [&](const Case& k) {
@@ -180,15 +190,9 @@ TEST(Simulation, FewerCollisionStepsStayCloseToTheDefault) {
         const float margin = b.scene.simulation.collision_margin;
         const size_t touching = resting_on_head(pb, sdf, margin);
         const double diff = max_difference(pa, pb);
-        const Groom& g = a.assets.grooms[0];
-        float worst_len = 0.f, worst_pen = 0.f;
-        for (size_t st = 0; st < g.strand_count(); ++st)
-            for (uint32_t v = g.strand_offsets[st] + 1; v < g.strand_offsets[st + 1]; ++v) {
-                float rest = glm::length(g.positions[v] - g.positions[v - 1]);
-                worst_len = std::max(worst_len, std::abs(glm::length(pa[v] - pa[v - 1]) - rest) / rest);
-                worst_pen = std::max(worst_pen, -sdf.sample(pa[v]));
-            }
-        std::printf("%d collision steps, tolerance %.2f: max difference %.3g m from the default; length error %.2e, "
+        const Worst w = worst_of(pa, a.assets.grooms[0], sdf);
+        const float worst_len = w.length, worst_pen = w.penetration;
+        std::printf("%d collision steps, tolerance %.2f: max difference %.3g m from 3 steps without; length error %.2e, "
                     "deepest penetration %.2e m; %zu of %zu vertices within 1.5 margins of the head\n",
                     c.steps, c.tolerance, diff, worst_len, worst_pen, touching, pa.size());
         EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
