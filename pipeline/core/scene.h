@@ -176,8 +176,9 @@ struct SimulationParams {
     // its bytes; 64-bit texels filter at twice the rate of RGBA32F's 128-bit ones on most GPUs.
     // Off: without the gradient no faster on an H200 (hero 0.340 against 0.344 / 0.340 ms;
     // results/perf/h200-2026-12-24c/). With it, at full speed, 0.81x on training-long (0.065
-    // against 0.081 ms) and the same on hero (results/perf/h200-2026-12-24d/): the next
-    // default to weigh, with the training scenes' accuracy (the result moves within a margin).
+    // against 0.081 ms) and the same on hero (results/perf/h200-2026-12-24d/), but after 12
+    // frames of contact on training-long its image is further from converged collisions
+    // (HDR-FLIP 0.0278 against the defaults' 0.0217, results/training/sim-collisions/).
     bool sdf_half = false;
 };
 

@@ -132,9 +132,6 @@ vec3 sdf_gradient(vec3 p) {
                 sdf_sample(p + vec3(0, h, 0)) - sdf_sample(p - vec3(0, h, 0)),
                 sdf_sample(p + vec3(0, 0, h)) - sdf_sample(p - vec3(0, 0, h)));
 }
-// Divisions are reciprocal products here (the parameters' reciprocals are uniform, computed once
-// a lane): GPUs divide by a reciprocal and its refinement on the special-function unit, and a
-// step took some twenty divisions.
 // Pushes p out to the margin along the SDF gradient (at most collision.z Newton steps). The
 // first test is against the margin itself; after a step, a vertex within the tolerance of it
 // (collision.y) is done: with a trilinear SDF a step lands within rounding and curvature of
@@ -153,6 +150,9 @@ vec3 collide(vec3 p) {
     }
     return p;
 }
+// Divisions are products with reciprocals here (inversesqrt; 1 / dt and the SDF's scales are
+// uniform): a step took some twenty divisions, and without them the simulation took 0.97x the
+// time on training-long and 0.99x on hero on an H200 (results/perf/h200-2026-12-24f/).
 vec3 safe_dir(vec3 d) {
     float l2 = dot(d, d);
     return l2 > 1e-24 ? d * inversesqrt(l2) : vec3(0.0, -1.0, 0.0);
