@@ -14,9 +14,7 @@ for a in "$@"; do
 done
 OUT="${OUT:-/tmp/strandlab-out}"
 d="$OUT/sim-binaries"
-mkdir -p "$d"
-nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$d/gpu.txt" 2>&1
-source experiments/device/rt_env.sh "${1#*=}/strandlab-rt"
+source experiments/device/rt_env.sh "${1#*=}/strandlab-rt" "$d"
 one() {  # name dir
   local name=$1 dir=$2
   STRANDLAB_SHADERS="$PWD/$dir/shaders" "$dir/strandlab-rt" render "experiments/scenes/$scene.json" --method unshadowed \

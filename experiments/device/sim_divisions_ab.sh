@@ -11,9 +11,7 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"
 d="$OUT/sim-divisions"
-mkdir -p "$d"
-nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$d/gpu.txt" 2>&1
-source experiments/device/rt_env.sh .device/full/strandlab-rt
+source experiments/device/rt_env.sh .device/full/strandlab-rt "$d"
 one() {  # name binary-folder settings...
   local name=$1 dir=$2; shift 2
   local sets=()

@@ -12,9 +12,7 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"
 d="$OUT/sim-params"
-mkdir -p "$d"
-nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$d/gpu.txt" 2>&1
-source experiments/device/rt_env.sh .device/full/strandlab-rt
+source experiments/device/rt_env.sh .device/full/strandlab-rt "$d"
 one() {  # name exe shaders-dir settings...
   local name=$1 exe=$2 shaders=$3; shift 3
   local sets=()

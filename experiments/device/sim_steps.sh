@@ -11,10 +11,8 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"
 d="$OUT/sim-steps"
-mkdir -p "$d"
-nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$d/gpu.txt" 2>&1
 exe=.device/full/strandlab-rt
-source experiments/device/rt_env.sh "$exe"
+source experiments/device/rt_env.sh "$exe" "$d"
 one() {  # name settings...
   local name=$1; shift
   local sets=()
