@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 
 #include "effects_fixture.h"
 #include "pipeline/core/error.h"
@@ -61,6 +62,28 @@ Worst worst_of(const std::vector<glm::vec3>& p, const Groom& g, const DenseSdf& 
             w.penetration = std::max(w.penetration, -sdf.sample(p[v]));
         }
     return w;
+}
+// Two scenes simulated for 25 frames (100 steps, the hair resting on the head): both runs,
+// their results, the largest distance between them and how many of b's vertices rest on the
+// head (within 1.5 margins).
+struct Pair {
+    std::unique_ptr<FrameRun> a, b;
+    std::vector<glm::vec3> pa, pb;
+    double diff = 0;
+    size_t touching = 0;
+    float margin = 0;
+};
+const SimulationEffect& sim_effect(FrameRun& run);
+Pair simulate_pair(const std::string& scene_a, const std::string& scene_b) {
+    Pair r;
+    r.a = std::make_unique<FrameRun>(scene_a, std::vector<std::string>{"resolution=32,32"});
+    r.b = std::make_unique<FrameRun>(scene_b, std::vector<std::string>{"resolution=32,32"});
+    r.pa = simulate(*r.a, 25);
+    r.pb = simulate(*r.b, 25);
+    r.diff = max_difference(r.pa, r.pb);
+    r.margin = r.b->scene.simulation.collision_margin;
+    r.touching = resting_on_head(r.pb, sim_effect(*r.b).sdf(), r.margin);
+    return r;
 }
 // lavapipe filters images in full precision; hardware texture units weigh with 8 bits.
 bool exact_filter(FrameRun& run) { return run.ctx->device_name().find("llvmpipe") != std::string::npos; }
@@ -122,25 +145,20 @@ TEST(Simulation, TheSdfImageStaysCloseToTheBuffer) {
         return sim_scene(image ? "sim_sdf_image" : "sim_sdf_buffer",
                          [&](nlohmann::json& j) { j["simulation"]["sdf_image"] = image; });
     };
-    FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
-    auto pa = simulate(a, 25), pb = simulate(b, 25);
-    ASSERT_EQ(pa.size(), pb.size());
-    const DenseSdf& sdf = sim_effect(b).sdf();
-    const float margin = b.scene.simulation.collision_margin;
-    const double diff = max_difference(pa, pb);
-    const size_t touching = resting_on_head(pb, sdf, margin);
+    const Pair r = simulate_pair(scene(true), scene(false));
+    ASSERT_EQ(r.pa.size(), r.pb.size());
     std::printf("image vs buffer after 100 steps: max difference %.3g m; %zu of %zu vertices within 1.5 margins of the head\n",
-                diff, touching, pa.size());
-    EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
-    EXPECT_LE(diff, exact_filter(a) ? 1e-5 : double(margin)) << a.ctx->device_name();
+                r.diff, r.touching, r.pa.size());
+    EXPECT_GT(r.touching, r.pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
+    EXPECT_LE(r.diff, exact_filter(*r.a) ? 1e-5 : double(r.margin)) << r.a->ctx->device_name();
 }
 
 TEST(Simulation, TheSdfGradientStaysCloseToCentralDifferences) {
     // The gradient the grid stores (its voxels' central differences, interpolated) against
     // central differences of the interpolated distance: the same push-out direction up to the
     // interpolation, so the resting hair ends within one collision margin of it (1.5 mm on
-    // lavapipe; not yet run on a hardware filter, whose 8-bit weights moved the image's result
-    // 0.76 mm from the buffer's on an H100). A wrong gradient channel fails
+    // lavapipe; on an H200 1.51 mm with the SDF from the buffer, 1.22 mm from the 8-bit-filtered image,
+    // results/perf/h200-2026-12-24f/gpu-tests-call2.txt). A wrong gradient channel fails
     // KeepsLengthsAndStaysOutOfTheHead's penetration bound instead.
     // Newton steps until outside the margin (collision_tolerance 0): with the default tolerance a
     // first step's direction is seldom corrected by a second, so the two gradients' difference
@@ -154,19 +172,14 @@ TEST(Simulation, TheSdfGradientStaysCloseToCentralDifferences) {
                 j["simulation"]["collision_tolerance"] = tolerance;
             });
         };
-        FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
-        auto pa = simulate(a, 25), pb = simulate(b, 25);
-        ASSERT_EQ(pa.size(), pb.size());
-        const DenseSdf& sdf = sim_effect(b).sdf();
-        const float margin = b.scene.simulation.collision_margin;
-        const size_t touching = resting_on_head(pb, sdf, margin);
-        const double diff = max_difference(pa, pb);
+        const Pair r = simulate_pair(scene(true), scene(false));
+        ASSERT_EQ(r.pa.size(), r.pb.size());
         std::printf("SDF from the %s: gradient channels vs central differences, max difference %.3g m; %zu of %zu "
                     "vertices within 1.5 margins of the head\n",
-                    image ? "image" : "buffer", diff, touching, pa.size());
-        EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
-        EXPECT_GT(diff, 0.0) << "the gradient channels were not read";
-        EXPECT_LE(diff, double(margin)) << (image ? "image" : "buffer");
+                    image ? "image" : "buffer", r.diff, r.touching, r.pa.size());
+        EXPECT_GT(r.touching, r.pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
+        EXPECT_GT(r.diff, 0.0) << "the gradient channels were not read";
+        EXPECT_LE(r.diff, double(r.margin)) << (image ? "image" : "buffer");
     }
 }
 
@@ -183,23 +196,17 @@ TEST(Simulation, FewerCollisionStepsStayCloseToFullSteps) {
                 j["simulation"]["collision_tolerance"] = k.tolerance;
             });
         };
-        FrameRun a(scene(c), {"resolution=32,32"}), b(scene(Case{3, 0.0}), {"resolution=32,32"});
-        auto pa = simulate(a, 25), pb = simulate(b, 25);
-        ASSERT_EQ(pa.size(), pb.size());
-        const DenseSdf& sdf = sim_effect(b).sdf();
-        const float margin = b.scene.simulation.collision_margin;
-        const size_t touching = resting_on_head(pb, sdf, margin);
-        const double diff = max_difference(pa, pb);
-        const Worst w = worst_of(pa, a.assets.grooms[0], sdf);
-        const float worst_len = w.length, worst_pen = w.penetration;
+        const Pair r = simulate_pair(scene(c), scene(Case{3, 0.0}));
+        ASSERT_EQ(r.pa.size(), r.pb.size());
+        const Worst w = worst_of(r.pa, r.a->assets.grooms[0], sim_effect(*r.b).sdf());
         std::printf("%d collision steps, tolerance %.2f: max difference %.3g m from 3 steps without; length error %.2e, "
                     "deepest penetration %.2e m; %zu of %zu vertices within 1.5 margins of the head\n",
-                    c.steps, c.tolerance, diff, worst_len, worst_pen, touching, pa.size());
-        EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
-        EXPECT_GT(diff, 0.0) << "the setting was not read";
-        EXPECT_LE(diff, double(margin));
-        EXPECT_LT(worst_len, 0.01f);
-        EXPECT_LT(worst_pen, 0.001f);
+                    c.steps, c.tolerance, r.diff, w.length, w.penetration, r.touching, r.pa.size());
+        EXPECT_GT(r.touching, r.pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
+        EXPECT_GT(r.diff, 0.0) << "the setting was not read";
+        EXPECT_LE(r.diff, double(r.margin));
+        EXPECT_LT(w.length, 0.01f);
+        EXPECT_LT(w.penetration, 0.001f);
     }
 }
 
@@ -214,19 +221,15 @@ TEST(Simulation, TheHalfSdfImageStaysCloseToTheFloatImage) {
                 j["simulation"]["sdf_half"] = half;
             });
         };
-        FrameRun a(scene(true), {"resolution=32,32"}), b(scene(false), {"resolution=32,32"});
-        ASSERT_TRUE(sim_effect(a).sdf_image_half());
-        ASSERT_FALSE(sim_effect(b).sdf_image_half());
-        auto pa = simulate(a, 25), pb = simulate(b, 25);
-        ASSERT_EQ(pa.size(), pb.size());
-        const float margin = b.scene.simulation.collision_margin;
-        const size_t touching = resting_on_head(pb, sim_effect(b).sdf(), margin);
-        const double diff = max_difference(pa, pb);
+        const Pair r = simulate_pair(scene(true), scene(false));
+        ASSERT_TRUE(sim_effect(*r.a).sdf_image_half());
+        ASSERT_FALSE(sim_effect(*r.b).sdf_image_half());
+        ASSERT_EQ(r.pa.size(), r.pb.size());
         std::printf("half vs float SDF image (gradient %d): max difference %.3g m; %zu of %zu vertices within 1.5 "
-                    "margins of the head\n", int(gradient), diff, touching, pa.size());
-        EXPECT_GT(touching, pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
-        EXPECT_GT(diff, 0.0) << "the half image was not read";
-        EXPECT_LE(diff, double(margin));
+                    "margins of the head\n", int(gradient), r.diff, r.touching, r.pa.size());
+        EXPECT_GT(r.touching, r.pa.size() / 20) << "the hair should rest on the head (collisions exercised)";
+        EXPECT_GT(r.diff, 0.0) << "the half image was not read";
+        EXPECT_LE(r.diff, double(r.margin));
     }
 }
 
