@@ -87,28 +87,49 @@ uint mesh_index(ivec2 pix) {  // the full-resolution pixel for the depth test
     return uint(full.y) * frame.screen.x + uint(full.x);
 }
 
-bool in_front(uint depth16, uint mesh) { return depth16_to_view(depth16, g_m.depth_range) < mesh_depth[mesh]; }
+bool nearer(uint depth16, float mesh) { return depth16_to_view(depth16, g_m.depth_range) < mesh; }
+bool in_front(uint depth16, uint mesh) { return nearer(depth16, mesh_depth[mesh]); }
 
 uint coverage_fixed(float c) { return uint(c * float(COVERAGE_SCALE) + 0.5); }
 
-// Coverage add and insertion into the depth-ordered layers.
-void write_fragment(uint p, uint payload, uint cov) {
+// Coverage add and insertion into the depth-ordered layers. `back` is layer 2 as read at any
+// earlier time: the layers only decrease, so a stale value rejects fewer fragments, and the
+// insertion of a fragment behind all three layers changes nothing (the same atlas).
+void insert_fragment(uint p, uint payload, uint cov, uint back) {
     if (CAPTURE == 1u) {
         uint i = atomicAdd(capture_header.x, 1u);
         if (i < capture_header.y) capture[i] = uvec2(p, payload);
     }
     atomicAdd(atlas[3u * pc.atlas_pixels + p], cov);
-    if (payload >= atlas[2u * pc.atlas_pixels + p]) return;  // early reject (plain load)
+    if (payload >= back) return;  // early reject (plain load)
     for (uint layer = 0u; layer < ATLAS_LAYERS; ++layer) {
         uint old = atomicMin(atlas[layer * pc.atlas_pixels + p], payload);
         if (old == PAYLOAD_EMPTY) break;
         payload = max(old, payload);
     }
 }
+void write_fragment(uint p, uint payload, uint cov) { insert_fragment(p, payload, cov, atlas[2u * pc.atlas_pixels + p]); }
+
+// The loops' fragments are pipelined: a hit's two loads (the mesh depth and layer 2 for the
+// early reject) are issued before the lane waits on the previous hit's atomics, which run
+// only then, in the lane's order (the same atlas). A lane's hits are otherwise serial, each
+// waiting for two memory round trips before its atomics.
+struct Pending { bool on; uint p; uint payload; uint cov; uint depth16; float mesh; uint back; };
+Pending g_pend;
+
+void flush_fragment() {
+    if (g_pend.on && nearer(g_pend.depth16, g_pend.mesh))
+        insert_fragment(g_pend.p, g_pend.payload, g_pend.cov, g_pend.back);
+    g_pend.on = false;
+}
 
 void fragment(ivec2 pix, PixelSample s) {
-    if (!s.hit || !in_front(s.depth16, mesh_index(pix))) return;
-    write_fragment(atlas_pixel(g_place, uvec2(pix)), make_payload(s.depth16, g_seg), coverage_fixed(s.coverage));
+    if (!s.hit) return;
+    uint p = atlas_pixel(g_place, uvec2(pix));
+    Pending next = Pending(true, p, make_payload(s.depth16, g_seg), coverage_fixed(s.coverage), s.depth16,
+                           mesh_depth[mesh_index(pix)], atlas[2u * pc.atlas_pixels + p]);
+    flush_fragment();
+    g_pend = next;
 }
 
 // Sets up the lane's segment; g_n stays 0 when it draws nothing.
@@ -349,7 +370,9 @@ void main() {
     } else if (STACK == 2u) {
         subgroup_stack_loop();
     } else if (g_n > 0) {
+        g_pend.on = false;
         if (NAIVE == 1u) naive_loop();
         else flattened_loop();
+        flush_fragment();
     }
 }

@@ -13,11 +13,9 @@
 // in sim_vel.w, which lets the writers store `positions` whole.
 // Included by simulate.glsl after its bindings and helpers.
 
-// Lane 0's input of round 0: vertex i of the committed state (committing the last result on a
-// new frame), moved with the head joint's frame change.
-void wavefront_read_committed(uint first, uint i, uint dst, out vec3 x, out vec3 v, out float len, out float r) {
-    uint src = prm.counts.w == 1u ? dst + first + i : first + i;
-    vec4 xl = sim_pos[src], vr = sim_vel[src];
+// Lane 0's input of round 0: vertex i of the committed state as read (committing the last
+// result on a new frame), moved with the head joint's frame change.
+void wavefront_commit(uint first, uint i, vec4 xl, vec4 vr, out vec3 x, out vec3 v, out float len, out float r) {
     x = xl.xyz;
     len = xl.w;
     v = vr.xyz;
@@ -57,15 +55,32 @@ void simulate_wavefront() {
         float in_len = 0.0, in_r = 0.0;
         vec3 prev_p = root.xyz, prev_x = root.xyz, last_v = vec3(0.0);
         float prev_len = root.w, prev_r = root_r;
+        // Lane 0 reads vertex t at step t: its loads are issued a step ahead (vertex t + 1 at
+        // step t), so their latency overlaps the step's arithmetic instead of stalling the warp.
+        // Round 0 reads the committed state (the frame's half when committing), later rounds
+        // the frame's half the last round wrote; neither is written at t + 1 this round (the
+        // writer is 2 L - 1 vertices behind, the commit copy writes the other half).
+        uint src = r0 == 0u && prm.counts.w != 1u ? first : dst + first;
+        bool reads = mine && k == 0u;
+        vec4 next_xl = vec4(0.0), next_vr = vec4(0.0);
+        if (reads) {
+            next_xl = sim_pos[src];
+            next_vr = sim_vel[src];
+        }
         for (uint t = 0u; t < steps; ++t) {
+            vec4 cur_xl = next_xl, cur_vr = next_vr;
+            if (reads && t + 1u < n) {
+                next_xl = sim_pos[src + t + 1u];
+                next_vr = sim_vel[src + t + 1u];
+            }
             int i = int(t) - 2 * int(k);
             vec3 em_x = vec3(0.0), em_v = vec3(0.0);
             float em_len = 0.0, em_r = 0.0;
             bool emits = false;
-            if (mine && i == 0 && k == 0u && r0 == 0u) {  // the root: only its commit
+            if (reads && i == 0 && r0 == 0u) {  // the root: only its commit
                 vec3 x0, v0;
                 float l0, rr0;
-                wavefront_read_committed(first, 0u, dst, x0, v0, l0, rr0);
+                wavefront_commit(first, 0u, cur_xl, cur_vr, x0, v0, l0, rr0);
             }
             if (mine && i >= 1 && i < int(n)) {
                 uint u = uint(i);
@@ -73,13 +88,12 @@ void simulate_wavefront() {
                 float len = in_len, r = in_r;
                 if (k == 0u) {
                     if (r0 == 0u) {
-                        wavefront_read_committed(first, u, dst, x, v, len, r);
+                        wavefront_commit(first, u, cur_xl, cur_vr, x, v, len, r);
                     } else {
-                        vec4 xl = sim_pos[dst + first + u], vr = sim_vel[dst + first + u];
-                        x = xl.xyz;
-                        len = xl.w;
-                        v = vr.xyz;
-                        r = vr.w;
+                        x = cur_xl.xyz;
+                        len = cur_xl.w;
+                        v = cur_vr.xyz;
+                        r = cur_vr.w;
                     }
                 }
                 Ahead cur = predict_from(x, v, len, t_sim, drag, skip_test);
