@@ -92,35 +92,49 @@ bool in_front(uint depth16, uint mesh) { return nearer(depth16, mesh_depth[mesh]
 
 uint coverage_fixed(float c) { return uint(c * float(COVERAGE_SCALE) + 0.5); }
 
-// Coverage add and insertion into the depth-ordered layers. `back` is layer 2 as read at any
-// earlier time: the layers only decrease, so a stale value rejects fewer fragments, and the
-// insertion of a fragment behind all three layers changes nothing (the same atlas).
-void insert_fragment(uint p, uint payload, uint cov, uint back) {
+// Coverage add and insertion into the depth-ordered layers, in two parts: begin_insert's
+// layer-0 atomic returns a value that finish_insert waits on, so the loops can issue other
+// work in between. `back` is layer 2 as read at any earlier time: the layers only decrease,
+// so a stale value rejects fewer fragments, and the insertion of a fragment behind all three
+// layers changes nothing (the same atlas).
+struct Insertion { bool on; uint p; uint payload; uint old; };  // old: layer 0 before its atomicMin
+Insertion begin_insert(uint p, uint payload, uint cov, uint back) {
     if (CAPTURE == 1u) {
         uint i = atomicAdd(capture_header.x, 1u);
         if (i < capture_header.y) capture[i] = uvec2(p, payload);
     }
     atomicAdd(atlas[3u * pc.atlas_pixels + p], cov);
-    if (payload >= back) return;  // early reject (plain load)
-    for (uint layer = 0u; layer < ATLAS_LAYERS; ++layer) {
-        uint old = atomicMin(atlas[layer * pc.atlas_pixels + p], payload);
+    if (payload >= back) return Insertion(false, 0u, 0u, 0u);  // early reject (plain load)
+    return Insertion(true, p, payload, atomicMin(atlas[p], payload));
+}
+void finish_insert(Insertion ins) {
+    if (!ins.on || ins.old == PAYLOAD_EMPTY) return;
+    uint payload = max(ins.old, ins.payload);
+    for (uint layer = 1u; layer < ATLAS_LAYERS; ++layer) {
+        uint old = atomicMin(atlas[layer * pc.atlas_pixels + ins.p], payload);
         if (old == PAYLOAD_EMPTY) break;
         payload = max(old, payload);
     }
 }
-void write_fragment(uint p, uint payload, uint cov) { insert_fragment(p, payload, cov, atlas[2u * pc.atlas_pixels + p]); }
+void write_fragment(uint p, uint payload, uint cov) {
+    finish_insert(begin_insert(p, payload, cov, atlas[2u * pc.atlas_pixels + p]));
+}
 
-// The loops' fragments are pipelined: a hit's two loads (the mesh depth and layer 2 for the
-// early reject) are issued before the lane waits on the previous hit's atomics, which run
-// only then, in the lane's order (the same atlas). A lane's hits are otherwise serial, each
-// waiting for two memory round trips before its atomics.
+// The loops' fragments are pipelined, three hits deep: when a lane finds hit N + 1 it issues
+// that hit's two loads (the mesh depth, layer 2 for the early reject), then hit N's depth test,
+// coverage add and layer-0 atomic, and only then waits on hit N - 1's layer-0 result to finish
+// its insertion. A lane's hits were serial, each waiting for two loads and an atomic. Each
+// lane's segment covers a pixel once, so reordering its hits' atomics leaves the atlas the same.
 struct Pending { bool on; uint p; uint payload; uint cov; uint depth16; float mesh; uint back; };
 Pending g_pend;
+Insertion g_ins;
 
 void flush_fragment() {
-    if (g_pend.on && nearer(g_pend.depth16, g_pend.mesh))
-        insert_fragment(g_pend.p, g_pend.payload, g_pend.cov, g_pend.back);
+    Insertion ins = Insertion(false, 0u, 0u, 0u);
+    if (g_pend.on && nearer(g_pend.depth16, g_pend.mesh)) ins = begin_insert(g_pend.p, g_pend.payload, g_pend.cov, g_pend.back);
     g_pend.on = false;
+    finish_insert(g_ins);
+    g_ins = ins;
 }
 
 void fragment(ivec2 pix, PixelSample s) {
@@ -371,8 +385,10 @@ void main() {
         subgroup_stack_loop();
     } else if (g_n > 0) {
         g_pend.on = false;
+        g_ins.on = false;
         if (NAIVE == 1u) naive_loop();
         else flattened_loop();
         flush_fragment();
+        finish_insert(g_ins);
     }
 }

@@ -11,6 +11,11 @@
 // travels with it: lane 0 reads it in sim_pos.w, the lanes pass it on with x and v, and the
 // writers store it back, so no lane reads `rest` but for its strand's root. So does its radius
 // in sim_vel.w, which lets the writers store `positions` whole.
+// The writers don't store their emissions: they put them in workgroup memory, and every
+// OUT_CHUNK steps the strand's lanes store the chunk's OUT_CHUNK vertices together, one
+// contiguous run a strand (a warp instruction writes 8 runs of 64 bytes where the writers'
+// stores wrote 8 scattered 16-byte halves of 32-byte sectors). The three scattered stores a
+// step took 0.235 of hero's 0.275 ms on an H200 (results/perf/h200-2026-12-24g/).
 // Included by simulate.glsl after its bindings and helpers.
 
 // Lane 0's input of round 0: vertex i of the committed state as read (committing the last
@@ -30,6 +35,32 @@ void wavefront_commit(uint first, uint i, vec4 xl, vec4 vr, out vec3 x, out vec3
     }
 }
 
+#ifndef WAVEFRONT_CHUNKS
+#define WAVEFRONT_CHUNKS 1
+#endif
+const uint OUT_CHUNK = WAVEFRONT_CHUNKS * LANE_CAP;  // vertices a strand's chunk: WAVEFRONT_CHUNKS a lane
+// Slot (strand j of the subgroup, vertex c of the chunk) of subgroup g: g * sg * WAVEFRONT_CHUNKS + j * OUT_CHUNK + c.
+const uint OUT_CAP = STAGED == 3u ? gl_WorkGroupSize.x * WAVEFRONT_CHUNKS : 1u;
+shared vec4 s_out_pos[OUT_CAP];  // x, rest length
+shared vec4 s_out_vel[OUT_CAP];  // v, radius
+
+// Stores the chunk of vertices [c0, c0 + OUT_CHUNK) of the lane's strand that are emitted
+// (at most `last`) and in the strand; each lane its WAVEFRONT_CHUNKS of them.
+void wavefront_flush(uint slots, uint k, uint c0, uint last, uint first, uint n, uint dst, bool to_positions) {
+    subgroupMemoryBarrierShared();
+    subgroupBarrier();  // the writers' slots are visible
+    for (uint m = 0u; m < WAVEFRONT_CHUNKS; ++m) {
+        uint c = m * LANE_CAP + k, v = c0 + c;
+        if (v < n && v <= last) {
+            vec4 xl = s_out_pos[slots + c], vr = s_out_vel[slots + c];
+            sim_pos[dst + first + v] = xl;
+            sim_vel[dst + first + v] = vr;
+            if (to_positions) positions[first + v] = vec4(xl.xyz, vr.w);
+        }
+    }
+    subgroupBarrier();  // read before the next chunk's writers write
+}
+
 void simulate_wavefront() {
     const uint L = LANE_CAP;  // lanes a strand (a power of two dividing the subgroup)
     uint k = gl_SubgroupInvocationID % L;
@@ -45,6 +76,7 @@ void simulate_wavefront() {
     const bool skip_test = prm.flags.z == 1u && prm.sdf_dims.w != 0u;
     vec4 root = live ? rest[first] : vec4(0.0);  // w: the root's rest length (0)
     float root_r = live ? sim_vel[first].w : 0.0;
+    uint slots = gl_SubgroupID * gl_SubgroupSize * WAVEFRONT_CHUNKS + (gl_SubgroupInvocationID / L) * OUT_CHUNK;
     for (uint r0 = 0u; r0 < prm.counts.z; r0 += L) {
         uint in_round = min(L, prm.counts.z - r0);
         bool mine = live && k < in_round && n > 0u;
@@ -123,11 +155,15 @@ void simulate_wavefront() {
             vec3 up_x = subgroupShuffleUp(em_x, 1u), up_v = subgroupShuffleUp(em_v, 1u);
             float up_len = subgroupShuffleUp(em_len, 1u), up_r = subgroupShuffleUp(em_r, 1u);
             if (emits && writer) {
-                uint u = uint(i - 1);
-                sim_pos[dst + first + u] = vec4(em_x, em_len);
-                sim_vel[dst + first + u] = vec4(em_v, em_r);
-                if (last_round && prm.flags.x == 1u) positions[first + u] = vec4(em_x, em_r);
+                uint c = uint(i - 1) % OUT_CHUNK;
+                s_out_pos[slots + c] = vec4(em_x, em_len);
+                s_out_vel[slots + c] = vec4(em_v, em_r);
             }
+            // The writers' vertex this step, the same for every strand of the subgroup.
+            int uw = int(t) - 2 * int(in_round - 1u) - 1;
+            if (uw >= 0 && (uint(uw) % OUT_CHUNK == OUT_CHUNK - 1u || t == steps - 1u))
+                wavefront_flush(slots, k, uint(uw) - uint(uw) % OUT_CHUNK, uint(uw), first, n, dst,
+                                last_round && prm.flags.x == 1u);
             in_x = up_x;
             in_v = up_v;
             in_len = up_len;
