@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""Builds the leave-one-out timing probes of the simulation and the rasterizer (issue 9):
+shader sets in which one stage of `simulate`'s wavefront or of `raster` is left out, so that
+timing each against the unchanged set places time inside one kernel without hardware
+counters (Nsight Compute does not read Vulkan kernels). The probes patch the shaders of
+commit 11acfcb, the version they were timed against (results/perf/h200-2026-12-24g/), and
+are for timing only: their results are wrong by design.
+
+    make_probes.py OUT_DIR     # run in the repository, after a build (build/generated/)
+
+OUT_DIR/<probe>/ gets the probe's .spv files (copy them over a full shader folder):
+  p1  simulate: no collisions (collide() skipped)          p2  no sim_pos / sim_vel stores
+  p4  no `positions` stores                                p8  no shuffles (each lane its own emission)
+  p7  p1 + p2 + p4                                         p15 p7 + p8
+  r1  raster: hits found, no fragment writes               r3  raster: setup only, no pixel loop
+"""
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+COMMIT = "11acfcb"
+SIM = "stages/simulate_wavefront.glsl"
+RASTER = "stages/raster.comp.glsl"
+
+
+def patch(text: str, old: str, new: str, where: str) -> str:
+    if old not in text:
+        sys.exit(f"make_probes.py: {where}: the text to patch is not there (shaders of {COMMIT} expected)")
+    return text.replace(old, new, 1)
+
+
+def patch_sim(src: pathlib.Path) -> None:
+    p = src / SIM
+    s = p.read_text()
+    s = patch(s, "void simulate_wavefront() {", "#ifndef SIM_PROBE\n#define SIM_PROBE 0\n#endif\nvoid simulate_wavefront() {", SIM)
+    s = patch(s, "if (!(skip_test && cur.d_pred", "if ((SIM_PROBE & 1) == 0 && !(skip_test && cur.d_pred", SIM)
+    s = patch(s, "                sim_pos[dst + first + u] = vec4(em_x, em_len);\n                sim_vel[dst + first + u] = vec4(em_v, em_r);\n",
+              "                if ((SIM_PROBE & 2) == 0) {\n                sim_pos[dst + first + u] = vec4(em_x, em_len);\n"
+              "                sim_vel[dst + first + u] = vec4(em_v, em_r);\n                }\n", SIM)
+    s = patch(s, "if (last_round && prm.flags.x == 1u) positions[first + u]",
+              "if ((SIM_PROBE & 4) == 0 && last_round && prm.flags.x == 1u) positions[first + u]", SIM)
+    old = ("            vec3 up_x = subgroupShuffleUp(em_x, 1u), up_v = subgroupShuffleUp(em_v, 1u);\n"
+           "            float up_len = subgroupShuffleUp(em_len, 1u), up_r = subgroupShuffleUp(em_r, 1u);\n")
+    s = patch(s, old, "#if (SIM_PROBE & 8) != 0\n            vec3 up_x = em_x, up_v = em_v;\n            float up_len = em_len, up_r = em_r;\n"
+              "#else\n" + old + "#endif\n", SIM)
+    p.write_text(s)
+
+
+def patch_raster(src: pathlib.Path) -> None:
+    p = src / RASTER
+    s = p.read_text()
+    s = patch(s, "struct Pending {", "#ifndef RASTER_PROBE\n#define RASTER_PROBE 0\n#endif\nstruct Pending {", RASTER)
+    # The probes keep a store the compiler cannot prove dead, so the work before it stays.
+    s = patch(s, "void fragment(ivec2 pix, PixelSample s) {\n    if (!s.hit) return;\n",
+              "void fragment(ivec2 pix, PixelSample s) {\n    if (!s.hit) return;\n"
+              "    if (RASTER_PROBE == 1) { if (s.depth16 == 0xFFFFFFFFu) atlas[0] = 0u; return; }\n", RASTER)
+    s = patch(s, "    if (seg != NO_SEGMENT) setup_segment(seg);\n",
+              "    if (seg != NO_SEGMENT) setup_segment(seg);\n    if (RASTER_PROBE == 3) { if (g_n == -5) atlas[0] = 0u; return; }\n", RASTER)
+    p.write_text(s)
+
+
+def compile_set(src: pathlib.Path, out: pathlib.Path, shaders: list, define: str) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    for name in shaders:
+        subprocess.run(["glslangValidator", "-V", "--target-env", "vulkan1.2", "-S", "comp", f"-D{define}",
+                        f"-I{src}", "-Ibuild/generated", "-o", str(out / f"{name}.spv"),
+                        str(src / "stages" / f"{name}.comp.glsl")], check=True, stdout=subprocess.DEVNULL)
+
+
+def main() -> int:
+    if len(sys.argv) != 2:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    if not pathlib.Path("build/generated").is_dir():
+        sys.exit("make_probes.py: build/generated/ not found: build first (bash .ci/setup.sh)")
+    out = pathlib.Path(sys.argv[1])
+    with tempfile.TemporaryDirectory() as tmp:
+        tar = subprocess.run(["git", "archive", COMMIT, "shaders"], check=True, capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", tmp], input=tar, check=True)
+        src = pathlib.Path(tmp) / "shaders"
+        patch_sim(src)
+        patch_raster(src)
+        for bits in (1, 2, 4, 8, 7, 15):
+            compile_set(src, out / f"p{bits}", ["simulate", "simulate_sdf_image"], f"SIM_PROBE={bits}")
+        for r in (1, 3):
+            compile_set(src, out / f"r{r}", ["raster"], f"RASTER_PROBE={r}")
+    print(f"probes in {out}: " + " ".join(sorted(d.name for d in out.iterdir())))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
