@@ -205,18 +205,14 @@ void cursor_advance() {
 }
 
 // The talk's first version: two nested loops, column by column.
-// With the 32-bit rule a column's hits are one run (tn and cr are linear in the row, and a hit
-// is an interval of each), so the column ends at its first miss after a hit.
+// (Ending a column at its first miss after a hit, as the 32-bit rule's one run of hits a column
+// allows, was slower on an H100: hero 0.830 against 0.787 ms, results/perf/h100-2026-12-24b/.)
 void naive_loop() {
     for (int i = 0; i < g_w; ++i) {
         if (RULE32 == 1u) g_cur = g_col;
-        bool seen = false;
         for (int j = 0; j < g_h; ++j) {
             ivec2 pix = g_lo + ivec2(i, j);
-            PixelSample s = cursor_sample(pix);
-            if (RULE32 == 1u && seen && !s.hit) break;
-            seen = seen || s.hit;
-            fragment(pix, s);
+            fragment(pix, cursor_sample(pix));
             if (RULE32 == 1u) g_cur = rule32_step_y(g_rule, g_cur);
         }
         if (RULE32 == 1u) g_col = rule32_step_x(g_rule, g_col);

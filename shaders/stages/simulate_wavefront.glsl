@@ -15,7 +15,8 @@
 // OUT_CHUNK steps the strand's lanes store the chunk's OUT_CHUNK vertices together, one
 // contiguous run a strand (a warp instruction writes 8 runs of 64 bytes where the writers'
 // stores wrote 8 scattered 16-byte halves of 32-byte sectors). The three scattered stores a
-// step took 0.235 of hero's 0.275 ms on an H200 (results/perf/h200-2026-12-24g/).
+// step took 0.235 of hero's 0.275 ms on an H200; stored in chunks, hero takes 0.182 ms on an H100
+// where it took 0.340 (results/perf/h200-2026-12-24g/, h100-2026-12-24b/).
 // Included by simulate.glsl after its bindings and helpers.
 
 // Lane 0's input of round 0: vertex i of the committed state as read (committing the last
@@ -35,6 +36,8 @@ void wavefront_commit(uint first, uint i, vec4 xl, vec4 vr, out vec3 x, out vec3
     }
 }
 
+// Chunks of 2 and 4 lanes' vertices (-DWAVEFRONT_CHUNKS=2, 4) tied and lost on training-long on
+// an H200 (0.049 / 0.076 against 0.050 ms; results/perf/h200-2026-12-24g/).
 #ifndef WAVEFRONT_CHUNKS
 #define WAVEFRONT_CHUNKS 1
 #endif
