@@ -24,39 +24,40 @@ SIM = "stages/simulate_wavefront.glsl"
 RASTER = "stages/raster.comp.glsl"
 
 
-def patch(text: str, old: str, new: str, where: str) -> str:
-    if old not in text:
-        sys.exit(f"make_probes.py: {where}: the text to patch is not there (shaders of {COMMIT} expected)")
-    return text.replace(old, new, 1)
+SHUFFLES = ("            vec3 up_x = subgroupShuffleUp(em_x, 1u), up_v = subgroupShuffleUp(em_v, 1u);\n"
+            "            float up_len = subgroupShuffleUp(em_len, 1u), up_r = subgroupShuffleUp(em_r, 1u);\n")
+# (old, new) text of each file: every probe's code behind its macro, 0 leaving the shader as it is.
+EDITS = {
+    SIM: [
+        ("void simulate_wavefront() {", "#ifndef SIM_PROBE\n#define SIM_PROBE 0\n#endif\nvoid simulate_wavefront() {"),
+        ("if (!(skip_test && cur.d_pred", "if ((SIM_PROBE & 1) == 0 && !(skip_test && cur.d_pred"),
+        ("                sim_pos[dst + first + u] = vec4(em_x, em_len);\n                sim_vel[dst + first + u] = vec4(em_v, em_r);\n",
+         "                if ((SIM_PROBE & 2) == 0) {\n                sim_pos[dst + first + u] = vec4(em_x, em_len);\n"
+         "                sim_vel[dst + first + u] = vec4(em_v, em_r);\n                }\n"),
+        ("if (last_round && prm.flags.x == 1u) positions[first + u]",
+         "if ((SIM_PROBE & 4) == 0 && last_round && prm.flags.x == 1u) positions[first + u]"),
+        (SHUFFLES, "#if (SIM_PROBE & 8) != 0\n            vec3 up_x = em_x, up_v = em_v;\n            float up_len = em_len, up_r = em_r;\n"
+                   "#else\n" + SHUFFLES + "#endif\n"),
+    ],
+    # The raster probes keep a store the compiler cannot prove dead, so the work before it stays.
+    RASTER: [
+        ("struct Pending {", "#ifndef RASTER_PROBE\n#define RASTER_PROBE 0\n#endif\nstruct Pending {"),
+        ("void fragment(ivec2 pix, PixelSample s) {\n    if (!s.hit) return;\n",
+         "void fragment(ivec2 pix, PixelSample s) {\n    if (!s.hit) return;\n"
+         "    if (RASTER_PROBE == 1) { if (s.depth16 == 0xFFFFFFFFu) atlas[0] = 0u; return; }\n"),
+        ("    if (seg != NO_SEGMENT) setup_segment(seg);\n",
+         "    if (seg != NO_SEGMENT) setup_segment(seg);\n    if (RASTER_PROBE == 3) { if (g_n == -5) atlas[0] = 0u; return; }\n"),
+    ],
+}
 
 
-def patch_sim(src: pathlib.Path) -> None:
-    p = src / SIM
+def patch_file(src: pathlib.Path, rel: str) -> None:
+    p = src / rel
     s = p.read_text()
-    s = patch(s, "void simulate_wavefront() {", "#ifndef SIM_PROBE\n#define SIM_PROBE 0\n#endif\nvoid simulate_wavefront() {", SIM)
-    s = patch(s, "if (!(skip_test && cur.d_pred", "if ((SIM_PROBE & 1) == 0 && !(skip_test && cur.d_pred", SIM)
-    s = patch(s, "                sim_pos[dst + first + u] = vec4(em_x, em_len);\n                sim_vel[dst + first + u] = vec4(em_v, em_r);\n",
-              "                if ((SIM_PROBE & 2) == 0) {\n                sim_pos[dst + first + u] = vec4(em_x, em_len);\n"
-              "                sim_vel[dst + first + u] = vec4(em_v, em_r);\n                }\n", SIM)
-    s = patch(s, "if (last_round && prm.flags.x == 1u) positions[first + u]",
-              "if ((SIM_PROBE & 4) == 0 && last_round && prm.flags.x == 1u) positions[first + u]", SIM)
-    old = ("            vec3 up_x = subgroupShuffleUp(em_x, 1u), up_v = subgroupShuffleUp(em_v, 1u);\n"
-           "            float up_len = subgroupShuffleUp(em_len, 1u), up_r = subgroupShuffleUp(em_r, 1u);\n")
-    s = patch(s, old, "#if (SIM_PROBE & 8) != 0\n            vec3 up_x = em_x, up_v = em_v;\n            float up_len = em_len, up_r = em_r;\n"
-              "#else\n" + old + "#endif\n", SIM)
-    p.write_text(s)
-
-
-def patch_raster(src: pathlib.Path) -> None:
-    p = src / RASTER
-    s = p.read_text()
-    s = patch(s, "struct Pending {", "#ifndef RASTER_PROBE\n#define RASTER_PROBE 0\n#endif\nstruct Pending {", RASTER)
-    # The probes keep a store the compiler cannot prove dead, so the work before it stays.
-    s = patch(s, "void fragment(ivec2 pix, PixelSample s) {\n    if (!s.hit) return;\n",
-              "void fragment(ivec2 pix, PixelSample s) {\n    if (!s.hit) return;\n"
-              "    if (RASTER_PROBE == 1) { if (s.depth16 == 0xFFFFFFFFu) atlas[0] = 0u; return; }\n", RASTER)
-    s = patch(s, "    if (seg != NO_SEGMENT) setup_segment(seg);\n",
-              "    if (seg != NO_SEGMENT) setup_segment(seg);\n    if (RASTER_PROBE == 3) { if (g_n == -5) atlas[0] = 0u; return; }\n", RASTER)
+    for old, new in EDITS[rel]:
+        if old not in s:
+            sys.exit(f"make_probes.py: {rel}: the text to patch is not there (shaders of {COMMIT} expected)")
+        s = s.replace(old, new, 1)
     p.write_text(s)
 
 
@@ -79,8 +80,8 @@ def main() -> int:
         tar = subprocess.run(["git", "archive", COMMIT, "shaders"], check=True, capture_output=True).stdout
         subprocess.run(["tar", "-x", "-C", tmp], input=tar, check=True)
         src = pathlib.Path(tmp) / "shaders"
-        patch_sim(src)
-        patch_raster(src)
+        patch_file(src, SIM)
+        patch_file(src, RASTER)
         for bits in (1, 2, 4, 8, 7, 15):
             compile_set(src, out / f"p{bits}", ["simulate", "simulate_sdf_image"], f"SIM_PROBE={bits}")
         for r in (1, 3):
