@@ -148,6 +148,14 @@ void run_raster_bench(const BenchRequest& req) {
                                       sorted ? "sorted + Morton" : "unsorted (cull order)");
                 variants.push_back(v);
             }
+    // The shipped loop with two hits in flight at each stage instead of one (the raster's next lead).
+    for (bool sorted : {true, false}) {
+        Variant v;
+        v.v = {true, sorted, true, 0, true, 0, 2};
+        v.list = sorted ? "raster_list" : "cull_list";
+        v.label = fmt::format("rule32, naive, 2-hit pipeline, {}", sorted ? "sorted + Morton" : "unsorted (cull order)");
+        variants.push_back(v);
+    }
     variants.push_back({"rule64, flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"});
     variants.push_back({"rule64, flattened, no culling (all segments)", {false, false, false, 0}, nullptr});
     if (!req.only.empty()) {

@@ -10,6 +10,7 @@ namespace strandlab {
 
 gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
     if (v.stack > kStackSubgroup) fail("raster variant: stack must be 0, 1 (workgroup) or 2 (subgroup), not {}", v.stack);
+    if (v.pipeline < 1 || v.pipeline > 2) fail("raster variant: pipeline must be 1 or 2 hits, not {}", v.pipeline);
     // The 64-lane workgroup's stacks are split evenly between its subgroups.
     if (v.stack == kStackSubgroup && (ctx.subgroup_size == 0 || 64 % ctx.subgroup_size != 0))
         fail("raster variant: per-subgroup stacks need a subgroup size dividing 64 (this device: {})", ctx.subgroup_size);
@@ -17,7 +18,7 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
     if (!v.from_list) unused.insert(unused.end(), {"cull_state", "raster_list"});
     if (!v.capture) unused.push_back("raster_capture");
     return gpu::create_program(ctx, "raster", {v.from_list ? 1u : 0u, v.morton ? 1u : 0u, v.naive ? 1u : 0u, v.capture,
-                                               v.rule32 ? 1u : 0u, v.stack},
+                                               v.rule32 ? 1u : 0u, v.stack, v.pipeline},
                                unused);
 }
 

@@ -16,6 +16,7 @@ struct RasterVariant {
     bool rule32 = false;     // the 32-bit incremental per-fragment rule (shaders/shared/raster_rule32.h)
     uint32_t stack = 0;      // pixel-request stacks in shared memory (flattened loop; `naive` ignored):
                              // kStackWorkgroup or kStackSubgroup (the talk's: one per wave)
+    uint32_t pipeline = 1;   // the naive / flattened loops' hits in flight at each stage (1 or 2)
 };
 
 // The raster pass's own variant: the 32-bit rule in the naive 2D loop, over the cull pass's

@@ -31,6 +31,7 @@ layout(constant_id = 3) const uint CAPTURE = 0;    // 1: record each fragment's 
 layout(constant_id = 4) const uint RULE32 = 0;     // 1: the 32-bit incremental rule (0: segment_pixel per fragment)
 layout(constant_id = 5) const uint STACK = 0;      // pixel-request stacks (flattened loop; NAIVE ignored):
                                                    // 1: one per workgroup, 2: one per subgroup (the talk's)
+layout(constant_id = 6) const uint PIPELINE = 1;   // the loops' hits in flight at each stage: 1 (shipped) or 2
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -137,13 +138,45 @@ void flush_fragment() {
     g_ins = ins;
 }
 
+// PIPELINE 2 (a benchmark variant, not yet timed on a GPU): two hits at each stage, so a hit's
+// loads are used and its layer-0 result waited on two hits after they were issued. g_pend2 and
+// g_ins2 are the older of each stage's two.
+Pending g_pend2;
+Insertion g_ins2;
+const Pending NO_PENDING = Pending(false, 0u, 0u, 0u, 0u, 0.0, 0u);
+void advance_two(Pending next) {
+    Insertion ins = Insertion(false, 0u, 0u, 0u);
+    if (g_pend2.on && nearer(g_pend2.depth16, g_pend2.mesh)) ins = begin_insert(g_pend2.p, g_pend2.payload, g_pend2.cov, g_pend2.back);
+    finish_insert(g_ins2);
+    g_ins2 = g_ins;
+    g_ins = ins;
+    g_pend2 = g_pend;
+    g_pend = next;
+}
+
 void fragment(ivec2 pix, PixelSample s) {
     if (!s.hit) return;
     uint p = atlas_pixel(g_place, uvec2(pix));
     Pending next = Pending(true, p, make_payload(s.depth16, g_seg), coverage_fixed(s.coverage), s.depth16,
                            mesh_depth[mesh_index(pix)], atlas[2u * pc.atlas_pixels + p]);
+    if (PIPELINE == 2u) {
+        advance_two(next);
+        return;
+    }
     flush_fragment();
     g_pend = next;
+}
+
+// After the loops: the pending hits' atomics, then every insertion's end.
+void drain_fragments() {
+    if (PIPELINE == 2u) {
+        advance_two(NO_PENDING);
+        advance_two(NO_PENDING);
+        finish_insert(g_ins2);
+    } else {
+        flush_fragment();
+    }
+    finish_insert(g_ins);
 }
 
 // Sets up the lane's segment; g_n stays 0 when it draws nothing.
@@ -388,9 +421,10 @@ void main() {
     } else if (g_n > 0) {
         g_pend.on = false;
         g_ins.on = false;
+        g_pend2.on = false;
+        g_ins2.on = false;
         if (NAIVE == 1u) naive_loop();
         else flattened_loop();
-        flush_fragment();
-        finish_insert(g_ins);
+        drain_fragments();
     }
 }

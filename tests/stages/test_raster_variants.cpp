@@ -62,6 +62,10 @@ std::vector<Named> variants(bool from_list, bool morton) {
                        {from_list, morton, false, 0, rule32, kStackWorkgroup}});
         out.push_back({rule32 ? "rule32 subgroup stack" : "rule64 subgroup stack",
                        {from_list, morton, false, 0, rule32, kStackSubgroup}});
+        out.push_back({rule32 ? "rule32 naive, 2-hit pipeline" : "rule64 naive, 2-hit pipeline",
+                       {from_list, morton, true, 0, rule32, 0, 2}});
+        out.push_back({rule32 ? "rule32 flattened, 2-hit pipeline" : "rule64 flattened, 2-hit pipeline",
+                       {from_list, morton, false, 0, rule32, 0, 2}});
     }
     return out;
 }
