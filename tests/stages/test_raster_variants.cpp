@@ -4,6 +4,7 @@
 // its CPU twin.
 #include "raster_compare.h"
 
+#include "pipeline/core/error.h"
 #include "pipeline/stages/raster.h"
 #include "shared/atlas_math.h"
 #include "shared/raster_rule32.h"
@@ -96,6 +97,23 @@ TEST(RasterVariants, SortedListSameAtlasBits) {
     opt.alias_transients = false;  // the variants re-read the frame's raster_list
     FrameRun run(scene_path("small.json"), {"resolution=192,160", "effects=[\"occlusion-culling\"]"}, opt);
     expect_all_identical(run, true, "raster_list", 3000);
+}
+
+TEST(RasterVariants, BadVariantsAreRefusedByName) {
+    gpu::Context ctx({"", true});
+    RasterVariant stack;
+    stack.stack = 3;
+    RasterVariant none, three;
+    none.pipeline = 0;
+    three.pipeline = 3;
+    for (const auto& [v, what] : {std::pair{stack, "stack must be"}, {none, "pipeline must be 1 or 2"}, {three, "pipeline must be 1 or 2"}}) {
+        try {
+            create_raster_program(ctx, v);
+            ADD_FAILURE() << "accepted: " << what;
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+        }
+    }
 }
 
 TEST(RasterVariants, DownscaledAtlasSameAtlasBits) {
