@@ -99,13 +99,14 @@ uint coverage_fixed(float c) { return uint(c * float(COVERAGE_SCALE) + 0.5); }
 // so a stale value rejects fewer fragments, and the insertion of a fragment behind all three
 // layers changes nothing (the same atlas).
 struct Insertion { bool on; uint p; uint payload; uint old; };  // old: layer 0 before its atomicMin
+const Insertion NO_INSERTION = Insertion(false, 0u, 0u, 0u);
 Insertion begin_insert(uint p, uint payload, uint cov, uint back) {
     if (CAPTURE == 1u) {
         uint i = atomicAdd(capture_header.x, 1u);
         if (i < capture_header.y) capture[i] = uvec2(p, payload);
     }
     atomicAdd(atlas[3u * pc.atlas_pixels + p], cov);
-    if (payload >= back) return Insertion(false, 0u, 0u, 0u);  // early reject (plain load)
+    if (payload >= back) return NO_INSERTION;  // early reject (the plain load `back`)
     return Insertion(true, p, payload, atomicMin(atlas[p], payload));
 }
 void finish_insert(Insertion ins) {
@@ -126,56 +127,48 @@ void write_fragment(uint p, uint payload, uint cov) {
 // coverage add and layer-0 atomic, and only then waits on hit N - 1's layer-0 result to finish
 // its insertion. A lane's hits were serial, each waiting for two loads and an atomic. Each
 // lane's segment covers a pixel once, so reordering its hits' atomics leaves the atlas the same.
+// PIPELINE 2 (a benchmark variant, not yet timed on a GPU) keeps two hits at each stage, so a
+// hit's loads are used and its layer-0 result waited on two hits after they were issued;
+// g_pend2 and g_ins2 are the older of each stage's two.
 struct Pending { bool on; uint p; uint payload; uint cov; uint depth16; float mesh; uint back; };
-Pending g_pend;
-Insertion g_ins;
+const Pending NO_PENDING = Pending(false, 0u, 0u, 0u, 0u, 0.0, 0u);
+Pending g_pend, g_pend2;
+Insertion g_ins, g_ins2;
 
-void flush_fragment() {
-    Insertion ins = Insertion(false, 0u, 0u, 0u);
-    if (g_pend.on && nearer(g_pend.depth16, g_pend.mesh)) ins = begin_insert(g_pend.p, g_pend.payload, g_pend.cov, g_pend.back);
-    g_pend.on = false;
-    finish_insert(g_ins);
-    g_ins = ins;
+// A pending hit's depth test and, when it passes, the start of its insertion.
+Insertion start_insert(Pending h) {
+    if (!h.on || !nearer(h.depth16, h.mesh)) return NO_INSERTION;
+    return begin_insert(h.p, h.payload, h.cov, h.back);
 }
 
-// PIPELINE 2 (a benchmark variant, not yet timed on a GPU): two hits at each stage, so a hit's
-// loads are used and its layer-0 result waited on two hits after they were issued. g_pend2 and
-// g_ins2 are the older of each stage's two.
-Pending g_pend2;
-Insertion g_ins2;
-const Pending NO_PENDING = Pending(false, 0u, 0u, 0u, 0u, 0.0, 0u);
-void advance_two(Pending next) {
-    Insertion ins = Insertion(false, 0u, 0u, 0u);
-    if (g_pend2.on && nearer(g_pend2.depth16, g_pend2.mesh)) ins = begin_insert(g_pend2.p, g_pend2.payload, g_pend2.cov, g_pend2.back);
-    finish_insert(g_ins2);
-    g_ins2 = g_ins;
-    g_ins = ins;
-    g_pend2 = g_pend;
+// The pipeline's step: `next`'s loads are in flight; the oldest pending hit starts its
+// insertion, and the oldest insertion finishes.
+void advance_fragments(Pending next) {
+    if (PIPELINE == 2u) {
+        Insertion ins = start_insert(g_pend2);
+        finish_insert(g_ins2);
+        g_ins2 = g_ins;
+        g_ins = ins;
+        g_pend2 = g_pend;
+    } else {
+        Insertion ins = start_insert(g_pend);
+        finish_insert(g_ins);
+        g_ins = ins;
+    }
     g_pend = next;
 }
 
 void fragment(ivec2 pix, PixelSample s) {
     if (!s.hit) return;
     uint p = atlas_pixel(g_place, uvec2(pix));
-    Pending next = Pending(true, p, make_payload(s.depth16, g_seg), coverage_fixed(s.coverage), s.depth16,
-                           mesh_depth[mesh_index(pix)], atlas[2u * pc.atlas_pixels + p]);
-    if (PIPELINE == 2u) {
-        advance_two(next);
-        return;
-    }
-    flush_fragment();
-    g_pend = next;
+    advance_fragments(Pending(true, p, make_payload(s.depth16, g_seg), coverage_fixed(s.coverage), s.depth16,
+                              mesh_depth[mesh_index(pix)], atlas[2u * pc.atlas_pixels + p]));
 }
 
 // After the loops: the pending hits' atomics, then every insertion's end.
 void drain_fragments() {
-    if (PIPELINE == 2u) {
-        advance_two(NO_PENDING);
-        advance_two(NO_PENDING);
-        finish_insert(g_ins2);
-    } else {
-        flush_fragment();
-    }
+    for (uint d = 0u; d < PIPELINE; ++d) advance_fragments(NO_PENDING);
+    if (PIPELINE == 2u) finish_insert(g_ins2);
     finish_insert(g_ins);
 }
 
@@ -419,10 +412,10 @@ void main() {
     } else if (STACK == 2u) {
         subgroup_stack_loop();
     } else if (g_n > 0) {
-        g_pend.on = false;
-        g_ins.on = false;
-        g_pend2.on = false;
-        g_ins2.on = false;
+        g_pend = NO_PENDING;
+        g_pend2 = NO_PENDING;
+        g_ins = NO_INSERTION;
+        g_ins2 = NO_INSERTION;
         if (NAIVE == 1u) naive_loop();
         else flattened_loop();
         drain_fragments();
