@@ -64,9 +64,11 @@ def patch_file(src: pathlib.Path, rel: str) -> None:
 def compile_set(src: pathlib.Path, out: pathlib.Path, shaders: list, define: str) -> None:
     out.mkdir(parents=True, exist_ok=True)
     for name in shaders:
-        subprocess.run(["glslangValidator", "-V", "--target-env", "vulkan1.2", "-S", "comp", f"-D{define}",
-                        f"-I{src}", "-Ibuild/generated", "-o", str(out / f"{name}.spv"),
-                        str(src / "stages" / f"{name}.comp.glsl")], check=True, stdout=subprocess.DEVNULL)
+        got = subprocess.run(["glslangValidator", "-V", "--target-env", "vulkan1.2", "-S", "comp", f"-D{define}",
+                              f"-I{src}", "-Ibuild/generated", "-o", str(out / f"{name}.spv"),
+                              str(src / "stages" / f"{name}.comp.glsl")], capture_output=True, text=True)
+        if got.returncode != 0:
+            sys.exit(f"make_probes.py: {name} with -D{define} failed to compile:\n{got.stdout}{got.stderr}")
 
 
 def main() -> int:
@@ -77,7 +79,11 @@ def main() -> int:
         sys.exit("make_probes.py: build/generated/ not found: build first (bash .ci/setup.sh)")
     out = pathlib.Path(sys.argv[1])
     with tempfile.TemporaryDirectory() as tmp:
-        tar = subprocess.run(["git", "archive", COMMIT, "shaders"], check=True, capture_output=True).stdout
+        got = subprocess.run(["git", "archive", COMMIT, "shaders"], capture_output=True)
+        if got.returncode != 0:
+            sys.exit(f"make_probes.py: git archive {COMMIT} failed (run in the repository, with its history): "
+                     f"{got.stderr.decode(errors='replace').strip()}")
+        tar = got.stdout
         subprocess.run(["tar", "-x", "-C", tmp], input=tar, check=True)
         src = pathlib.Path(tmp) / "shaders"
         patch_file(src, SIM)
