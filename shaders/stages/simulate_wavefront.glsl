@@ -19,20 +19,11 @@
 // where it took 0.340 (results/perf/h200-2026-12-24g/, h100-2026-12-24b/).
 // Included by simulate.glsl after its bindings and helpers.
 
-// Lane 0's input of round 0: vertex i of the committed state as read (committing the last
-// result on a new frame), moved with the head joint's frame change.
-void wavefront_commit(uint first, uint i, vec4 xl, vec4 vr, out vec3 x, out vec3 v, out float len, out float r) {
-    x = xl.xyz;
-    len = xl.w;
-    v = vr.xyz;
-    r = vr.w;
+// Round 0 on a new frame: lane 0 commits vertex i's last result (as read) to the committed half.
+void wavefront_commit(uint first, uint i, vec4 xl, vec4 vr) {
     if (prm.counts.w == 1u) {
         sim_pos[first + i] = xl;
         sim_vel[first + i] = vr;
-    }
-    if (prm.flags.y == 1u) {
-        x = (prm.frame_change * vec4(x, 1.0)).xyz;
-        v = mat3(prm.frame_change) * v;
     }
 }
 
@@ -112,23 +103,22 @@ void simulate_wavefront() {
             vec3 em_x = vec3(0.0), em_v = vec3(0.0);
             float em_len = 0.0, em_r = 0.0;
             bool emits = false;
-            if (reads && i == 0 && r0 == 0u) {  // the root: only its commit
-                vec3 x0, v0;
-                float l0, rr0;
-                wavefront_commit(first, 0u, cur_xl, cur_vr, x0, v0, l0, rr0);
-            }
+            if (reads && i == 0 && r0 == 0u) wavefront_commit(first, 0u, cur_xl, cur_vr);  // the root: only its commit
             if (mine && i >= 1 && i < int(n)) {
                 uint u = uint(i);
                 vec3 x = in_x, v = in_v;
                 float len = in_len, r = in_r;
-                if (k == 0u) {
+                if (k == 0u) {  // the state as read, in round 0 committed and moved with the head joint's frame change
+                    x = cur_xl.xyz;
+                    len = cur_xl.w;
+                    v = cur_vr.xyz;
+                    r = cur_vr.w;
                     if (r0 == 0u) {
-                        wavefront_commit(first, u, cur_xl, cur_vr, x, v, len, r);
-                    } else {
-                        x = cur_xl.xyz;
-                        len = cur_xl.w;
-                        v = cur_vr.xyz;
-                        r = cur_vr.w;
+                        wavefront_commit(first, u, cur_xl, cur_vr);
+                        if (prm.flags.y == 1u) {
+                            x = (prm.frame_change * vec4(x, 1.0)).xyz;
+                            v = mat3(prm.frame_change) * v;
+                        }
                     }
                 }
                 Ahead cur = predict_from(x, v, len, t_sim, drag, skip_test);
