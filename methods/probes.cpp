@@ -91,6 +91,8 @@ ParamTable ProbesMethod::parameters() const {
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (falls "
                                         "back to the buffer, with a warning, where the device cannot hold the image)"),
+            integer("trace_lanes", 4, 1, 8, "lanes of a subgroup that share a probe's rays (a power of two; the same "
+                                            "coefficients up to the order of their sums; results/perf/h200-2026-12-24h/)"),
             flag("listed", true, "trace only the probes that the vertex list's vertices look up (culled and LOD-skipped "
                                  "hair traces nothing; the same coefficients where they are read)"),
             flag("density_half", true, "with density_image: the image holds 16-bit floats (half its bytes; chosen on the "
@@ -129,9 +131,13 @@ void ProbesMethod::prepare(MethodSetup& s) {
     std::array<float, 81> gi{};
     if (basis_ == PROBES_SG) gi = probes_sg_gram_inverse(float(sharpness));
     gpu::upload(s.gpu, s.res.create("probes_gram_inverse", sizeof(gi)), std::vector<float>(gi.begin(), gi.end()));
+    lanes_ = params_["trace_lanes"].get<uint32_t>();
+    if ((lanes_ & (lanes_ - 1)) != 0 || lanes_ > s.gpu.subgroup_size)
+        fail("method 'probes': trace_lanes {} is not a power of two of at most the device's subgroup size ({})",
+             lanes_, s.gpu.subgroup_size);
     // The listed trace's one indirect dispatch holds at most 65535 groups.
     listed_ = params_["listed"].get<bool>();
-    if (listed_ && probe_count_ > 65535ull * PROBES_TRACE_GROUP) {
+    if (listed_ && uint64_t(probe_count_) * lanes_ > 65535ull * PROBES_TRACE_GROUP) {
         spdlog::warn("method 'probes': {} probes exceed one indirect dispatch; every drawn probe is traced (listed off)",
                      probe_count_);
         listed_ = false;
@@ -169,14 +175,15 @@ private:
 // Compacts the raised probes into probe_list and the trace's indirect dispatch (probes_list.comp.glsl).
 class ListPass : public Pass {
 public:
-    ListPass(gpu::Context& ctx, uint32_t probes) : Pass(ctx), probes_(probes), prog_(program("probes_list")) {}
+    ListPass(gpu::Context& ctx, uint32_t probes, uint32_t lanes)
+        : Pass(ctx), probes_(probes), lanes_(lanes), prog_(program("probes_list")) {}
     std::string name() const override { return "probes_list"; }
     void record(PassContext& pc) override {
-        dispatch_named(pc, prog_, ProbesListPush{probes_}, gpu::groups_for(probes_, prog_.local_size[0]));
+        dispatch_named(pc, prog_, ProbesListPush{probes_, lanes_}, gpu::groups_for(probes_, prog_.local_size[0]));
     }
 
 private:
-    uint32_t probes_;
+    uint32_t probes_, lanes_;
     const gpu::Program& prog_;
 };
 
@@ -184,10 +191,10 @@ class TracePass : public Pass {
 public:
     // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`;
     // `listed` traces the probes of probe_list in one indirect dispatch.
-    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, bool atlas, bool listed,
+    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, uint32_t lanes, bool atlas, bool listed,
               ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
-        : Pass(ctx), push_(push), probe_vertex_(probe_vertex), listed_(listed),
-          prog_(program(atlas ? "probes_trace_atlas" : "probes_trace", {rays, steps, basis, listed ? 1u : 0u},
+        : Pass(ctx), push_(push), probe_vertex_(probe_vertex), listed_(listed), lanes_(lanes),
+          prog_(program(atlas ? "probes_trace_atlas" : "probes_trace", {rays, steps, basis, listed ? 1u : 0u, lanes},
                         listed ? std::vector<std::string>{} : std::vector<std::string>{"probe_list", "probe_list_args"})) {}
     std::string name() const override { return "probes_trace"; }
     void record(PassContext& pc) override {
@@ -208,18 +215,19 @@ public:
 
 private:
     void trace(PassContext& pc, uint32_t first, uint32_t count) {
-        // Chunks within the 65535 work groups every device dispatches along x.
-        const uint32_t chunk = 65535u * prog_.local_size[0];
+        // Chunks within the 65535 work groups every device dispatches along x (lanes_ a probe).
+        const uint32_t chunk = 65535u * (prog_.local_size[0] / lanes_);
         for (uint32_t done = 0; done < count; done += chunk) {
             ProbesTracePush p = push_;
             p.first_probe = first + done;
             p.probe_count = std::min(chunk, count - done);
-            dispatch_named(pc, prog_, p, gpu::groups_for(p.probe_count, prog_.local_size[0]));
+            dispatch_named(pc, prog_, p, gpu::groups_for(p.probe_count * lanes_, prog_.local_size[0]));
         }
     }
     ProbesTracePush push_;
     std::vector<uint32_t> probe_vertex_;
     bool listed_;
+    uint32_t lanes_;
     const gpu::Program& prog_;
 };
 
@@ -251,10 +259,10 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
     if (atlas_) p.push_back(volume_.make_atlas_pass(ctx));
     if (listed_) {
         p.push_back(std::make_unique<MarkPass>(ctx, probe_count_));
-        p.push_back(std::make_unique<ListPass>(ctx, probe_count_));
+        p.push_back(std::make_unique<ListPass>(ctx, probe_count_, lanes_));
     }
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
-                                            basis_, atlas_, listed_, push, probe_vertex_));
+                                            basis_, lanes_, atlas_, listed_, push, probe_vertex_));
     p.push_back(std::make_unique<LookupPass>(ctx, basis_, probe_count_, sharpness));
     return p;
 }
@@ -272,6 +280,7 @@ nlohmann::json ProbesMethod::report() const {
                          {"density_grids", volume_.grids().size() * sizeof(DensityGridGpu)},
                          {"light_visibility", visibility_bytes_}};
     j["listed"] = listed_;
+    j["trace_lanes"] = lanes_;
     if (listed_) {
         j["memory_bytes"]["probe_needed"] = (uint64_t(probe_count_) + 31) / 32 * 4;
         j["memory_bytes"]["probe_list"] = uint64_t(probe_count_) * 4;

@@ -7,4 +7,5 @@ mkdir -p "$2"
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$2/gpu.txt" 2>&1
 RT=1 bash experiments/device/run_full.sh info > /dev/null 2>&1
 export LD_LIBRARY_PATH="/tmp/strandlab-root/usr/lib/x86_64-linux-gnu:/tmp/strandlab-root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
-"$1" info 2>/dev/null | grep -qi nvidia || export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+icd=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+[ -f "$icd" ] && ! "$1" info 2>/dev/null | grep -qi nvidia && export VK_DRIVER_FILES=$icd

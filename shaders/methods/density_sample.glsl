@@ -16,15 +16,18 @@ layout(std430, binding = DENSITY_BINDING) readonly buffer Density { float densit
 #endif
 #endif
 
+// density_coord(g, p): where density_fetch reads p's density, an affine function of p, so a
+// march steps its coordinate by one addition a sample (no per-sample divisions).
 #ifdef DENSITY_ATLAS
 // The texture unit's trilinear filter (8 bits of sub-texel weight on most GPUs). Texels no
 // grid owns are 0 and the border is transparent black, so outside a grid's outermost
 // centres' neighbours this is 0 as the buffer's version is. In units of density_unit(g):
 // the image holds density x voxel size (methods/density_atlas.glsl).
-float density_sample(DensityGridGpu g, vec3 p) {
+vec3 density_coord(DensityGridGpu g, vec3 p) {  // normalized texture coordinates
     vec3 u = (p - g.origin_voxel.xyz) / g.origin_voxel.w;  // voxel centres at integer + 0.5, as texel centres
-    return textureLod(density_atlas, (vec3(g.atlas_origin.xyz) + u) / vec3(textureSize(density_atlas, 0)), 0.0).r;
+    return (vec3(g.atlas_origin.xyz) + u) / vec3(textureSize(density_atlas, 0));
 }
+float density_fetch(DensityGridGpu g, vec3 c) { return textureLod(density_atlas, c, 0.0).r; }
 float density_unit(DensityGridGpu g) { return 1.0 / g.origin_voxel.w; }
 #else
 float density_voxel(DensityGridGpu g, ivec3 c) {
@@ -32,10 +35,10 @@ float density_voxel(DensityGridGpu g, ivec3 c) {
     uvec3 u = uvec3(c);
     return density[g.dims_offset.w + u.x + g.dims_offset.x * (u.y + g.dims_offset.y * u.z)];
 }
-
-// Trilinear between voxel centres; zero beyond the outermost centres' neighbours.
-float density_sample(DensityGridGpu g, vec3 p) {
-    vec3 u = (p - g.origin_voxel.xyz) / g.origin_voxel.w - 0.5;
+vec3 density_coord(DensityGridGpu g, vec3 p) { return (p - g.origin_voxel.xyz) / g.origin_voxel.w - 0.5; }
+// Trilinear between voxel centres (c: voxel units, centres at integers); zero beyond the
+// outermost centres' neighbours.
+float density_fetch(DensityGridGpu g, vec3 u) {
     vec3 b = floor(u);
     vec3 f = u - b;
     ivec3 c = ivec3(b);
@@ -45,8 +48,9 @@ float density_sample(DensityGridGpu g, vec3 p) {
     float c11 = mix(density_voxel(g, c + ivec3(0, 1, 1)), density_voxel(g, c + ivec3(1, 1, 1)), f.x);
     return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
 }
-float density_unit(DensityGridGpu g) { return 1.0; }  // density_sample's value in fibre area per volume
+float density_unit(DensityGridGpu g) { return 1.0; }  // density_fetch's value in fibre area per volume
 #endif
+float density_sample(DensityGridGpu g, vec3 p) { return density_fetch(g, density_coord(g, p)); }
 
 // [t0, t1] of the ray o + t d (t >= 0) inside the box where samples can be non-zero: the
 // grid's box grown by half a voxel, so a march across it integrates every voxel's full
@@ -64,6 +68,14 @@ vec2 density_ray_interval(DensityGridGpu g, vec3 o, vec3 d) {
 }
 
 #ifdef DENSITY_TRANSMITTANCE
+// Samples a march takes between early-stop tests (glslang -DMARCH_BATCH=N overrides it, as
+// experiments/device/shader_set.sh does). 4 on an NVIDIA H200: volume-raymarch's march on
+// every segment of hero 3.096 -> 2.093 ms, probes' trace 3.762 -> 3.184 (2: 2.443 / 3.184;
+// 8: 2.354 / 3.700), results/perf/h200-2026-12-24h/. A CPU, which waits for no fetch, pays
+// for the extra samples instead: 1.24-1.27x on lavapipe (results/perf/lavapipe-2026-12-24-sim/).
+#ifndef MARCH_BATCH
+#define MARCH_BATCH 4
+#endif
 // Transmittance from p along w up to t_max through every groom's grid: prod_g t_g^tau_g
 // (tau_g: expected fibre crossings, `steps` samples at (k + offset) dt from start_offset
 // voxels off p to where the ray leaves the grid). With early_stop a march ends once its
@@ -77,10 +89,15 @@ float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offse
         if (!(t1 > t0)) continue;
         float dt = (t1 - t0) / float(steps), sum = 0.0, t_fibre = models[s].shadow.x;
         float crossings_per_sum = dt * density_unit(g);
-        // The test after every sample: testing every 4 (4 fetches in flight) gave the same
-        // images at 1.24-1.27x the time on lavapipe (results/perf/lavapipe-2026-12-24-sim/).
         float sum_cut = early_stop && t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * crossings_per_sum) : 1e30;
-        for (uint k = 0u; k < steps && sum <= sum_cut; ++k) sum += density_sample(g, p + w * (t0 + (float(k) + offset) * dt));
+        // Sample k at c0 + (k + offset) dc: the coordinate is affine in p.
+        vec3 c0 = density_coord(g, p + w * t0), dc = density_coord(g, p + w * (t0 + dt)) - c0;
+        uint k = 0u;
+        // MARCH_BATCH samples between tests keep that many fetches in flight; samples past
+        // the cut only darken a result that already rounds to 0, so every byte is as with 1.
+        for (; k + MARCH_BATCH <= steps && sum <= sum_cut; k += MARCH_BATCH)
+            for (uint b = 0u; b < MARCH_BATCH; ++b) sum += density_fetch(g, c0 + (float(k + b) + offset) * dc);
+        for (; k < steps && sum <= sum_cut; ++k) sum += density_fetch(g, c0 + (float(k) + offset) * dc);
         T *= crossings_to_transmittance(sum * crossings_per_sum, t_fibre);
         if (early_stop && T < 0.5 / 255.0) return 0.0;
     }

@@ -1,6 +1,7 @@
 #version 460
 // probes_list: the compacted list of the probes probes_mark raised, in probes_trace's
-// indirect dispatch: probe_list_args is (groups of PROBES_TRACE_GROUP lanes, 1, 1, count).
+// indirect dispatch: probe_list_args is (groups of PROBES_TRACE_GROUP lanes, pc.lanes a probe,
+// 1, 1, count).
 // One atomicAdd per subgroup reserves its slots; the list's order varies, its set does not
 // (each probe's coefficients depend on its index alone).
 #extension GL_GOOGLE_include_directive : require
@@ -30,7 +31,7 @@ void main() {
     uint base = 0u;
     if (subgroupElect()) {
         base = atomicAdd(probe_list_args.w, n);
-        atomicMax(probe_list_args.x, (base + n + PROBES_TRACE_GROUP - 1u) / PROBES_TRACE_GROUP);
+        atomicMax(probe_list_args.x, ((base + n) * pc.lanes + PROBES_TRACE_GROUP - 1u) / PROBES_TRACE_GROUP);
     }
     base = subgroupBroadcastFirst(base);
     if (needed) probe_list[base + subgroupBallotExclusiveBitCount(ballot)] = k;

@@ -8,6 +8,9 @@
 // exit, one per-ray jitter). The visibility function is projected into the basis and
 // written as COEFFS floats per probe to `probe_coeffs`. With LISTED, only the probes that
 // listed vertices look up (probe_list; methods/probes.h, `listed`), in an indirect dispatch.
+// LANES adjacent lanes of a subgroup share a probe, each tracing every LANES-th ray, and sum
+// their projections' sums by shuffles: one lane a probe left a fraction of the GPU busy
+// (training-long: 95,000 probes) and its rays' fetches in series.
 // The talk: "a fixed amount of ray traces stochastically to get a spherical visibility
 // function for each shading point and
 // encode it into spherical harmonic or spherical gaussian".
@@ -17,11 +20,13 @@
 #include "shared/push_constants.h"
 #include "methods/density_grid.h"
 #include "methods/probes_basis.h"
+#extension GL_KHR_shader_subgroup_shuffle : require
 layout(local_size_x = PROBES_TRACE_GROUP) in;
 layout(constant_id = 0) const uint RAYS = 32;
 layout(constant_id = 1) const uint STEPS = 24;
 layout(constant_id = 2) const uint BASIS = 0;
 layout(constant_id = 3) const uint LISTED = 0;  // 1: the probes of probe_list (probes_list.comp.glsl)
+layout(constant_id = 4) const uint LANES = 4;  // lanes a probe: a power of two dividing the subgroup
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -38,7 +43,8 @@ layout(std430, binding = 9) readonly buffer ProbeListArgs { uvec4 probe_list_arg
 layout(push_constant) uniform Push { ProbesTracePush pc; };
 
 void main() {
-    uint i = gl_GlobalInvocationID.x;
+    // A probe's lanes are LANES adjacent invocations of one subgroup, so they return together.
+    uint i = gl_GlobalInvocationID.x / LANES, lane = gl_GlobalInvocationID.x % LANES;
     uint probe;
     if (LISTED == 1u) {
         if (i >= probe_list_args.w) return;
@@ -52,7 +58,7 @@ void main() {
     float S[9], Q[9], b[9];
     for (uint k = 0u; k < PROBES_MAX_COEFFS; ++k) { S[k] = 0.0; Q[k] = 0.0; }
     float M = 0.0;
-    for (uint j = 0u; j < RAYS; ++j) {
+    for (uint j = lane; j < RAYS; j += LANES) {
         vec3 wi = probes_ray_direction(q, j, RAYS);
         float jitter = probes_unit(probes_hash(probe * RAYS + j + pc.seed * 0x632BE5ABu));
         float V = density_transmittance(p, wi, 1e30, STEPS, jitter, true, pc.start_offset);
@@ -61,6 +67,14 @@ void main() {
         for (uint k = 0u; k < PROBES_MAX_COEFFS; ++k) { S[k] += b[k] * V; Q[k] += b[k]; }
         M += V;
     }
+    for (uint o = 1u; o < LANES; o <<= 1u) {  // butterfly: every lane of the probe gets the sums
+        for (uint k = 0u; k < PROBES_MAX_COEFFS; ++k) {
+            S[k] += subgroupShuffleXor(S[k], o);
+            Q[k] += subgroupShuffleXor(Q[k], o);
+        }
+        M += subgroupShuffleXor(M, o);
+    }
+    if (lane != 0u) return;
     probes_projection(BASIS, pc.sharpness, S, Q, M, RAYS, b);
     uint n = probes_coeff_count(BASIS);
     for (uint r = 0u; r < n; ++r) {

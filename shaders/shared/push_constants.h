@@ -78,6 +78,7 @@ struct ProbesTracePush {
 // probes_list.comp.glsl.
 struct ProbesListPush {
     uint probe_total;
+    uint lanes;  // probes_trace's lanes a probe (its `trace_lanes`)
 };
 
 // probes_lookup.comp.glsl (and probes_mark.comp.glsl).

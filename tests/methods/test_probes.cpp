@@ -407,9 +407,36 @@ TEST(Probes, BadParametersGiveClearErrors) {
     expect_error({{"sharpness", 0.0}}, "parameter 'sharpness' must be a number [0.5, 64]");
     expect_error({{"start_offset", -1.0}}, "start_offset");
     expect_error({{"seed", -3}}, "parameter 'seed' must be an integer 0..4294967295 (got -3)");
+    expect_error({{"trace_lanes", 3}}, "trace_lanes 3 is not a power of two");
+    expect_error({{"trace_lanes", 16}}, "parameter 'trace_lanes' must be an integer 1..8 (got 16)");
     auto m = create_method("probes");
     EXPECT_THROW(m->configure({{"basis", 2}}), Error);
     EXPECT_THROW(m->configure({{"resolution", 64}}), Error) << "resolution is a scene key, not a parameter";
+}
+
+// trace_lanes splits a probe's rays among adjacent lanes that sum their projections by
+// shuffles: the coefficients are one lane's up to the order of the float sums, on two grids
+// and with a ray count no lane count divides (lanes without a last ray add nothing). A lane
+// that summed the wrong neighbour, or dropped or doubled a ray, moves whole coefficients.
+TEST(Probes, TraceLanesShareAProbesRaysWithTheSameCoefficients) {
+    Scene scene = load_scene(scene_path("small-overflow.json"), {"resolution=64,64"});
+    SceneAssets assets = load_assets(scene);
+    std::vector<float> coeffs[3];
+    const uint32_t lanes[3] = {1, 4, 8};
+    for (int i = 0; i < 3; ++i) {
+        MethodRun run(scene, assets, "probes", {{"grid_resolution", 48}, {"rays", 13}, {"trace_lanes", lanes[i]}});
+        EXPECT_EQ(run.method->report()["trace_lanes"].get<uint32_t>(), lanes[i]);
+        coeffs[i] = run.get<float>("probe_coeffs");
+    }
+    double worst = 0, shadowed = 0;
+    for (int i = 1; i < 3; ++i) {
+        ASSERT_EQ(coeffs[i].size(), coeffs[0].size());
+        for (size_t k = 0; k < coeffs[0].size(); ++k) worst = std::max(worst, double(std::abs(coeffs[i][k] - coeffs[0][k])));
+    }
+    // Coefficient 0 of sh2 is 0.282 x 4 pi x the mean visibility (3.54 when every ray is lit).
+    for (size_t k = 0; k < coeffs[0].size(); k += 4) shadowed += coeffs[0][k] < 3.0f;
+    EXPECT_LT(worst, 1e-5) << "largest coefficient difference";
+    EXPECT_GT(shadowed, 0.2 * coeffs[0].size() / 4) << "the scene has shadowed probes to compare";
 }
 
 // The trace samples the density from the 3D image copy (density_image, the default) or from
@@ -502,7 +529,8 @@ TEST(Probes, TheListedTraceRunsOnTheProbesListedVerticesReadAndChangesNoVisibili
     const auto vertex_probe = listed.get<uint32_t>("vertex_probe");
     const auto probe_vertex = listed.get<uint32_t>("probe_vertex");
     const uint32_t probes = uint32_t(probe_vertex.size()), traced = list_args[0].w;
-    EXPECT_EQ(list_args[0].x, (traced + 63) / 64);
+    const uint32_t lanes = listed.method->report()["trace_lanes"].get<uint32_t>();  // lanes a probe
+    EXPECT_EQ(list_args[0].x, (traced * lanes + 63) / 64);
     std::vector<int> in_list(probes, 0);
     for (uint32_t k = 0; k < traced; ++k) ++in_list.at(probe_list[k]);
     for (uint32_t p = 0; p < probes; ++p) ASSERT_LE(in_list[p], 1) << "probe " << p << " is listed twice";
