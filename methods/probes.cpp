@@ -1,6 +1,7 @@
 #include "methods/probes.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include <spdlog/spdlog.h>
@@ -91,8 +92,9 @@ ParamTable ProbesMethod::parameters() const {
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (falls "
                                         "back to the buffer, with a warning, where the device cannot hold the image)"),
-            integer("trace_lanes", 4, 1, 8, "lanes of a subgroup that share a probe's rays (a power of two; the same "
-                                            "coefficients up to the order of their sums; results/perf/h200-2026-12-24h/)"),
+            integer("trace_lanes", 8, 1, 8, "lanes of a subgroup that share a probe's rays (a power of two, at most the "
+                                            "subgroup; the same coefficients up to the order of their sums; 8 the "
+                                            "fastest on training-long on an H200, results/perf/h200-2026-12-24h/)"),
             flag("listed", true, "trace only the probes that the vertex list's vertices look up (culled and LOD-skipped "
                                  "hair traces nothing; the same coefficients where they are read)"),
             flag("density_half", true, "with density_image: the image holds 16-bit floats (half its bytes; chosen on the "
@@ -132,9 +134,13 @@ void ProbesMethod::prepare(MethodSetup& s) {
     if (basis_ == PROBES_SG) gi = probes_sg_gram_inverse(float(sharpness));
     gpu::upload(s.gpu, s.res.create("probes_gram_inverse", sizeof(gi)), std::vector<float>(gi.begin(), gi.end()));
     lanes_ = params_["trace_lanes"].get<uint32_t>();
-    if ((lanes_ & (lanes_ - 1)) != 0 || lanes_ > s.gpu.subgroup_size)
-        fail("method 'probes': trace_lanes {} is not a power of two of at most the device's subgroup size ({})",
-             lanes_, s.gpu.subgroup_size);
+    if ((lanes_ & (lanes_ - 1)) != 0) fail("method 'probes': trace_lanes {} is not a power of two", lanes_);
+    if (s.gpu.subgroup_size == 0 || lanes_ > s.gpu.subgroup_size) {  // a probe's lanes share one subgroup
+        const uint32_t fit = std::max<uint32_t>(std::bit_floor(std::max<uint32_t>(s.gpu.subgroup_size, 1)), 1);
+        spdlog::warn("method 'probes': trace_lanes {} exceeds the device's subgroup size {}; using {}", lanes_,
+                     s.gpu.subgroup_size, fit);
+        lanes_ = fit;
+    }
     // The listed trace's one indirect dispatch holds at most 65535 groups.
     listed_ = params_["listed"].get<bool>();
     if (listed_ && uint64_t(probe_count_) * lanes_ > 65535ull * PROBES_TRACE_GROUP) {

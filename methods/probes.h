@@ -20,7 +20,7 @@
 //   steps           int    24    samples per grid a ray crosses (1..1024)
 //   start_offset    float  0.0   voxels skipped from the probe (0 was best on the training scenes)
 //   seed            int    1     seeds the per-probe rotations and jitter (the same every frame)
-//   trace_lanes     int    4     lanes of a subgroup sharing a probe's rays (a power of two; speed only)
+//   trace_lanes     int    8     lanes of a subgroup sharing a probe's rays (a power of two; speed only)
 //   listed          bool   true  trace only the probes the vertex list's vertices look up
 //                                (probes_mark raises them, probes_list compacts them)
 // Bases, ray set and projection: shaders/methods/probes_basis.h.
@@ -72,7 +72,7 @@ public:
 
 private:
     DensityVolume volume_;
-    uint32_t basis_ = shader::PROBES_SH2, probe_count_ = 0, lanes_ = 4;  // lanes_: trace_lanes
+    uint32_t basis_ = shader::PROBES_SH2, probe_count_ = 0, lanes_ = 8;  // lanes_: trace_lanes
     std::vector<uint32_t> probe_vertex_;  // each probe's vertex, ascending (probes_layout)
     uint64_t vertex_count_ = 0, visibility_bytes_ = 0;
     bool atlas_ = false;  // the trace samples the density_atlas image (density_image)

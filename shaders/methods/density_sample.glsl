@@ -72,7 +72,7 @@ vec2 density_ray_interval(DensityGridGpu g, vec3 o, vec3 d) {
 // experiments/device/shader_set.sh does). 4 on an NVIDIA H200: volume-raymarch's march on
 // every segment of hero 3.096 -> 2.093 ms, probes' trace 3.762 -> 3.184 (2: 2.443 / 3.184;
 // 8: 2.354 / 3.700), results/perf/h200-2026-12-24h/. A CPU, which waits for no fetch, pays
-// for the extra samples instead: 1.24-1.27x on lavapipe (results/perf/lavapipe-2026-12-24-sim/).
+// for the extra samples instead: 1.11x on lavapipe (results/perf/lavapipe-2026-12-24-march/).
 #ifndef MARCH_BATCH
 #define MARCH_BATCH 4
 #endif

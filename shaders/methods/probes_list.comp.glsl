@@ -1,7 +1,7 @@
 #version 460
 // probes_list: the compacted list of the probes probes_mark raised, in probes_trace's
-// indirect dispatch: probe_list_args is (groups of PROBES_TRACE_GROUP lanes, pc.lanes a probe,
-// 1, 1, count).
+// indirect dispatch: probe_list_args is (groups of PROBES_TRACE_GROUP lanes for count probes
+// of pc.lanes lanes each, 1, 1, count).
 // One atomicAdd per subgroup reserves its slots; the list's order varies, its set does not
 // (each probe's coefficients depend on its index alone).
 #extension GL_GOOGLE_include_directive : require

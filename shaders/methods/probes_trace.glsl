@@ -26,7 +26,7 @@ layout(constant_id = 0) const uint RAYS = 32;
 layout(constant_id = 1) const uint STEPS = 24;
 layout(constant_id = 2) const uint BASIS = 0;
 layout(constant_id = 3) const uint LISTED = 0;  // 1: the probes of probe_list (probes_list.comp.glsl)
-layout(constant_id = 4) const uint LANES = 4;  // lanes a probe: a power of two dividing the subgroup
+layout(constant_id = 4) const uint LANES = 8;  // lanes a probe: a power of two dividing the subgroup
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };

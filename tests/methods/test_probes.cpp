@@ -407,7 +407,7 @@ TEST(Probes, BadParametersGiveClearErrors) {
     expect_error({{"sharpness", 0.0}}, "parameter 'sharpness' must be a number [0.5, 64]");
     expect_error({{"start_offset", -1.0}}, "start_offset");
     expect_error({{"seed", -3}}, "parameter 'seed' must be an integer 0..4294967295 (got -3)");
-    expect_error({{"trace_lanes", 3}}, "trace_lanes 3 is not a power of two");
+    expect_error({{"trace_lanes", 6}}, "trace_lanes 6 is not a power of two");
     expect_error({{"trace_lanes", 16}}, "parameter 'trace_lanes' must be an integer 1..8 (got 16)");
     auto m = create_method("probes");
     EXPECT_THROW(m->configure({{"basis", 2}}), Error);
