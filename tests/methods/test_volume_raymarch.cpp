@@ -539,3 +539,119 @@ TEST(VolumeRaymarch, LightsSharingADirectionMarchOnceWithTheSameResult) {
     }
     EXPECT_GT(differ, 0) << "the two directions must give different shadows";
 }
+
+namespace {
+// Two blocks of horizontal fibres with a gap of empty bricks between them, and probe strands
+// under, between and beside them: rays leave hair, cross empty bricks and enter hair again.
+struct Gap : Custom {
+    explicit Gap(std::vector<Light> lights) : Custom(std::move(lights)) {
+        for (float y0 : {1.60f, 1.52f})
+            for (int j = 0; j < 3; ++j)
+                for (int k = 0; k <= 40; ++k) {
+                    float z = -0.04f + k * 0.002f, y = y0 - j * 0.003f;
+                    strand({-0.04f, y, z}, {0.02f, y, z}, 8, 2e-4f);
+                }
+        strand({-0.03f, 1.50f, 0.001f}, {0.03f, 1.50f, 0.001f}, 12, 1e-7f);
+        strand({-0.03f, 1.56f, -0.01f}, {0.03f, 1.57f, 0.02f}, 12, 1e-7f);
+        strand({0.035f, 1.50f, -0.04f}, {0.04f, 1.61f, 0.04f}, 12, 1e-7f);
+    }
+};
+
+std::vector<Light> gap_lights() {
+    Light env;
+    env.type = LightType::Environment;
+    return {directional({0, -1, 0}), directional({0.3f, -1, 0.2f}), directional({-0.7f, -0.6f, 0.4f}),
+            directional({0.5f, 1, -0.3f}), directional({1, 0, 0}), point({0.01f, 1.7f, 0.0f}), env};
+}
+}  // namespace
+
+// The density pass marks exactly the bricks whose samples can read a non-zero voxel (its
+// own voxels and one more on each side, methods/density_grid.h), every grid's from its first
+// brick, and gives each brick its distance to the nearest mark: both recomputed here from the
+// downloaded density. A mark missing, or a distance too long, would let empty_skip drop
+// density; the scene leaves most bricks empty, so marking everything fails too.
+TEST(DensityVolume, OccupancyMarksTheBricksWhoseSamplesCanReadDensityAndTheirDistance) {
+    Scene scene = load_scene(scene_path("small-overflow.json"), {"resolution=64,64"});
+    SceneAssets assets = load_assets(scene);
+    MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 96}, {"empty_skip", true}});
+    EXPECT_EQ(run.method->report()["memory_bytes"]["density_empty"].get<uint64_t>(), run.volume().bricks() * 4);
+    auto grids = run.volume().download(context(), run.renderer->resources());
+    auto occupancy = run.volume().download_bricks(context(), run.renderer->resources(), "density_occupancy");
+    auto empty = run.volume().download_bricks(context(), run.renderer->resources(), "density_empty");
+    ASSERT_EQ(empty.size(), occupancy.size());
+    ASSERT_EQ(grids.size(), 2u);
+    const int B = int(shader::DENSITY_BRICK);
+    size_t marked = 0, expected_total = 0, far = 0;
+    for (size_t gi = 0; gi < grids.size(); ++gi) {
+        const VoxelGrid& g = grids[gi];
+        const auto& gpu_grid = run.volume().grids()[gi];
+        const glm::uvec3 nb = density_bricks(gpu_grid);
+        const glm::ivec3 dims(g.dims);
+        for (uint32_t bz = 0; bz < nb.z; ++bz)
+            for (uint32_t by = 0; by < nb.y; ++by)
+                for (uint32_t bx = 0; bx < nb.x; ++bx) {
+                    bool any = false;
+                    const glm::ivec3 lo = glm::ivec3(bx, by, bz) * B - 1, hi = lo + B + 1;
+                    for (int z = std::max(lo.z, 0); z <= std::min(hi.z, dims.z - 1) && !any; ++z)
+                        for (int y = std::max(lo.y, 0); y <= std::min(hi.y, dims.y - 1) && !any; ++y)
+                            for (int x = std::max(lo.x, 0); x <= std::min(hi.x, dims.x - 1) && !any; ++x)
+                                any = g.values[x + size_t(dims.x) * (y + size_t(dims.y) * z)] != 0.f;
+                    const size_t b = gpu_grid.atlas_origin.w + bx + nb.x * (by + size_t(nb.y) * bz);
+                    ASSERT_LT(b, occupancy.size());
+                    ASSERT_EQ(occupancy[b] != 0u, any) << "grid " << gi << " brick " << bx << "," << by << "," << bz;
+                    marked += any;
+                    ++expected_total;
+                }
+        // Each brick's Chebyshev distance to the nearest marked one, capped.
+        const int cap = int(shader::DENSITY_EMPTY_MAX);
+        for (int bz = 0; bz < int(nb.z); ++bz)
+            for (int by = 0; by < int(nb.y); ++by)
+                for (int bx = 0; bx < int(nb.x); ++bx) {
+                    int d = cap;
+                    for (int z = 0; z < int(nb.z); ++z)
+                        for (int y = 0; y < int(nb.y); ++y)
+                            for (int x = 0; x < int(nb.x); ++x)
+                                if (occupancy[gpu_grid.atlas_origin.w + x + nb.x * (y + size_t(nb.y) * z)])
+                                    d = std::min(d, std::max({std::abs(x - bx), std::abs(y - by), std::abs(z - bz)}));
+                    const size_t b = gpu_grid.atlas_origin.w + bx + nb.x * (by + size_t(nb.y) * bz);
+                    ASSERT_EQ(empty[b], uint32_t(d)) << "grid " << gi << " brick " << bx << "," << by << "," << bz;
+                    far += d > 1;
+                }
+    }
+    EXPECT_GT(far, 0u) << "some empty bricks must be two or more from the hair";
+    EXPECT_EQ(occupancy.size(), expected_total) << "every grid's bricks, one after the other";
+    EXPECT_GT(marked, 0u);
+    EXPECT_LT(marked, expected_total * 9 / 10) << "the scene must leave bricks empty";
+}
+
+// empty_skip leaves out only samples that are exactly 0, so every byte is as without it:
+// from the buffer and from the 3D image, with and without early stop, for rays along an
+// axis, oblique, upwards, sideways, to a point light and the environment's directions, that
+// cross the gap between two blocks of hair.
+TEST(VolumeRaymarch, EmptySkipLeavesEveryByteAsItWas) {
+    Gap s(gap_lights());
+    for (bool image : {false, true})
+        for (bool stop : {false, true}) {
+            std::vector<uint32_t> vis[2];
+            for (int skip = 0; skip < 2; ++skip) {
+                MethodRun run(s.scene, s.assets, "volume-raymarch",
+                              {{"grid_resolution", 64}, {"density_image", image}, {"early_stop", stop}, {"empty_skip", skip == 1}});
+                EXPECT_EQ(run.method->report()["empty_skip"].get<bool>(), skip == 1);
+                vis[skip] = run.get<uint32_t>("light_visibility");
+                EXPECT_EQ(run.method->report()["memory_bytes"].contains("density_empty"), skip == 1);
+                if (!skip) continue;
+                auto empty = run.volume().download_bricks(context(), run.renderer->resources(), "density_empty");
+                EXPECT_GT(*std::max_element(empty.begin(), empty.end()), 1u) << "the gap must hold boxes of empty bricks";
+            }
+            ASSERT_EQ(vis[0], vis[1]) << "density_image " << image << ", early_stop " << stop;
+            size_t shadowed = 0, lit = 0;
+            for (uint32_t x : vis[0])
+                for (int l = 0; l < 4; ++l) {
+                    uint32_t byte = (x >> (8 * l)) & 255u;
+                    shadowed += byte > 0u && byte < 250u;
+                    lit += byte == 255u;
+                }
+            EXPECT_GT(shadowed, vis[0].size() / 4) << "the hair must shadow itself across the gap";
+            EXPECT_GT(lit, 0u);
+        }
+}
