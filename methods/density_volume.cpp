@@ -37,15 +37,10 @@ DensityGridGpu density_grid_layout(const Bounds& bounds, uint32_t resolution, ui
     return g;
 }
 
-glm::uvec3 density_bricks(const DensityGridGpu& g) {
-    return (glm::uvec3(g.dims_offset) + shader::DENSITY_BRICK - 1u) / shader::DENSITY_BRICK;
-}
-
-void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, bool bricks) {
+void DensityVolume::prepare(MethodSetup& s, uint32_t resolution) {
     grids_.clear();
     groom_names_.clear();
     voxels_ = 0;
-    bricks_ = 0;
     atlas_extent_ = {1, 1, 0};
     for (auto& groom : s.assets.grooms) {
         // Same bounds as the renderer's ModelGpu bounds_lo/hi.
@@ -53,9 +48,7 @@ void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, bool bricks) {
         voxels_ += uint64_t(g.dims_offset.x) * g.dims_offset.y * g.dims_offset.z;
         // Stacked along z in the atlas, one slice of zeros after the previous grid.
         if (!grids_.empty()) atlas_extent_.depth += 1;
-        g.atlas_origin = glm::uvec4(0, 0, atlas_extent_.depth, uint32_t(bricks_));
-        const glm::uvec3 b = density_bricks(g);
-        bricks_ += uint64_t(b.x) * b.y * b.z;
+        g.atlas_origin = glm::uvec4(0, 0, atlas_extent_.depth, 0);
         atlas_extent_.width = std::max(atlas_extent_.width, g.dims_offset.x);
         atlas_extent_.height = std::max(atlas_extent_.height, g.dims_offset.y);
         atlas_extent_.depth += g.dims_offset.z;
@@ -71,13 +64,6 @@ void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, bool bricks) {
     // Shared: the simulation, the skin shadows and a method may each build the volume; the last
     // to prepare it provides it (PassGraph::compile keeps its pass).
     s.res.create_shared("density", std::max<uint64_t>(voxels_, 1) * 4);
-    if (bricks) {
-        s.res.create_shared("density_occupancy", std::max<uint64_t>(bricks_, 1) * 4);
-        s.res.create_shared("density_empty", std::max<uint64_t>(bricks_, 1) * 4);
-    } else {
-        bricks_ = 0;  // bytes() and the report count none
-    }
-    with_bricks_ = bricks;
     auto& gb = s.res.create_shared("density_grids", std::max<size_t>(grids_.size(), 1) * sizeof(DensityGridGpu));
     if (!grids_.empty()) gpu::upload(s.gpu, gb, grids_);
 }
@@ -85,21 +71,14 @@ void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, bool bricks) {
 namespace {
 class DensityPass : public Pass {
 public:
-    // With `bricks` the resolve also marks `density_occupancy` and a dispatch a grid writes
-    // `density_empty`.
-    DensityPass(gpu::Context& ctx, std::vector<DensityGridGpu> grids, bool bricks)
-        : Pass(ctx), grids_(std::move(grids)), bricks_(bricks), splat_(program("density_splat")),
-          resolve_(program("density_resolve", {uint32_t(bricks)},
-                           bricks ? std::vector<std::string>{} : std::vector<std::string>{"density_occupancy"})),
-          // Only with bricks: a pass declares every program's bindings.
-          empty_(bricks ? &program("density_empty") : nullptr) {
-        if (bricks) touches({}, {"density", "density_occupancy"});  // cleared here
-        else touches({}, {"density"});
+    DensityPass(gpu::Context& ctx, std::vector<DensityGridGpu> grids)
+        : Pass(ctx), grids_(std::move(grids)), splat_(program("density_splat")), resolve_(program("density_resolve")) {
+        touches({}, {"density"});  // cleared here
     }
     std::string name() const override { return "density"; }
     void record(PassContext& pc) override {
-        vkCmdFillBuffer(pc.cmd, pc.res.get("density").buffer, 0, VK_WHOLE_SIZE, 0u);
-        if (bricks_) vkCmdFillBuffer(pc.cmd, pc.res.get("density_occupancy").buffer, 0, VK_WHOLE_SIZE, 0u);
+        auto& density = pc.res.get("density");
+        vkCmdFillBuffer(pc.cmd, density.buffer, 0, VK_WHOLE_SIZE, 0u);
         gpu::compute_barrier(pc.cmd);
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
             dispatch_named(pc, splat_, shader::ModelPush{m},
@@ -110,19 +89,11 @@ public:
             uint32_t groups = std::min<uint32_t>(gpu::groups_for(n, resolve_.local_size[0]), 4096);
             dispatch_named(pc, resolve_, shader::DensityResolvePush{g}, groups);
         }
-        if (!bricks_) return;
-        gpu::compute_barrier(pc.cmd);
-        for (uint32_t g = 0; g < grids_.size(); ++g) {
-            const glm::uvec3 b = density_bricks(grids_[g]);
-            dispatch_named(pc, *empty_, shader::DensityResolvePush{g}, gpu::groups_for(b.x * b.y * b.z, empty_->local_size[0]));
-        }
     }
 
 private:
     std::vector<DensityGridGpu> grids_;
-    bool bricks_;
     const gpu::Program &splat_, &resolve_;
-    const gpu::Program* empty_;
 };
 
 // Stores the resolved grids into the atlas image (shaders/methods/density_atlas.comp.glsl),
@@ -146,7 +117,7 @@ private:
 };
 }  // namespace
 
-PassPtr DensityVolume::make_pass(gpu::Context& ctx) const { return std::make_unique<DensityPass>(ctx, grids_, with_bricks_); }
+PassPtr DensityVolume::make_pass(gpu::Context& ctx) const { return std::make_unique<DensityPass>(ctx, grids_); }
 
 namespace {
 VkFormat atlas_format(bool half) { return half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT; }
@@ -191,7 +162,6 @@ nlohmann::json DensityVolume::report() const {
                          {"bytes", uint64_t(grids_[g].dims_offset.x) * grids_[g].dims_offset.y * grids_[g].dims_offset.z * 4}});
     return {{"grids", grids},
             {"bytes", bytes()},
-            {"occupancy_bricks", bricks_},
             {"notes", "one grid per groom from the current strand positions (fixed-point atomic splat, resolved to "
                       "float); hair only: meshes (the head) do not enter the volume"}};
 }
@@ -210,12 +180,6 @@ std::vector<VoxelGrid> DensityVolume::download(gpu::Context& ctx, Resources& res
         out.push_back(std::move(v));
     }
     return out;
-}
-
-std::vector<uint32_t> DensityVolume::download_bricks(gpu::Context& ctx, Resources& res, const std::string& buffer) const {
-    auto all = gpu::download<uint32_t>(ctx, res.get(buffer));
-    all.resize(bricks_);
-    return all;
 }
 
 void DensityVolume::write_vdb(gpu::Context& ctx, Resources& res, const std::filesystem::path& file) const {

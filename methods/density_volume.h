@@ -23,8 +23,6 @@ namespace strandlab {
 
 // The grid of one groom's bounds at `resolution` (2..DENSITY_MAX_RESOLUTION, else throws).
 shader::DensityGridGpu density_grid_layout(const Bounds& bounds, uint32_t resolution, uint32_t first_voxel);
-// Occupancy bricks of a grid along each axis (DENSITY_BRICK voxels a side, the last partial).
-glm::uvec3 density_bricks(const shader::DensityGridGpu& g);
 
 // Writes the volume's grids to an OpenVDB file: OfflineServices::vdb_writer (the full
 // `strandlab` binary), empty in `strandlab-rt`.
@@ -33,12 +31,10 @@ using DensityVdbWriter = std::function<void(const std::filesystem::path&, const 
 class DensityVolume {
 public:
     // Lays out one grid per groom and creates the buffers `density` (float per voxel) and
-    // `density_grids` (DensityGridGpu per groom), and with `bricks` `density_occupancy` and
-    // `density_empty` (uint per occupancy brick, for empty_skip). Throws for a resolution outside
+    // `density_grids` (DensityGridGpu per groom). Throws for a resolution outside
     // 2..256 or a volume larger than the device's largest storage buffer.
-    void prepare(MethodSetup& s, uint32_t resolution, bool bricks = false);
-    // The per-frame pass `density`: clear, splat every segment, resolve to float (with bricks:
-    // and mark the occupied bricks, then each brick's distance to a marked one).
+    void prepare(MethodSetup& s, uint32_t resolution);
+    // The per-frame pass `density`: clear, splat every segment, resolve to float.
     PassPtr make_pass(gpu::Context& ctx) const;
     // The 3D image `density_atlas` that holds every grid at its atlas_origin (density x voxel
     // size, crossings per voxel length: in range at any scene scale), for the texture unit's
@@ -64,15 +60,12 @@ public:
 
     const std::vector<shader::DensityGridGpu>& grids() const { return grids_; }
     uint64_t voxels() const { return voxels_; }
-    uint64_t bricks() const { return bricks_; }  // 0 without bricks
-    uint64_t bytes() const { return (voxels_ + 2 * bricks_) * 4 + grids_.size() * sizeof(shader::DensityGridGpu); }
+    uint64_t bytes() const { return voxels_ * 4 + grids_.size() * sizeof(shader::DensityGridGpu); }
     nlohmann::json report() const;
 
     // The grids after a frame (downloads `density`), named "density" for the first groom
     // and "density_<groom name>" for the others.
     std::vector<VoxelGrid> download(gpu::Context& ctx, Resources& res) const;
-    // `density_occupancy` or `density_empty` after a frame: one uint per brick, every grid's in turn.
-    std::vector<uint32_t> download_bricks(gpu::Context& ctx, Resources& res, const std::string& buffer) const;
     // Downloads and writes the grids with the offline services' VDB writer; throws if none is set.
     void write_vdb(gpu::Context& ctx, Resources& res, const std::filesystem::path& file) const;
 
@@ -80,8 +73,6 @@ private:
     std::vector<shader::DensityGridGpu> grids_;
     std::vector<std::string> groom_names_;
     uint64_t voxels_ = 0;
-    uint64_t bricks_ = 0;
-    bool with_bricks_ = false;
     VkExtent3D atlas_extent_{1, 1, 1};
     bool atlas_half_ = false;
 };

@@ -95,8 +95,6 @@ ParamTable ProbesMethod::parameters() const {
             integer("trace_lanes", 8, 1, 8, "lanes of a subgroup that share a probe's rays (a power of two, at most the "
                                             "subgroup; the same coefficients up to the order of their sums; 8 the "
                                             "fastest on training-long on an H200, results/perf/h200-2026-12-24h/)"),
-            flag("empty_skip", false, "skip the density's empty bricks of 8^3 voxels (`density_occupancy`; the same "
-                                      "coefficients: every sample skipped is exactly 0)"),
             flag("listed", true, "trace only the probes that the vertex list's vertices look up (culled and LOD-skipped "
                                  "hair traces nothing; the same coefficients where they are read)"),
             flag("density_half", true, "with density_image: the image holds 16-bit floats (half its bytes; chosen on the "
@@ -108,7 +106,7 @@ void ProbesMethod::prepare(MethodSetup& s) {
     const double sharpness = params_["sharpness"].get<double>();
     basis_ = probes_basis_from_name(params_["basis"].get<std::string>());
 
-    volume_.prepare(s, uint32_t(res), params_["empty_skip"].get<bool>());
+    volume_.prepare(s, uint32_t(res));
     atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "probes", params_["density_half"].get<bool>());
     std::vector<const Groom*> grooms;
     std::vector<uint32_t> first;
@@ -200,17 +198,11 @@ public:
     // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`;
     // `listed` traces the probes of probe_list in one indirect dispatch.
     TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, uint32_t lanes, bool atlas, bool listed,
-              bool empty_skip, ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
+              ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
         : Pass(ctx), push_(push), probe_vertex_(probe_vertex), listed_(listed), lanes_(lanes),
-          prog_(program(atlas ? "probes_trace_atlas" : "probes_trace",
-                        {rays, steps, basis, listed ? 1u : 0u, lanes, uint32_t(empty_skip)}, unused(listed, empty_skip))) {}
+          prog_(program(atlas ? "probes_trace_atlas" : "probes_trace", {rays, steps, basis, listed ? 1u : 0u, lanes},
+                        listed ? std::vector<std::string>{} : std::vector<std::string>{"probe_list", "probe_list_args"})) {}
     std::string name() const override { return "probes_trace"; }
-    static std::vector<std::string> unused(bool listed, bool empty_skip) {
-        std::vector<std::string> u;
-        if (!listed) u.insert(u.end(), {"probe_list", "probe_list_args"});
-        if (!empty_skip) u.push_back("density_empty");
-        return u;
-    }
     void record(PassContext& pc) override {
         if (listed_) {
             bind_named(pc, prog_, push_);
@@ -276,8 +268,7 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
         p.push_back(std::make_unique<ListPass>(ctx, probe_count_, lanes_));
     }
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
-                                            basis_, lanes_, atlas_, listed_, params_["empty_skip"].get<bool>(), push,
-                                            probe_vertex_));
+                                            basis_, lanes_, atlas_, listed_, push, probe_vertex_));
     p.push_back(std::make_unique<LookupPass>(ctx, basis_, probe_count_, sharpness));
     return p;
 }
@@ -292,15 +283,10 @@ nlohmann::json ProbesMethod::report() const {
                          {"vertex_probe", vertex_count_ * 4},
                          {"probes_gram_inverse", 81 * 4},
                          {"density", volume_.voxels() * 4},
-                                                  {"density_grids", volume_.grids().size() * sizeof(DensityGridGpu)},
+                         {"density_grids", volume_.grids().size() * sizeof(DensityGridGpu)},
                          {"light_visibility", visibility_bytes_}};
     j["listed"] = listed_;
     j["trace_lanes"] = lanes_;
-    j["empty_skip"] = params_["empty_skip"].get<bool>();
-    if (volume_.bricks()) {
-        j["memory_bytes"]["density_occupancy"] = volume_.bricks() * 4;
-        j["memory_bytes"]["density_empty"] = volume_.bricks() * 4;
-    }
     if (listed_) {
         j["memory_bytes"]["probe_needed"] = (uint64_t(probe_count_) + 31) / 32 * 4;
         j["memory_bytes"]["probe_list"] = uint64_t(probe_count_) * 4;

@@ -24,8 +24,6 @@ ParamTable VolumeRaymarchMethod::parameters() const {
             flag("density_half", true, "with density_image: the image holds 16-bit floats (half its bytes; chosen on the "
                                       "training scenes: the same error, 0.80x the march on an H200)"),
             flag("early_stop", true, "stop a march once its transmittance rounds to 0 in 8 bits"),
-            flag("empty_skip", false, "skip the density's empty bricks of 8^3 voxels (`density_occupancy`; the same "
-                                      "bytes: every sample skipped is exactly 0)"),
             flag("share_directions", true, "lights whose shadow rays coincide (one direction, or one position) march once"),
             text("dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)")};
 }
@@ -35,7 +33,7 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     std::string vdb = params_["dump_vdb"].get<std::string>();
     if (!vdb.empty() && !offline_services().vdb_writer) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
 
-    volume_.prepare(s, uint32_t(res), params_["empty_skip"].get<bool>());
+    volume_.prepare(s, uint32_t(res));
     atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "volume-raymarch", params_["density_half"].get<bool>());
     uint64_t vertices = 0;
     for (auto& m : s.setup.models) vertices += m.vertex_count;
@@ -49,14 +47,12 @@ namespace {
 class RaymarchPass : public Pass {
 public:
     RaymarchPass(gpu::Context& ctx, uint32_t steps, uint32_t environment_steps, float start_offset, bool atlas,
-                 bool early_stop, bool share, bool empty_skip)
+                 bool early_stop, bool share)
         : Pass(ctx),
           offset_(start_offset),
           // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
           prog_(program(atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
-                        {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps,
-                         uint32_t(empty_skip)},
-                        empty_skip ? std::vector<std::string>{} : std::vector<std::string>{"density_empty"})) {}
+                        {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps})) {}
     std::string name() const override { return "volume_raymarch"; }
     void record(PassContext& pc) override {
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) dispatch_listed(pc, prog_, shader::RaymarchPush{m, offset_}, m);
@@ -75,7 +71,7 @@ std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
                                                params_["environment_steps"].get<uint32_t>(), params_["start_offset"].get<float>(),
                                                atlas_, params_["early_stop"].get<bool>(),
-                                               params_["share_directions"].get<bool>(), params_["empty_skip"].get<bool>()));
+                                               params_["share_directions"].get<bool>()));
     return p;
 }
 
@@ -88,14 +84,9 @@ nlohmann::json VolumeRaymarchMethod::report() const {
     nlohmann::json j;
     j["offline_s"] = 0.0;
     j["memory_bytes"] = {{"density", volume_.voxels() * 4},
-                                                  {"density_grids", volume_.grids().size() * sizeof(shader::DensityGridGpu)},
+                         {"density_grids", volume_.grids().size() * sizeof(shader::DensityGridGpu)},
                          {"light_visibility", visibility_bytes_}};
     j["density_read"] = volume_.read_description(atlas_);
-    j["empty_skip"] = params_["empty_skip"].get<bool>();
-    if (volume_.bricks()) {
-        j["memory_bytes"]["density_occupancy"] = volume_.bricks() * 4;
-        j["memory_bytes"]["density_empty"] = volume_.bricks() * 4;
-    }
     if (atlas_) {
         const VkExtent3D e = volume_.atlas_extent();
         j["memory_bytes"]["density_atlas"] = volume_.atlas_bytes();

@@ -3,9 +3,7 @@
 // the volume declared at that binding: the buffer `density`, or with DENSITY_ATLAS defined
 // its 3D image `density_atlas` (each grid at its atlas_origin). Otherwise include after
 // declaring one of them yourself. Define DENSITY_TRANSMITTANCE, with `frame`, `models` and
-// `grids` declared before the include, to have density_transmittance; with
-// DENSITY_OCCUPANCY_BINDING too, and a bool EMPTY_SKIP declared, it skips the bricks that
-// `density_empty` marks empty where EMPTY_SKIP is true.
+// `grids` declared before the include, to have density_transmittance.
 #ifndef STRANDLAB_DENSITY_SAMPLE_GLSL
 #define STRANDLAB_DENSITY_SAMPLE_GLSL
 #include "methods/density_grid.h"
@@ -70,9 +68,6 @@ vec2 density_ray_interval(DensityGridGpu g, vec3 o, vec3 d) {
 }
 
 #ifdef DENSITY_TRANSMITTANCE
-#ifdef DENSITY_OCCUPANCY_BINDING
-layout(std430, binding = DENSITY_OCCUPANCY_BINDING) readonly buffer DensityEmpty { uint density_empty[]; };
-#endif
 // Samples a march takes between early-stop tests (glslang -DMARCH_BATCH=N overrides it, as
 // experiments/device/shader_set.sh does). 4 on an NVIDIA H200: volume-raymarch's march on
 // every segment of hero 3.096 -> 2.093 ms, probes' trace 3.762 -> 3.184 (2: 2.443 / 3.184;
@@ -81,49 +76,6 @@ layout(std430, binding = DENSITY_OCCUPANCY_BINDING) readonly buffer DensityEmpty
 #ifndef MARCH_BATCH
 #define MARCH_BATCH 4
 #endif
-#ifdef DENSITY_OCCUPANCY_BINDING
-// The sum of density_transmittance's samples k < steps at c0 + (k + offset) dc (stopping
-// past sum_cut as it does) without samples in bricks that `density_empty` marks empty: each
-// of those is exactly 0, so the sum is the same float. Each iteration looks up the brick of
-// sample k; in an empty one at distance d it jumps past the box of bricks within d - 1, all
-// empty, to the first sample beyond the box's exit plane; then it takes MARCH_BATCH samples
-// (wherever they fall: taking a sample is never wrong). A sample's brick comes from its voxel
-// coordinate (p0 + (k + offset) dp - origin) / voxel, and the exit from the plane in k: both
-// off by rounding, far below the half voxel the marking covers around each brick.
-float density_march_skipping(DensityGridGpu g, vec3 c0, vec3 dc, vec3 p0, vec3 dp, uint steps, float offset, float sum_cut) {
-    const float B = float(DENSITY_BRICK);
-    ivec3 nb = ivec3((g.dims_offset.xyz + DENSITY_BRICK - 1u) / DENSITY_BRICK), last = nb - 1;
-    vec3 v0 = (p0 - g.origin_voxel.xyz) / g.origin_voxel.w, dv = dp / g.origin_voxel.w;
-    bvec3 up = greaterThan(dv, vec3(0.0)), flat_axis = lessThan(abs(dv), vec3(1e-30));
-    vec3 inv = 1.0 / mix(dv, vec3(1.0), flat_axis);
-    float sum = 0.0;
-    uint k = 0u;
-    while (k < steps && sum <= sum_cut) {
-        ivec3 b = clamp(ivec3(floor((v0 + (float(k) + offset) * dv) / B)), ivec3(0), last);
-        int d = int(density_empty[g.atlas_origin.w + uint(b.x + nb.x * (b.y + nb.y * b.z))]);
-        if (d > 0) {
-            // The empty box [lo, hi) in bricks; an axis whose exit side is the grid's (or that
-            // the ray does not cross) never ends it: its samples to that side are the march's last.
-            ivec3 lo = b - (d - 1), hi = b + d;
-            vec3 plane = B * vec3(mix(lo, hi, up));
-            bvec3 open = bvec3(uvec3(flat_axis) | uvec3(mix(lessThanEqual(lo, ivec3(0)), greaterThan(hi, last), up)));
-            vec3 kx = mix((plane - v0) * inv - offset, vec3(float(steps)), open);
-            float k_exit = clamp(min(kx.x, min(kx.y, kx.z)), float(k), float(steps));
-            k = min(max(uint(k_exit) + 1u, k + 1u), steps);
-        }
-        // A batch wherever the jump lands, unlooked: every iteration fetches MARCH_BATCH samples
-        // (a subgroup's lanes stay in step), and skipping only removes iterations.
-        if (k + MARCH_BATCH <= steps) {
-            for (uint s = 0u; s < MARCH_BATCH; ++s) sum += density_fetch(g, c0 + (float(k + s) + offset) * dc);
-            k += MARCH_BATCH;
-        } else {
-            for (; k < steps; ++k) sum += density_fetch(g, c0 + (float(k) + offset) * dc);
-        }
-    }
-    return sum;
-}
-#endif
-
 // Transmittance from p along w up to t_max through every groom's grid: prod_g t_g^tau_g
 // (tau_g: expected fibre crossings, `steps` samples at (k + offset) dt from start_offset
 // voxels off p to where the ray leaves the grid). With early_stop a march ends once its
@@ -141,17 +93,11 @@ float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offse
         // Sample k at c0 + (k + offset) dc: the coordinate is affine in p.
         vec3 c0 = density_coord(g, p + w * t0), dc = density_coord(g, p + w * (t0 + dt)) - c0;
         uint k = 0u;
-#ifdef DENSITY_OCCUPANCY_BINDING
-        if (EMPTY_SKIP) sum = density_march_skipping(g, c0, dc, p + w * t0, w * dt, steps, offset, sum_cut);
-        else
-#endif
-        {
-            // MARCH_BATCH samples between tests keep that many fetches in flight; samples past
-            // the cut only darken a result that already rounds to 0, so every byte is as with 1.
-            for (; k + MARCH_BATCH <= steps && sum <= sum_cut; k += MARCH_BATCH)
-                for (uint b = 0u; b < MARCH_BATCH; ++b) sum += density_fetch(g, c0 + (float(k + b) + offset) * dc);
-            for (; k < steps && sum <= sum_cut; ++k) sum += density_fetch(g, c0 + (float(k) + offset) * dc);
-        }
+        // MARCH_BATCH samples between tests keep that many fetches in flight; samples past
+        // the cut only darken a result that already rounds to 0, so every byte is as with 1.
+        for (; k + MARCH_BATCH <= steps && sum <= sum_cut; k += MARCH_BATCH)
+            for (uint b = 0u; b < MARCH_BATCH; ++b) sum += density_fetch(g, c0 + (float(k + b) + offset) * dc);
+        for (; k < steps && sum <= sum_cut; ++k) sum += density_fetch(g, c0 + (float(k) + offset) * dc);
         T *= crossings_to_transmittance(sum * crossings_per_sum, t_fibre);
         if (early_stop && T < 0.5 / 255.0) return 0.0;
     }

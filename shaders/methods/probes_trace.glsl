@@ -27,7 +27,6 @@ layout(constant_id = 1) const uint STEPS = 24;
 layout(constant_id = 2) const uint BASIS = 0;
 layout(constant_id = 3) const uint LISTED = 0;  // 1: the probes of probe_list (probes_list.comp.glsl)
 layout(constant_id = 4) const uint LANES = 8;  // lanes a probe: a power of two dividing the subgroup
-layout(constant_id = 5) const bool EMPTY_SKIP = false;  // skip the bricks density_empty marks empty
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -35,7 +34,6 @@ layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 3) readonly buffer DensityGrids { DensityGridGpu grids[]; };
 #define DENSITY_BINDING 4  // the density buffer, or its 3D image (methods/density_sample.glsl)
 #define DENSITY_TRANSMITTANCE
-#define DENSITY_OCCUPANCY_BINDING 10  // unbound (a stand-in) without EMPTY_SKIP
 #include "methods/density_sample.glsl"
 layout(std430, binding = 5) readonly buffer ProbeVertex { uint probe_vertex[]; };
 layout(std430, binding = 6) readonly buffer ProbesGramInverse { float gram_inverse[]; };  // 9x9, row-major (sg)

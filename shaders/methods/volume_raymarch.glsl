@@ -5,8 +5,7 @@
 // Each grid is marched in STEPS equal steps from start_offset voxels off the vertex to
 // where the ray leaves the grid (or reaches a point or spot light); samples at step
 // midpoints (no jitter; ENVIRONMENT_STEPS towards the environment's directions); with
-// EARLY_STOP a march stops once its result rounds to 0 in 8 bits; with EMPTY_SKIP it skips
-// the occupancy bricks no sample can read density in (the same bytes). With SHARE_DIRECTIONS a
+// EARLY_STOP a march stops once its result rounds to 0 in 8 bits. With SHARE_DIRECTIONS a
 // light whose rays are another's (directional lights of one direction, point and spot lights
 // at one position, marched with as many steps) takes that light's result unmarched.
 // Output: light_visibility, 4 x unorm8 per uint.
@@ -23,7 +22,6 @@ layout(constant_id = 0) const uint STEPS = 32;
 layout(constant_id = 1) const bool EARLY_STOP = true;
 layout(constant_id = 2) const bool SHARE_DIRECTIONS = true;
 layout(constant_id = 3) const uint ENVIRONMENT_STEPS = 32;  // towards the environment's directions
-layout(constant_id = 4) const bool EMPTY_SKIP = false;  // skip the bricks density_empty marks empty
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -31,7 +29,6 @@ layout(std430, binding = 2) readonly buffer Positions { vec4 positions[]; };
 layout(std430, binding = 3) readonly buffer DensityGrids { DensityGridGpu grids[]; };
 #define DENSITY_BINDING 4  // the density buffer, or its 3D image (methods/density_sample.glsl)
 #define DENSITY_TRANSMITTANCE
-#define DENSITY_OCCUPANCY_BINDING 8  // unbound (a stand-in) without EMPTY_SKIP
 #include "methods/density_sample.glsl"
 // Read back too: a light sharing an earlier group's direction copies that light's byte.
 layout(std430, binding = 5) buffer LightVisibility { uint light_visibility[]; };

@@ -558,23 +558,3 @@ TEST(Probes, TheListedTraceRunsOnTheProbesListedVerticesReadAndChangesNoVisibili
     ASSERT_EQ(ia.data.size(), ib.data.size());
     EXPECT_EQ(ia.data, ib.data) << "the composed images differ";
 }
-
-// empty_skip leaves out only samples that are exactly 0: the coefficients are the same floats
-// with it as without, on two grids (each with its own bricks), from the buffer and the image.
-TEST(Probes, EmptySkipGivesTheSameCoefficients) {
-    Scene scene = load_scene(scene_path("small-overflow.json"), {"resolution=64,64"});
-    SceneAssets assets = load_assets(scene);
-    for (bool image : {false, true}) {
-        std::vector<float> coeffs[2];
-        for (int skip = 0; skip < 2; ++skip) {
-            MethodRun run(scene, assets, "probes",
-                          {{"grid_resolution", 48}, {"density_image", image}, {"empty_skip", skip == 1}});
-            EXPECT_EQ(run.method->report()["empty_skip"].get<bool>(), skip == 1);
-            coeffs[skip] = run.get<float>("probe_coeffs");
-        }
-        ASSERT_EQ(coeffs[0], coeffs[1]) << "density_image " << image;
-        size_t shadowed = 0;
-        for (size_t k = 0; k < coeffs[0].size(); k += 4) shadowed += coeffs[0][k] < 3.0f;
-        EXPECT_GT(shadowed, coeffs[0].size() / 4 / 5) << "the scene has shadowed probes to compare";
-    }
-}

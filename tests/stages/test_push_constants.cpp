@@ -103,9 +103,9 @@ TEST(PushConstants, AWrongSizeIsRefusedNamingTheProgramAndBothSizes) {
 // and binding either to the other kind of resource is refused naming both.
 TEST(Descriptors, ReflectedTypesAndABufferForASamplerIsRefused) {
     const gpu::SpirvInfo a = reflect("volume_raymarch_atlas"), b = reflect("volume_raymarch_lights");
-    ASSERT_EQ(a.types.size(), 9u);  // 6 and 7: the vertex list, 8: density_empty
-    ASSERT_EQ(b.types.size(), 9u);
-    for (uint32_t i = 0; i < 9; ++i) {
+    ASSERT_EQ(a.types.size(), 8u);  // 6 and 7: the vertex list
+    ASSERT_EQ(b.types.size(), 8u);
+    for (uint32_t i = 0; i < 8; ++i) {
         EXPECT_EQ(a.types[i], i == 4 ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) << i;
         EXPECT_EQ(b.types[i], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) << i;
     }
@@ -116,15 +116,15 @@ TEST(Descriptors, ReflectedTypesAndABufferForASamplerIsRefused) {
     EXPECT_EQ(img.size, 256u);
     VkCommandBuffer cmd = gpu::begin_commands(ctx);
     const shader::RaymarchPush push{0, 0.f};
-    EXPECT_NO_THROW(gpu::dispatch_push(ctx, cmd, atlas, {&buf, &buf, &buf, &buf, &img, &buf, &buf, &buf, &buf}, push, 0));
+    EXPECT_NO_THROW(gpu::dispatch_push(ctx, cmd, atlas, {&buf, &buf, &buf, &buf, &img, &buf, &buf, &buf}, push, 0));
     std::string what;
     try {
-        gpu::dispatch_push(ctx, cmd, atlas, {&buf, &buf, &buf, &buf, &buf, &buf, &buf, &buf, &buf}, push, 0);
+        gpu::dispatch_push(ctx, cmd, atlas, {&buf, &buf, &buf, &buf, &buf, &buf, &buf, &buf}, push, 0);
     } catch (const Error& e) {
         what = e.what();
     }
     EXPECT_NE(what.find("binding 4 ('density_atlas') is an image but 'buf' is a buffer"), std::string::npos) << what;
-    EXPECT_THROW(gpu::dispatch_push(ctx, cmd, atlas, {&buf, &buf, &buf, &img, &img, &buf, &buf, &buf, &buf}, push, 0), Error);
+    EXPECT_THROW(gpu::dispatch_push(ctx, cmd, atlas, {&buf, &buf, &buf, &img, &img, &buf, &buf, &buf}, push, 0), Error);
     gpu::end_submit_wait(ctx, cmd);
     EXPECT_THROW(gpu::download<float>(ctx, img), Error);  // an image is not read back as a buffer
     EXPECT_THROW(gpu::create_image3d(ctx, {ctx.props.limits.maxImageDimension3D + 1, 1, 1}, VK_FORMAT_R32_SFLOAT, 4, "big"),
