@@ -71,8 +71,9 @@ void DensityVolume::prepare(MethodSetup& s, uint32_t resolution) {
 namespace {
 class DensityPass : public Pass {
 public:
-    DensityPass(gpu::Context& ctx, std::vector<DensityGridGpu> grids)
-        : Pass(ctx), grids_(std::move(grids)), splat_(program("density_splat")), resolve_(program("density_resolve")) {
+    DensityPass(gpu::Context& ctx, std::vector<DensityGridGpu> grids, bool merge)
+        : Pass(ctx), grids_(std::move(grids)), splat_(program("density_splat", {uint32_t(merge)})),
+          resolve_(program("density_resolve")) {
         touches({}, {"density"});  // cleared here
     }
     std::string name() const override { return "density"; }
@@ -117,7 +118,9 @@ private:
 };
 }  // namespace
 
-PassPtr DensityVolume::make_pass(gpu::Context& ctx) const { return std::make_unique<DensityPass>(ctx, grids_); }
+PassPtr DensityVolume::make_pass(gpu::Context& ctx, bool merge_splat) const {
+    return std::make_unique<DensityPass>(ctx, grids_, merge_splat);
+}
 
 namespace {
 VkFormat atlas_format(bool half) { return half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT; }

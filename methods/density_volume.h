@@ -34,8 +34,10 @@ public:
     // `density_grids` (DensityGridGpu per groom). Throws for a resolution outside
     // 2..256 or a volume larger than the device's largest storage buffer.
     void prepare(MethodSetup& s, uint32_t resolution);
-    // The per-frame pass `density`: clear, splat every segment, resolve to float.
-    PassPtr make_pass(gpu::Context& ctx) const;
+    // The per-frame pass `density`: clear, splat every segment, resolve to float. With
+    // merge_splat a segment's overlapping deposits are added before their atomic (the same
+    // bits, fewer atomics: shaders/methods/density_splat.comp.glsl).
+    PassPtr make_pass(gpu::Context& ctx, bool merge_splat = true) const;
     // The 3D image `density_atlas` that holds every grid at its atlas_origin (density x voxel
     // size, crossings per voxel length: in range at any scene scale), for the texture unit's
     // trilinear filter: R32_SFLOAT, or R16_SFLOAT with `half` (clamped to its largest, 65504);

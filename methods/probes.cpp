@@ -95,6 +95,8 @@ ParamTable ProbesMethod::parameters() const {
             integer("trace_lanes", 8, 1, 8, "lanes of a subgroup that share a probe's rays (a power of two, at most the "
                                             "subgroup; the same coefficients up to the order of their sums; 8 the "
                                             "fastest on training-long on an H200, results/perf/h200-2026-12-24h/)"),
+            flag("merge_splat", true, "the density splat adds a segment's overlapping deposits before their atomic "
+                                      "(fewer atomics; the same density to the bit)"),
             flag("listed", true, "trace only the probes that the vertex list's vertices look up (culled and LOD-skipped "
                                  "hair traces nothing; the same coefficients where they are read)"),
             flag("density_half", true, "with density_image: the image holds 16-bit floats (half its bytes; chosen on the "
@@ -261,7 +263,7 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
     float sharpness = params_["sharpness"].get<float>();
     ProbesTracePush push{0, probe_count_, params_["seed"].get<uint32_t>(), sharpness, params_["start_offset"].get<float>()};
     std::vector<PassPtr> p;
-    p.push_back(volume_.make_pass(ctx));
+    p.push_back(volume_.make_pass(ctx, params_["merge_splat"].get<bool>()));
     if (atlas_) p.push_back(volume_.make_atlas_pass(ctx));
     if (listed_) {
         p.push_back(std::make_unique<MarkPass>(ctx, probe_count_));

@@ -539,3 +539,40 @@ TEST(VolumeRaymarch, LightsSharingADirectionMarchOnceWithTheSameResult) {
     }
     EXPECT_GT(differ, 0) << "the two directions must give different shadows";
 }
+
+// merge_splat adds the overlapping deposits of a segment's consecutive steps before their
+// atomic: every voxel's fixed-point sum is the same integer, so the density is the same to the
+// bit, on segments many voxels long along an axis, diagonal and reaching out of the grid
+// (dropped there in both), and on a real groom. A merge that lost, doubled or misplaced a held
+// deposit moves whole voxels.
+TEST(DensityVolume, MergedSplatGivesTheSameDensityToTheBit) {
+    Custom c;
+    c.strand({-0.05f, 1.6f, 0.0f}, {0.05f, 1.6f, 0.0f}, 3, 2e-4f);
+    c.strand({-0.05f, 1.55f, -0.05f}, {0.05f, 1.65f, 0.04f}, 4, 3e-4f);
+    c.strand({0.02f, 1.5f, 0.03f}, {-0.03f, 1.62f, -0.02f}, 2, 1e-4f);
+    for (int i = 0; i < 40; ++i) {
+        float a = 0.15f * i;
+        c.strand({0.04f * std::cos(a), 1.52f + 0.002f * i, 0.04f * std::sin(a)},
+                 {-0.04f * std::sin(a), 1.58f, 0.04f * std::cos(a)}, 5, 1.5e-4f);
+    }
+    Scene small = load_scene(scene_path("small.json"), {"resolution=64,64"});
+    SceneAssets small_assets = load_assets(small);
+    for (int scene = 0; scene < 2; ++scene) {
+        std::vector<VoxelGrid> g[2];
+        for (int merge = 0; merge < 2; ++merge) {
+            MethodRun run(scene ? small : c.scene, scene ? small_assets : c.assets, "volume-raymarch",
+                          {{"grid_resolution", 96}, {"merge_splat", merge == 1}});
+            g[merge] = run.volume().download(context(), run.renderer->resources());
+        }
+        ASSERT_EQ(g[0].size(), g[1].size());
+        double total = 0;
+        for (size_t i = 0; i < g[0].size(); ++i) {
+            ASSERT_EQ(g[0][i].values, g[1][i].values) << "scene " << scene << " grid " << i;
+            for (float v : g[0][i].values) total += v;
+        }
+        EXPECT_GT(total, 0.0);
+    }
+    // The custom strands' segments span many voxels, so their steps do overlap.
+    const Groom& h = c.assets.grooms[0];
+    EXPECT_GT(glm::length(h.positions[1] - h.positions[0]) / (0.1f / 94.f), 10.f);
+}
