@@ -26,9 +26,13 @@ for p in $(ldd build/bin/strandlab-rt | awk '/=>/ {print $3}' | xargs -r readlin
            grep -v -x -E 'libc6|libgcc-s1|libstdc\+\+6|libvulkan1|zlib1g' || true); do
   cp .device/debs/"${p}"_*.deb .device/debs-rt/
 done
-# The GPU test executables and the Vulkan validation layer, for experiments/device/gpu_tests.sh.
+# The GPU test executables (TESTS, default both; TESTS=test_methods leaves 4 MB out of the
+# carry) and the Vulkan validation layer, for experiments/device/gpu_tests.sh.
 rm -rf .device/tests && mkdir -p .device/tests
-for t in test_stages test_methods; do cp "build/tests/$t" .device/tests/; done
+for t in ${TESTS:-test_stages test_methods}; do
+  [ -x "build/tests/$t" ] || { echo "pack_full.sh: build/tests/$t is not built" >&2; exit 1; }
+  cp "build/tests/$t" .device/tests/
+done
 pwd > .device/tests/source_dir.txt  # the tests find their data under this path
 (cd .device/tests && apt-get download vulkan-validationlayers >/dev/null 2>&1) ||
   { echo "pack_full.sh: apt-get download vulkan-validationlayers failed" >&2; exit 1; }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# On the GPU machine, one call for what the 2026-12-24 sessions left unmeasured there (carry
-# .gl/, .device/full/, .device/debs/, .device/debs-rt/ and .device/tests/ from pack_full.sh, with
-# test_stages left out of .device/tests/ to fit 64 MiB):
+# On the GPU machine, one call for what the 2026-12-24 sessions left unmeasured there. Here:
+# `TESTS=test_methods bash experiments/device/pack_full.sh`, results/ moved aside for the call;
+# carry .gl/ (libvulkan1 and the GLVND packages), .device/full/, .device/debs/, .device/debs-rt/
+# and .device/tests/ (about 60 MiB with the tree):
 # 1. the marching methods' and the density's GPU tests under the validation layer on the NVIDIA
 #    driver (the batched march, probes' lanes and the merged splat ran there untested);
 # 2. the splat with and without merge_splat (volume-raymarch on training-long and all of hero);
