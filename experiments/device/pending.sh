@@ -7,7 +7,7 @@
 #    driver (the batched march, probes' lanes and the merged splat ran there untested);
 # 2. the splat with and without merge_splat (volume-raymarch on training-long and all of hero);
 # 3. probes' trace_lanes 1 / 4 / 8 on training-long with LOD and culling, which should settle
-#    its default (8 is 1.25x slower than 1 on hero with LOD: docs/methods.md).
+#    its default (on hero with LOD 8 is 1.25x the trace before trace_lanes: docs/methods.md).
 # Writes $OUT/gpu-tests.txt and $OUT/march/ (pass_times.py's summary printed).
 set -uo pipefail
 cd "$(dirname "$0")/../.."
