@@ -21,6 +21,7 @@
 //   start_offset    float  0.0   voxels skipped from the probe (0 was best on the training scenes)
 //   seed            int    1     seeds the per-probe rotations and jitter (the same every frame)
 //   trace_lanes     int    8     lanes of a subgroup sharing a probe's rays (a power of two; speed only)
+//   merge_splat     bool   true  as volume-raymarch: fewer atomics in the density splat, the same bits
 //   listed          bool   true  trace only the probes the vertex list's vertices look up
 //                                (probes_mark raises them, probes_list compacts them)
 // Bases, ray set and projection: shaders/methods/probes_basis.h.

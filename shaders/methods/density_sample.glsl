@@ -50,7 +50,6 @@ float density_fetch(DensityGridGpu g, vec3 u) {
 }
 float density_unit(DensityGridGpu g) { return 1.0; }  // density_fetch's value in fibre area per volume
 #endif
-float density_sample(DensityGridGpu g, vec3 p) { return density_fetch(g, density_coord(g, p)); }
 
 // [t0, t1] of the ray o + t d (t >= 0) inside the box where samples can be non-zero: the
 // grid's box grown by half a voxel, so a march across it integrates every voxel's full
