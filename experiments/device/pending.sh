@@ -13,7 +13,7 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"
 GTEST_FILTER='Probes*:VolumeRaymarch*:DensityVolume*' timeout 200 bash experiments/device/gpu_tests.sh |
-  grep -E "GPU:|FAILED|PASSED|tests ran" || echo "pending.sh: the GPU tests did not finish"
+  grep -E "GPU:|FAILED|PASSED|tests ran" || echo "pending.sh: the GPU tests did not finish" >&2
 SCENES="training-long hero" timeout 180 bash experiments/device/march_ab.sh \
   volume-raymarch:nomerge=.device/full/shaders,merge_splat=false volume-raymarch:merge=.device/full/shaders,merge_splat=true
 SCENES=training-long-lod timeout 150 bash experiments/device/march_ab.sh probes:lanes8=.device/full/shaders,trace_lanes=8 \
