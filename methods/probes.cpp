@@ -87,6 +87,10 @@ ParamTable ProbesMethod::parameters() const {
             real("sharpness", 4.0, 0.5, 64.0, "lambda of the sg lobes exp(lambda (mu.w - 1)) (sg only)"),
             integer("grid_resolution", 128, 2, DENSITY_MAX_RESOLUTION, "voxels along each groom's longest axis (256^3 floats = 64 MiB)"),
             integer("steps", 24, 1, 1024, "samples per grid a ray crosses, from start_offset to the grid exit"),
+            real("step_growth", 1.0, 0.0, 1.0,
+                 "steps growing linearly away from the probe, weighted by their lengths (as volume-raymarch's): 0 even "
+                 "steps; 1 the first shrinks to 0 and the last is twice the mean (chosen on the training scenes: "
+                 "lower transmittance error at the same time)"),
             real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the probe before sampling (limits self-occlusion; 0 was best on the training scenes)"),
             integer("seed", 1, 0, UINT32_MAX, "seeds the per-probe ray rotations and sample jitter (the same every frame)"),
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
@@ -199,10 +203,10 @@ class TracePass : public Pass {
 public:
     // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`;
     // `listed` traces the probes of probe_list in one indirect dispatch.
-    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, uint32_t basis, uint32_t lanes, bool atlas, bool listed,
-              ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
+    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, float growth, uint32_t basis, uint32_t lanes, bool atlas,
+              bool listed, ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
         : Pass(ctx), push_(push), probe_vertex_(probe_vertex), listed_(listed), lanes_(lanes),
-          prog_(program(atlas ? "probes_trace_atlas" : "probes_trace", {rays, steps, basis, listed ? 1u : 0u, lanes},
+          prog_(program(atlas ? "probes_trace_atlas" : "probes_trace", {rays, steps, basis, listed ? 1u : 0u, lanes, std::bit_cast<uint32_t>(growth)},
                         listed ? std::vector<std::string>{} : std::vector<std::string>{"probe_list", "probe_list_args"})) {}
     std::string name() const override { return "probes_trace"; }
     void record(PassContext& pc) override {
@@ -270,7 +274,7 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
         p.push_back(std::make_unique<ListPass>(ctx, probe_count_, lanes_));
     }
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
-                                            basis_, lanes_, atlas_, listed_, push, probe_vertex_));
+                                            params_["step_growth"].get<float>(), basis_, lanes_, atlas_, listed_, push, probe_vertex_));
     p.push_back(std::make_unique<LookupPass>(ctx, basis_, probe_count_, sharpness));
     return p;
 }

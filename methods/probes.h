@@ -18,6 +18,7 @@
 //   sharpness       float  4.0   lambda of the sg lobes exp(lambda (mu.w - 1)) (0.5..64)
 //   grid_resolution int    128   voxels along each groom's longest axis (2..256)
 //   steps           int    24    samples per grid a ray crosses (1..1024)
+//   step_growth     float  1.0   steps growing away from the probe (as volume-raymarch's)
 //   start_offset    float  0.0   voxels skipped from the probe (0 was best on the training scenes)
 //   seed            int    1     seeds the per-probe rotations and jitter (the same every frame)
 //   trace_lanes     int    8     lanes of a subgroup sharing a probe's rays (a power of two; speed only)

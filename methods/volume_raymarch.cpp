@@ -1,5 +1,6 @@
 #include "methods/volume_raymarch.h"
 
+#include <bit>
 #include <cmath>
 
 #include "methods/offline_services.h"
@@ -13,9 +14,14 @@ ParamTable VolumeRaymarchMethod::parameters() const {
     return {integer("grid_resolution", 128, 2, shader::DENSITY_MAX_RESOLUTION,
                     "voxels along each groom's longest axis (256^3 floats = 64 MiB)"),
             integer("steps", 32, 1, 1024, "samples per grid crossed, evenly spaced from start_offset to the grid exit (or the light)"),
-            integer("environment_steps", 0, 0, 1024,
+            integer("environment_steps", 16, 0, 1024,
                     "samples per grid crossed towards the uniform environment's directions (0: `steps`); each stands "
-                    "for an eighth of the sphere, whose visibility is smooth"),
+                    "for an eighth of the sphere, whose visibility is smooth (16 with environment_step_growth 1: chosen "
+                    "on the training scenes, the transmittance error of 32 even steps at 0.8x the time)"),
+            real("step_growth", 0.0, 0.0, 1.0,
+                 "steps growing linearly away from the vertex, weighted by their lengths: 0 even steps; 1 the first "
+                 "shrinks to 0 and the last is twice the mean, crowding samples where the hair around a vertex is densest"),
+            real("environment_step_growth", 1.0, 0.0, 1.0, "step_growth towards the environment's directions"),
             real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the vertex before sampling (limits self-occlusion; 0 was best on the training scenes)"),
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (the same "
@@ -48,13 +54,14 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
 namespace {
 class RaymarchPass : public Pass {
 public:
-    RaymarchPass(gpu::Context& ctx, uint32_t steps, uint32_t environment_steps, float start_offset, bool atlas,
-                 bool early_stop, bool share)
+    RaymarchPass(gpu::Context& ctx, uint32_t steps, uint32_t environment_steps, float growth,
+                 float environment_growth, float start_offset, bool atlas, bool early_stop, bool share)
         : Pass(ctx),
           offset_(start_offset),
           // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
           prog_(program(atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
-                        {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps})) {}
+                        {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps,
+                         std::bit_cast<uint32_t>(growth), std::bit_cast<uint32_t>(environment_growth)})) {}
     std::string name() const override { return "volume_raymarch"; }
     void record(PassContext& pc) override {
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) dispatch_listed(pc, prog_, shader::RaymarchPush{m, offset_}, m);
@@ -71,7 +78,9 @@ std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     p.push_back(volume_.make_pass(ctx, params_["merge_splat"].get<bool>()));
     if (atlas_) p.push_back(volume_.make_atlas_pass(ctx));
     p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
-                                               params_["environment_steps"].get<uint32_t>(), params_["start_offset"].get<float>(),
+                                               params_["environment_steps"].get<uint32_t>(), params_["step_growth"].get<float>(),
+                                               params_["environment_step_growth"].get<float>(),
+                                               params_["start_offset"].get<float>(),
                                                atlas_, params_["early_stop"].get<bool>(),
                                                params_["share_directions"].get<bool>()));
     return p;

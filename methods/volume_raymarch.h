@@ -9,7 +9,10 @@
 //   grid_resolution int  128  voxels along each groom's longest axis (2..256)
 //   steps         int    32   samples per grid crossed; step = (exit - start) / steps, the
 //                             exit being where the ray leaves the grid or reaches a point/spot light
-//   environment_steps int 0   samples per grid towards the environment's 8 directions (0: steps)
+//   environment_steps int 16  samples per grid towards the environment's 8 directions (0: steps)
+//   step_growth   float  0.0  steps growing linearly away from the vertex (0 even; 1: the first
+//                             shrinks to 0, the last is twice the mean), weighted by their lengths
+//   environment_step_growth float 1.0  step_growth towards the environment's directions
 //   start_offset  float  0.0  voxels skipped from the vertex (0 was best on the training scenes)
 //   density_image bool   true  sample a 3D image copy of the volume (`density_atlas`) with the
 //                             texture unit's trilinear filter instead of 8 buffer reads per sample

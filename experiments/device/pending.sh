@@ -8,7 +8,8 @@
 # 2. the splat with and without merge_splat (volume-raymarch on training-long and all of hero);
 # 3. probes' trace_lanes 1 / 4 / 8 on training-long with LOD and culling, which should settle
 #    its default (on hero with LOD 8 is 1.25x the trace before trace_lanes: docs/methods.md).
-# Writes $OUT/gpu-tests.txt and $OUT/march/ (pass_times.py's summary printed).
+# Writes $OUT/gpu-tests.txt and $OUT/march.tar.gz (pass_times.py's summary printed; a call brings back
+# a handful of files only). Run on an H100 on 2026-12-24: results/perf/h100-2026-12-24c/pending/.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"
@@ -18,3 +19,4 @@ SCENES="training-long hero" timeout 180 bash experiments/device/march_ab.sh \
   volume-raymarch:nomerge=.device/full/shaders,merge_splat=false volume-raymarch:merge=.device/full/shaders,merge_splat=true
 SCENES=training-long-lod timeout 150 bash experiments/device/march_ab.sh probes:lanes8=.device/full/shaders,trace_lanes=8 \
   probes:lanes4=.device/full/shaders,trace_lanes=4 probes:lanes1=.device/full/shaders,trace_lanes=1
+tar -czf "$OUT/march.tar.gz" -C "$OUT" march && rm -rf "$OUT/march"

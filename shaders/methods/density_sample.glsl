@@ -76,10 +76,15 @@ vec2 density_ray_interval(DensityGridGpu g, vec3 o, vec3 d) {
 #define MARCH_BATCH 4
 #endif
 // Transmittance from p along w up to t_max through every groom's grid: prod_g t_g^tau_g
-// (tau_g: expected fibre crossings, `steps` samples at (k + offset) dt from start_offset
-// voxels off p to where the ray leaves the grid). With early_stop a march ends once its
-// result would round to 0 in 8 bits (dense hair: most rays end early) and the result is 0.
-float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offset, bool early_stop, float start_offset) {
+// (tau_g: expected fibre crossings, `steps` samples from start_offset voxels off p to where
+// the ray leaves the grid). Steps grow linearly away from p by `growth` in [0, 1]: sample k
+// lies at x (1 - growth + growth x / steps) dt, x = k + offset, weighted by its step's length
+// (1 - growth + 2 growth x / steps) dt. 0: even steps; 1: the first step shrinks to 0 and the
+// last is twice the mean, so the samples crowd towards p, where the hair around a vertex is
+// densest. With early_stop a march ends once its result would round to 0 in 8 bits (dense
+// hair: most rays end early) and the result is 0.
+float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offset, bool early_stop, float start_offset,
+                            float growth) {
     float T = 1.0;
     for (uint s = 0u; s < frame.screen.w; ++s) {
         DensityGridGpu g = grids[models[s].vertices.w];
@@ -89,14 +94,22 @@ float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offse
         float dt = (t1 - t0) / float(steps), sum = 0.0, t_fibre = models[s].shadow.x;
         float crossings_per_sum = dt * density_unit(g);
         float sum_cut = early_stop && t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * crossings_per_sum) : 1e30;
-        // Sample k at c0 + (k + offset) dc: the coordinate is affine in p.
+        // Sample k at c0 + s_k dc: the coordinate is affine in p.
         vec3 c0 = density_coord(g, p + w * t0), dc = density_coord(g, p + w * (t0 + dt)) - c0;
         uint k = 0u;
         // MARCH_BATCH samples between tests keep that many fetches in flight; samples past
         // the cut only darken a result that already rounds to 0, so every byte is as with 1.
+        // growth 0 gives x and 1 exactly: the even march's bits.
+        float a = 1.0 - growth, b = growth / float(steps);
         for (; k + MARCH_BATCH <= steps && sum <= sum_cut; k += MARCH_BATCH)
-            for (uint b = 0u; b < MARCH_BATCH; ++b) sum += density_fetch(g, c0 + (float(k + b) + offset) * dc);
-        for (; k < steps && sum <= sum_cut; ++k) sum += density_fetch(g, c0 + (float(k) + offset) * dc);
+            for (uint i = 0u; i < MARCH_BATCH; ++i) {
+                float x = float(k + i) + offset;
+                sum += (a + 2.0 * b * x) * density_fetch(g, c0 + x * (a + b * x) * dc);
+            }
+        for (; k < steps && sum <= sum_cut; ++k) {
+            float x = float(k) + offset;
+            sum += (a + 2.0 * b * x) * density_fetch(g, c0 + x * (a + b * x) * dc);
+        }
         T *= crossings_to_transmittance(sum * crossings_per_sum, t_fibre);
         if (early_stop && T < 0.5 / 255.0) return 0.0;
     }

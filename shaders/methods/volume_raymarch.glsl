@@ -2,12 +2,13 @@
 // the light (the talk: "estimate global scattering at runtime by raymarching the hair
 // density volume"). Every groom's grid the ray crosses contributes its optical depth tau
 // (expected fibre crossings) with its own fibre transmittance: T = prod t_g^tau_g.
-// Each grid is marched in STEPS equal steps from start_offset voxels off the vertex to
-// where the ray leaves the grid (or reaches a point or spot light); samples at step
-// midpoints (no jitter; ENVIRONMENT_STEPS towards the environment's directions); with
+// Each grid is marched in STEPS steps from start_offset voxels off the vertex to where the
+// ray leaves the grid (or reaches a point or spot light); samples at step midpoints, equal
+// steps with STEP_GROWTH 0, growing away from the vertex above it (no jitter;
+// ENVIRONMENT_STEPS and ENVIRONMENT_STEP_GROWTH towards the environment's directions); with
 // EARLY_STOP a march stops once its result rounds to 0 in 8 bits. With SHARE_DIRECTIONS a
 // light whose rays are another's (directional lights of one direction, point and spot lights
-// at one position, marched with as many steps) takes that light's result unmarched.
+// at one position, marched alike) takes that light's result unmarched.
 // Output: light_visibility, 4 x unorm8 per uint.
 // Included by volume_raymarch_lights.comp.glsl (density from the buffer) and
 // volume_raymarch_atlas.comp.glsl (DENSITY_ATLAS: from the 3D image, hardware trilinear).
@@ -22,6 +23,8 @@ layout(constant_id = 0) const uint STEPS = 32;
 layout(constant_id = 1) const bool EARLY_STOP = true;
 layout(constant_id = 2) const bool SHARE_DIRECTIONS = true;
 layout(constant_id = 3) const uint ENVIRONMENT_STEPS = 32;  // towards the environment's directions
+layout(constant_id = 4) const float STEP_GROWTH = 0.0;  // steps growing away from the vertex (density_sample.glsl)
+layout(constant_id = 5) const float ENVIRONMENT_STEP_GROWTH = 0.0;  // towards the environment's directions
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -36,7 +39,7 @@ layout(push_constant) uniform Push { RaymarchPush pc; };
 
 // The first light k <= j whose shadow rays from any point are light j's: both cast shadows,
 // both are directional with one direction, or both positional at one position, and both are
-// marched with as many steps (an environment direction takes ENVIRONMENT_STEPS). The same for
+// marched alike (an environment direction takes ENVIRONMENT_STEPS and its growth). The same for
 // every vertex (lights are per frame): main computes it once per workgroup.
 uint shared_with(uint j) {
     LightGpu a = frame.light[j];
@@ -46,7 +49,7 @@ uint shared_with(uint j) {
         LightGpu b = frame.light[k];
         bool dir_b = (uint(b.direction_type.w) & LIGHT_TYPE_MASK) == LIGHT_DIRECTIONAL;
         bool env_b = (uint(b.direction_type.w) & LIGHT_ENV_FLAG) != 0u;
-        if (b.radiance_shadows.w > 0.5 && dir_a == dir_b && (ENVIRONMENT_STEPS == STEPS || env_a == env_b) &&
+        if (b.radiance_shadows.w > 0.5 && dir_a == dir_b && ((ENVIRONMENT_STEPS == STEPS && ENVIRONMENT_STEP_GROWTH == STEP_GROWTH) || env_a == env_b) &&
             (dir_a ? a.direction_type.xyz == b.direction_type.xyz : a.position_cos.xyz == b.position_cos.xyz))
             return k;
     }
@@ -74,8 +77,9 @@ void main() {
             if (!ls.shadows) continue;
             uint k = SHARE_DIRECTIONS ? share_source[l0 + j] : l0 + j;
             if (k == l0 + j) {
-                vis[j] = density_transmittance(p, ls.wi, ls.distance, ls.is_environment ? ENVIRONMENT_STEPS : STEPS,
-                                               0.5, EARLY_STOP, pc.start_offset);
+                bool env = ls.is_environment;
+                vis[j] = density_transmittance(p, ls.wi, ls.distance, env ? ENVIRONMENT_STEPS : STEPS, 0.5, EARLY_STOP,
+                                               pc.start_offset, env ? ENVIRONMENT_STEP_GROWTH : STEP_GROWTH);
                 // A non-finite vertex gives NaN, which would pack to an undefined byte: keep it lit.
                 if (!(vis[j] >= 0.0)) vis[j] = 1.0;
             } else if (k >= l0) {

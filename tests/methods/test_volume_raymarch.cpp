@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "methods/density_volume.h"
@@ -325,6 +326,53 @@ TEST(VolumeRaymarch, MoreStepsConverge) {
     EXPECT_LT(fine, 0.5 * coarse) << "8 vs 16 steps: " << coarse << ", 64 vs 128: " << fine;
 }
 
+// Steps growing away from the vertex are weighted by their lengths: through a slab far from
+// the probes (where growing steps are longest) they count the same fibres as even steps.
+TEST(VolumeRaymarch, GrowingStepsCountTheSameFibres) {
+    const int layers = 8;
+    Slab s(layers, {directional({0, -1, 0})});
+    const double t = fibre_transmittance(s.scene.grooms[0].material);
+    double tau[2];
+    for (int g = 0; g < 2; ++g) {
+        MethodRun run(s.scene, s.assets, "volume-raymarch", {{"grid_resolution", 64}, {"steps", 64}, {"step_growth", double(g)}});
+        auto vis = run.get<uint32_t>("light_visibility");
+        tau[g] = 0;
+        for (uint32_t v = s.probe_first; v < s.probe_first + s.probe_count; ++v)
+            tau[g] += std::log(visibility(vis, 1, v, 0)) / std::log(t) / s.probe_count;
+        EXPECT_NEAR(tau[g], s.expected(layers), 0.12 * s.expected(layers)) << "step_growth " << g;
+    }
+    EXPECT_NEAR(tau[1], tau[0], 0.05 * tau[0]);
+}
+
+// Inside hair the densest stretch of a shadow ray is next to its vertex: with 8 samples
+// towards the environment's directions, steps growing away from it come closer to a
+// 256-sample march than even steps do (the default rests on this, measured on the training
+// scenes against exact visibility: results/training/step-growth/).
+TEST(VolumeRaymarch, GrowingStepsConvergeFasterInsideTheHair) {
+    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=256"});
+    SceneAssets assets = load_assets(scene);
+    scene.lights.assign(1, Light{});
+    scene.lights[0].type = LightType::Environment;
+    auto bytes = [&](int steps, double growth) {
+        MethodRun run(scene, assets, "volume-raymarch",
+                      {{"environment_steps", steps}, {"environment_step_growth", growth}});
+        auto vis = run.get<uint32_t>("light_visibility");
+        std::vector<int> b;
+        for (uint32_t x : vis)
+            for (int k = 0; k < 4; ++k) b.push_back(int((x >> (8 * k)) & 255u));
+        return b;
+    };
+    const std::vector<int> fine = bytes(256, 0.0), even = bytes(8, 0.0), grown = bytes(8, 1.0);
+    double err_even = 0, err_grown = 0;
+    for (size_t i = 0; i < fine.size(); ++i) {
+        err_even += std::abs(even[i] - fine[i]);
+        err_grown += std::abs(grown[i] - fine[i]);
+    }
+    std::printf("[ measured ] mean byte error of 8 samples vs 256: even %.2f, growing %.2f\n", err_even / fine.size(),
+                err_grown / fine.size());
+    EXPECT_LT(err_grown, 0.8 * err_even);
+}
+
 TEST(VolumeRaymarch, StartOffsetReducesSelfOcclusion) {
     Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=256"});
     SceneAssets assets = load_assets(scene);
@@ -489,28 +537,36 @@ TEST(VolumeRaymarch, EarlyStopLeavesEveryByteAsItWas) {
 // environment_steps marches only the environment's directions with fewer samples: a
 // directional light along one of them keeps `steps` (it does not take that direction's
 // result, which share_directions would otherwise hand it), and the environment's bytes move.
-TEST(VolumeRaymarch, EnvironmentStepsChangeOnlyTheEnvironmentsDirections) {
+TEST(VolumeRaymarch, EnvironmentStepsAndGrowthChangeOnlyTheEnvironmentsDirections) {
     Light env;
     env.type = LightType::Environment;
     const glm::vec3 up = environment_directions()[0];  // its rays climb through the slab's layers
     Slab s(20, {env, directional(-up)});
     const uint32_t key = shader::ENV_DIRECTIONS;  // the directional light follows the 8 directions
-    std::vector<uint32_t> vis[2];
+    // 0: as the key light; 1: 2 samples; 2: growing steps.
+    const nlohmann::json params[3] = {
+        {{"grid_resolution", 64}, {"environment_steps", 0}, {"environment_step_growth", 0.0}},
+        {{"grid_resolution", 64}, {"environment_steps", 2}, {"environment_step_growth", 0.0}},
+        {{"grid_resolution", 64}, {"environment_steps", 0}, {"environment_step_growth", 1.0}}};
+    std::vector<uint32_t> vis[3];
     uint32_t stride = 0;
-    for (int few = 0; few < 2; ++few) {
-        MethodRun run(s.scene, s.assets, "volume-raymarch", {{"grid_resolution", 64}, {"environment_steps", few ? 2 : 0}});
-        vis[few] = run.get<uint32_t>("light_visibility");
+    for (int r = 0; r < 3; ++r) {
+        MethodRun run(s.scene, s.assets, "volume-raymarch", params[r]);
+        vis[r] = run.get<uint32_t>("light_visibility");
         stride = run.renderer->setup().visibility_stride;
     }
     const uint32_t nv = uint32_t(s.assets.grooms[0].vertex_count());
-    int env_moved = 0;
+    int env_moved[3] = {0, 0, 0};
     for (uint32_t v = 0; v < nv; ++v) {
-        ASSERT_EQ(visibility(vis[1], stride, v, key), visibility(vis[0], stride, v, key)) << "vertex " << v;
         // With as many steps the directional light shares direction 0's march: the same byte.
         ASSERT_EQ(visibility(vis[0], stride, v, key), visibility(vis[0], stride, v, 0)) << "vertex " << v;
-        env_moved += visibility(vis[1], stride, v, 0) != visibility(vis[0], stride, v, 0);
+        for (int r = 1; r < 3; ++r) {
+            ASSERT_EQ(visibility(vis[r], stride, v, key), visibility(vis[0], stride, v, key)) << "run " << r << ", vertex " << v;
+            env_moved[r] += visibility(vis[r], stride, v, 0) != visibility(vis[0], stride, v, 0);
+        }
     }
-    EXPECT_GT(env_moved, int(nv) / 10) << "2 samples instead of 32 must move the environment's bytes";
+    EXPECT_GT(env_moved[1], int(nv) / 10) << "2 samples instead of 32 must move the environment's bytes";
+    EXPECT_GT(env_moved[2], int(nv) / 20) << "growing steps must move the environment's bytes";
 }
 
 // Lights whose shadow rays coincide march once: the copies (in the same group of four and
@@ -540,11 +596,12 @@ TEST(VolumeRaymarch, LightsSharingADirectionMarchOnceWithTheSameResult) {
     EXPECT_GT(differ, 0) << "the two directions must give different shadows";
 }
 
-// merge_splat adds the overlapping deposits of a segment's consecutive steps before their
-// atomic: every voxel's fixed-point sum is the same integer, so the density is the same to the
-// bit, on segments many voxels long along an axis, diagonal and reaching out of the grid
-// (dropped there in both), and on a real groom. A merge that lost, doubled or misplaced a held
-// deposit moves whole voxels.
+// merge_splat adds the overlapping deposits of a segment's consecutive steps, and of a strand's
+// consecutive segments (neighbouring lanes), before their atomic: every voxel's fixed-point sum
+// is the same integer, so the density is the same to the bit, on segments many voxels long
+// along an axis, diagonal and reaching out of the grid (dropped there in both), and on a real
+// groom with several steps a segment and with one. A merge that lost, doubled or misplaced a
+// held deposit moves whole voxels.
 TEST(DensityVolume, MergedSplatGivesTheSameDensityToTheBit) {
     Custom c;
     c.strand({-0.05f, 1.6f, 0.0f}, {0.05f, 1.6f, 0.0f}, 3, 2e-4f);
@@ -557,11 +614,13 @@ TEST(DensityVolume, MergedSplatGivesTheSameDensityToTheBit) {
     }
     Scene small = load_scene(scene_path("small.json"), {"resolution=64,64"});
     SceneAssets small_assets = load_assets(small);
-    for (int scene = 0; scene < 2; ++scene) {
+    // 0: the custom strands; 1: small.json, a few steps a segment; 2: small.json with voxels
+    // longer than its segments (one step each, merged across segments only).
+    for (int scene = 0; scene < 3; ++scene) {
         std::vector<VoxelGrid> g[2];
         for (int merge = 0; merge < 2; ++merge) {
             MethodRun run(scene ? small : c.scene, scene ? small_assets : c.assets, "volume-raymarch",
-                          {{"grid_resolution", 96}, {"merge_splat", merge == 1}});
+                          {{"grid_resolution", scene == 2 ? 12 : 96}, {"merge_splat", merge == 1}});
             g[merge] = run.volume().download(context(), run.renderer->resources());
         }
         ASSERT_EQ(g[0].size(), g[1].size());
@@ -572,7 +631,13 @@ TEST(DensityVolume, MergedSplatGivesTheSameDensityToTheBit) {
         }
         EXPECT_GT(total, 0.0);
     }
-    // The custom strands' segments span many voxels, so their steps do overlap.
+    // The custom strands' segments span many voxels, so their steps do overlap; small.json's
+    // are shorter than a twelfth of its groom.
     const Groom& h = c.assets.grooms[0];
     EXPECT_GT(glm::length(h.positions[1] - h.positions[0]) / (0.1f / 94.f), 10.f);
+    const Groom& sh = small_assets.grooms[0];
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const glm::vec3& p : sh.positions) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
+    const float longest = glm::max(hi.x - lo.x, glm::max(hi.y - lo.y, hi.z - lo.z));
+    EXPECT_LT(glm::length(sh.positions[1] - sh.positions[0]), longest / 12.f);
 }
