@@ -35,8 +35,9 @@ public:
     // 2..256 or a volume larger than the device's largest storage buffer.
     void prepare(MethodSetup& s, uint32_t resolution);
     // The per-frame pass `density`: clear, splat every segment, resolve to float. With
-    // merge_splat a segment's overlapping deposits are added before their atomic (the same
-    // bits, fewer atomics: shaders/methods/density_splat.comp.glsl).
+    // merge_splat the overlapping deposits of a segment's steps, and of a strand's consecutive
+    // segments, are added before their atomic (the same bits, fewer atomics:
+    // shaders/methods/density_splat.comp.glsl).
     PassPtr make_pass(gpu::Context& ctx, bool merge_splat = true) const;
     // The 3D image `density_atlas` that holds every grid at its atlas_origin (density x voxel
     // size, crossings per voxel length: in range at any scene scale), for the texture unit's

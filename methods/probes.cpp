@@ -99,7 +99,7 @@ ParamTable ProbesMethod::parameters() const {
             integer("trace_lanes", 8, 1, 8, "lanes of a subgroup that share a probe's rays (a power of two, at most the "
                                             "subgroup; the same coefficients up to the order of their sums; 8 the "
                                             "fastest on training-long on an H200, results/perf/h200-2026-12-24h/)"),
-            flag("merge_splat", true, "the density splat adds a segment's overlapping deposits before their atomic "
+            flag("merge_splat", true, "the density splat adds the overlapping deposits of a segment's steps and of a strand's segments before their atomic "
                                       "(fewer atomics; the same density to the bit)"),
             flag("listed", true, "trace only the probes that the vertex list's vertices look up (culled and LOD-skipped "
                                  "hair traces nothing; the same coefficients where they are read)"),

@@ -17,8 +17,8 @@
 //   density_image bool   true  sample a 3D image copy of the volume (`density_atlas`) with the
 //                             texture unit's trilinear filter instead of 8 buffer reads per sample
 //                             (a device that cannot hold it reads the buffer, with a warning)
-//   merge_splat   bool   true  the splat adds a segment's overlapping deposits before one atomic
-//                             (the same density to the bit, fewer atomics)
+//   merge_splat   bool   true  the splat adds overlapping deposits (a segment's steps, a strand's
+//                             segments) before one atomic (the same density to the bit)
 //   early_stop    bool   true  stop a march once its result rounds to 0 in 8 bits
 //   share_directions bool true lights with the same shadow rays (one direction, or one
 //                             position) march once
