@@ -22,9 +22,6 @@ ParamTable VolumeRaymarchMethod::parameters() const {
                  "steps growing linearly away from the vertex, weighted by their lengths: 0 even steps; 1 the first "
                  "shrinks to 0 and the last is twice the mean, crowding samples where the hair around a vertex is densest"),
             real("environment_step_growth", 1.0, 0.0, 1.0, "step_growth towards the environment's directions"),
-            integer("environment_stride", 1, 1, 2,
-                    "2: march the environment's directions from every other listed vertex; the vertices between take "
-                    "the mean of their strand neighbours' transmittance (environment visibility is smooth along a strand)"),
             real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the vertex before sampling (limits self-occlusion; 0 was best on the training scenes)"),
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (the same "
@@ -57,35 +54,22 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
 namespace {
 class RaymarchPass : public Pass {
 public:
-    RaymarchPass(gpu::Context& ctx, uint32_t steps, uint32_t environment_steps, float growth, float environment_growth,
-                 uint32_t environment_stride, float start_offset, bool atlas, bool early_stop, bool share)
-        : Pass(ctx), offset_(start_offset) {
-        // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
-        const std::string shader = atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights";
-        auto phase = [&](uint32_t ph) -> const gpu::Program& {
-            return program(shader, {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps,
-                                    std::bit_cast<uint32_t>(growth), std::bit_cast<uint32_t>(environment_growth), ph});
-        };
-        // environment_stride 2: the other lights, then the environment from the even list
-        // entries, then the odd entries from their neighbours (volume_raymarch.glsl, PHASE).
-        if (environment_stride == 2)
-            for (uint32_t ph : {shader::RAYMARCH_PHASE_LIGHTS, shader::RAYMARCH_PHASE_ENV_EVEN, shader::RAYMARCH_PHASE_ENV_ODD})
-                progs_.push_back(&phase(ph));
-        else
-            progs_.push_back(&phase(shader::RAYMARCH_PHASE_ALL));
-    }
+    RaymarchPass(gpu::Context& ctx, uint32_t steps, uint32_t environment_steps, float growth,
+                 float environment_growth, float start_offset, bool atlas, bool early_stop, bool share)
+        : Pass(ctx),
+          offset_(start_offset),
+          // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
+          prog_(program(atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
+                        {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps,
+                         std::bit_cast<uint32_t>(growth), std::bit_cast<uint32_t>(environment_growth)})) {}
     std::string name() const override { return "volume_raymarch"; }
     void record(PassContext& pc) override {
-        for (size_t k = 0; k < progs_.size(); ++k) {
-            if (k > 0) gpu::compute_barrier(pc.cmd);  // a phase reads the words the one before wrote
-            for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
-                dispatch_listed(pc, *progs_[k], shader::RaymarchPush{m, offset_}, m);
-        }
+        for (uint32_t m = 0; m < pc.setup.models.size(); ++m) dispatch_listed(pc, prog_, shader::RaymarchPush{m, offset_}, m);
     }
 
 private:
     float offset_;
-    std::vector<const gpu::Program*> progs_;
+    const gpu::Program& prog_;
 };
 }  // namespace
 
@@ -96,7 +80,6 @@ std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
                                                params_["environment_steps"].get<uint32_t>(), params_["step_growth"].get<float>(),
                                                params_["environment_step_growth"].get<float>(),
-                                               params_["environment_stride"].get<uint32_t>(),
                                                params_["start_offset"].get<float>(),
                                                atlas_, params_["early_stop"].get<bool>(),
                                                params_["share_directions"].get<bool>()));

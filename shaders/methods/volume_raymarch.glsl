@@ -25,12 +25,6 @@ layout(constant_id = 2) const bool SHARE_DIRECTIONS = true;
 layout(constant_id = 3) const uint ENVIRONMENT_STEPS = 32;  // towards the environment's directions
 layout(constant_id = 4) const float STEP_GROWTH = 0.0;  // steps growing away from the vertex (density_sample.glsl)
 layout(constant_id = 5) const float ENVIRONMENT_STEP_GROWTH = 0.0;  // towards the environment's directions
-// environment_stride 2 splits the pass in three dispatches (volume_raymarch.cpp), one barrier
-// apart: PHASE _LIGHTS marches the other lights from every listed vertex, _ENV_EVEN the
-// environment's directions from the even list entries, _ENV_ODD gives each odd entry the mean
-// of its strand neighbours' bytes (the entries next to it, when they are the vertices before
-// and after it on its strand; one of them, or its own march, where not).
-layout(constant_id = 6) const uint PHASE = 0u;  // RAYMARCH_PHASE_* (shared/push_constants.h)
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -41,7 +35,6 @@ layout(std430, binding = 3) readonly buffer DensityGrids { DensityGridGpu grids[
 #include "methods/density_sample.glsl"
 // Read back too: a light sharing an earlier group's direction copies that light's byte.
 layout(std430, binding = 5) buffer LightVisibility { uint light_visibility[]; };
-layout(std430, binding = 8) readonly buffer VertexFlags { uint vertex_flags[]; };  // _ENV_ODD: strand neighbours
 layout(push_constant) uniform Push { RaymarchPush pc; };
 
 // The first light k <= j whose shadow rays from any point are light j's: both cast shadows,
@@ -56,8 +49,7 @@ uint shared_with(uint j) {
         LightGpu b = frame.light[k];
         bool dir_b = (uint(b.direction_type.w) & LIGHT_TYPE_MASK) == LIGHT_DIRECTIONAL;
         bool env_b = (uint(b.direction_type.w) & LIGHT_ENV_FLAG) != 0u;
-        bool alike = ENVIRONMENT_STEPS == STEPS && ENVIRONMENT_STEP_GROWTH == STEP_GROWTH && PHASE == RAYMARCH_PHASE_ALL;
-        if (b.radiance_shadows.w > 0.5 && dir_a == dir_b && (alike || env_a == env_b) &&
+        if (b.radiance_shadows.w > 0.5 && dir_a == dir_b && ((ENVIRONMENT_STEPS == STEPS && ENVIRONMENT_STEP_GROWTH == STEP_GROWTH) || env_a == env_b) &&
             (dir_a ? a.direction_type.xyz == b.direction_type.xyz : a.position_cos.xyz == b.position_cos.xyz))
             return k;
     }
@@ -73,45 +65,19 @@ void main() {
         barrier();
     }
     ModelGpu m = models[pc.model];
-    uint k = gl_GlobalInvocationID.x;
-    uint entry = PHASE == RAYMARCH_PHASE_ENV_EVEN ? 2u * k : PHASE == RAYMARCH_PHASE_ENV_ODD ? 2u * k + 1u : k;
     uint i;
-    if (!listed_entry(pc.model, m.render.x, entry, i)) return;
+    if (!listed_vertex(pc.model, m.render.x, i)) return;
     uint v = m.vertices.x + i;
     vec3 p = positions[v].xyz;
     uint stride = m.vertices.z;
-    // RAYMARCH_PHASE_ENV_ODD: the strand neighbours whose bytes it takes (global vertex indices).
-    uint before = 0u, after = 0u, neighbours = 0u;
-    if (PHASE == RAYMARCH_PHASE_ENV_ODD) {
-        uint ia, ib;
-        if (listed_entry(pc.model, m.render.x, entry - 1u, ia) && ia + 1u == i &&
-            (vertex_flags[m.vertices.x + ia] & VERTEX_HAS_NEXT) != 0u) {
-            before = m.vertices.x + ia;
-            neighbours |= 1u;
-        }
-        if (listed_entry(pc.model, m.render.x, entry + 1u, ib) && ib == i + 1u && (vertex_flags[v] & VERTEX_HAS_NEXT) != 0u) {
-            after = m.vertices.x + ib;
-            neighbours |= 2u;
-        }
-    }
     for (uint l0 = 0u; l0 < frame.lights.x; l0 += 4u) {
-        // A phase leaves the other phases' bytes as they are (each invocation owns its words).
-        vec4 vis = PHASE == RAYMARCH_PHASE_ALL ? vec4(1.0) : unpackUnorm4x8(light_visibility[v * stride + l0 / 4u]);
+        vec4 vis = vec4(1.0);
         for (uint j = 0u; j < 4u && l0 + j < frame.lights.x; ++j) {
-            bool env = (uint(frame.light[l0 + j].direction_type.w) & LIGHT_ENV_FLAG) != 0u;
-            if (PHASE == RAYMARCH_PHASE_LIGHTS ? env : PHASE != RAYMARCH_PHASE_ALL && !env) continue;
             LightSample ls = sample_light(frame.light[l0 + j], p);
-            if (!ls.shadows) {
-                vis[j] = 1.0;
-                continue;
-            }
+            if (!ls.shadows) continue;
             uint k = SHARE_DIRECTIONS ? share_source[l0 + j] : l0 + j;
-            if (PHASE == RAYMARCH_PHASE_ENV_ODD && neighbours != 0u) {
-                uint w = l0 / 4u;
-                float a = unpackUnorm4x8(light_visibility[before * stride + w])[j];
-                float b = unpackUnorm4x8(light_visibility[after * stride + w])[j];
-                vis[j] = neighbours == 3u ? 0.5 * (a + b) : neighbours == 1u ? a : b;
-            } else if (k == l0 + j) {
+            if (k == l0 + j) {
+                bool env = ls.is_environment;
                 vis[j] = density_transmittance(p, ls.wi, ls.distance, env ? ENVIRONMENT_STEPS : STEPS, 0.5, EARLY_STOP,
                                                pc.start_offset, env ? ENVIRONMENT_STEP_GROWTH : STEP_GROWTH);
                 // A non-finite vertex gives NaN, which would pack to an undefined byte: keep it lit.

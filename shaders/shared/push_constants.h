@@ -60,13 +60,7 @@ struct DensityResolvePush {
     uint grid;
 };
 
-// volume_raymarch_lights.comp.glsl. Its PHASE (spec constant 6): everything in one dispatch,
-// or (environment_stride 2) the other lights, the environment from the even list entries, the
-// odd entries from their strand neighbours.
-SL_CONST uint RAYMARCH_PHASE_ALL = 0u;
-SL_CONST uint RAYMARCH_PHASE_LIGHTS = 1u;
-SL_CONST uint RAYMARCH_PHASE_ENV_EVEN = 2u;
-SL_CONST uint RAYMARCH_PHASE_ENV_ODD = 3u;
+// volume_raymarch_lights.comp.glsl.
 struct RaymarchPush {
     uint model;
     float start_offset;

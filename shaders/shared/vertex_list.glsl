@@ -14,17 +14,14 @@ uint segment_visible_word(uvec4 vertices, uint seg) { return vertices.x / 32u + 
 layout(std430, binding = VERTEX_LIST_BINDING) readonly buffer VertexList { uint vertex_list[]; };
 layout(std430, binding = VERTEX_LIST_BINDING + 1) readonly buffer VertexListArgs { uvec4 vertex_list_args[]; };
 
-// Entry k of `model`'s list (a model-local vertex index), false past the list's end;
+// This invocation's listed vertex of `model` (model-local index), false past the list's end;
 // `first_slot` is the model's ModelGpu.render.x (the list is a drawn-vertex buffer).
-bool listed_entry(uint model, uint first_slot, uint k, out uint i) {
+bool listed_vertex(uint model, uint first_slot, out uint i) {
+    uint k = gl_GlobalInvocationID.x;
     i = 0u;
     if (k >= vertex_list_args[model].w) return false;
     i = vertex_list[first_slot + k];
     return true;
-}
-// This invocation's listed vertex of `model`.
-bool listed_vertex(uint model, uint first_slot, out uint i) {
-    return listed_entry(model, first_slot, gl_GlobalInvocationID.x, i);
 }
 #endif
 #endif

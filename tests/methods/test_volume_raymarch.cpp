@@ -569,48 +569,6 @@ TEST(VolumeRaymarch, EnvironmentStepsAndGrowthChangeOnlyTheEnvironmentsDirection
     EXPECT_GT(env_moved[2], int(nv) / 20) << "growing steps must move the environment's bytes";
 }
 
-// environment_stride 2 marches the environment's directions from every other listed vertex:
-// the key light's bytes and the even vertices' environment bytes are as with stride 1, and an
-// odd vertex takes the mean of its strand neighbours' bytes, or its one neighbour's at a strand
-// end.
-TEST(VolumeRaymarch, EnvironmentStrideMarchesEveryOtherVertexAndInterpolatesBetween) {
-    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=256"});
-    SceneAssets assets = load_assets(scene);
-    Light env;
-    env.type = LightType::Environment;
-    scene.lights = {directional({0.3f, -1, 0.2f}), env};
-    std::vector<uint32_t> vis[2], flags;
-    uint32_t stride = 0;
-    for (int s = 0; s < 2; ++s) {
-        MethodRun run(scene, assets, "volume-raymarch", {{"environment_stride", s + 1}});
-        vis[s] = run.get<uint32_t>("light_visibility");
-        flags = run.get<uint32_t>("vertex_flags");
-        stride = run.renderer->setup().visibility_stride;
-    }
-    const uint32_t nv = uint32_t(assets.grooms[0].vertex_count()), lights = 1 + shader::ENV_DIRECTIONS;
-    auto has_next = [&](uint32_t v) { return (flags[v] & shader::VERTEX_HAS_NEXT) != 0; };
-    int interpolated = 0, moved = 0;
-    for (uint32_t v = 0; v < nv; ++v) {
-        ASSERT_EQ(visibility(vis[1], stride, v, 0), visibility(vis[0], stride, v, 0)) << "key light, vertex " << v;
-        for (uint32_t l = 1; l < lights; ++l) {
-            const float got = visibility(vis[1], stride, v, l);
-            if (v % 2 == 0) {
-                ASSERT_EQ(got, visibility(vis[0], stride, v, l)) << "vertex " << v << ", light " << l;
-                continue;
-            }
-            const bool before = has_next(v - 1), after = v + 1 < nv && has_next(v);
-            ASSERT_TRUE(before || after) << "every strand has 2 vertices or more";
-            const float a = visibility(vis[0], stride, v - 1, l), b = after ? visibility(vis[0], stride, v + 1, l) : 0.f;
-            const float want = before && after ? 0.5f * (a + b) : before ? a : b;
-            ASSERT_NEAR(got, want, 0.51f / 255.f) << "vertex " << v << ", light " << l;
-            interpolated += before && after;
-            moved += got != visibility(vis[0], stride, v, l);
-        }
-    }
-    EXPECT_GT(interpolated, int(nv) / 3);
-    EXPECT_GT(moved, 0) << "interpolated bytes differ from marched ones somewhere";
-}
-
 // Lights whose shadow rays coincide march once: the copies (in the same group of four and
 // in a later group, read back from the buffer) equal their source byte for byte, and the
 // whole buffer equals marching every light.
