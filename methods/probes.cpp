@@ -101,6 +101,9 @@ ParamTable ProbesMethod::parameters() const {
                                             "fastest on training-long on an H200, results/perf/h200-2026-12-24h/)"),
             flag("merge_splat", true, "the density splat adds the overlapping deposits of a segment's steps and of a strand's segments before their atomic "
                                       "(fewer atomics; the same density to the bit)"),
+            integer("trace_row_groups", PROBES_LIST_ROW, 1, PROBES_LIST_ROW,
+                    "with listed: work groups a row of the trace's indirect dispatch (65535, the most every device "
+                    "dispatches along x; fewer only to test its rows)"),
             flag("listed", true, "trace only the probes that the vertex list's vertices look up (culled and LOD-skipped "
                                  "hair traces nothing; the same coefficients where they are read)"),
             flag("density_half", true, "with density_image: the image holds 16-bit floats (half its bytes; chosen on the "
@@ -147,9 +150,11 @@ void ProbesMethod::prepare(MethodSetup& s) {
                      s.gpu.subgroup_size, fit);
         lanes_ = fit;
     }
-    // The listed trace's one indirect dispatch holds at most 65535 groups.
+    // The listed trace's indirect dispatch holds rows of PROBES_LIST_ROW groups, at most that
+    // many rows; its lane index is 32-bit.
     listed_ = params_["listed"].get<bool>();
-    if (listed_ && uint64_t(probe_count_) * lanes_ > 65535ull * PROBES_TRACE_GROUP) {
+    const uint64_t most = std::min<uint64_t>(uint64_t(PROBES_LIST_ROW) * PROBES_LIST_ROW * PROBES_TRACE_GROUP, UINT32_MAX);
+    if (listed_ && uint64_t(probe_count_) * lanes_ > most) {
         spdlog::warn("method 'probes': {} probes exceed one indirect dispatch; every drawn probe is traced (listed off)",
                      probe_count_);
         listed_ = false;
@@ -187,15 +192,15 @@ private:
 // Compacts the raised probes into probe_list and the trace's indirect dispatch (probes_list.comp.glsl).
 class ListPass : public Pass {
 public:
-    ListPass(gpu::Context& ctx, uint32_t probes, uint32_t lanes)
-        : Pass(ctx), probes_(probes), lanes_(lanes), prog_(program("probes_list")) {}
+    ListPass(gpu::Context& ctx, uint32_t probes, uint32_t lanes, uint32_t row_groups)
+        : Pass(ctx), probes_(probes), lanes_(lanes), row_groups_(row_groups), prog_(program("probes_list")) {}
     std::string name() const override { return "probes_list"; }
     void record(PassContext& pc) override {
-        dispatch_named(pc, prog_, ProbesListPush{probes_, lanes_}, gpu::groups_for(probes_, prog_.local_size[0]));
+        dispatch_named(pc, prog_, ProbesListPush{probes_, lanes_, row_groups_}, gpu::groups_for(probes_, prog_.local_size[0]));
     }
 
 private:
-    uint32_t probes_, lanes_;
+    uint32_t probes_, lanes_, row_groups_;
     const gpu::Program& prog_;
 };
 
@@ -271,7 +276,7 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
     if (atlas_) p.push_back(volume_.make_atlas_pass(ctx));
     if (listed_) {
         p.push_back(std::make_unique<MarkPass>(ctx, probe_count_));
-        p.push_back(std::make_unique<ListPass>(ctx, probe_count_, lanes_));
+        p.push_back(std::make_unique<ListPass>(ctx, probe_count_, lanes_, params_["trace_row_groups"].get<uint32_t>()));
     }
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
                                             params_["step_growth"].get<float>(), basis_, lanes_, atlas_, listed_, push, probe_vertex_));

@@ -25,6 +25,7 @@
 //   merge_splat     bool   true  as volume-raymarch: fewer atomics in the density splat, the same bits
 //   listed          bool   true  trace only the probes the vertex list's vertices look up
 //                                (probes_mark raises them, probes_list compacts them)
+//   trace_row_groups int  65535 with listed: groups a row of the trace's indirect dispatch
 // Bases, ray set and projection: shaders/methods/probes_basis.h.
 #pragma once
 #include <array>

@@ -7,7 +7,8 @@
 #     float shaded entries, pipeline.shaded_format=float), baked-sh (16 rays, baked
 #     first in its own process: an in-process bake leaves the GPU at its idle clock,
 #     results/perf/h200-2026-12-20b/), volume-raymarch, probes
-#   hero without LOD: volume-raymarch and probes (the "2 ms each on hero" target), the
+#   hero without LOD: volume-raymarch and probes (the "2 ms each on hero" target; also with
+#     occlusion culling, every segment drawn and the per-vertex passes on the visible ones), the
 #     simulation effect (the 0.3 ms target), unshadowed (memory at the cap)
 #   crowd unshadowed (its own lod and culling): the "1.2x the hero frame" target
 #   bench raster on hero and crowd: the variants against the speed-of-light kernel
@@ -40,6 +41,8 @@ render hero-lod-probes hero probes "${lod[@]}"
 render hero-unshadowed hero unshadowed
 render hero-volume-raymarch hero volume-raymarch
 render hero-probes hero probes
+render hero-culled-volume-raymarch hero volume-raymarch --set 'effects=["occlusion-culling"]'
+render hero-culled-probes hero probes --set 'effects=["occlusion-culling"]'
 render hero-simulation hero unshadowed --set 'effects=["simulation"]'
 render crowd-unshadowed crowd unshadowed
 for s in hero crowd; do

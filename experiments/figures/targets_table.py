@@ -154,6 +154,12 @@ def main(d: Path):
         if j:
             t = owner_ms(j, "method")
             row(f"{m} <= 2 ms on hero (all segments)", f"{t:.3f} ms", t <= 2.0)
+        # Every segment drawn, the per-vertex passes on the visible ones only (issue 9 item 2).
+        j = load(d, f"hero-culled-{m}")
+        if j:
+            t = owner_ms(j, "method")
+            row(f"{m} <= 2 ms on hero (all segments, occlusion culling)", f"{t:.3f} ms (culling {owner_ms(j, 'effect:culling'):.3f} ms)",
+                t <= 2.0)
         j = load(d, f"hero-lod-{m}")
         if j:
             t = owner_ms(j, "method")

@@ -33,6 +33,9 @@ SL_CONST uint PROBES_MAX_COEFFS = 9;
 SL_CONST uint PROBES_SG_LOBES = 8;
 SL_CONST float PROBES_PI = 3.14159265358979f;
 SL_CONST uint PROBES_TRACE_GROUP = 64;  // probes_trace's lanes a group (its indirect dispatch: probes_list)
+// The listed trace's indirect dispatch: rows of this many groups (every Vulkan device
+// dispatches 65535 along x and y), as many rows as it needs (probes_list.comp.glsl).
+SL_CONST uint PROBES_LIST_ROW = 65535;
 
 SL_FN5 uint probes_coeff_count(uint basis) { return basis == PROBES_SH2 ? 4u : 9u; }
 

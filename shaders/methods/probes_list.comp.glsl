@@ -1,7 +1,8 @@
 #version 460
 // probes_list: the compacted list of the probes probes_mark raised, in probes_trace's
-// indirect dispatch: probe_list_args is (groups of PROBES_TRACE_GROUP lanes for count probes
-// of pc.lanes lanes each, 1, 1, count).
+// indirect dispatch: probe_list_args is (x, y, 1, count), x y groups of PROBES_TRACE_GROUP
+// lanes for count probes of pc.lanes lanes each, in rows of at most pc.row_groups groups
+// (PROBES_LIST_ROW: hero's 590,000 probes of 8 lanes take 73,728 groups).
 // One atomicAdd per subgroup reserves its slots; the list's order varies, its set does not
 // (each probe's coefficients depend on its index alone).
 #extension GL_GOOGLE_include_directive : require
@@ -19,10 +20,7 @@ layout(push_constant) uniform Push { ProbesListPush pc; };
 
 void main() {
     uint k = gl_GlobalInvocationID.x;
-    if (k == 0u) {  // an empty list stays a zero-group dispatch
-        probe_list_args.y = 1u;
-        probe_list_args.z = 1u;
-    }
+    if (k == 0u) probe_list_args.z = 1u;  // x and y start at 0: an empty list stays a zero-group dispatch
     // No early return: every lane takes part in the subgroup operations below.
     bool needed = k < pc.probe_total && ((probe_needed[k / 32u] >> (k % 32u)) & 1u) != 0u;
     uvec4 ballot = subgroupBallot(needed);
@@ -31,7 +29,10 @@ void main() {
     uint base = 0u;
     if (subgroupElect()) {
         base = atomicAdd(probe_list_args.w, n);
-        atomicMax(probe_list_args.x, ((base + n) * pc.lanes + PROBES_TRACE_GROUP - 1u) / PROBES_TRACE_GROUP);
+        // Both are non-decreasing in the groups, so the largest reservation's are the maxima.
+        uint groups = ((base + n) * pc.lanes + PROBES_TRACE_GROUP - 1u) / PROBES_TRACE_GROUP;
+        atomicMax(probe_list_args.x, min(groups, pc.row_groups));
+        atomicMax(probe_list_args.y, (groups + pc.row_groups - 1u) / pc.row_groups);
     }
     base = subgroupBroadcastFirst(base);
     if (needed) probe_list[base + subgroupBallotExclusiveBitCount(ballot)] = k;

@@ -45,7 +45,9 @@ layout(push_constant) uniform Push { ProbesTracePush pc; };
 
 void main() {
     // A probe's lanes are LANES adjacent invocations of one subgroup, so they return together.
-    uint i = gl_GlobalInvocationID.x / LANES, lane = gl_GlobalInvocationID.x % LANES;
+    // The listed dispatch comes in rows of groups (probes_list.comp.glsl); the other has one row.
+    uint id = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * PROBES_TRACE_GROUP + gl_LocalInvocationID.x;
+    uint i = id / LANES, lane = id % LANES;
     uint probe;
     if (LISTED == 1u) {
         if (i >= probe_list_args.w) return;

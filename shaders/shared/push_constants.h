@@ -78,7 +78,8 @@ struct ProbesTracePush {
 // probes_list.comp.glsl.
 struct ProbesListPush {
     uint probe_total;
-    uint lanes;  // probes_trace's lanes a probe (its `trace_lanes`)
+    uint lanes;       // probes_trace's lanes a probe (its `trace_lanes`)
+    uint row_groups;  // groups a row of the trace's dispatch (PROBES_LIST_ROW; fewer to test rows)
 };
 
 // probes_lookup.comp.glsl (and probes_mark.comp.glsl).

@@ -557,4 +557,21 @@ TEST(Probes, TheListedTraceRunsOnTheProbesListedVerticesReadAndChangesNoVisibili
     const Image ia = all.renderer->read_image(), ib = listed.renderer->read_image();
     ASSERT_EQ(ia.data.size(), ib.data.size());
     EXPECT_EQ(ia.data, ib.data) << "the composed images differ";
+
+    // A dispatch of more groups than a row holds (hero's: 73,728 of 65,535) comes in rows:
+    // with rows of 7 groups, the same trace.
+    const uint32_t groups = list_args[0].x;
+    ASSERT_GT(groups, 7u * 2);
+    MethodRun rows(scene, assets, "probes", {{"grid_resolution", 48}, {"listed", true}, {"trace_row_groups", 7}}, keep);
+    const auto row_args = rows.get<glm::uvec4>("probe_list_args");
+    EXPECT_EQ(row_args[0].x, 7u);
+    EXPECT_EQ(row_args[0].y, (groups + 6) / 7);
+    EXPECT_EQ(row_args[0].w, traced);
+    const auto vr = rows.get<uint32_t>("light_visibility");  // unlisted vertices' words are not written
+    for (uint32_t k = 0; k < count; ++k) {
+        const uint32_t v = m.first_vertex + vertex_list[listed.renderer->models().at(0).render.x + k];
+        for (uint32_t w = 0; w < stride; ++w)
+            ASSERT_EQ(vr[size_t(v) * stride + w], vb[size_t(v) * stride + w]) << "listed vertex " << v;
+    }
+    EXPECT_EQ(rows.renderer->read_image().data, ib.data);
 }
