@@ -107,8 +107,13 @@ void run_raster_bench(const BenchRequest& req) {
         PassContext pc{ctx, cmd, res, setup};
         record_raster(pc, prog, v.list ? &res.get(v.list) : nullptr, &capture);
     };
-    // Captures a variant's fragments, then times the same atomics without geometry.
-    auto speed_of_light = [&](const Variant& v, uint64_t* fragments) {
+    // Captures a variant's fragments, then times the same atomics without geometry. The
+    // capture appends fragments by atomics, so their order (and the replay's contention) varies
+    // between captures: on an H100 hero's replay took 0.53 or 1.10 ms from run to run
+    // (results/perf/h100-2026-12-24d..f). So kSolCaptures captures are timed, each a median of
+    // the runs, and the fastest is the speed of light; all of them are printed.
+    constexpr int kSolCaptures = 3;
+    auto capture_and_time = [&](const Variant& v, uint64_t* fragments) {
         std::vector<uint32_t> header{0, capacity, 0, 0};
         gpu::upload(ctx, capture, header.data(), 16);
         RasterVariant cv = v.v;
@@ -129,6 +134,10 @@ void run_raster_bench(const BenchRequest& req) {
             PassContext pc{ctx, c, res, setup};
             dispatch_named(pc, sol, push, gpu::groups_for(n, sol.local_size[0]), 1, 1, {{"raster_capture", &capture}});
         });
+    };
+    auto speed_of_light = [&](const Variant& v, uint64_t* fragments, std::vector<double>* each) {
+        for (int c = 0; c < kSolCaptures; ++c) each->push_back(capture_and_time(v, fragments));
+        return *std::min_element(each->begin(), each->end());
     };
 
     // Rule x loop x order. The talk's pass is the first row, its unsorted twin the second
@@ -187,8 +196,9 @@ void run_raster_bench(const BenchRequest& req) {
         mismatches.push_back({diff_layers, diff_coverage});
     }
     uint64_t frags_sorted = 0, frags_unsorted = 0;
-    double sol_sorted = speed_of_light(variants[0], &frags_sorted);
-    double sol_unsorted = speed_of_light(variants[1], &frags_unsorted);
+    std::vector<double> sol_each_sorted, sol_each_unsorted;
+    double sol_sorted = speed_of_light(variants[0], &frags_sorted, &sol_each_sorted);
+    double sol_unsorted = speed_of_light(variants[1], &frags_unsorted, &sol_each_unsorted);
     gpu::destroy_program(ctx, sol);
 
     std::cout << fmt::format("raster benchmark: {} on {} ({}x{}), {} models, {} of {} segments visible, "
@@ -209,6 +219,9 @@ void run_raster_bench(const BenchRequest& req) {
                              sol_sorted / ms[0], 1.0);
     std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (cull order)", sol_unsorted,
                              sol_unsorted / ms[0], 1.0);
+    std::cout << fmt::format("speed of light: the fastest of {} captures; each capture's median ms: sorted order {:.3f}, "
+                             "cull order {:.3f}\n",
+                             kSolCaptures, fmt::join(sol_each_sorted, " / "), fmt::join(sol_each_unsorted, " / "));
     if (req.pipeline_stats) std::cout << pipeline_statistics_text(ctx);
 }
 

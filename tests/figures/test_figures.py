@@ -722,9 +722,11 @@ class TargetsTable(unittest.TestCase):
             "rule64, flattened, sorted + Morton      0.602        1.00x              1.50x  identical\n"
             "rule64, flattened, unsorted (cull order)  0.450        0.75x              1.50x  identical\n"
             "speed of light (sorted order)           0.400        0.66x              1.00x\n"
-            "speed of light (cull order)             0.300        0.50x              1.00x\n")
+            "speed of light (cull order)             0.300        0.50x              1.00x\n"
+            "speed of light: the fastest of 3 captures; each capture's median ms: sorted order 0.400 / 0.800 / 0.410, "
+            "cull order 0.300 / 0.300 / 0.600\n")
         out = self.run_table().stdout
-        # 0.602 / 0.400 = 1.505 (printed 1.50x by bench raster): missed; the unsorted row is
+        # (The captures' line is no row.) 0.602 / 0.400 = 1.505 (printed 1.50x by bench raster): missed; the unsorted row is
         # judged against the cull order's kernel (0.450 / 0.300 = 1.5).
         self.assertIn("fastest variant 'rule64, flattened, unsorted (cull order)' 1.500x (0.450 ms) | yes |", out)
         (self.tmp / "bench-hero.txt").write_text(
