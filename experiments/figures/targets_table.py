@@ -76,13 +76,17 @@ def bench(d: Path, scene: str):
     p = d / f"bench-{scene}.txt"
     if not p.exists():
         return None, {}
-    rows, head = {}, None
+    rows, head, own_sol = {}, None, {}
     for line in p.read_text().splitlines():
         if line.startswith("raster benchmark:"):
             head = line
         m = re.match(r"^(.*?)\s{2,}([0-9.]+)\s+([0-9.]+)x\s+([0-9.]+)x", line)
         if m:
             rows[m.group(1).strip()] = (float(m.group(2)), float(m.group(4)))
+            # Since 2026-12-24 each row names the speed-of-light replay timed right after it.
+            own = re.search(r"\(speed of light ([0-9.]+) ms\)", line)
+            if own:
+                own_sol[m.group(1).strip()] = float(own.group(1))
     # The ratio to the speed of light from the times, not the printed (rounded) ratio: a
     # variant at 1.504x must not pass a 1.5x target. Unsorted variants replay the cull (or
     # segment) order's kernel.
@@ -90,7 +94,7 @@ def bench(d: Path, scene: str):
     sorted_sol = next((v for k, v in sol.items() if "sorted order" in k), None)
     other_sol = next((v for k, v in sol.items() if "sorted order" not in k), None)
     for k, (ms, ratio) in list(rows.items()):
-        ref = other_sol if "unsorted" in k else sorted_sol
+        ref = own_sol.get(k) or (other_sol if "unsorted" in k else sorted_sol)
         if ref and not k.startswith("speed of light"):
             rows[k] = (ms, ms / ref)
     return head, rows

@@ -81,11 +81,11 @@ void run_raster_bench(const BenchRequest& req) {
             total += setup.models[m].segment_count;
         }
     }
-    // Fragment capture for the speed-of-light kernel (8 bytes per fragment).
+    // Fragment captures for the speed-of-light kernel (8 bytes per fragment), one per order.
     uint64_t cap_bytes = std::min<uint64_t>(ctx.props.limits.maxStorageBufferRange, 1ull << 30);
     cap_bytes = std::min<uint64_t>(cap_bytes, 16 + (uint64_t(64) << 20) * 8) & ~uint64_t(15);
     uint32_t capacity = uint32_t((cap_bytes - 16) / 8);
-    gpu::Buffer& capture = res.create("bench_capture", cap_bytes);
+    gpu::Buffer* captures[2] = {&res.create("bench_capture_sorted", cap_bytes), &res.create("bench_capture_cull", cap_bytes)};
     gpu::Timer timer(ctx);
     gpu::Program sol = gpu::create_program(ctx, "raster_sol");
 
@@ -103,17 +103,12 @@ void run_raster_bench(const BenchRequest& req) {
         }
         return median(ms);
     };
-    auto run_raster = [&](const Variant& v, VkCommandBuffer cmd, gpu::Program& prog) {
+    auto run_raster = [&](const Variant& v, VkCommandBuffer cmd, gpu::Program& prog, gpu::Buffer* capture) {
         PassContext pc{ctx, cmd, res, setup};
-        record_raster(pc, prog, v.list ? &res.get(v.list) : nullptr, &capture);
+        record_raster(pc, prog, v.list ? &res.get(v.list) : nullptr, capture);
     };
-    // Captures a variant's fragments, then times the same atomics without geometry. The
-    // capture appends fragments by atomics, so their order (and the replay's contention) varies
-    // between captures: on an H100 hero's replay took 0.53 or 1.10 ms from run to run
-    // (results/perf/h100-2026-12-24d..f). So kSolCaptures captures are timed, each a median of
-    // the runs, and the fastest is the speed of light; all of them are printed.
-    constexpr int kSolCaptures = 3;
-    auto capture_and_time = [&](const Variant& v, uint64_t* fragments) {
+    // Captures a variant's fragments (their atomic targets, in the order the raster issued them).
+    auto capture_fragments = [&](const Variant& v, gpu::Buffer& capture) {
         std::vector<uint32_t> header{0, capacity, 0, 0};
         gpu::upload(ctx, capture, header.data(), 16);
         RasterVariant cv = v.v;
@@ -121,23 +116,26 @@ void run_raster_bench(const BenchRequest& req) {
         gpu::Program prog = create_raster_program(ctx, cv);
         VkCommandBuffer cmd = gpu::begin_commands(ctx);
         clear_atlas(cmd, res, setup.atlas_pixels);
-        run_raster(v, cmd, prog);
+        run_raster(v, cmd, prog, &capture);
         gpu::end_submit_wait(ctx, cmd);
         gpu::destroy_program(ctx, prog);
         gpu::download(ctx, capture, header.data(), 16);
-        *fragments = header[0];
-        uint32_t n = std::min(header[0], capacity);
         if (header[0] > capacity)
             spdlog::warn("{} fragments, the capture holds {}: speed of light covers that share", header[0], capacity);
+        return header[0];
+    };
+    uint32_t captured[2] = {0, 0};
+    // Times the same atomics as a capture without geometry, after every row: a process can run
+    // at a low SM clock (a fresh H100's first at a median 832 MHz: results/perf/h100-2026-12-24g/),
+    // where the raster and the replay slow down unalike, so a spread of the replays marks a run
+    // whose ratios are not the GPU's.
+    auto speed_of_light = [&](int order) {
+        uint32_t n = std::min(captured[order], capacity);
         shader::RasterSolPush push{setup.atlas_pixels, n};
         return time_it([&](VkCommandBuffer c) {
             PassContext pc{ctx, c, res, setup};
-            dispatch_named(pc, sol, push, gpu::groups_for(n, sol.local_size[0]), 1, 1, {{"raster_capture", &capture}});
+            dispatch_named(pc, sol, push, gpu::groups_for(n, sol.local_size[0]), 1, 1, {{"raster_capture", captures[order]}});
         });
-    };
-    auto speed_of_light = [&](const Variant& v, uint64_t* fragments, std::vector<double>* each) {
-        for (int c = 0; c < kSolCaptures; ++c) each->push_back(capture_and_time(v, fragments));
-        return *std::min_element(each->begin(), each->end());
     };
 
     // Rule x loop x order. The talk's pass is the first row, its unsorted twin the second
@@ -180,13 +178,18 @@ void run_raster_bench(const BenchRequest& req) {
         variants.erase(std::remove_if(variants.begin() + 2, variants.end(), [&](const Variant& v) { return !keep(v); }),
                        variants.end());
     }
-    std::vector<double> ms;
+    // The first two rows draw the sorted and the cull order; an unsorted row replays the latter.
+    captured[0] = capture_fragments(variants[0], *captures[0]);
+    captured[1] = capture_fragments(variants[1], *captures[1]);
+    auto order_of = [](const Variant& v) { return v.list && std::string(v.list) == "cull_list" ? 1 : 0; };
+    std::vector<double> ms, sol_ms;
     std::vector<uint32_t> reference;
     std::vector<std::pair<size_t, size_t>> mismatches;  // differing words: payload layers, coverage
     for (auto& v : variants) {
         gpu::Program prog = create_raster_program(ctx, v.v);
-        ms.push_back(time_it([&](VkCommandBuffer cmd) { run_raster(v, cmd, prog); }));
+        ms.push_back(time_it([&](VkCommandBuffer cmd) { run_raster(v, cmd, prog, nullptr); }));
         gpu::destroy_program(ctx, prog);
+        sol_ms.push_back(speed_of_light(order_of(v)));
         // The atlas holds the last timed run's fragments.
         auto atlas = gpu::download<uint32_t>(ctx, res.get("atlas"));
         atlas.resize(size_t(setup.atlas_pixels) * (shader::ATLAS_LAYERS + 1));
@@ -195,12 +198,15 @@ void run_raster_bench(const BenchRequest& req) {
         for (size_t i = 0; i < atlas.size(); ++i) (i < layer_words ? diff_layers : diff_coverage) += atlas[i] != reference[i];
         mismatches.push_back({diff_layers, diff_coverage});
     }
-    uint64_t frags_sorted = 0, frags_unsorted = 0;
-    std::vector<double> sol_each_sorted, sol_each_unsorted;
-    double sol_sorted = speed_of_light(variants[0], &frags_sorted, &sol_each_sorted);
-    double sol_unsorted = speed_of_light(variants[1], &frags_unsorted, &sol_each_unsorted);
+    // The kernel's rows: the fastest replay of each order.
+    double sol_best[2] = {1e30, 1e30}, sol_worst[2] = {0, 0};
+    for (size_t i = 0; i < variants.size(); ++i) {
+        int o = order_of(variants[i]);
+        sol_best[o] = std::min(sol_best[o], sol_ms[i]);
+        sol_worst[o] = std::max(sol_worst[o], sol_ms[i]);
+    }
     gpu::destroy_program(ctx, sol);
-
+    const uint64_t frags_sorted = captured[0];
     std::cout << fmt::format("raster benchmark: {} on {} ({}x{}), {} models, {} of {} segments visible, "
                              "{} fragments, median of {} runs\n",
                              scene.name, ctx.device_name(), setup.resolution.x, setup.resolution.y, setup.models.size(),
@@ -208,20 +214,23 @@ void run_raster_bench(const BenchRequest& req) {
     std::cout << fmt::format("{:<58} {:>10} {:>12} {:>18}  {}\n", "variant", "ms", "vs first row", "vs speed of light",
                              "atlas vs first row");
     for (size_t i = 0; i < variants.size(); ++i) {
-        bool unsorted = variants[i].list && std::string(variants[i].list) == "cull_list";
-        double sol_ms = unsorted ? sol_unsorted : sol_sorted;
         auto [dl, dc] = mismatches[i];
         std::string same = dl + dc == 0 ? "identical" : fmt::format("differs: {} layer, {} coverage words", dl, dc);
-        std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x  {}\n", variants[i].label, ms[i],
-                                 ms[i] / ms[0], ms[i] / sol_ms, same);
+        std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x  {}  (speed of light {:.4f} ms)\n",
+                                 variants[i].label, ms[i], ms[i] / ms[0], ms[i] / sol_ms[i], same, sol_ms[i]);
     }
-    std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (sorted order)", sol_sorted,
-                             sol_sorted / ms[0], 1.0);
-    std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", "speed of light (cull order)", sol_unsorted,
-                             sol_unsorted / ms[0], 1.0);
-    std::cout << fmt::format("speed of light: the fastest of {} captures; each capture's median ms: sorted order {:.3f}, "
-                             "cull order {:.3f}\n",
-                             kSolCaptures, fmt::join(sol_each_sorted, " / "), fmt::join(sol_each_unsorted, " / "));
+    const char* order_names[2] = {"speed of light (sorted order)", "speed of light (cull order)"};
+    for (int o = 0; o < 2; ++o)
+        std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", order_names[o], sol_best[o],
+                                 sol_best[o] / ms[0], 1.0);
+    std::cout << fmt::format("speed of light: replayed after every row, each row's ratio against its own replay; the "
+                             "replays took {:.3f}-{:.3f} ms (sorted order), {:.3f}-{:.3f} ms (cull order)\n",
+                             sol_best[0], sol_worst[0], sol_best[1], sol_worst[1]);
+    for (int o = 0; o < 2; ++o)
+        if (sol_worst[o] > 1.25 * sol_best[o])
+            spdlog::warn("bench raster: the speed-of-light replays of one order spread {:.2f}x: the GPU's speed changed during "
+                         "the run (a low clock?), so its ratios are not the GPU's: run it again",
+                         sol_worst[o] / sol_best[o]);
     if (req.pipeline_stats) std::cout << pipeline_statistics_text(ctx);
 }
 

@@ -722,11 +722,9 @@ class TargetsTable(unittest.TestCase):
             "rule64, flattened, sorted + Morton      0.602        1.00x              1.50x  identical\n"
             "rule64, flattened, unsorted (cull order)  0.450        0.75x              1.50x  identical\n"
             "speed of light (sorted order)           0.400        0.66x              1.00x\n"
-            "speed of light (cull order)             0.300        0.50x              1.00x\n"
-            "speed of light: the fastest of 3 captures; each capture's median ms: sorted order 0.400 / 0.800 / 0.410, "
-            "cull order 0.300 / 0.300 / 0.600\n")
+            "speed of light (cull order)             0.300        0.50x              1.00x\n")
         out = self.run_table().stdout
-        # (The captures' line is no row.) 0.602 / 0.400 = 1.505 (printed 1.50x by bench raster): missed; the unsorted row is
+        # 0.602 / 0.400 = 1.505 (printed 1.50x by bench raster): missed; the unsorted row is
         # judged against the cull order's kernel (0.450 / 0.300 = 1.5).
         self.assertIn("fastest variant 'rule64, flattened, unsorted (cull order)' 1.500x (0.450 ms) | yes |", out)
         (self.tmp / "bench-hero.txt").write_text(
@@ -734,6 +732,22 @@ class TargetsTable(unittest.TestCase):
         out = self.run_table().stdout
         self.assertIn("fastest variant 'rule64, flattened, unsorted (cull order)' 1.533x (0.460 ms) | no |", out)
         self.assertIn("the talk's pass 1.505x", out)
+
+    def test_a_row_is_judged_against_the_replay_timed_after_it(self):
+        # Since the replay follows every row (the GPU's clock can drop mid-run), a row's ratio
+        # divides by its own replay, not by the fastest one.
+        (self.tmp / "bench-hero.txt").write_text(
+            "raster benchmark: hero on Synthetic GPU 9000\n"
+            "variant                                    ms   vs first row  vs speed of light  atlas vs first row\n"
+            "rule64, flattened, sorted + Morton      0.602        1.00x              1.50x  identical  (speed of light 0.4010 ms)\n"
+            "rule32, naive 2D loop, sorted + Morton  1.200        1.99x              1.40x  identical  (speed of light 0.8571 ms)\n"
+            "speed of light (sorted order)           0.400        0.66x              1.00x\n"
+            "speed of light (cull order)             0.300        0.50x              1.00x\n"
+            "speed of light: replayed after every row, each row's ratio against its own replay; the replays took "
+            "0.401-0.857 ms (sorted order), 0.300-0.300 ms (cull order)\n")
+        out = self.run_table().stdout
+        self.assertIn("the default (rule32, naive, sorted + Morton) 1.400x (1.200 ms)", out)
+        self.assertIn("the talk's pass 1.501x", out)
 
     def test_bad_json_names_the_file(self):
         (self.tmp / "hero-unshadowed.json").write_text("{not json")
