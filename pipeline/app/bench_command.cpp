@@ -126,7 +126,7 @@ void run_raster_bench(const BenchRequest& req) {
     };
     uint32_t captured[2] = {0, 0};
     // Times the same atomics as a capture without geometry, after every row: a process can run
-    // at a low SM clock (a fresh H100's first at a median 832 MHz: results/perf/h100-2026-12-24g/),
+    // at a low SM clock or drop to one part-way (a fresh H100's first: results/perf/h100-2026-12-24g/),
     // where the raster and the replay slow down unalike, so a spread of the replays marks a run
     // whose ratios are not the GPU's.
     auto speed_of_light = [&](int order) {
