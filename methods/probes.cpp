@@ -99,8 +99,8 @@ ParamTable ProbesMethod::parameters() const {
             integer("trace_lanes", 8, 1, 8, "lanes of a subgroup that share a probe's rays (a power of two, at most the "
                                             "subgroup; the same coefficients up to the order of their sums; 8 the "
                                             "fastest on training-long on an H200, results/perf/h200-2026-12-24h/)"),
-            flag("merge_splat", true, "the density splat adds the overlapping deposits of a segment's steps and of a strand's segments before their atomic "
-                                      "(fewer atomics; the same density to the bit)"),
+            flag("merge_splat", true, "the density splat adds the overlapping deposits of a segment's steps and of a "
+                                      "strand's segments before their atomic (fewer atomics; the same density to the bit)"),
             integer("trace_row_groups", PROBES_LIST_ROW, 1, PROBES_LIST_ROW,
                     "with listed: work groups a row of the trace's indirect dispatch (65535, the most every device "
                     "dispatches along x; fewer only to test its rows)"),
@@ -155,7 +155,7 @@ void ProbesMethod::prepare(MethodSetup& s) {
     listed_ = params_["listed"].get<bool>();
     const uint64_t most = std::min<uint64_t>(uint64_t(PROBES_LIST_ROW) * PROBES_LIST_ROW * PROBES_TRACE_GROUP, UINT32_MAX);
     if (listed_ && uint64_t(probe_count_) * lanes_ > most) {
-        spdlog::warn("method 'probes': {} probes exceed one indirect dispatch; every drawn probe is traced (listed off)",
+        spdlog::warn("method 'probes': {} probes exceed the listed trace's indirect dispatch; every drawn probe is traced (listed off)",
                      probe_count_);
         listed_ = false;
     }
@@ -211,7 +211,8 @@ public:
     TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, float growth, uint32_t basis, uint32_t lanes, bool atlas,
               bool listed, ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
         : Pass(ctx), push_(push), probe_vertex_(probe_vertex), listed_(listed), lanes_(lanes),
-          prog_(program(atlas ? "probes_trace_atlas" : "probes_trace", {rays, steps, basis, listed ? 1u : 0u, lanes, std::bit_cast<uint32_t>(growth)},
+          prog_(program(atlas ? "probes_trace_atlas" : "probes_trace",
+                        {rays, steps, basis, listed ? 1u : 0u, lanes, std::bit_cast<uint32_t>(growth)},
                         listed ? std::vector<std::string>{} : std::vector<std::string>{"probe_list", "probe_list_args"})) {}
     std::string name() const override { return "probes_trace"; }
     void record(PassContext& pc) override {

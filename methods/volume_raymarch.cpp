@@ -29,8 +29,8 @@ ParamTable VolumeRaymarchMethod::parameters() const {
                                         "a warning, where the device cannot hold the image)"),
             flag("density_half", true, "with density_image: the image holds 16-bit floats (half its bytes; chosen on the "
                                       "training scenes: the same error, 0.80x the march on an H200)"),
-            flag("merge_splat", true, "the density splat adds the overlapping deposits of a segment's steps and of a strand's segments before their atomic "
-                                      "(fewer atomics; the same density to the bit)"),
+            flag("merge_splat", true, "the density splat adds the overlapping deposits of a segment's steps and of a "
+                                      "strand's segments before their atomic (fewer atomics; the same density to the bit)"),
             flag("early_stop", true, "stop a march once its transmittance rounds to 0 in 8 bits"),
             flag("share_directions", true, "lights whose shadow rays coincide (one direction, or one position) march once"),
             text("dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)")};

@@ -49,7 +49,8 @@ uint shared_with(uint j) {
         LightGpu b = frame.light[k];
         bool dir_b = (uint(b.direction_type.w) & LIGHT_TYPE_MASK) == LIGHT_DIRECTIONAL;
         bool env_b = (uint(b.direction_type.w) & LIGHT_ENV_FLAG) != 0u;
-        if (b.radiance_shadows.w > 0.5 && dir_a == dir_b && ((ENVIRONMENT_STEPS == STEPS && ENVIRONMENT_STEP_GROWTH == STEP_GROWTH) || env_a == env_b) &&
+        bool alike = ENVIRONMENT_STEPS == STEPS && ENVIRONMENT_STEP_GROWTH == STEP_GROWTH;
+        if (b.radiance_shadows.w > 0.5 && dir_a == dir_b && (alike || env_a == env_b) &&
             (dir_a ? a.direction_type.xyz == b.direction_type.xyz : a.position_cos.xyz == b.position_cos.xyz))
             return k;
     }
