@@ -150,10 +150,11 @@ void ProbesMethod::prepare(MethodSetup& s) {
                      s.gpu.subgroup_size, fit);
         lanes_ = fit;
     }
-    // The listed trace's indirect dispatch holds rows of PROBES_LIST_ROW groups, at most that
-    // many rows; its lane index is 32-bit.
+    // The listed trace's indirect dispatch holds rows of trace_row_groups groups, at most
+    // PROBES_LIST_ROW rows (every device dispatches that many along y); its lane index is 32-bit.
     listed_ = params_["listed"].get<bool>();
-    const uint64_t most = std::min<uint64_t>(uint64_t(PROBES_LIST_ROW) * PROBES_LIST_ROW * PROBES_TRACE_GROUP, UINT32_MAX);
+    const uint64_t row_groups = params_["trace_row_groups"].get<uint32_t>();
+    const uint64_t most = std::min<uint64_t>(row_groups * PROBES_LIST_ROW * PROBES_TRACE_GROUP, UINT32_MAX);
     if (listed_ && uint64_t(probe_count_) * lanes_ > most) {
         spdlog::warn("method 'probes': {} probes exceed the listed trace's indirect dispatch; every drawn probe is traced (listed off)",
                      probe_count_);
