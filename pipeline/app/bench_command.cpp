@@ -86,20 +86,31 @@ void run_raster_bench(const BenchRequest& req) {
     cap_bytes = std::min<uint64_t>(cap_bytes, 16 + (uint64_t(64) << 20) * 8) & ~uint64_t(15);
     uint32_t capacity = uint32_t((cap_bytes - 16) / 8);
     gpu::Buffer* captures[2] = {&res.create("bench_capture_sorted", cap_bytes), &res.create("bench_capture_cull", cap_bytes)};
-    gpu::Timer timer(ctx);
     gpu::Program sol = gpu::create_program(ctx, "raster_sol");
 
+    // Every run of a variant goes into one submission, back to back (at most kRunsPerSubmit a
+    // command buffer): a host wait between runs leaves the GPU idle, and an idle H100 lowers its
+    // clock part-way through a process (results/perf/h100-2026-12-24g/). A barrier before each
+    // run's clear and the timer's bottom-of-pipe stamps keep the runs from overlapping.
+    constexpr int kRunsPerSubmit = 64;
+    gpu::Timer timer(ctx, kRunsPerSubmit);
     auto time_it = [&](const std::function<void(VkCommandBuffer)>& rec) {
         std::vector<double> ms;
-        for (int i = 0; i < req.repeat + 1; ++i) {
+        for (int first = 0; first < req.repeat + 1; first += kRunsPerSubmit) {
+            int runs = std::min(kRunsPerSubmit, req.repeat + 1 - first);
             VkCommandBuffer cmd = gpu::begin_commands(ctx);
             timer.reset(cmd);
-            clear_atlas(cmd, res, setup.atlas_pixels);
-            timer.begin(cmd, "x");
-            rec(cmd);
-            timer.end(cmd);
+            for (int i = 0; i < runs; ++i) {
+                gpu::compute_barrier(cmd);  // the last run's atlas writes before this run's clear
+                clear_atlas(cmd, res, setup.atlas_pixels);
+                timer.begin(cmd, "run");
+                rec(cmd);
+                timer.end(cmd);
+            }
             gpu::end_submit_wait(ctx, cmd);
-            if (i > 0) ms.push_back(timer.results()[0].ms);  // the first run warms up
+            auto t = timer.results();
+            for (int i = 0; i < runs; ++i)
+                if (first + i > 0) ms.push_back(t[i].ms);  // the first run warms up
         }
         return median(ms);
     };
