@@ -37,17 +37,23 @@ DensityGridGpu density_grid_layout(const Bounds& bounds, uint32_t resolution, ui
     return g;
 }
 
-void DensityVolume::prepare(MethodSetup& s, uint32_t resolution) {
+void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, uint32_t mip_levels) {
+    if (mip_levels < 1 || mip_levels > 8) fail("internal: density atlas of {} mip levels (1..8)", mip_levels);
     grids_.clear();
     groom_names_.clear();
     voxels_ = 0;
+    mip_levels_ = mip_levels;
+    // Every side and every grid's z origin a multiple of the coarsest level's texel.
+    const uint32_t align = 1u << (mip_levels - 1);
+    auto round_up = [&](uint32_t n) { return (n + align - 1) / align * align; };
     atlas_extent_ = {1, 1, 0};
     for (auto& groom : s.assets.grooms) {
         // Same bounds as the renderer's ModelGpu bounds_lo/hi.
         DensityGridGpu g = density_grid_layout(groom.bounds(), resolution, uint32_t(voxels_));
         voxels_ += uint64_t(g.dims_offset.x) * g.dims_offset.y * g.dims_offset.z;
-        // Stacked along z in the atlas, one slice of zeros after the previous grid.
-        if (!grids_.empty()) atlas_extent_.depth += 1;
+        // Stacked along z in the atlas, one slice of zeros after the previous grid (one of
+        // the coarsest level's, with mip levels, so that no level mixes two grids).
+        if (!grids_.empty()) atlas_extent_.depth = round_up(atlas_extent_.depth) + align;
         g.atlas_origin = glm::uvec4(0, 0, atlas_extent_.depth, 0);
         atlas_extent_.width = std::max(atlas_extent_.width, g.dims_offset.x);
         atlas_extent_.height = std::max(atlas_extent_.height, g.dims_offset.y);
@@ -56,6 +62,7 @@ void DensityVolume::prepare(MethodSetup& s, uint32_t resolution) {
         groom_names_.push_back(groom.name);
     }
     atlas_extent_.depth = std::max(atlas_extent_.depth, 1u);
+    atlas_extent_ = {round_up(atlas_extent_.width), round_up(atlas_extent_.height), round_up(atlas_extent_.depth)};
     uint64_t limit = s.gpu.props.limits.maxStorageBufferRange;
     if (voxels_ * 4 > limit)
         fail("density volume: {} grids of {} voxels in all need {} MiB, more than the device's largest storage "
@@ -110,6 +117,8 @@ public:
             dispatch_named(pc, prog_, shader::DensityResolvePush{g}, gpu::groups_for(d.x, prog_.local_size[0]),
                            gpu::groups_for(d.y, prog_.local_size[1]), gpu::groups_for(d.z, prog_.local_size[2]));
         }
+        const gpu::Buffer& atlas = pc.res.get("density_atlas");
+        if (atlas.mip_levels > 1) gpu::generate_mips(pc.cmd, atlas);
     }
 
 private:
@@ -127,7 +136,7 @@ VkFormat atlas_format(bool half) { return half ? VK_FORMAT_R16_SFLOAT : VK_FORMA
 }  // namespace
 
 std::string DensityVolume::atlas_unsupported(const gpu::Context& ctx, bool half) const {
-    const std::string why = gpu::image3d_unsupported(ctx, atlas_extent_, atlas_format(half));
+    const std::string why = gpu::image3d_unsupported(ctx, atlas_extent_, atlas_format(half), mip_levels_);
     return why.empty() ? why : fmt::format("{} grids stacked into one 3D image of {}", grids_.size(), why);
 }
 
@@ -144,12 +153,13 @@ bool DensityVolume::use_atlas(MethodSetup& s, bool wanted, const std::string& me
 
 void DensityVolume::create_atlas(MethodSetup& s, bool half) {
     atlas_half_ = half;
-    s.res.create_image3d("density_atlas", atlas_extent_, atlas_format(half), atlas_texel_bytes());
+    s.res.create_image3d("density_atlas", atlas_extent_, atlas_format(half), atlas_texel_bytes(), mip_levels_);
 }
 
 std::string DensityVolume::read_description(bool atlas) const {
     if (!atlas) return "buffer, trilinear in the shader";
-    return atlas_half_ ? "3D image of 16-bit floats, hardware trilinear" : "3D image, hardware trilinear";
+    std::string d = atlas_half_ ? "3D image of 16-bit floats, hardware trilinear" : "3D image, hardware trilinear";
+    return mip_levels_ > 1 ? fmt::format("{}, {} mip levels", d, mip_levels_) : d;
 }
 
 PassPtr DensityVolume::make_atlas_pass(gpu::Context& ctx) const {

@@ -33,7 +33,10 @@ public:
     // Lays out one grid per groom and creates the buffers `density` (float per voxel) and
     // `density_grids` (DensityGridGpu per groom). Throws for a resolution outside
     // 2..256 or a volume larger than the device's largest storage buffer.
-    void prepare(MethodSetup& s, uint32_t resolution);
+    // With mip_levels > 1 the atlas (create_atlas) gets that many levels: its grids sit at
+    // z origins that are multiples of 2^(mip_levels - 1), a coarsest texel of zeros apart,
+    // so no level mixes two grids.
+    void prepare(MethodSetup& s, uint32_t resolution, uint32_t mip_levels = 1);
     // The per-frame pass `density`: clear, splat every segment, resolve to float. With
     // merge_splat the overlapping deposits of a segment's steps, and of a strand's consecutive
     // segments, are added before their atomic (the same bits, fewer atomics:
@@ -51,12 +54,17 @@ public:
     // `wanted` and this device can hold it; otherwise warns (naming `method` and the reason)
     // and returns false, and the method reads the buffer. After prepare().
     bool use_atlas(MethodSetup& s, bool wanted, const std::string& method, bool half = false);
-    // The per-frame pass `density_atlas`: stores each grid of `density` into the atlas.
+    // The per-frame pass `density_atlas`: stores each grid of `density` into the atlas, then
+    // averages its mip levels (gpu::generate_mips).
     PassPtr make_atlas_pass(gpu::Context& ctx) const;
     VkExtent3D atlas_extent() const { return atlas_extent_; }
     uint32_t atlas_texel_bytes() const { return atlas_half_ ? 2 : 4; }
+    uint32_t atlas_mip_levels() const { return mip_levels_; }
     uint64_t atlas_bytes() const {
-        return uint64_t(atlas_extent_.width) * atlas_extent_.height * atlas_extent_.depth * atlas_texel_bytes();
+        uint64_t texels = 0;
+        for (uint32_t l = 0; l < mip_levels_; ++l)
+            texels += uint64_t(atlas_extent_.width >> l) * (atlas_extent_.height >> l) * (atlas_extent_.depth >> l);
+        return texels * atlas_texel_bytes();
     }
     // The render report's `density_read` for a method that uses the atlas (or not).
     std::string read_description(bool atlas) const;
@@ -78,6 +86,7 @@ private:
     uint64_t voxels_ = 0;
     VkExtent3D atlas_extent_{1, 1, 1};
     bool atlas_half_ = false;
+    uint32_t mip_levels_ = 1;
 };
 
 // The message strandlab-rt gives when a VDB file is asked for.

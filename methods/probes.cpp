@@ -91,6 +91,10 @@ ParamTable ProbesMethod::parameters() const {
                  "steps growing linearly away from the probe, weighted by their lengths (as volume-raymarch's): 0 even "
                  "steps; 1 the first shrinks to 0 and the last is twice the mean (chosen on the training scenes: "
                  "lower transmittance error at the same time)"),
+            real("cone", 0.0, 0.0, 4.0,
+                 "with density_image: each ray stands for a cone this wide per unit distance, and a sample reads the "
+                 "density's mip level of the cone's width there (cone tracing, as volume-raymarch's environment_cone); "
+                 "0: the ray alone, at full resolution. 32 rays each cover a 32nd of the sphere: 0.74"),
             real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the probe before sampling (limits self-occlusion; 0 was best on the training scenes)"),
             integer("seed", 1, 0, UINT32_MAX, "seeds the per-probe ray rotations and sample jitter (the same every frame)"),
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
@@ -115,8 +119,15 @@ void ProbesMethod::prepare(MethodSetup& s) {
     const double sharpness = params_["sharpness"].get<double>();
     basis_ = probes_basis_from_name(params_["basis"].get<std::string>());
 
-    volume_.prepare(s, uint32_t(res));
+    // A cone reads mip levels down to 1/16 of the grid's resolution.
+    cone_ = params_["cone"].get<float>();
+    volume_.prepare(s, uint32_t(res), cone_ > 0.f ? 5u : 1u);
     atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "probes", params_["density_half"].get<bool>());
+    if (cone_ > 0.f && !atlas_) {
+        spdlog::warn("probes: cone={} needs the density image (density_image), whose mip levels it reads; the rays "
+                     "march at full resolution", cone_);
+        cone_ = 0.f;
+    }
     std::vector<const Groom*> grooms;
     std::vector<uint32_t> first;
     vertex_count_ = 0;
@@ -209,11 +220,12 @@ class TracePass : public Pass {
 public:
     // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`;
     // `listed` traces the probes of probe_list in one indirect dispatch.
-    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, float growth, uint32_t basis, uint32_t lanes, bool atlas,
-              bool listed, ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
+    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, float growth, float cone, uint32_t basis, uint32_t lanes,
+              bool atlas, bool listed, ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
         : Pass(ctx), push_(push), probe_vertex_(probe_vertex), listed_(listed), lanes_(lanes),
           prog_(program(atlas ? "probes_trace_atlas" : "probes_trace",
-                        {rays, steps, basis, listed ? 1u : 0u, lanes, std::bit_cast<uint32_t>(growth)},
+                        {rays, steps, basis, listed ? 1u : 0u, lanes, std::bit_cast<uint32_t>(growth),
+                         std::bit_cast<uint32_t>(cone)},
                         listed ? std::vector<std::string>{} : std::vector<std::string>{"probe_list", "probe_list_args"})) {}
     std::string name() const override { return "probes_trace"; }
     void record(PassContext& pc) override {
@@ -281,7 +293,8 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
         p.push_back(std::make_unique<ListPass>(ctx, probe_count_, lanes_, params_["trace_row_groups"].get<uint32_t>()));
     }
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
-                                            params_["step_growth"].get<float>(), basis_, lanes_, atlas_, listed_, push, probe_vertex_));
+                                            params_["step_growth"].get<float>(), cone_, basis_, lanes_, atlas_, listed_,
+                                            push, probe_vertex_));
     p.push_back(std::make_unique<LookupPass>(ctx, basis_, probe_count_, sharpness));
     return p;
 }

@@ -79,6 +79,7 @@ private:
     std::vector<uint32_t> probe_vertex_;  // each probe's vertex, ascending (probes_layout)
     uint64_t vertex_count_ = 0, visibility_bytes_ = 0;
     bool atlas_ = false;  // the trace samples the density_atlas image (density_image)
+    float cone_ = 0.f;    // `cone`, 0 without the atlas
     bool listed_ = false;  // the trace runs on probe_list (probes_mark, probes_list): `listed`
 };
 

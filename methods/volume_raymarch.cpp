@@ -3,6 +3,8 @@
 #include <bit>
 #include <cmath>
 
+#include <spdlog/spdlog.h>
+
 #include "methods/offline_services.h"
 #include "pipeline/core/error.h"
 #include "pipeline/stages/vertex_list.h"
@@ -22,6 +24,10 @@ ParamTable VolumeRaymarchMethod::parameters() const {
                  "steps growing linearly away from the vertex, weighted by their lengths: 0 even steps; 1 the first "
                  "shrinks to 0 and the last is twice the mean, crowding samples where the hair around a vertex is densest"),
             real("environment_step_growth", 1.0, 0.0, 1.0, "step_growth towards the environment's directions"),
+            real("environment_cone", 0.0, 0.0, 4.0,
+                 "with density_image: each environment direction stands for a cone this wide per unit distance, and "
+                 "a sample reads the density's mip level of the cone's width there (cone tracing); 0: the axis alone, "
+                 "at full resolution. The environment's 8 directions each cover an eighth of the sphere: 1.76"),
             real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the vertex before sampling (limits self-occlusion; 0 was best on the training scenes)"),
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (the same "
@@ -41,8 +47,15 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     std::string vdb = params_["dump_vdb"].get<std::string>();
     if (!vdb.empty() && !offline_services().vdb_writer) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
 
-    volume_.prepare(s, uint32_t(res));
+    // A cone reads mip levels down to 1/16 of the grid's resolution.
+    cone_ = params_["environment_cone"].get<float>();
+    volume_.prepare(s, uint32_t(res), cone_ > 0.f ? 5u : 1u);
     atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "volume-raymarch", params_["density_half"].get<bool>());
+    if (cone_ > 0.f && !atlas_) {
+        spdlog::warn("volume-raymarch: environment_cone={} needs the density image (density_image), whose mip levels "
+                     "it reads; the environment marches its axes at full resolution", cone_);
+        cone_ = 0.f;
+    }
     uint64_t vertices = 0;
     for (auto& m : s.setup.models) vertices += m.vertex_count;
     visibility_bytes_ = std::max<uint64_t>(vertices * s.setup.visibility_stride * 4, 4);
@@ -55,13 +68,15 @@ namespace {
 class RaymarchPass : public Pass {
 public:
     RaymarchPass(gpu::Context& ctx, uint32_t steps, uint32_t environment_steps, float growth,
-                 float environment_growth, float start_offset, bool atlas, bool early_stop, bool share)
+                 float environment_growth, float environment_cone, float start_offset, bool atlas, bool early_stop,
+                 bool share)
         : Pass(ctx),
           offset_(start_offset),
           // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
           prog_(program(atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
                         {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps,
-                         std::bit_cast<uint32_t>(growth), std::bit_cast<uint32_t>(environment_growth)})) {}
+                         std::bit_cast<uint32_t>(growth), std::bit_cast<uint32_t>(environment_growth),
+                         std::bit_cast<uint32_t>(environment_cone)})) {}
     std::string name() const override { return "volume_raymarch"; }
     void record(PassContext& pc) override {
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) dispatch_listed(pc, prog_, shader::RaymarchPush{m, offset_}, m);
@@ -79,7 +94,7 @@ std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     if (atlas_) p.push_back(volume_.make_atlas_pass(ctx));
     p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
                                                params_["environment_steps"].get<uint32_t>(), params_["step_growth"].get<float>(),
-                                               params_["environment_step_growth"].get<float>(),
+                                               params_["environment_step_growth"].get<float>(), cone_,
                                                params_["start_offset"].get<float>(),
                                                atlas_, params_["early_stop"].get<bool>(),
                                                params_["share_directions"].get<bool>()));

@@ -52,6 +52,7 @@ private:
     Resources* res_ = nullptr;
     uint64_t visibility_bytes_ = 0;
     bool atlas_ = false;  // density_image asked for and the device can hold the atlas
+    float cone_ = 0.f;    // environment_cone, 0 without the atlas
     mutable std::string vdb_written_;
 };
 

@@ -101,6 +101,7 @@ Buffer create_buffer_in(Context& ctx, VkDeviceSize size, const std::string& name
 void destroy_buffer(Context& ctx, Buffer& b) {
     if (b.sampler) vkDestroySampler(ctx.device, b.sampler, nullptr);
     if (b.view) vkDestroyImageView(ctx.device, b.view, nullptr);
+    if (b.level0_view) vkDestroyImageView(ctx.device, b.level0_view, nullptr);
     if (b.image) vkDestroyImage(ctx.device, b.image, nullptr);
     if (b.buffer) vkDestroyBuffer(ctx.device, b.buffer, nullptr);
     if (b.memory) vkFreeMemory(ctx.device, b.memory, nullptr);
@@ -117,12 +118,12 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkIma
     ib.newLayout = to;
     ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     ib.image = image;
-    ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, VK_REMAINING_MIP_LEVELS, 0, 1};
     vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 0, nullptr, 0, nullptr, 1, &ib);
 }
 }  // namespace
 
-std::string image3d_unsupported(const Context& ctx, VkExtent3D extent, VkFormat format) {
+std::string image3d_unsupported(const Context& ctx, VkExtent3D extent, VkFormat format, uint32_t mip_levels) {
     const uint32_t limit = ctx.props.limits.maxImageDimension3D;
     if (extent.width == 0 || extent.height == 0 || extent.depth == 0 || extent.width > limit ||
         extent.height > limit || extent.depth > limit)
@@ -135,20 +136,32 @@ std::string image3d_unsupported(const Context& ctx, VkExtent3D extent, VkFormat 
                                       VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT;
     if ((fp.optimalTilingFeatures & want) != want)
         return fmt::format("this device cannot sample format {} with linear filtering and store to it", int(format));
+    const VkFormatFeatureFlags blit = VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT;
+    if (mip_levels > 1 && (fp.optimalTilingFeatures & blit) != blit)
+        return fmt::format("this device cannot blit format {} (to make its mip levels)", int(format));
     return {};
 }
 
-Buffer create_image3d(Context& ctx, VkExtent3D extent, VkFormat format, uint32_t texel_bytes, const std::string& name) {
-    const std::string why = image3d_unsupported(ctx, extent, format);
+Buffer create_image3d(Context& ctx, VkExtent3D extent, VkFormat format, uint32_t texel_bytes, const std::string& name,
+                      uint32_t mip_levels) {
+    const std::string why = image3d_unsupported(ctx, extent, format, mip_levels);
     if (!why.empty()) fail("image '{}': {}", name, why);
+    const uint32_t align = 1u << (std::max(mip_levels, 1u) - 1);
+    if (mip_levels == 0 || mip_levels > 16 || extent.width % align || extent.height % align || extent.depth % align)
+        fail("internal: image '{}' of {}x{}x{} texels cannot halve exactly into {} mip levels", name, extent.width,
+             extent.height, extent.depth, mip_levels);
     Buffer b;
     b.name = name;
-    b.size = VkDeviceSize(extent.width) * extent.height * extent.depth * texel_bytes;
+    b.extent = extent;
+    b.mip_levels = mip_levels;
+    b.size = 0;
+    for (uint32_t l = 0; l < mip_levels; ++l)
+        b.size += VkDeviceSize(extent.width >> l) * (extent.height >> l) * (extent.depth >> l) * texel_bytes;
     VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ii.imageType = VK_IMAGE_TYPE_3D;
     ii.format = format;
     ii.extent = extent;
-    ii.mipLevels = 1;
+    ii.mipLevels = mip_levels;
     ii.arrayLayers = 1;
     ii.samples = VK_SAMPLE_COUNT_1_BIT;
     ii.tiling = VK_IMAGE_TILING_OPTIMAL;
@@ -164,14 +177,19 @@ Buffer create_image3d(Context& ctx, VkExtent3D extent, VkFormat format, uint32_t
     vi.image = b.image;
     vi.viewType = VK_IMAGE_VIEW_TYPE_3D;
     vi.format = format;
-    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, mip_levels, 0, 1};
     VK_CHECK(vkCreateImageView(ctx.device, &vi, nullptr, &b.view));
+    if (mip_levels > 1) {
+        vi.subresourceRange.levelCount = 1;
+        VK_CHECK(vkCreateImageView(ctx.device, &vi, nullptr, &b.level0_view));
+        vi.subresourceRange.levelCount = mip_levels;
+    }
     VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     si.magFilter = si.minFilter = VK_FILTER_LINEAR;
-    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
     si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
     si.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
-    si.maxLod = 0.f;
+    si.maxLod = float(mip_levels - 1);
     VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &b.sampler));
     // Cleared once (texels nothing writes, the padding between grids, read 0), then at rest in
     // GENERAL, where programs both sample it and store to it (the graph's memory barriers
@@ -186,6 +204,66 @@ Buffer create_image3d(Context& ctx, VkExtent3D extent, VkFormat format, uint32_t
                       VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     });
     return b;
+}
+
+namespace {
+constexpr VkPipelineStageFlags kAnyStage = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+constexpr VkAccessFlags kAnyAccess =
+    VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+
+// One mip level's move between GENERAL (where programs read and write it) and a transfer's layout.
+void level_barrier(VkCommandBuffer cmd, const Buffer& image, uint32_t level, VkImageLayout from, VkImageLayout to,
+                   VkPipelineStageFlags src_stage, VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
+                   VkAccessFlags dst_access) {
+    VkImageMemoryBarrier ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    ib.srcAccessMask = src_access;
+    ib.dstAccessMask = dst_access;
+    ib.oldLayout = from;
+    ib.newLayout = to;
+    ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    ib.image = image.image;
+    ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, level, 1, 0, 1};
+    vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 0, nullptr, 0, nullptr, 1, &ib);
+}
+}  // namespace
+
+void generate_mips(VkCommandBuffer cmd, const Buffer& image) {
+    if (!image.image) fail("internal: mip levels of '{}', which is not an image", image.name);
+    const VkPipelineStageFlags any = kAnyStage;
+    const VkAccessFlags any_access = kAnyAccess;
+    auto level_barrier = [&](uint32_t level, VkImageLayout from, VkImageLayout to, VkPipelineStageFlags src_stage,
+                             VkAccessFlags src_access, VkPipelineStageFlags dst_stage, VkAccessFlags dst_access) {
+        gpu::level_barrier(cmd, image, level, from, to, src_stage, src_access, dst_stage, dst_access);
+    };
+    auto corner = [&](uint32_t level) {
+        return VkOffset3D{int32_t(image.extent.width >> level), int32_t(image.extent.height >> level),
+                          int32_t(image.extent.depth >> level)};
+    };
+    for (uint32_t l = 1; l < image.mip_levels; ++l) {
+        // Level l - 1 once written (level 0 by a shader in GENERAL, the others by the last
+        // blit), level l once last read.
+        level_barrier(l - 1, l == 1 ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, any,
+                      VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                      VK_ACCESS_TRANSFER_READ_BIT);
+        level_barrier(l, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, any, any_access,
+                      VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+        // Sides halve exactly (create_image3d), so each texel of level l samples the shared corner
+        // of 8 texels of level l - 1: the linear filter's weights are all 1/8, their mean.
+        VkImageBlit blit{};
+        blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l - 1, 0, 1};
+        blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l, 0, 1};
+        blit.srcOffsets[1] = corner(l - 1);
+        blit.dstOffsets[1] = corner(l);
+        vkCmdBlitImage(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, image.image,
+                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
+        level_barrier(l - 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                      0, any, any_access);
+    }
+    // The last level back to GENERAL, after its blit and before every later access.
+    if (image.mip_levels > 1)
+        level_barrier(image.mip_levels - 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
+                      VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, any, any_access);
 }
 
 void copy_buffer_to_image(VkCommandBuffer cmd, const Buffer& src, const Buffer& dst,
@@ -227,6 +305,30 @@ void download(Context& ctx, const Buffer& src, void* data, size_t bytes, size_t 
     });
     std::memcpy(data, staging.mapped, bytes);
     destroy_buffer(ctx, staging);
+}
+
+std::vector<uint8_t> download_image_level(Context& ctx, const Buffer& image, uint32_t level, uint32_t texel_bytes) {
+    if (!image.image || level >= image.mip_levels)
+        fail("internal: level {} of '{}', which is not an image of that many levels", level, image.name);
+    const VkExtent3D e{std::max(image.extent.width >> level, 1u), std::max(image.extent.height >> level, 1u),
+                       std::max(image.extent.depth >> level, 1u)};
+    const size_t bytes = size_t(e.width) * e.height * e.depth * texel_bytes;
+    Buffer staging = create_buffer(ctx, bytes, image.name + ".staging", Memory::Staging);
+    submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
+        level_barrier(cmd, image, level, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kAnyStage,
+                      VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                      VK_ACCESS_TRANSFER_READ_BIT);
+        VkBufferImageCopy c{};
+        c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level, 0, 1};
+        c.imageExtent = e;
+        vkCmdCopyImageToBuffer(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.buffer, 1, &c);
+        level_barrier(cmd, image, level, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
+                      VK_PIPELINE_STAGE_TRANSFER_BIT, 0, kAnyStage, kAnyAccess);
+    });
+    std::vector<uint8_t> out(bytes);
+    std::memcpy(out.data(), staging.mapped, bytes);
+    destroy_buffer(ctx, staging);
+    return out;
 }
 
 void fill(Context& ctx, Buffer& dst, uint32_t value) {

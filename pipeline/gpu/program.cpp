@@ -344,7 +344,9 @@ void bind_program(Context& ctx, VkCommandBuffer cmd, const Program& p, const Buf
             fail("program '{}' binding {} ('{}') {} but '{}' is {}", p.name, i, p.bindings[i].name,
                  image ? "is an image" : "is a buffer", buffers[i]->name, buffers[i]->image ? "an image" : "a buffer");
         if (image) {  // images rest in GENERAL (create_image3d)
-            images[i] = {sampled ? buffers[i]->sampler : VK_NULL_HANDLE, buffers[i]->view, VK_IMAGE_LAYOUT_GENERAL};
+            // A storage image writes level 0 (a view of one level); a sampler reads every level.
+            VkImageView view = !sampled && buffers[i]->level0_view ? buffers[i]->level0_view : buffers[i]->view;
+            images[i] = {sampled ? buffers[i]->sampler : VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL};
             writes[i].pImageInfo = &images[i];
         } else {
             if (p.bindings[i].type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER &&

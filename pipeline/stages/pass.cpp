@@ -108,8 +108,8 @@ gpu::Buffer& Resources::create_shared(const std::string& name, VkDeviceSize byte
 }
 
 gpu::Buffer& Resources::create_image3d(const std::string& name, VkExtent3D extent, VkFormat format,
-                                       uint32_t texel_bytes) {
-    return put(name, gpu::create_image3d(ctx_, extent, format, texel_bytes, name));
+                                       uint32_t texel_bytes, uint32_t mip_levels) {
+    return put(name, gpu::create_image3d(ctx_, extent, format, texel_bytes, name, mip_levels));
 }
 
 gpu::Buffer& Resources::get(const std::string& name) {

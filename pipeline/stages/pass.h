@@ -74,7 +74,8 @@ public:
     gpu::Buffer& create(const std::string& name, VkDeviceSize bytes) { return create(name, BufferSize{SizeUnit::Bytes, bytes, 1}); }
     gpu::Buffer& create_shared(const std::string& name, VkDeviceSize bytes);
     // A sampled 3D image under `name` (gpu::create_image3d), replacing its owner's earlier one.
-    gpu::Buffer& create_image3d(const std::string& name, VkExtent3D extent, VkFormat format, uint32_t texel_bytes);
+    gpu::Buffer& create_image3d(const std::string& name, VkExtent3D extent, VkFormat format, uint32_t texel_bytes,
+                                uint32_t mip_levels = 1);
     gpu::Buffer& get(const std::string& name);
     bool has(const std::string& name) const { return buffers_.count(name) != 0; }
     // The 16-byte buffer `unused_binding`, bound where a specialization never touches a

@@ -28,6 +28,15 @@ vec3 density_coord(DensityGridGpu g, vec3 p) {  // normalized texture coordinate
     return (vec3(g.atlas_origin.xyz) + u) / vec3(textureSize(density_atlas, 0));
 }
 float density_fetch(DensityGridGpu g, vec3 c) { return textureLod(density_atlas, c, 0.0).r; }
+// At mip level `lod` (the image's levels: each the mean of 2x2x2 texels of the one above),
+// between the two nearest levels; glslang -DDENSITY_CONE_NEAREST_LEVEL reads the nearest
+// level alone (one trilinear fetch instead of two; an experiment's shader set).
+float density_fetch_lod(DensityGridGpu g, vec3 c, float lod) {
+#ifdef DENSITY_CONE_NEAREST_LEVEL
+    lod = round(lod);
+#endif
+    return textureLod(density_atlas, c, lod).r;
+}
 float density_unit(DensityGridGpu g) { return 1.0 / g.origin_voxel.w; }
 #else
 float density_voxel(DensityGridGpu g, ivec3 c) {
@@ -49,6 +58,7 @@ float density_fetch(DensityGridGpu g, vec3 u) {
     return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
 }
 float density_unit(DensityGridGpu g) { return 1.0; }  // density_fetch's value in fibre area per volume
+float density_fetch_lod(DensityGridGpu g, vec3 u, float lod) { return density_fetch(g, u); }  // the buffer has one level
 #endif
 
 // [t0, t1] of the ray o + t d (t >= 0) inside the box where samples can be non-zero: the
@@ -82,9 +92,13 @@ vec2 density_ray_interval(DensityGridGpu g, vec3 o, vec3 d) {
 // (1 - growth + 2 growth x / steps) dt. 0: even steps; 1: the first step shrinks to 0 and the
 // last is twice the mean, so the samples crowd towards p, where the hair around a vertex is
 // densest. With early_stop a march ends once its result would round to 0 in 8 bits (dense
-// hair: most rays end early) and the result is 0.
+// hair: most rays end early) and the result is 0. With cone > 0 (and the atlas's mip levels)
+// the ray stands for a cone whose width at distance t is cone x t: a sample reads the mip
+// level whose texels are that wide (cone tracing: Crassin et al. 2011, "Interactive Indirect
+// Illumination Using Voxel Cone Tracing"), the mean density across the cone instead of the
+// axis's, from a level that fits in a cache; 0 reads level 0 (the same bits as before).
 float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offset, bool early_stop, float start_offset,
-                            float growth) {
+                            float growth, float cone) {
     float T = 1.0;
     for (uint s = 0u; s < frame.screen.w; ++s) {
         DensityGridGpu g = grids[models[s].vertices.w];
@@ -101,14 +115,20 @@ float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offse
         // the cut only darken a result that already rounds to 0, so every byte is as with 1.
         // growth 0 gives x and 1 exactly: the even march's bits.
         float a = 1.0 - growth, b = growth / float(steps);
+        // Sample x's level: log2(cone (t0 + s dt) / voxel), s = x (a + b x) its steps from t0.
+        float lod_bias = cone > 0.0 ? log2(cone / g.origin_voxel.w) : 0.0;
         for (; k + MARCH_BATCH <= steps && sum <= sum_cut; k += MARCH_BATCH)
             for (uint i = 0u; i < MARCH_BATCH; ++i) {
-                float x = float(k + i) + offset;
-                sum += (a + 2.0 * b * x) * density_fetch(g, c0 + x * (a + b * x) * dc);
+                float x = float(k + i) + offset, s = x * (a + b * x);
+                float d = cone > 0.0 ? density_fetch_lod(g, c0 + s * dc, log2(t0 + s * dt) + lod_bias)
+                                     : density_fetch(g, c0 + s * dc);
+                sum += (a + 2.0 * b * x) * d;
             }
         for (; k < steps && sum <= sum_cut; ++k) {
-            float x = float(k) + offset;
-            sum += (a + 2.0 * b * x) * density_fetch(g, c0 + x * (a + b * x) * dc);
+            float x = float(k) + offset, s = x * (a + b * x);
+            float d = cone > 0.0 ? density_fetch_lod(g, c0 + s * dc, log2(t0 + s * dt) + lod_bias)
+                                 : density_fetch(g, c0 + s * dc);
+            sum += (a + 2.0 * b * x) * d;
         }
         T *= crossings_to_transmittance(sum * crossings_per_sum, t_fibre);
         if (early_stop && T < 0.5 / 255.0) return 0.0;

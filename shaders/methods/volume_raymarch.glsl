@@ -25,6 +25,8 @@ layout(constant_id = 2) const bool SHARE_DIRECTIONS = true;
 layout(constant_id = 3) const uint ENVIRONMENT_STEPS = 32;  // towards the environment's directions
 layout(constant_id = 4) const float STEP_GROWTH = 0.0;  // steps growing away from the vertex (density_sample.glsl)
 layout(constant_id = 5) const float ENVIRONMENT_STEP_GROWTH = 0.0;  // towards the environment's directions
+// An environment direction's cone, width per distance (density_sample.glsl; 0: its axis alone).
+layout(constant_id = 6) const float ENVIRONMENT_CONE = 0.0;
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -39,7 +41,7 @@ layout(push_constant) uniform Push { RaymarchPush pc; };
 
 // The first light k <= j whose shadow rays from any point are light j's: both cast shadows,
 // both are directional with one direction, or both positional at one position, and both are
-// marched alike (an environment direction takes ENVIRONMENT_STEPS and its growth). The same for
+// marched alike (an environment direction takes ENVIRONMENT_STEPS, its growth and its cone). The same for
 // every vertex (lights are per frame): main computes it once per workgroup.
 uint shared_with(uint j) {
     LightGpu a = frame.light[j];
@@ -49,7 +51,7 @@ uint shared_with(uint j) {
         LightGpu b = frame.light[k];
         bool dir_b = (uint(b.direction_type.w) & LIGHT_TYPE_MASK) == LIGHT_DIRECTIONAL;
         bool env_b = (uint(b.direction_type.w) & LIGHT_ENV_FLAG) != 0u;
-        bool alike = ENVIRONMENT_STEPS == STEPS && ENVIRONMENT_STEP_GROWTH == STEP_GROWTH;
+        bool alike = ENVIRONMENT_STEPS == STEPS && ENVIRONMENT_STEP_GROWTH == STEP_GROWTH && ENVIRONMENT_CONE == 0.0;
         if (b.radiance_shadows.w > 0.5 && dir_a == dir_b && (alike || env_a == env_b) &&
             (dir_a ? a.direction_type.xyz == b.direction_type.xyz : a.position_cos.xyz == b.position_cos.xyz))
             return k;
@@ -80,7 +82,8 @@ void main() {
             if (k == l0 + j) {
                 bool env = ls.is_environment;
                 vis[j] = density_transmittance(p, ls.wi, ls.distance, env ? ENVIRONMENT_STEPS : STEPS, 0.5, EARLY_STOP,
-                                               pc.start_offset, env ? ENVIRONMENT_STEP_GROWTH : STEP_GROWTH);
+                                               pc.start_offset, env ? ENVIRONMENT_STEP_GROWTH : STEP_GROWTH,
+                                               env ? ENVIRONMENT_CONE : 0.0);
                 // A non-finite vertex gives NaN, which would pack to an undefined byte: keep it lit.
                 if (!(vis[j] >= 0.0)) vis[j] = 1.0;
             } else if (k >= l0) {

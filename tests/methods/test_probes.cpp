@@ -470,6 +470,36 @@ TEST(Probes, DensityImageMatchesTheBufferWithinTheFiltersPrecision) {
     EXPECT_LT(lit / vis[0].size(), 0.97) << "the scene has shadows to compare";
 }
 
+// A ray standing for its cone (`cone`) reads the density's mip levels: over two grooms the
+// visibility moves, but stays close to the rays' own (the cone averages the same hair).
+TEST(Probes, ConesReadTheMipLevelsAndStayCloseToTheRays) {
+    Scene scene = load_scene(scene_path("small-overflow.json"), {"resolution=64,64"});
+    SceneAssets assets = load_assets(scene);
+    std::vector<uint32_t> vis[2];
+    for (int c = 0; c < 2; ++c) {
+        MethodRun run(scene, assets, "probes", {{"grid_resolution", 48}, {"cone", c ? 0.74 : 0.0}});
+        vis[c] = run.get<uint32_t>("light_visibility");
+        const std::string read = run.method->report()["density_read"].get<std::string>();
+        EXPECT_EQ(read.find("5 mip levels") != std::string::npos, c == 1) << read;
+    }
+    ASSERT_EQ(vis[0].size(), vis[1].size());
+    double sum = 0, mean[2] = {0, 0};
+    size_t moved = 0;
+    for (size_t i = 0; i < vis[0].size(); ++i)
+        for (int k = 0; k < 4; ++k) {
+            const int a = int((vis[0][i] >> (8 * k)) & 255u), b = int((vis[1][i] >> (8 * k)) & 255u);
+            sum += std::abs(a - b);
+            moved += a != b;
+            if (k == 0) mean[0] += a / 255.0 / vis[0].size(), mean[1] += b / 255.0 / vis[0].size();
+        }
+    std::printf("[ measured ] cone 0.74: mean byte difference %.2f, light 0's mean visibility %.3f -> %.3f\n",
+                sum / (4.0 * vis[0].size()), mean[0], mean[1]);
+    EXPECT_GT(moved, vis[0].size() / 10) << "the cone must read other levels than the rays";
+    EXPECT_LT(sum / (4.0 * vis[0].size()), 12.0) << "mean byte difference";
+    EXPECT_NEAR(mean[1], mean[0], 0.05);
+    EXPECT_LT(mean[0], 0.97) << "the scene has shadows to compare";
+}
+
 TEST(Probes, UnderLodOnlyTheDrawnStrandsProbesAreTracedAndTheyAreAllTheLookupReads) {
     // LOD keeps 600 of small's 2048 strands. Every probe coefficient is overwritten with NaN
     // between two frames: the second frame's trace rewrites those of the drawn strands, and

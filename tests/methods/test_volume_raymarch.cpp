@@ -569,6 +569,60 @@ TEST(VolumeRaymarch, EnvironmentStepsAndGrowthChangeOnlyTheEnvironmentsDirection
     EXPECT_GT(env_moved[2], int(nv) / 20) << "growing steps must move the environment's bytes";
 }
 
+// A cone (environment_cone) reads the density's mip levels, the means of the voxels across it:
+// through a slab far wider than the cone it counts about the same fibres as the axis alone,
+// moves the environment's bytes (it reads coarser levels), and leaves the key light's as they were.
+TEST(VolumeRaymarch, EnvironmentConeCountsTheSlabsFibresAndLeavesTheKeyLight) {
+    Light env;
+    env.type = LightType::Environment;
+    const glm::vec3 up = environment_directions()[0];
+    Slab s(20, {env, directional(-up)});
+    const uint32_t key = shader::ENV_DIRECTIONS;
+    const float t = fibre_transmittance(s.scene.grooms[0].material);
+    std::vector<uint32_t> vis[2];
+    uint32_t stride = 0;
+    for (int r = 0; r < 2; ++r) {
+        MethodRun run(s.scene, s.assets, "volume-raymarch",
+                      {{"grid_resolution", 64}, {"environment_steps", 32}, {"environment_cone", r ? 0.5 : 0.0}});
+        vis[r] = run.get<uint32_t>("light_visibility");
+        stride = run.renderer->setup().visibility_stride;
+        const std::string read = run.method->report()["density_read"].get<std::string>();
+        EXPECT_EQ(read.find("5 mip levels") != std::string::npos, r == 1) << read;
+    }
+    int moved = 0;
+    double tau[2] = {0, 0};
+    for (uint32_t v = s.probe_first; v < s.probe_first + s.probe_count; ++v) {
+        ASSERT_EQ(visibility(vis[1], stride, v, key), visibility(vis[0], stride, v, key)) << "vertex " << v;
+        moved += visibility(vis[1], stride, v, 0) != visibility(vis[0], stride, v, 0);
+        for (int r = 0; r < 2; ++r) tau[r] += std::log(std::max(visibility(vis[r], stride, v, 0), 1.f / 255.f)) / std::log(t);
+    }
+    EXPECT_GT(moved, 0) << "the cone must read other levels than the axis";
+    ASSERT_GT(tau[0], 0.5 * s.probe_count) << "the slab must shadow direction 0";
+    EXPECT_NEAR(tau[1] / tau[0], 1.0, 0.15) << "a cone through a wide slab counts about the same fibres";
+}
+
+// With a cone the atlas gets 5 mip levels: every side and each grid's z origin a multiple of
+// the coarsest texel (16), grids a coarsest texel of zeros apart, so no level mixes two grooms.
+TEST(DensityVolume, AtlasWithMipLevelsKeepsTwoGroomsApartAtEveryLevel) {
+    Scene scene = load_scene(scene_path("small-overflow.json"), {"resolution=32,32"});
+    SceneAssets assets = load_assets(scene);
+    ASSERT_EQ(assets.grooms.size(), 2u);
+    MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 40}, {"environment_cone", 0.5}});
+    const DensityVolume& vol = run.volume();
+    ASSERT_EQ(vol.atlas_mip_levels(), 5u);
+    const VkExtent3D e = vol.atlas_extent();
+    EXPECT_EQ(e.width % 16, 0u);
+    EXPECT_EQ(e.height % 16, 0u);
+    EXPECT_EQ(e.depth % 16, 0u);
+    const auto& g = vol.grids();
+    ASSERT_EQ(g.size(), 2u);
+    EXPECT_EQ(g[1].atlas_origin.z % 16, 0u);
+    const uint32_t end0 = (g[0].atlas_origin.z + g[0].dims_offset.z + 15) / 16 * 16;
+    EXPECT_GE(g[1].atlas_origin.z, end0 + 16) << "a coarsest texel of zeros between the grids";
+    EXPECT_GE(e.depth, g[1].atlas_origin.z + g[1].dims_offset.z);
+    EXPECT_EQ(run.renderer->resources().get("density_atlas").mip_levels, 5u);
+}
+
 // Lights whose shadow rays coincide march once: the copies (in the same group of four and
 // in a later group, read back from the buffer) equal their source byte for byte, and the
 // whole buffer equals marching every light.
