@@ -86,15 +86,19 @@ ParamTable ProbesMethod::parameters() const {
             choice("basis", "sh2", {"sh2", "sh3", "sg"}, "sh2 (4 coefficients), sh3 (9) or sg (a constant + 8 spherical Gaussians, 9)"),
             real("sharpness", 4.0, 0.5, 64.0, "lambda of the sg lobes exp(lambda (mu.w - 1)) (sg only)"),
             integer("grid_resolution", 128, 2, DENSITY_MAX_RESOLUTION, "voxels along each groom's longest axis (256^3 floats = 64 MiB)"),
-            integer("steps", 24, 1, 1024, "samples per grid a ray crosses, from start_offset to the grid exit"),
+            integer("steps", 12, 1, 1024, "samples per grid a ray crosses, from start_offset to the grid exit (12 with "
+                                          "cone 0.74: chosen on the training scenes, the error of 16)"),
             real("step_growth", 1.0, 0.0, 1.0,
                  "steps growing linearly away from the probe, weighted by their lengths (as volume-raymarch's): 0 even "
                  "steps; 1 the first shrinks to 0 and the last is twice the mean (chosen on the training scenes: "
                  "lower transmittance error at the same time)"),
-            real("cone", 0.0, 0.0, 4.0,
+            real("cone", 0.74, 0.0, 4.0,
                  "with density_image: each ray stands for a cone this wide per unit distance, and a sample reads the "
                  "density's mip level of the cone's width there (cone tracing, as volume-raymarch's environment_cone); "
-                 "0: the ray alone, at full resolution. 32 rays each cover a 32nd of the sphere: 0.74"),
+                 "0: the ray alone, at full resolution. 0.74: the cone of a 32nd of the sphere, `rays`' default share "
+                 "(chosen on the training scenes; scale it with 2 tan(acos(1 - 2 / rays)) when changing rays)"),
+            flag("cone_blend", false, "with a cone: blend the two nearest mip levels instead of reading the nearest (2x the "
+                                       "fetches' cost on an H100: 1.922 against 0.850 ms for hero's trace)"),
             real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the probe before sampling (limits self-occlusion; 0 was best on the training scenes)"),
             integer("seed", 1, 0, UINT32_MAX, "seeds the per-probe ray rotations and sample jitter (the same every frame)"),
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
@@ -220,12 +224,12 @@ class TracePass : public Pass {
 public:
     // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`;
     // `listed` traces the probes of probe_list in one indirect dispatch.
-    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, float growth, float cone, uint32_t basis, uint32_t lanes,
-              bool atlas, bool listed, ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
+    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, float growth, float cone, bool cone_blend, uint32_t basis,
+              uint32_t lanes, bool atlas, bool listed, ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
         : Pass(ctx), push_(push), probe_vertex_(probe_vertex), listed_(listed), lanes_(lanes),
           prog_(program(atlas ? "probes_trace_atlas" : "probes_trace",
                         {rays, steps, basis, listed ? 1u : 0u, lanes, std::bit_cast<uint32_t>(growth),
-                         std::bit_cast<uint32_t>(cone)},
+                         std::bit_cast<uint32_t>(cone), uint32_t(cone_blend)},
                         listed ? std::vector<std::string>{} : std::vector<std::string>{"probe_list", "probe_list_args"})) {}
     std::string name() const override { return "probes_trace"; }
     void record(PassContext& pc) override {
@@ -293,7 +297,7 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
         p.push_back(std::make_unique<ListPass>(ctx, probe_count_, lanes_, params_["trace_row_groups"].get<uint32_t>()));
     }
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
-                                            params_["step_growth"].get<float>(), cone_, basis_, lanes_, atlas_, listed_,
+                                            params_["step_growth"].get<float>(), cone_, params_["cone_blend"].get<bool>(), basis_, lanes_, atlas_, listed_,
                                             push, probe_vertex_));
     p.push_back(std::make_unique<LookupPass>(ctx, basis_, probe_count_, sharpness));
     return p;

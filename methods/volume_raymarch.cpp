@@ -27,7 +27,11 @@ ParamTable VolumeRaymarchMethod::parameters() const {
             real("environment_cone", 0.0, 0.0, 4.0,
                  "with density_image: each environment direction stands for a cone this wide per unit distance, and "
                  "a sample reads the density's mip level of the cone's width there (cone tracing); 0: the axis alone, "
-                 "at full resolution. The environment's 8 directions each cover an eighth of the sphere: 1.76"),
+                 "at full resolution (an eighth of the sphere is a cone of width 1.76). Off: 0.5 with 6 steps has a "
+                 "lower training error and 0.38x the march on an H100, but darkens dense hair (the hard cases' image "
+                 "error up to 2.2x, docs/methods.md)"),
+            flag("cone_blend", false, "with a cone: blend the two nearest mip levels instead of reading the nearest (2x the "
+                                       "fetches' cost on an H100: 1.431 against 0.733 ms for hero's march)"),
             real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the vertex before sampling (limits self-occlusion; 0 was best on the training scenes)"),
             flag("density_image", true, "sample a 3D image copy of the density (`density_atlas`) with the texture unit's "
                                         "trilinear filter instead of interpolating 8 buffer reads per sample (the same "
@@ -68,15 +72,15 @@ namespace {
 class RaymarchPass : public Pass {
 public:
     RaymarchPass(gpu::Context& ctx, uint32_t steps, uint32_t environment_steps, float growth,
-                 float environment_growth, float environment_cone, float start_offset, bool atlas, bool early_stop,
-                 bool share)
+                 float environment_growth, float environment_cone, bool cone_blend, float start_offset, bool atlas,
+                 bool early_stop, bool share)
         : Pass(ctx),
           offset_(start_offset),
           // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
           prog_(program(atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
                         {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps,
                          std::bit_cast<uint32_t>(growth), std::bit_cast<uint32_t>(environment_growth),
-                         std::bit_cast<uint32_t>(environment_cone)})) {}
+                         std::bit_cast<uint32_t>(environment_cone), uint32_t(cone_blend)})) {}
     std::string name() const override { return "volume_raymarch"; }
     void record(PassContext& pc) override {
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) dispatch_listed(pc, prog_, shader::RaymarchPush{m, offset_}, m);
@@ -95,6 +99,7 @@ std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
                                                params_["environment_steps"].get<uint32_t>(), params_["step_growth"].get<float>(),
                                                params_["environment_step_growth"].get<float>(), cone_,
+                                               params_["cone_blend"].get<bool>(),
                                                params_["start_offset"].get<float>(),
                                                atlas_, params_["early_stop"].get<bool>(),
                                                params_["share_directions"].get<bool>()));

@@ -28,14 +28,12 @@ vec3 density_coord(DensityGridGpu g, vec3 p) {  // normalized texture coordinate
     return (vec3(g.atlas_origin.xyz) + u) / vec3(textureSize(density_atlas, 0));
 }
 float density_fetch(DensityGridGpu g, vec3 c) { return textureLod(density_atlas, c, 0.0).r; }
-// At mip level `lod` (the image's levels: each the mean of 2x2x2 texels of the one above),
-// between the two nearest levels; glslang -DDENSITY_CONE_NEAREST_LEVEL reads the nearest
-// level alone (one trilinear fetch instead of two; an experiment's shader set).
-float density_fetch_lod(DensityGridGpu g, vec3 c, float lod) {
-#ifdef DENSITY_CONE_NEAREST_LEVEL
-    lod = round(lod);
-#endif
-    return textureLod(density_atlas, c, lod).r;
+// At mip level `lod` (the image's levels: each the mean of 2x2x2 texels of the one above):
+// blending the two nearest levels, or with `blend` false the nearest alone (round: one
+// trilinear fetch, not two; 0.51x volume-raymarch's cone march on hero on an H100,
+// results/perf/h100-2026-12-25/).
+float density_fetch_lod(DensityGridGpu g, vec3 c, float lod, bool blend) {
+    return textureLod(density_atlas, c, blend ? lod : round(lod)).r;
 }
 float density_unit(DensityGridGpu g) { return 1.0 / g.origin_voxel.w; }
 #else
@@ -58,7 +56,7 @@ float density_fetch(DensityGridGpu g, vec3 u) {
     return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
 }
 float density_unit(DensityGridGpu g) { return 1.0; }  // density_fetch's value in fibre area per volume
-float density_fetch_lod(DensityGridGpu g, vec3 u, float lod) { return density_fetch(g, u); }  // the buffer has one level
+float density_fetch_lod(DensityGridGpu g, vec3 u, float lod, bool blend) { return density_fetch(g, u); }  // one level
 #endif
 
 // [t0, t1] of the ray o + t d (t >= 0) inside the box where samples can be non-zero: the
@@ -96,9 +94,10 @@ vec2 density_ray_interval(DensityGridGpu g, vec3 o, vec3 d) {
 // the ray stands for a cone whose width at distance t is cone x t: a sample reads the mip
 // level whose texels are that wide (cone tracing: Crassin et al. 2011, "Interactive Indirect
 // Illumination Using Voxel Cone Tracing"), the mean density across the cone instead of the
-// axis's, from a level that fits in a cache; 0 reads level 0 (the same bits as before).
+// axis's, from a level that fits in a cache (the nearest level, or with cone_blend the two
+// nearest blended); 0 reads level 0 (the same bits as before).
 float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offset, bool early_stop, float start_offset,
-                            float growth, float cone) {
+                            float growth, float cone, bool cone_blend) {
     float T = 1.0;
     for (uint s = 0u; s < frame.screen.w; ++s) {
         DensityGridGpu g = grids[models[s].vertices.w];
@@ -120,13 +119,13 @@ float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offse
         for (; k + MARCH_BATCH <= steps && sum <= sum_cut; k += MARCH_BATCH)
             for (uint i = 0u; i < MARCH_BATCH; ++i) {
                 float x = float(k + i) + offset, s = x * (a + b * x);
-                float d = cone > 0.0 ? density_fetch_lod(g, c0 + s * dc, log2(t0 + s * dt) + lod_bias)
+                float d = cone > 0.0 ? density_fetch_lod(g, c0 + s * dc, log2(t0 + s * dt) + lod_bias, cone_blend)
                                      : density_fetch(g, c0 + s * dc);
                 sum += (a + 2.0 * b * x) * d;
             }
         for (; k < steps && sum <= sum_cut; ++k) {
             float x = float(k) + offset, s = x * (a + b * x);
-            float d = cone > 0.0 ? density_fetch_lod(g, c0 + s * dc, log2(t0 + s * dt) + lod_bias)
+            float d = cone > 0.0 ? density_fetch_lod(g, c0 + s * dc, log2(t0 + s * dt) + lod_bias, cone_blend)
                                  : density_fetch(g, c0 + s * dc);
             sum += (a + 2.0 * b * x) * d;
         }

@@ -50,6 +50,9 @@ namespace {
 // --gtest_filter='HardCases*'`, and for groom_4m_segments with STRANDLAB_HARD_CASES_SLOW=1
 // as well; each test prints "measured {case, method}, {value}". Two runs gave the same
 // values. Re-measure after changing a case or a method; a method added later needs rows here.
+// probes' rows were re-measured on 2026-12-25 for its cones (`cone` 0.74, 12 steps; lower on
+// 14 of 17 cases, higher on very_thick_strands, camera_very_close and light_along_strands;
+// groom_4m_segments not re-run).
 struct Bound {
     double measured, bound;
 };
@@ -58,85 +61,85 @@ const std::map<std::pair<std::string, std::string>, Bound> kMeasured = {
     {{"light_behind_hair", "baked-sh"}, {0.221, 0.33}},
     {{"light_behind_hair", "volume-raymarch"}, {0.195, 0.29}},
     {{"light_behind_hair", "deep-opacity"}, {0.0182, 0.027}},
-    {{"light_behind_hair", "probes"}, {1.43, 2.1}},
+    {{"light_behind_hair", "probes"}, {1.28, 1.9}},
 
     {{"grazing_light", "unshadowed"}, {0.0488, 0.073}},
     {{"grazing_light", "baked-sh"}, {0.00446, 0.0066}},
     {{"grazing_light", "volume-raymarch"}, {0.00417, 0.0062}},
     {{"grazing_light", "deep-opacity"}, {0.00261, 0.0039}},
-    {{"grazing_light", "probes"}, {0.00837, 0.012}},
+    {{"grazing_light", "probes"}, {0.00791, 0.011}},
 
     {{"light_inside_groom", "unshadowed"}, {0.0519, 0.077}},
     {{"light_inside_groom", "baked-sh"}, {0.0107, 0.016}},
     {{"light_inside_groom", "volume-raymarch"}, {0.00524, 0.0078}},
     {{"light_inside_groom", "deep-opacity"}, {0.00309, 0.0046}},
-    {{"light_inside_groom", "probes"}, {0.0113, 0.016}},
+    {{"light_inside_groom", "probes"}, {0.0112, 0.016}},
 
     {{"degenerate_strands", "unshadowed"}, {0.0246, 0.036}},
     {{"degenerate_strands", "baked-sh"}, {0.00238, 0.0035}},
     {{"degenerate_strands", "volume-raymarch"}, {0.0118, 0.017}},
     {{"degenerate_strands", "deep-opacity"}, {0.00253, 0.0037}},
-    {{"degenerate_strands", "probes"}, {0.00746, 0.011}},
+    {{"degenerate_strands", "probes"}, {0.00423, 0.0063}},
 
     {{"single_strand", "unshadowed"}, {0.23, 0.34}},
     {{"single_strand", "baked-sh"}, {0.0924, 0.13}},
     {{"single_strand", "volume-raymarch"}, {0.158, 0.23}},
     {{"single_strand", "deep-opacity"}, {5.95e-10, 8.9e-10}},
-    {{"single_strand", "probes"}, {0.193, 0.28}},
+    {{"single_strand", "probes"}, {0.188, 0.28}},
 
     {{"very_thin_strands", "unshadowed"}, {0.0556, 0.083}},
     {{"very_thin_strands", "baked-sh"}, {0.0135, 0.02}},
     {{"very_thin_strands", "volume-raymarch"}, {0.00335, 0.005}},
     {{"very_thin_strands", "deep-opacity"}, {0.00171, 0.0025}},
-    {{"very_thin_strands", "probes"}, {0.0135, 0.02}},
+    {{"very_thin_strands", "probes"}, {0.00973, 0.014}},
 
     {{"very_thick_strands", "unshadowed"}, {4.08, 6.1}},
     {{"very_thick_strands", "baked-sh"}, {0.018, 0.027}},
     {{"very_thick_strands", "volume-raymarch"}, {0.0134, 0.02}},
     {{"very_thick_strands", "deep-opacity"}, {0.11, 0.16}},
-    {{"very_thick_strands", "probes"}, {0.0199, 0.029}},
+    {{"very_thick_strands", "probes"}, {0.0266, 0.039}},
 
     {{"extremely_dense", "unshadowed"}, {1.97, 2.9}},
     {{"extremely_dense", "baked-sh"}, {0.00451, 0.0067}},
     {{"extremely_dense", "volume-raymarch"}, {0.0016, 0.0024}},
     {{"extremely_dense", "deep-opacity"}, {0.000948, 0.0014}},
-    {{"extremely_dense", "probes"}, {0.0804, 0.12}},
+    {{"extremely_dense", "probes"}, {0.0198, 0.029}},
 
     {{"sh_ringing_one_sided_occluder", "unshadowed"}, {0.175, 0.26}},
     {{"sh_ringing_one_sided_occluder", "baked-sh"}, {0.0284, 0.042}},
     {{"sh_ringing_one_sided_occluder", "volume-raymarch"}, {0.0122, 0.018}},
     {{"sh_ringing_one_sided_occluder", "deep-opacity"}, {0.0071, 0.01}},
-    {{"sh_ringing_one_sided_occluder", "probes"}, {0.0176, 0.026}},
+    {{"sh_ringing_one_sided_occluder", "probes"}, {0.0164, 0.024}},
 
     {{"camera_very_close", "unshadowed"}, {1.01, 1.5}},
     {{"camera_very_close", "baked-sh"}, {0.0352, 0.052}},
     {{"camera_very_close", "volume-raymarch"}, {0.0475, 0.071}},
     {{"camera_very_close", "deep-opacity"}, {0.0141, 0.021}},
-    {{"camera_very_close", "probes"}, {0.0177, 0.026}},
+    {{"camera_very_close", "probes"}, {0.0211, 0.031}},
 
     {{"camera_very_far", "unshadowed"}, {0.00186, 0.0027}},
     {{"camera_very_far", "baked-sh"}, {0.000419, 0.00062}},
     {{"camera_very_far", "volume-raymarch"}, {0.000153, 0.00022}},
     {{"camera_very_far", "deep-opacity"}, {0.000144, 0.00021}},
-    {{"camera_very_far", "probes"}, {0.000413, 0.00061}},
+    {{"camera_very_far", "probes"}, {0.000394, 0.00059}},
 
     {{"far_from_origin", "unshadowed"}, {0.0472, 0.07}},
     {{"far_from_origin", "baked-sh"}, {0.00456, 0.0068}},
     {{"far_from_origin", "volume-raymarch"}, {0.00389, 0.0058}},
     {{"far_from_origin", "deep-opacity"}, {0.00247, 0.0037}},
-    {{"far_from_origin", "probes"}, {0.00825, 0.012}},
+    {{"far_from_origin", "probes"}, {0.00782, 0.011}},
 
     {{"strands_crossing_near_plane", "unshadowed"}, {0.703, 1.0}},
     {{"strands_crossing_near_plane", "baked-sh"}, {0.058, 0.087}},
     {{"strands_crossing_near_plane", "volume-raymarch"}, {0.0339, 0.05}},
     {{"strands_crossing_near_plane", "deep-opacity"}, {0.0233, 0.034}},
-    {{"strands_crossing_near_plane", "probes"}, {0.0368, 0.055}},
+    {{"strands_crossing_near_plane", "probes"}, {0.0346, 0.051}},
 
     {{"light_along_strands", "unshadowed"}, {0.22, 0.33}},
     {{"light_along_strands", "baked-sh"}, {0.0504, 0.075}},
     {{"light_along_strands", "volume-raymarch"}, {0.0173, 0.025}},
     {{"light_along_strands", "deep-opacity"}, {0.00184, 0.0027}},
-    {{"light_along_strands", "probes"}, {0.0144, 0.021}},
+    {{"light_along_strands", "probes"}, {0.0174, 0.026}},
 
     // Re-measured after the downscaled strand-width fix (shaders/shared/atlas_math.h): thin
     // strands that vanished at 4x are drawn, so every method differs more from exact.
@@ -144,19 +147,19 @@ const std::map<std::pair<std::string, std::string>, Bound> kMeasured = {
     {{"atlas_overflow", "baked-sh"}, {0.00525, 0.0078}},
     {{"atlas_overflow", "volume-raymarch"}, {0.00514, 0.0077}},
     {{"atlas_overflow", "deep-opacity"}, {0.00279, 0.0041}},
-    {{"atlas_overflow", "probes"}, {0.0124, 0.018}},
+    {{"atlas_overflow", "probes"}, {0.0115, 0.017}},
 
     {{"scene_scale_micrometre", "unshadowed"}, {0.0455, 0.068}},
     {{"scene_scale_micrometre", "baked-sh"}, {0.00436, 0.0065}},
     {{"scene_scale_micrometre", "volume-raymarch"}, {0.00392, 0.0058}},
     {{"scene_scale_micrometre", "deep-opacity"}, {0.00216, 0.0032}},
-    {{"scene_scale_micrometre", "probes"}, {0.00775, 0.011}},
+    {{"scene_scale_micrometre", "probes"}, {0.00736, 0.011}},
 
     {{"scene_scale_kilometre", "unshadowed"}, {0.0454, 0.068}},
     {{"scene_scale_kilometre", "baked-sh"}, {0.00432, 0.0064}},
     {{"scene_scale_kilometre", "volume-raymarch"}, {0.0039, 0.0058}},
     {{"scene_scale_kilometre", "deep-opacity"}, {0.00251, 0.0037}},
-    {{"scene_scale_kilometre", "probes"}, {0.00775, 0.011}},
+    {{"scene_scale_kilometre", "probes"}, {0.00734, 0.011}},
 
     {{"groom_4m_segments", "unshadowed"}, {4.41e3, 6.6e3}},
     {{"groom_4m_segments", "volume-raymarch"}, {0.0448, 0.067}},

@@ -448,7 +448,7 @@ TEST(Probes, DensityImageMatchesTheBufferWithinTheFiltersPrecision) {
     ASSERT_EQ(assets.grooms.size(), 2u);
     std::vector<uint32_t> vis[2];
     for (int image = 0; image < 2; ++image) {
-        MethodRun run(scene, assets, "probes", {{"grid_resolution", 48}, {"density_image", image == 1}});
+        MethodRun run(scene, assets, "probes", {{"grid_resolution", 48}, {"density_image", image == 1}, {"cone", 0.0}});
         vis[image] = run.get<uint32_t>("light_visibility");
         auto report = run.method->report();
         EXPECT_EQ(report["memory_bytes"].contains("density_atlas"), image == 1);

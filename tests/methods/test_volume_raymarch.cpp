@@ -355,7 +355,7 @@ TEST(VolumeRaymarch, GrowingStepsConvergeFasterInsideTheHair) {
     scene.lights[0].type = LightType::Environment;
     auto bytes = [&](int steps, double growth) {
         MethodRun run(scene, assets, "volume-raymarch",
-                      {{"environment_steps", steps}, {"environment_step_growth", growth}});
+                      {{"environment_steps", steps}, {"environment_step_growth", growth}, {"environment_cone", 0.0}});
         auto vis = run.get<uint32_t>("light_visibility");
         std::vector<int> b;
         for (uint32_t x : vis)
@@ -474,7 +474,7 @@ TEST(VolumeRaymarch, DensityImageMatchesTheBufferWithinTheFiltersPrecision) {
     ASSERT_EQ(assets.grooms.size(), 2u);
     std::vector<uint32_t> vis[2];
     for (int image = 0; image < 2; ++image) {
-        MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 48}, {"density_image", image == 1}});
+        MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 48}, {"density_image", image == 1}, {"environment_cone", 0.0}});
         vis[image] = run.get<uint32_t>("light_visibility");
         auto report = run.method->report();
         EXPECT_EQ(report["memory_bytes"].contains("density_atlas"), image == 1);
@@ -502,7 +502,7 @@ TEST(VolumeRaymarch, HalfDensityImageMatchesTheFloatImage) {
     std::vector<uint32_t> vis[2];
     uint64_t bytes[2];
     for (int half = 0; half < 2; ++half) {
-        MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 48}, {"density_half", half == 1}});
+        MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 48}, {"density_half", half == 1}, {"environment_cone", 0.0}});
         vis[half] = run.get<uint32_t>("light_visibility");
         auto report = run.method->report();
         bytes[half] = report["memory_bytes"]["density_atlas"].get<uint64_t>();
@@ -515,7 +515,7 @@ TEST(VolumeRaymarch, HalfDensityImageMatchesTheFloatImage) {
     size_t shadowed = 0;
     for (uint32_t x : vis[0]) shadowed += (x & 255u) < 200u;
     EXPECT_GT(shadowed, vis[0].size() / 10) << "the scene has shadows to compare";
-    MethodRun probes(scene, assets, "probes", {{"grid_resolution", 48}, {"density_half", true}});
+    MethodRun probes(scene, assets, "probes", {{"grid_resolution", 48}, {"density_half", true}, {"cone", 0.0}});
     EXPECT_EQ(probes.method->report()["memory_bytes"]["density_atlas"].get<uint64_t>(), bytes[1]);
 }
 
@@ -545,9 +545,9 @@ TEST(VolumeRaymarch, EnvironmentStepsAndGrowthChangeOnlyTheEnvironmentsDirection
     const uint32_t key = shader::ENV_DIRECTIONS;  // the directional light follows the 8 directions
     // 0: as the key light; 1: 2 samples; 2: growing steps.
     const nlohmann::json params[3] = {
-        {{"grid_resolution", 64}, {"environment_steps", 0}, {"environment_step_growth", 0.0}},
-        {{"grid_resolution", 64}, {"environment_steps", 2}, {"environment_step_growth", 0.0}},
-        {{"grid_resolution", 64}, {"environment_steps", 0}, {"environment_step_growth", 1.0}}};
+        {{"grid_resolution", 64}, {"environment_steps", 0}, {"environment_step_growth", 0.0}, {"environment_cone", 0.0}},
+        {{"grid_resolution", 64}, {"environment_steps", 2}, {"environment_step_growth", 0.0}, {"environment_cone", 0.0}},
+        {{"grid_resolution", 64}, {"environment_steps", 0}, {"environment_step_growth", 1.0}, {"environment_cone", 0.0}}};
     std::vector<uint32_t> vis[3];
     uint32_t stride = 0;
     for (int r = 0; r < 3; ++r) {
