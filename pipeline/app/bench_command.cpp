@@ -90,8 +90,10 @@ void run_raster_bench(const BenchRequest& req) {
 
     // Every run of a variant goes into one submission, back to back (at most kRunsPerSubmit a
     // command buffer): a host wait between runs leaves the GPU idle, and an idle H100 lowers its
-    // clock part-way through a process (results/perf/h100-2026-12-24g/). A barrier before each
-    // run's clear and the timer's bottom-of-pipe stamps keep the runs from overlapping.
+    // clock part-way through a process (results/perf/h100-2026-12-24g/). That alone did not keep
+    // the clock up (it still fell late in a process, between variants, where the host compiles
+    // and compares: results/perf/h100-2026-12-25/), so the replays below still judge each row.
+    // A barrier before each run's clear and the timer's bottom-of-pipe stamps keep the runs apart.
     constexpr int kRunsPerSubmit = 64;
     gpu::Timer timer(ctx, kRunsPerSubmit);
     auto time_it = [&](const std::function<void(VkCommandBuffer)>& rec) {
