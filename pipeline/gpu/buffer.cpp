@@ -109,8 +109,10 @@ void destroy_buffer(Context& ctx, Buffer& b) {
 }
 
 namespace {
+// Mip levels [first_level, first_level + levels) of `image` from one layout to another.
 void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkImageLayout to, VkPipelineStageFlags src_stage,
-                   VkAccessFlags src_access, VkPipelineStageFlags dst_stage, VkAccessFlags dst_access) {
+                   VkAccessFlags src_access, VkPipelineStageFlags dst_stage, VkAccessFlags dst_access,
+                   uint32_t first_level = 0, uint32_t levels = VK_REMAINING_MIP_LEVELS) {
     VkImageMemoryBarrier ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
     ib.srcAccessMask = src_access;
     ib.dstAccessMask = dst_access;
@@ -118,7 +120,7 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkIma
     ib.newLayout = to;
     ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     ib.image = image;
-    ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, VK_REMAINING_MIP_LEVELS, 0, 1};
+    ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, first_level, levels, 0, 1};
     vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 0, nullptr, 0, nullptr, 1, &ib);
 }
 }  // namespace
@@ -215,26 +217,12 @@ constexpr VkAccessFlags kAnyAccess =
 void level_barrier(VkCommandBuffer cmd, const Buffer& image, uint32_t level, VkImageLayout from, VkImageLayout to,
                    VkPipelineStageFlags src_stage, VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
                    VkAccessFlags dst_access) {
-    VkImageMemoryBarrier ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
-    ib.srcAccessMask = src_access;
-    ib.dstAccessMask = dst_access;
-    ib.oldLayout = from;
-    ib.newLayout = to;
-    ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    ib.image = image.image;
-    ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, level, 1, 0, 1};
-    vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 0, nullptr, 0, nullptr, 1, &ib);
+    image_barrier(cmd, image.image, from, to, src_stage, src_access, dst_stage, dst_access, level, 1);
 }
 }  // namespace
 
 void generate_mips(VkCommandBuffer cmd, const Buffer& image) {
     if (!image.image) fail("internal: mip levels of '{}', which is not an image", image.name);
-    const VkPipelineStageFlags any = kAnyStage;
-    const VkAccessFlags any_access = kAnyAccess;
-    auto level_barrier = [&](uint32_t level, VkImageLayout from, VkImageLayout to, VkPipelineStageFlags src_stage,
-                             VkAccessFlags src_access, VkPipelineStageFlags dst_stage, VkAccessFlags dst_access) {
-        gpu::level_barrier(cmd, image, level, from, to, src_stage, src_access, dst_stage, dst_access);
-    };
     auto corner = [&](uint32_t level) {
         return VkOffset3D{int32_t(image.extent.width >> level), int32_t(image.extent.height >> level),
                           int32_t(image.extent.depth >> level)};
@@ -242,11 +230,11 @@ void generate_mips(VkCommandBuffer cmd, const Buffer& image) {
     for (uint32_t l = 1; l < image.mip_levels; ++l) {
         // Level l - 1 once written (level 0 by a shader in GENERAL, the others by the last
         // blit), level l once last read.
-        level_barrier(l - 1, l == 1 ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, any,
+        level_barrier(cmd, image, l - 1, l == 1 ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kAnyStage,
                       VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                       VK_ACCESS_TRANSFER_READ_BIT);
-        level_barrier(l, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, any, any_access,
+        level_barrier(cmd, image, l, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kAnyStage, kAnyAccess,
                       VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
         // Sides halve exactly (create_image3d), so each texel of level l samples the shared corner
         // of 8 texels of level l - 1: the linear filter's weights are all 1/8, their mean.
@@ -257,13 +245,13 @@ void generate_mips(VkCommandBuffer cmd, const Buffer& image) {
         blit.dstOffsets[1] = corner(l);
         vkCmdBlitImage(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, image.image,
                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
-        level_barrier(l - 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                      0, any, any_access);
+        level_barrier(cmd, image, l - 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                      0, kAnyStage, kAnyAccess);
     }
     // The last level back to GENERAL, after its blit and before every later access.
     if (image.mip_levels > 1)
-        level_barrier(image.mip_levels - 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
-                      VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, any, any_access);
+        level_barrier(cmd, image, image.mip_levels - 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
+                      VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, kAnyStage, kAnyAccess);
 }
 
 void copy_buffer_to_image(VkCommandBuffer cmd, const Buffer& src, const Buffer& dst,
