@@ -7,6 +7,7 @@
 // geometry (DESIGN.md, "Performance measurement"). Ratios side by side, and whether each
 // variant's atlas equals the first row's bit for bit.
 #include <algorithm>
+#include <chrono>
 #include <iostream>
 #include <utility>
 
@@ -196,20 +197,43 @@ void run_raster_bench(const BenchRequest& req) {
     captured[1] = capture_fragments(variants[1], *captures[1]);
     auto order_of = [](const Variant& v) { return v.list && std::string(v.list) == "cull_list" ? 1 : 0; };
     std::vector<double> ms, sol_ms;
+    // Every variant's program is made, and every atlas's copy allocated, before the first is
+    // timed, and the atlases are compared after the last: the timed rows then follow each other
+    // with no compile and no download between them (the host work between rows during which an
+    // H100 lowered its clock, results/perf/h100-2026-12-25/). Each row's atlas is copied before
+    // its speed-of-light replay, which rewrites the atlas with a capture's fragments.
+    const VkDeviceSize atlas_bytes = VkDeviceSize(setup.atlas_pixels) * (shader::ATLAS_LAYERS + 1) * 4;
+    if (res.get("atlas").size < atlas_bytes) fail("internal: bench raster: the atlas is smaller than its pixels");
+    std::vector<gpu::Program> progs;
+    std::vector<gpu::Buffer> kept;  // each row's atlas after its last timed run
+    for (size_t i = 0; i < variants.size(); ++i) {
+        progs.push_back(create_raster_program(ctx, variants[i].v));
+        kept.push_back(gpu::create_buffer(ctx, atlas_bytes, fmt::format("bench_atlas_{}", i)));
+    }
+    // Warm-up: the first row ran at a fraction of the clock in a fresh machine's first process
+    // (results/perf/h100-2026-12-25/bench-order/), so the first variant runs untimed for at
+    // least half a second first.
+    const auto warm_start = std::chrono::steady_clock::now();
+    do time_it([&](VkCommandBuffer cmd) { run_raster(variants[0], cmd, progs[0], nullptr); });
+    while (std::chrono::steady_clock::now() - warm_start < std::chrono::milliseconds(500));
+    for (size_t i = 0; i < variants.size(); ++i) {
+        ms.push_back(time_it([&](VkCommandBuffer cmd) { run_raster(variants[i], cmd, progs[i], nullptr); }));
+        gpu::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {  // the atlas holds the last timed run's fragments
+            VkBufferCopy c{0, 0, atlas_bytes};
+            vkCmdCopyBuffer(cmd, res.get("atlas").buffer, kept[i].buffer, 1, &c);
+        });
+        sol_ms.push_back(speed_of_light(order_of(variants[i])));
+    }
     std::vector<uint32_t> reference;
     std::vector<std::pair<size_t, size_t>> mismatches;  // differing words: payload layers, coverage
-    for (auto& v : variants) {
-        gpu::Program prog = create_raster_program(ctx, v.v);
-        ms.push_back(time_it([&](VkCommandBuffer cmd) { run_raster(v, cmd, prog, nullptr); }));
-        gpu::destroy_program(ctx, prog);
-        sol_ms.push_back(speed_of_light(order_of(v)));
-        // The atlas holds the last timed run's fragments.
-        auto atlas = gpu::download<uint32_t>(ctx, res.get("atlas"));
-        atlas.resize(size_t(setup.atlas_pixels) * (shader::ATLAS_LAYERS + 1));
+    for (size_t v = 0; v < variants.size(); ++v) {
+        auto atlas = gpu::download<uint32_t>(ctx, kept[v]);
         if (reference.empty()) reference = atlas;
         size_t layer_words = size_t(setup.atlas_pixels) * shader::ATLAS_LAYERS, diff_layers = 0, diff_coverage = 0;
         for (size_t i = 0; i < atlas.size(); ++i) (i < layer_words ? diff_layers : diff_coverage) += atlas[i] != reference[i];
         mismatches.push_back({diff_layers, diff_coverage});
+        gpu::destroy_program(ctx, progs[v]);
+        gpu::destroy_buffer(ctx, kept[v]);
     }
     // The kernel's rows: the fastest replay of each order.
     double sol_best[2] = {1e30, 1e30}, sol_worst[2] = {0, 0};
