@@ -281,3 +281,23 @@ TEST(Cli, SetOverridesSplitOnceAndCheckThePipelineTable) {
         EXPECT_NE(std::string(e.what()).find("method 'volume-raymarch': parameter 'steps'"), std::string::npos) << e.what();
     }
 }
+
+// bench raster's "atlas vs first row" compares each variant's own atlas: under the hat the
+// cull pass removes hair that the no-culling row draws (it must differ), while the culled rows
+// draw the same fragments in other orders (identical). It once read the atlas after the
+// speed-of-light replay, which made every row "identical".
+TEST(Cli, BenchRasterComparesEachVariantsOwnAtlas) {
+    const std::string hat = std::string(STRANDLAB_SOURCE_DIR) + "/experiments/scenes/hat.json";
+    CliRun r = run("bench raster " + hat + " --set resolution=96,96 --repeat 1 --only 'no culling'");
+    ASSERT_EQ(r.code, 0) << r.output;
+    auto row = [&](const std::string& label) {
+        size_t at = r.output.find("\n" + label);
+        return at == std::string::npos ? std::string() : r.output.substr(at + 1, r.output.find('\n', at + 1) - at - 1);
+    };
+    const std::string first = row("rule64, flattened, sorted + Morton"), unsorted = row("rule64, flattened, unsorted");
+    const std::string all = row("rule64, flattened, no culling");
+    ASSERT_FALSE(first.empty() || unsorted.empty() || all.empty()) << r.output;
+    EXPECT_NE(first.find("identical"), std::string::npos) << first;
+    EXPECT_NE(unsorted.find("identical"), std::string::npos) << unsorted;
+    EXPECT_NE(all.find("differs"), std::string::npos) << "the hat culls hair the no-culling row draws: " << all;
+}
