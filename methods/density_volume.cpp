@@ -37,12 +37,12 @@ DensityGridGpu density_grid_layout(const Bounds& bounds, uint32_t resolution, ui
     return g;
 }
 
-void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, uint32_t mip_levels) {
-    if (mip_levels < 1 || mip_levels > 8) fail("internal: density atlas of {} mip levels (1..8)", mip_levels);
+void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, float cone) {
     grids_.clear();
     groom_names_.clear();
     voxels_ = 0;
-    mip_levels_ = mip_levels;
+    cone_ = cone;
+    const uint32_t mip_levels = mip_levels_ = cone > 0.f ? kConeMipLevels : 1u;
     // Every side and every grid's z origin a multiple of the coarsest level's texel.
     const uint32_t align = 1u << (mip_levels - 1);
     auto round_up = [&](uint32_t n) { return (n + align - 1) / align * align; };
@@ -154,6 +154,14 @@ bool DensityVolume::use_atlas(MethodSetup& s, bool wanted, const std::string& me
 void DensityVolume::create_atlas(MethodSetup& s, bool half) {
     atlas_half_ = half;
     s.res.create_image3d("density_atlas", atlas_extent_, atlas_format(half), atlas_texel_bytes(), mip_levels_);
+}
+
+float DensityVolume::cone_read(bool atlas, const std::string& method, const std::string& param) const {
+    if (cone_ <= 0.f || atlas) return cone_;
+    spdlog::warn("{}: {}={} needs the density image (density_image), whose mip levels it reads; its rays march at "
+                 "full resolution",
+                 method, param, cone_);
+    return 0.f;
 }
 
 std::string DensityVolume::read_description(bool atlas) const {

@@ -33,10 +33,12 @@ public:
     // Lays out one grid per groom and creates the buffers `density` (float per voxel) and
     // `density_grids` (DensityGridGpu per groom). Throws for a resolution outside
     // 2..256 or a volume larger than the device's largest storage buffer.
-    // With mip_levels > 1 the atlas (create_atlas) gets that many levels: its grids sit at
-    // z origins that are multiples of 2^(mip_levels - 1), a coarsest texel of zeros apart,
-    // so no level mixes two grids.
-    void prepare(MethodSetup& s, uint32_t resolution, uint32_t mip_levels = 1);
+    // With a `cone` (a method's cone parameter, > 0) the atlas (create_atlas) gets
+    // kConeMipLevels levels, which a cone reads down to 1/16 of the grid's resolution: its
+    // grids sit at z origins that are multiples of 16, a coarsest texel of zeros apart, so no
+    // level mixes two grooms.
+    void prepare(MethodSetup& s, uint32_t resolution, float cone = 0.f);
+    static constexpr uint32_t kConeMipLevels = 5;
     // The per-frame pass `density`: clear, splat every segment, resolve to float. With
     // merge_splat the overlapping deposits of a segment's steps, and of a strand's consecutive
     // segments, are added before their atomic (the same bits, fewer atomics:
@@ -54,6 +56,10 @@ public:
     // `wanted` and this device can hold it; otherwise warns (naming `method` and the reason)
     // and returns false, and the method reads the buffer. After prepare().
     bool use_atlas(MethodSetup& s, bool wanted, const std::string& method, bool half = false);
+    // After use_atlas(): the cone a method's march can read (its `param`, the `cone` given to
+    // prepare): that cone, or 0 with a warning naming `method` where it reads the buffer,
+    // which has no mip levels.
+    float cone_read(bool atlas, const std::string& method, const std::string& param) const;
     // The per-frame pass `density_atlas`: stores each grid of `density` into the atlas, then
     // averages its mip levels (gpu::generate_mips).
     PassPtr make_atlas_pass(gpu::Context& ctx) const;
@@ -87,6 +93,7 @@ private:
     VkExtent3D atlas_extent_{1, 1, 1};
     bool atlas_half_ = false;
     uint32_t mip_levels_ = 1;
+    float cone_ = 0.f;  // prepare's
 };
 
 // The message strandlab-rt gives when a VDB file is asked for.

@@ -123,15 +123,9 @@ void ProbesMethod::prepare(MethodSetup& s) {
     const double sharpness = params_["sharpness"].get<double>();
     basis_ = probes_basis_from_name(params_["basis"].get<std::string>());
 
-    // A cone reads mip levels down to 1/16 of the grid's resolution.
-    cone_ = params_["cone"].get<float>();
-    volume_.prepare(s, uint32_t(res), cone_ > 0.f ? 5u : 1u);
+    volume_.prepare(s, uint32_t(res), params_["cone"].get<float>());
     atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "probes", params_["density_half"].get<bool>());
-    if (cone_ > 0.f && !atlas_) {
-        spdlog::warn("probes: cone={} needs the density image (density_image), whose mip levels it reads; the rays "
-                     "march at full resolution", cone_);
-        cone_ = 0.f;
-    }
+    cone_ = volume_.cone_read(atlas_, "probes", "cone");
     std::vector<const Groom*> grooms;
     std::vector<uint32_t> first;
     vertex_count_ = 0;

@@ -51,15 +51,9 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     std::string vdb = params_["dump_vdb"].get<std::string>();
     if (!vdb.empty() && !offline_services().vdb_writer) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
 
-    // A cone reads mip levels down to 1/16 of the grid's resolution.
-    cone_ = params_["environment_cone"].get<float>();
-    volume_.prepare(s, uint32_t(res), cone_ > 0.f ? 5u : 1u);
+    volume_.prepare(s, uint32_t(res), params_["environment_cone"].get<float>());
     atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "volume-raymarch", params_["density_half"].get<bool>());
-    if (cone_ > 0.f && !atlas_) {
-        spdlog::warn("volume-raymarch: environment_cone={} needs the density image (density_image), whose mip levels "
-                     "it reads; the environment marches its axes at full resolution", cone_);
-        cone_ = 0.f;
-    }
+    cone_ = volume_.cone_read(atlas_, "volume-raymarch", "environment_cone");
     uint64_t vertices = 0;
     for (auto& m : s.setup.models) vertices += m.vertex_count;
     visibility_bytes_ = std::max<uint64_t>(vertices * s.setup.visibility_stride * 4, 4);
