@@ -37,11 +37,12 @@ DensityGridGpu density_grid_layout(const Bounds& bounds, uint32_t resolution, ui
     return g;
 }
 
-void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, float cone) {
+void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, float cone, bool moments) {
     grids_.clear();
     groom_names_.clear();
     voxels_ = 0;
     cone_ = cone;
+    moments_ = moments && cone > 0.f;  // the variance is read at a cone's mip levels only
     const uint32_t mip_levels = mip_levels_ = cone > 0.f ? kConeMipLevels : 1u;
     // Every side and every grid's z origin a multiple of the coarsest level's texel.
     const uint32_t align = 1u << (mip_levels - 1);
@@ -108,8 +109,9 @@ private:
 // one dispatch per grid.
 class DensityAtlasPass : public Pass {
 public:
-    DensityAtlasPass(gpu::Context& ctx, const std::vector<DensityGridGpu>& grids, bool half)
-        : Pass(ctx), grids_(grids), prog_(program(half ? "density_atlas_half" : "density_atlas")) {}
+    DensityAtlasPass(gpu::Context& ctx, const std::vector<DensityGridGpu>& grids, bool half, bool moments)
+        : Pass(ctx), grids_(grids),
+          prog_(program(std::string(moments ? "density_atlas_moments" : "density_atlas") + (half ? "_half" : ""))) {}
     std::string name() const override { return "density_atlas"; }
     void record(PassContext& pc) override {
         for (uint32_t g = 0; g < grids_.size(); ++g) {
@@ -132,11 +134,14 @@ PassPtr DensityVolume::make_pass(gpu::Context& ctx, bool merge_splat) const {
 }
 
 namespace {
-VkFormat atlas_format(bool half) { return half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT; }
+VkFormat atlas_format(bool half, bool moments) {
+    if (moments) return half ? VK_FORMAT_R16G16_SFLOAT : VK_FORMAT_R32G32_SFLOAT;
+    return half ? VK_FORMAT_R16_SFLOAT : VK_FORMAT_R32_SFLOAT;
+}
 }  // namespace
 
 std::string DensityVolume::atlas_unsupported(const gpu::Context& ctx, bool half) const {
-    const std::string why = gpu::image3d_unsupported(ctx, atlas_extent_, atlas_format(half), mip_levels_);
+    const std::string why = gpu::image3d_unsupported(ctx, atlas_extent_, atlas_format(half, moments_), mip_levels_);
     return why.empty() ? why : fmt::format("{} grids stacked into one 3D image of {}", grids_.size(), why);
 }
 
@@ -153,7 +158,7 @@ bool DensityVolume::use_atlas(MethodSetup& s, bool wanted, const std::string& me
 
 void DensityVolume::create_atlas(MethodSetup& s, bool half) {
     atlas_half_ = half;
-    s.res.create_image3d("density_atlas", atlas_extent_, atlas_format(half), atlas_texel_bytes(), mip_levels_);
+    s.res.create_image3d("density_atlas", atlas_extent_, atlas_format(half, moments_), atlas_texel_bytes(), mip_levels_);
 }
 
 float DensityVolume::cone_read(bool atlas, const std::string& method, const std::string& param) const {
@@ -167,11 +172,27 @@ float DensityVolume::cone_read(bool atlas, const std::string& method, const std:
 std::string DensityVolume::read_description(bool atlas) const {
     if (!atlas) return "buffer, trilinear in the shader";
     std::string d = atlas_half_ ? "3D image of 16-bit floats, hardware trilinear" : "3D image, hardware trilinear";
+    if (moments_) d += " (density and its square)";
     return mip_levels_ > 1 ? fmt::format("{}, {} mip levels", d, mip_levels_) : d;
 }
 
 PassPtr DensityVolume::make_atlas_pass(gpu::Context& ctx) const {
-    return std::make_unique<DensityAtlasPass>(ctx, grids_, atlas_half_);
+    return std::make_unique<DensityAtlasPass>(ctx, grids_, atlas_half_, moments_);
+}
+
+Param cone_model_param(const std::string& default_model) {
+    return choice("cone_model", default_model, {"mean", "gamma", "two-point"},
+                  "with a cone: how its samples become transmittance. mean: exp of the cone's mean optical depth "
+                  "(darker than the cone's mean transmittance wherever the density varies across it); gamma or "
+                  "two-point: from the density's mean and variance across the cone (a second image channel, density "
+                  "squared: 2x the image's bytes), as a gamma distribution, or as gaps and clumps of that mean and variance");
+}
+
+uint32_t cone_model_from_name(const std::string& name, const std::string& method) {
+    if (name == "mean") return shader::DENSITY_CONE_MEAN;
+    if (name == "gamma") return shader::DENSITY_CONE_GAMMA;
+    if (name == "two-point") return shader::DENSITY_CONE_TWO_POINT;
+    fail("method '{}': cone_model '{}' is not one of mean, gamma, two-point", method, name);
 }
 
 nlohmann::json DensityVolume::report() const {

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "methods/visibility_method.h"
+#include "pipeline/core/params.h"
 #include "pipeline/core/voxel_grid.h"
 #include "shaders/methods/density_grid.h"
 
@@ -36,8 +37,10 @@ public:
     // With a `cone` (a method's cone parameter, > 0) the atlas (create_atlas) gets
     // kConeMipLevels levels, which a cone reads down to 1/16 of the grid's resolution: its
     // grids sit at z origins that are multiples of 16, a coarsest texel of zeros apart, so no
-    // level mixes two grooms.
-    void prepare(MethodSetup& s, uint32_t resolution, float cone = 0.f);
+    // level mixes two grooms. With `moments` (a cone_model that reads the variance) the atlas
+    // holds a second channel, density squared, whose levels give the density's variance
+    // across a cone.
+    void prepare(MethodSetup& s, uint32_t resolution, float cone = 0.f, bool moments = false);
     static constexpr uint32_t kConeMipLevels = 5;
     // The per-frame pass `density`: clear, splat every segment, resolve to float. With
     // merge_splat the overlapping deposits of a segment's steps, and of a strand's consecutive
@@ -64,7 +67,8 @@ public:
     // averages its mip levels (gpu::generate_mips).
     PassPtr make_atlas_pass(gpu::Context& ctx) const;
     VkExtent3D atlas_extent() const { return atlas_extent_; }
-    uint32_t atlas_texel_bytes() const { return atlas_half_ ? 2 : 4; }
+    uint32_t atlas_texel_bytes() const { return (atlas_half_ ? 2 : 4) * (moments_ ? 2 : 1); }
+    bool atlas_moments() const { return moments_; }
     uint32_t atlas_mip_levels() const { return mip_levels_; }
     uint64_t atlas_bytes() const {
         uint64_t texels = 0;
@@ -94,7 +98,13 @@ private:
     bool atlas_half_ = false;
     uint32_t mip_levels_ = 1;
     float cone_ = 0.f;  // prepare's
+    bool moments_ = false;  // prepare's (with a cone)
 };
+
+// A method's `cone_model` parameter: how a cone's samples become transmittance
+// (shaders/methods/density_grid.h, DENSITY_CONE_*): "mean", "gamma" or "two-point".
+Param cone_model_param(const std::string& default_model);
+uint32_t cone_model_from_name(const std::string& name, const std::string& method);  // throws for another name
 
 // The message strandlab-rt gives when a VDB file is asked for.
 inline const char* kVdbNeedsFullBinary = "VDB output needs the full strandlab binary (this is strandlab-rt)";

@@ -97,6 +97,7 @@ ParamTable ProbesMethod::parameters() const {
                  "density's mip level of the cone's width there (cone tracing, as volume-raymarch's environment_cone); "
                  "0: the ray alone, at full resolution. 0.74: the cone of a 32nd of the sphere, `rays`' default share "
                  "(chosen on the training scenes; scale it with 2 tan(acos(1 - 2 / rays)) when changing rays)"),
+            cone_model_param("mean"),
             flag("cone_blend", false, "with a cone: blend the two nearest mip levels instead of reading the nearest (2x the "
                                        "fetches' cost on an H100: 1.922 against 0.850 ms for hero's trace)"),
             real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the probe before sampling (limits self-occlusion; 0 was best on the training scenes)"),
@@ -123,9 +124,11 @@ void ProbesMethod::prepare(MethodSetup& s) {
     const double sharpness = params_["sharpness"].get<double>();
     basis_ = probes_basis_from_name(params_["basis"].get<std::string>());
 
-    volume_.prepare(s, uint32_t(res), params_["cone"].get<float>());
+    cone_model_ = cone_model_from_name(params_["cone_model"].get<std::string>(), "probes");
+    volume_.prepare(s, uint32_t(res), params_["cone"].get<float>(), cone_model_ != shader::DENSITY_CONE_MEAN);
     atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "probes", params_["density_half"].get<bool>());
     cone_ = volume_.cone_read(atlas_, "probes", "cone");
+    if (cone_ <= 0.f) cone_model_ = shader::DENSITY_CONE_MEAN;  // no cone, no variance channel
     std::vector<const Groom*> grooms;
     std::vector<uint32_t> first;
     vertex_count_ = 0;
@@ -218,12 +221,13 @@ class TracePass : public Pass {
 public:
     // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`;
     // `listed` traces the probes of probe_list in one indirect dispatch.
-    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, float growth, float cone, bool cone_blend, uint32_t basis,
+    TracePass(gpu::Context& ctx, uint32_t rays, uint32_t steps, float growth, float cone, bool cone_blend,
+              uint32_t cone_model, uint32_t basis,
               uint32_t lanes, bool atlas, bool listed, ProbesTracePush push, const std::vector<uint32_t>& probe_vertex)
         : Pass(ctx), push_(push), probe_vertex_(probe_vertex), listed_(listed), lanes_(lanes),
           prog_(program(atlas ? "probes_trace_atlas" : "probes_trace",
                         {rays, steps, basis, listed ? 1u : 0u, lanes, std::bit_cast<uint32_t>(growth),
-                         std::bit_cast<uint32_t>(cone), uint32_t(cone_blend)},
+                         std::bit_cast<uint32_t>(cone), uint32_t(cone_blend), cone_model},
                         listed ? std::vector<std::string>{} : std::vector<std::string>{"probe_list", "probe_list_args"})) {}
     std::string name() const override { return "probes_trace"; }
     void record(PassContext& pc) override {
@@ -291,7 +295,8 @@ std::vector<PassPtr> ProbesMethod::passes(gpu::Context& ctx) {
         p.push_back(std::make_unique<ListPass>(ctx, probe_count_, lanes_, params_["trace_row_groups"].get<uint32_t>()));
     }
     p.push_back(std::make_unique<TracePass>(ctx, params_["rays"].get<uint32_t>(), params_["steps"].get<uint32_t>(),
-                                            params_["step_growth"].get<float>(), cone_, params_["cone_blend"].get<bool>(), basis_, lanes_, atlas_, listed_,
+                                            params_["step_growth"].get<float>(), cone_, params_["cone_blend"].get<bool>(),
+                                            cone_model_, basis_, lanes_, atlas_, listed_,
                                             push, probe_vertex_));
     p.push_back(std::make_unique<LookupPass>(ctx, basis_, probe_count_, sharpness));
     return p;

@@ -80,6 +80,7 @@ private:
     uint64_t vertex_count_ = 0, visibility_bytes_ = 0;
     bool atlas_ = false;  // the trace samples the density_atlas image (density_image)
     float cone_ = 0.f;    // `cone`, 0 without the atlas
+    uint32_t cone_model_ = 0;  // cone_model's DENSITY_CONE_*, mean without a cone
     bool listed_ = false;  // the trace runs on probe_list (probes_mark, probes_list): `listed`
 };
 

@@ -30,6 +30,7 @@ ParamTable VolumeRaymarchMethod::parameters() const {
                  "at full resolution (an eighth of the sphere is a cone of width 1.76). Off: 0.5 with 6 steps has a "
                  "lower training error and 0.38x the march on an H100, but darkens dense hair (the hard cases' image "
                  "error up to 2.2x, docs/methods.md)"),
+            cone_model_param("mean"),
             flag("cone_blend", false, "with a cone: blend the two nearest mip levels instead of reading the nearest (2x the "
                                        "fetches' cost on an H100: 1.431 against 0.733 ms for hero's march)"),
             real("start_offset", 0.0, 0.0, kUnbounded, "voxels skipped from the vertex before sampling (limits self-occlusion; 0 was best on the training scenes)"),
@@ -51,9 +52,11 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     std::string vdb = params_["dump_vdb"].get<std::string>();
     if (!vdb.empty() && !offline_services().vdb_writer) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
 
-    volume_.prepare(s, uint32_t(res), params_["environment_cone"].get<float>());
+    cone_model_ = cone_model_from_name(params_["cone_model"].get<std::string>(), "volume-raymarch");
+    volume_.prepare(s, uint32_t(res), params_["environment_cone"].get<float>(), cone_model_ != shader::DENSITY_CONE_MEAN);
     atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "volume-raymarch", params_["density_half"].get<bool>());
     cone_ = volume_.cone_read(atlas_, "volume-raymarch", "environment_cone");
+    if (cone_ <= 0.f) cone_model_ = shader::DENSITY_CONE_MEAN;  // no cone, no variance channel
     uint64_t vertices = 0;
     for (auto& m : s.setup.models) vertices += m.vertex_count;
     visibility_bytes_ = std::max<uint64_t>(vertices * s.setup.visibility_stride * 4, 4);
@@ -66,7 +69,7 @@ namespace {
 class RaymarchPass : public Pass {
 public:
     RaymarchPass(gpu::Context& ctx, uint32_t steps, uint32_t environment_steps, float growth,
-                 float environment_growth, float environment_cone, bool cone_blend, float start_offset, bool atlas,
+                 float environment_growth, float environment_cone, bool cone_blend, uint32_t cone_model, float start_offset, bool atlas,
                  bool early_stop, bool share)
         : Pass(ctx),
           offset_(start_offset),
@@ -74,7 +77,7 @@ public:
           prog_(program(atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
                         {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps,
                          std::bit_cast<uint32_t>(growth), std::bit_cast<uint32_t>(environment_growth),
-                         std::bit_cast<uint32_t>(environment_cone), uint32_t(cone_blend)})) {}
+                         std::bit_cast<uint32_t>(environment_cone), uint32_t(cone_blend), cone_model})) {}
     std::string name() const override { return "volume_raymarch"; }
     void record(PassContext& pc) override {
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) dispatch_listed(pc, prog_, shader::RaymarchPush{m, offset_}, m);
@@ -93,7 +96,7 @@ std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
                                                params_["environment_steps"].get<uint32_t>(), params_["step_growth"].get<float>(),
                                                params_["environment_step_growth"].get<float>(), cone_,
-                                               params_["cone_blend"].get<bool>(),
+                                               params_["cone_blend"].get<bool>(), cone_model_,
                                                params_["start_offset"].get<float>(),
                                                atlas_, params_["early_stop"].get<bool>(),
                                                params_["share_directions"].get<bool>()));

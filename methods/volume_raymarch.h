@@ -53,6 +53,7 @@ private:
     uint64_t visibility_bytes_ = 0;
     bool atlas_ = false;  // density_image asked for and the device can hold the atlas
     float cone_ = 0.f;    // environment_cone, 0 without the atlas
+    uint32_t cone_model_ = 0;  // cone_model's DENSITY_CONE_*, mean without a cone
     mutable std::string vdb_written_;
 };
 

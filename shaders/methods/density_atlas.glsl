@@ -7,7 +7,9 @@
 // The image holds density x voxel size (crossings per voxel length, dimensionless), which
 // does not grow as a scene shrinks: a micrometre-scale groom's density per metre is far
 // beyond 16-bit floats (HardCases scene_scale_micrometre); methods/density_sample.glsl
-// divides the voxel size out once per grid.
+// divides the voxel size out once per grid. With DENSITY_ATLAS_MOMENTS the image has a second
+// channel, that value squared: its mip levels then hold the mean square over each texel's
+// footprint, and with the first the density's variance across a cone (a cone_model).
 #include "shared/common.glsl"
 #include "shared/push_constants.h"
 #include "methods/density_grid.h"
@@ -23,5 +25,10 @@ void main() {
     uvec3 c = gl_GlobalInvocationID;
     if (any(greaterThanEqual(c, g.dims_offset.xyz))) return;
     float d = density[g.dims_offset.w + c.x + g.dims_offset.x * (c.y + g.dims_offset.y * c.z)];
-    imageStore(density_atlas, ivec3(g.atlas_origin.xyz + c), vec4(min(d * g.origin_voxel.w, DENSITY_ATLAS_MAX)));
+    float v = min(d * g.origin_voxel.w, DENSITY_ATLAS_MAX);
+#ifdef DENSITY_ATLAS_MOMENTS
+    imageStore(density_atlas, ivec3(g.atlas_origin.xyz + c), vec4(v, min(v * v, DENSITY_ATLAS_MAX), 0.0, 0.0));
+#else
+    imageStore(density_atlas, ivec3(g.atlas_origin.xyz + c), vec4(v));
+#endif
 }

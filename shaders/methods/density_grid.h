@@ -19,6 +19,16 @@ SL_CONST uint DENSITY_MAX_RESOLUTION = 256;  // voxels along the longest axis (2
 // (fibres filling a voxel give about 1.3 voxel / r, i.e. a few hundred at most).
 SL_CONST float DENSITY_FIXED_SCALE = 262144.0;
 
+// How a cone's sample turns the density across the cone into transmittance
+// (methods/density_sample.glsl, a method's cone_model): from the mean alone (exp of the mean
+// optical depth, darker than the cone's mean transmittance wherever the density varies in
+// it), or from the mean and variance that the atlas's second channel (density squared, with
+// the same mip levels) gives, as a gamma distribution or as a two-point one (no fibres or
+// m + v / m of them).
+SL_CONST uint DENSITY_CONE_MEAN = 0;
+SL_CONST uint DENSITY_CONE_GAMMA = 1;
+SL_CONST uint DENSITY_CONE_TWO_POINT = 2;
+
 struct DensityGridGpu {
     vec4 origin_voxel;   // xyz: world position of the corner of voxel (0,0,0); w: voxel size
     uvec4 dims_offset;   // xyz: voxels per axis; w: first voxel of the grid in `density`

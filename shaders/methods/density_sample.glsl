@@ -35,6 +35,11 @@ float density_fetch(DensityGridGpu g, vec3 c) { return textureLod(density_atlas,
 float density_fetch_lod(DensityGridGpu g, vec3 c, float lod, bool blend) {
     return textureLod(density_atlas, c, blend ? lod : round(lod)).r;
 }
+// The same fetch's two channels where the image has them (a cone_model with the variance:
+// methods/density_atlas.glsl): the mean density and the mean of its square.
+vec2 density_fetch_moments(DensityGridGpu g, vec3 c, float lod, bool blend) {
+    return textureLod(density_atlas, c, blend ? lod : round(lod)).rg;
+}
 float density_unit(DensityGridGpu g) { return 1.0 / g.origin_voxel.w; }
 #else
 float density_voxel(DensityGridGpu g, ivec3 c) {
@@ -57,6 +62,10 @@ float density_fetch(DensityGridGpu g, vec3 u) {
 }
 float density_unit(DensityGridGpu g) { return 1.0; }  // density_fetch's value in fibre area per volume
 float density_fetch_lod(DensityGridGpu g, vec3 u, float lod, bool blend) { return density_fetch(g, u); }  // one level
+vec2 density_fetch_moments(DensityGridGpu g, vec3 u, float lod, bool blend) {  // no variance at one level
+    float d = density_fetch(g, u);
+    return vec2(d, d * d);
+}
 #endif
 
 // [t0, t1] of the ray o + t d (t >= 0) inside the box where samples can be non-zero: the
@@ -72,6 +81,37 @@ vec2 density_ray_interval(DensityGridGpu g, vec3 o, vec3 d) {
     float t0 = max(max(tmin.x, tmin.y), max(tmin.z, 0.0));
     float t1 = min(min(tmax.x, tmax.y), tmax.z);
     return vec2(t0, t1);
+}
+
+// A cone sample's density in the march's sum (cone_model: methods/density_grid.h): with
+// DENSITY_CONE_MEAN the mean m; otherwise the density whose transmittance over the sample's
+// step is the cone's mean transmittance when the density across the cone, of mean m and
+// variance v = q - m^2 (q: the mean square), is distributed as a gamma or a two-point
+// distribution. k: the fibre's -ln t times the sample's crossings per unit of density, so a
+// density X transmits exp(-k X).
+// Gamma: E[exp(-k X)] = (1 + k v / m)^(-m^2 / v) (its Laplace transform), an effective density
+// m ln(1 + x) / x with x = k v / m: m as v -> 0, below m otherwise (Jensen: the mean's
+// exp is the darkest any spread gives).
+// Two-point: no fibres with probability 1 - p and m + v / m with p = m^2 / (m^2 + v) (a clump
+// and a gap of the same mean and variance): E = 1 - p (1 - exp(-k (m + v / m))).
+float cone_sample_density(vec2 mq, float k, uint model) {
+    float m = mq.x, v = mq.y - m * m;  // half-float rounding can make v slightly negative: no spread
+    if (model == DENSITY_CONE_MEAN || !(m > 0.0) || !(v > 0.0) || !(k > 0.0)) return m;
+    if (model == DENSITY_CONE_GAMMA) {
+        float x = k * v / m;
+        return m * (x < 1e-3 ? 1.0 - x * (0.5 - x / 3.0) : log(1.0 + x) / x);  // series where log(1 + x) rounds
+    }
+    float p = m * m / (m * m + v), u = k * (m + v / m);
+    float y = p * (u < 1e-3 ? u * (1.0 - 0.5 * u) : 1.0 - exp(-u));  // 1 - E, without 1 - exp's rounding
+    return (y < 1e-3 ? y * (1.0 + 0.5 * y) : -log(1.0 - y)) / k;
+}
+
+// One sample of a march at coordinate c: the ray's own density without a cone; with one, at
+// mip level `lod` through the cone model (k: cone_sample_density's).
+float density_march_sample(DensityGridGpu g, vec3 c, bool cone, float lod, bool blend, uint model, float k) {
+    if (!cone) return density_fetch(g, c);
+    if (model == DENSITY_CONE_MEAN) return density_fetch_lod(g, c, lod, blend);
+    return cone_sample_density(density_fetch_moments(g, c, lod, blend), k, model);
 }
 
 #ifdef DENSITY_TRANSMITTANCE
@@ -95,9 +135,11 @@ vec2 density_ray_interval(DensityGridGpu g, vec3 o, vec3 d) {
 // level whose texels are that wide (cone tracing: Crassin et al. 2011, "Interactive Indirect
 // Illumination Using Voxel Cone Tracing"), the mean density across the cone instead of the
 // axis's, from a level that fits in a cache (the nearest level, or with cone_blend the two
-// nearest blended); 0 reads level 0 (the same bits as before).
+// nearest blended), turned into the cone's transmittance by cone_model (cone_sample_density:
+// the mean alone, or with the image's second channel its variance too); 0 reads level 0
+// (the same bits as before).
 float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offset, bool early_stop, float start_offset,
-                            float growth, float cone, bool cone_blend) {
+                            float growth, float cone, bool cone_blend, uint cone_model) {
     float T = 1.0;
     for (uint s = 0u; s < frame.screen.w; ++s) {
         DensityGridGpu g = grids[models[s].vertices.w];
@@ -116,18 +158,18 @@ float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offse
         float a = 1.0 - growth, b = growth / float(steps);
         // Sample x's level: log2(cone (t0 + s dt) / voxel), s = x (a + b x) its steps from t0.
         float lod_bias = cone > 0.0 ? log2(cone / g.origin_voxel.w) : 0.0;
+        // cone_sample_density's k per unit of a sample's weight.
+        float k_unit = cone_model != DENSITY_CONE_MEAN && t_fibre < 1.0 ? -log(t_fibre) * crossings_per_sum : 0.0;
         for (; k + MARCH_BATCH <= steps && sum <= sum_cut; k += MARCH_BATCH)
             for (uint i = 0u; i < MARCH_BATCH; ++i) {
-                float x = float(k + i) + offset, s = x * (a + b * x);
-                float d = cone > 0.0 ? density_fetch_lod(g, c0 + s * dc, log2(t0 + s * dt) + lod_bias, cone_blend)
-                                     : density_fetch(g, c0 + s * dc);
-                sum += (a + 2.0 * b * x) * d;
+                float x = float(k + i) + offset, s = x * (a + b * x), wt = a + 2.0 * b * x;
+                sum += wt * density_march_sample(g, c0 + s * dc, cone > 0.0, log2(t0 + s * dt) + lod_bias, cone_blend,
+                                                 cone_model, k_unit * wt);
             }
         for (; k < steps && sum <= sum_cut; ++k) {
-            float x = float(k) + offset, s = x * (a + b * x);
-            float d = cone > 0.0 ? density_fetch_lod(g, c0 + s * dc, log2(t0 + s * dt) + lod_bias, cone_blend)
-                                 : density_fetch(g, c0 + s * dc);
-            sum += (a + 2.0 * b * x) * d;
+            float x = float(k) + offset, s = x * (a + b * x), wt = a + 2.0 * b * x;
+            sum += wt * density_march_sample(g, c0 + s * dc, cone > 0.0, log2(t0 + s * dt) + lod_bias, cone_blend,
+                                             cone_model, k_unit * wt);
         }
         T *= crossings_to_transmittance(sum * crossings_per_sum, t_fibre);
         if (early_stop && T < 0.5 / 255.0) return 0.0;

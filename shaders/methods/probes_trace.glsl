@@ -30,6 +30,7 @@ layout(constant_id = 4) const uint LANES = 8;  // lanes a probe: a power of two 
 layout(constant_id = 5) const float STEP_GROWTH = 0.0;  // steps growing away from the probe (density_sample.glsl)
 layout(constant_id = 6) const float CONE = 0.0;  // a ray's cone, width per distance (density_sample.glsl; 0: the ray alone)
 layout(constant_id = 7) const bool CONE_BLEND = false;  // blend the two nearest mip levels (else the nearest)
+layout(constant_id = 8) const uint CONE_MODEL = DENSITY_CONE_MEAN;  // the cone's transmittance (methods/density_grid.h)
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -66,7 +67,7 @@ void main() {
     for (uint j = lane; j < RAYS; j += LANES) {
         vec3 wi = probes_ray_direction(q, j, RAYS);
         float jitter = probes_unit(probes_hash(probe * RAYS + j + pc.seed * 0x632BE5ABu));
-        float V = density_transmittance(p, wi, 1e30, STEPS, jitter, true, pc.start_offset, STEP_GROWTH, CONE, CONE_BLEND);
+        float V = density_transmittance(p, wi, 1e30, STEPS, jitter, true, pc.start_offset, STEP_GROWTH, CONE, CONE_BLEND, CONE_MODEL);
         if (!(V >= 0.0)) V = 1.0;  // a non-finite vertex: keep it lit rather than spread NaN
         probes_basis_eval(BASIS, pc.sharpness, wi, b);
         for (uint k = 0u; k < PROBES_MAX_COEFFS; ++k) { S[k] += b[k] * V; Q[k] += b[k]; }

@@ -28,6 +28,7 @@ layout(constant_id = 5) const float ENVIRONMENT_STEP_GROWTH = 0.0;  // towards t
 // An environment direction's cone, width per distance (density_sample.glsl; 0: its axis alone).
 layout(constant_id = 6) const float ENVIRONMENT_CONE = 0.0;
 layout(constant_id = 7) const bool CONE_BLEND = false;  // blend the two nearest mip levels (else the nearest)
+layout(constant_id = 8) const uint CONE_MODEL = DENSITY_CONE_MEAN;  // the cone's transmittance (methods/density_grid.h)
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -84,7 +85,7 @@ void main() {
                 bool env = ls.is_environment;
                 vis[j] = density_transmittance(p, ls.wi, ls.distance, env ? ENVIRONMENT_STEPS : STEPS, 0.5, EARLY_STOP,
                                                pc.start_offset, env ? ENVIRONMENT_STEP_GROWTH : STEP_GROWTH,
-                                               env ? ENVIRONMENT_CONE : 0.0, CONE_BLEND);
+                                               env ? ENVIRONMENT_CONE : 0.0, CONE_BLEND, CONE_MODEL);
                 // A non-finite vertex gives NaN, which would pack to an undefined byte: keep it lit.
                 if (!(vis[j] >= 0.0)) vis[j] = 1.0;
             } else if (k >= l0) {

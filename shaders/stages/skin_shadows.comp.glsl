@@ -39,7 +39,7 @@ layout(push_constant) uniform Push { SkinShadowsPush pc; };
 
 // Transmittance along p + t w, t in [start_offset voxels, t_max], through every groom's grid.
 float transmittance(vec3 p, vec3 w, float t_max, uint steps) {
-    float T = density_transmittance(p, w, t_max, steps, 0.5, true, pc.start_offset, 0.0, 0.0, false);
+    float T = density_transmittance(p, w, t_max, steps, 0.5, true, pc.start_offset, 0.0, 0.0, false, DENSITY_CONE_MEAN);
     return T >= 0.0 ? T : 1.0;  // a non-finite surface point stays lit
 }
 

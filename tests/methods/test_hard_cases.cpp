@@ -23,6 +23,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <memory>
 #include <optional>
 
@@ -49,7 +50,8 @@ namespace {
 // Debian 12, Release build, `STRANDLAB_VALIDATION=1 build/tests/test_methods
 // --gtest_filter='HardCases*'`, and for groom_4m_segments with STRANDLAB_HARD_CASES_SLOW=1
 // as well; each test prints "measured {case, method}, {value}". Two runs gave the same
-// values. Re-measure after changing a case or a method; a method added later needs rows here.
+// values. Re-measure after changing a case or a method; a method added later needs rows here
+// (STRANDLAB_HARD_CASES_PARAMS measures other parameters than the defaults).
 // probes' rows were re-measured on 2026-12-25 for its cones (`cone` 0.74, 12 steps; lower on
 // 14 of 17 cases, higher on very_thick_strands, camera_very_close and light_along_strands;
 // groom_4m_segments not re-run).
@@ -268,6 +270,19 @@ json fast_params(const std::string& m) {
     return json::object();
 }
 
+// STRANDLAB_HARD_CASES_PARAMS='{"METHOD": {PARAM: VALUE}}' overrides a method's parameters in
+// every case, to measure a candidate default against the bounds (which it then may fail).
+json hard_case_overrides(const std::string& method) {
+    const char* v = std::getenv("STRANDLAB_HARD_CASES_PARAMS");
+    if (!v || !*v) return json::object();
+    json o = json::parse(v, nullptr, false);
+    if (!o.is_object()) throw std::runtime_error("STRANDLAB_HARD_CASES_PARAMS: not a JSON object of method -> parameters");
+    if (!o.contains(method)) return json::object();
+    if (!o[method].is_object())
+        throw std::runtime_error("STRANDLAB_HARD_CASES_PARAMS: '" + method + "' must map to an object of parameters");
+    return o[method];
+}
+
 void check_is_what_it_says(const std::string& case_name, const CaseData& d);
 
 const std::vector<CaseSpec>& hard_cases() {
@@ -456,7 +471,9 @@ Shot shoot(const Scene& scene, const SceneAssets& assets, const CaseSpec& hc, co
     auto t0 = std::chrono::steady_clock::now();
     gpu::Context& ctx = context();
     auto method = create_method(method_name);
-    method->configure(hc.params ? hc.params(method_name) : fast_params(method_name));
+    json params = hc.params ? hc.params(method_name) : fast_params(method_name);
+    params.update(hard_case_overrides(method_name));
+    method->configure(params);
     RenderOptions opt;
     opt.warmup_frames = 0;
     opt.timed_frames = 1;

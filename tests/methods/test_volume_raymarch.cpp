@@ -601,6 +601,51 @@ TEST(VolumeRaymarch, EnvironmentConeCountsTheSlabsFibresAndLeavesTheKeyLight) {
     EXPECT_NEAR(tau[1] / tau[0], 1.0, 0.15) << "a cone through a wide slab counts about the same fibres";
 }
 
+// The cone models read the density's variance across a cone from the atlas's second channel:
+// for one mean and variance the mean's exp is the darkest transmittance (Jensen) and the
+// two-point distribution (gaps and clumps) the brightest a gamma lies between, so for every
+// vertex and environment direction mean <= gamma <= two-point (up to the 8-bit rounding);
+// the slab's edges spread the density, so gamma moves bytes; without a cone the model is
+// ignored, to the bit.
+TEST(VolumeRaymarch, ConeModelsOrderTheTransmittanceFromMeanToGammaToTwoPoint) {
+    Light env;
+    env.type = LightType::Environment;
+    Slab s(20, {env});
+    const char* models[] = {"mean", "gamma", "two-point"};
+    std::vector<uint32_t> vis[3], axis[2];
+    uint32_t stride = 0;
+    for (int m = 0; m < 3; ++m) {
+        MethodRun run(s.scene, s.assets, "volume-raymarch",
+                      {{"grid_resolution", 64}, {"environment_steps", 8}, {"environment_cone", 0.5}, {"cone_model", models[m]}});
+        vis[m] = run.get<uint32_t>("light_visibility");
+        stride = run.renderer->setup().visibility_stride;
+        const std::string read = run.method->report()["density_read"].get<std::string>();
+        EXPECT_EQ(read.find("its square") != std::string::npos, m > 0) << read;
+        EXPECT_EQ(run.volume().atlas_texel_bytes(), m > 0 ? 4u : 2u) << "half floats, one or two channels";
+    }
+    for (int m = 0; m < 2; ++m) {
+        MethodRun run(s.scene, s.assets, "volume-raymarch",
+                      {{"grid_resolution", 64}, {"environment_steps", 8}, {"cone_model", models[m]}});
+        axis[m] = run.get<uint32_t>("light_visibility");
+        EXPECT_EQ(run.volume().atlas_texel_bytes(), 2u) << "no cone: one channel";
+    }
+    EXPECT_EQ(axis[0], axis[1]) << "without a cone the model changes nothing";
+    const uint32_t nv = uint32_t(s.assets.grooms[0].vertex_count());
+    int moved = 0, shadowed = 0;
+    const float slack = 1.5f / 255.f;
+    for (uint32_t v = 0; v < nv; ++v)
+        for (uint32_t d = 0; d < shader::ENV_DIRECTIONS; ++d) {
+            const float mean = visibility(vis[0], stride, v, d), gamma = visibility(vis[1], stride, v, d),
+                        two = visibility(vis[2], stride, v, d);
+            ASSERT_LE(mean, gamma + slack) << "vertex " << v << " direction " << d;
+            ASSERT_LE(gamma, two + slack) << "vertex " << v << " direction " << d;
+            moved += gamma > mean + slack;
+            shadowed += mean < 0.9f;
+        }
+    EXPECT_GT(shadowed, int(nv)) << "the slab must shadow the environment";
+    EXPECT_GT(moved, 0) << "the variance across the slab's edges must brighten some cones";
+}
+
 // With a cone the atlas gets 5 mip levels: every side and each grid's z origin a multiple of
 // the coarsest texel (16), grids a coarsest texel of zeros apart, so no level mixes two grooms.
 TEST(DensityVolume, AtlasWithMipLevelsKeepsTwoGroomsApartAtEveryLevel) {
