@@ -54,7 +54,7 @@ namespace {
 // (STRANDLAB_HARD_CASES_PARAMS measures other parameters than the defaults).
 // probes' rows were re-measured on 2026-12-25 for its cones (`cone` 0.74, 12 steps; lower on
 // 14 of 17 cases, higher on very_thick_strands, camera_very_close and light_along_strands;
-// groom_4m_segments not re-run).
+// groom_4m_segments, re-run with STRANDLAB_HARD_CASES_SLOW=1 the same day: 100 -> 1.46).
 struct Bound {
     double measured, bound;
 };
@@ -166,7 +166,7 @@ const std::map<std::pair<std::string, std::string>, Bound> kMeasured = {
     {{"groom_4m_segments", "unshadowed"}, {4.41e3, 6.6e3}},
     {{"groom_4m_segments", "volume-raymarch"}, {0.0448, 0.067}},
     {{"groom_4m_segments", "deep-opacity"}, {0.00777, 0.011}},
-    {{"groom_4m_segments", "probes"}, {100.0, 150.0}},
+    {{"groom_4m_segments", "probes"}, {1.46, 2.1}},
     // groom_4m_segments, baked-sh: never run (its bake, see slow_cases_enabled).
 };
 
