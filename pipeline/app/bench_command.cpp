@@ -177,15 +177,6 @@ void run_raster_bench(const BenchRequest& req) {
         v.label = fmt::format("rule32, naive, 2-hit pipeline, {}", sorted ? "sorted + Morton" : "unsorted (cull order)");
         variants.push_back(v);
     }
-    // The shipped loop with 2 or 4 lanes a segment (more lanes in flight on a small frame).
-    for (uint32_t split : {2u, 4u})
-        for (bool sorted : {true, false}) {
-            Variant v;
-            v.v = {true, sorted, true, 0, true, 0, 1, split};
-            v.list = sorted ? "raster_list" : "cull_list";
-            v.label = fmt::format("rule32, naive, {} lanes a segment, {}", split, sorted ? "sorted + Morton" : "unsorted (cull order)");
-            variants.push_back(v);
-        }
     variants.push_back({"rule64, flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"});
     variants.push_back({"rule64, flattened, no culling (all segments)", {false, false, false, 0}, nullptr});
     if (!req.only.empty()) {

@@ -14,14 +14,11 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
     // The 64-lane workgroup's stacks are split evenly between its subgroups.
     if (v.stack == kStackSubgroup && (ctx.subgroup_size == 0 || 64 % ctx.subgroup_size != 0))
         fail("raster variant: per-subgroup stacks need a subgroup size dividing 64 (this device: {})", ctx.subgroup_size);
-    if (v.split != 1 && v.split != 2 && v.split != 4) fail("raster variant: split must be 1, 2 or 4 lanes a segment, not {}", v.split);
-    if (v.split > 1 && (!v.naive || v.stack)) fail("raster variant: split needs the naive loop without stacks");
     std::vector<std::string> unused;
     if (!v.from_list) unused.insert(unused.end(), {"cull_state", "raster_list"});
     if (!v.capture) unused.push_back("raster_capture");
     return gpu::create_program(ctx, "raster", {v.from_list ? 1u : 0u, v.morton ? 1u : 0u, v.naive ? 1u : 0u, v.capture,
-                                               v.rule32 ? 1u : 0u, v.stack, v.pipeline, v.split,
-                                               kRasterGroupSegments * v.split},
+                                               v.rule32 ? 1u : 0u, v.stack, v.pipeline},
                                unused);
 }
 
@@ -34,7 +31,7 @@ void record_raster(PassContext& pc, const gpu::Program& prog, const gpu::Buffer*
     // 0.128 ms (results/perf/h200-2026-12-24b/), so it was taken out again.
     for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
         shader::RasterPush push{m, pc.setup.atlas_pixels};
-        uint32_t groups = list ? 0 : gpu::groups_for(pc.setup.models[m].vertex_count, kRasterGroupSegments);
+        uint32_t groups = list ? 0 : gpu::groups_for(pc.setup.models[m].vertex_count, prog.local_size[0]);
         dispatch_named(pc, prog, push, groups, 1, 1, as);
         if (list) vkCmdDispatchIndirect(pc.cmd, pc.res.get("cull_state").buffer, cull_args_offset(m));
     }

@@ -17,10 +17,7 @@ struct RasterVariant {
     uint32_t stack = 0;      // pixel-request stacks in shared memory (flattened loop; `naive` ignored):
                              // kStackWorkgroup or kStackSubgroup (the talk's: one per wave)
     uint32_t pipeline = 1;   // the naive / flattened loops' hits in flight at each stage (1 or 2)
-    uint32_t split = 1;      // lanes a segment (1, 2 or 4; the naive loop without stacks): more lanes
-                             // in flight where few segments leave the GPU's lanes idle
 };
-constexpr uint32_t kRasterGroupSegments = 64;  // segments a workgroup (the cull pass's indirect groups)
 
 // The raster pass's own variant: the 32-bit rule in the naive 2D loop, over the cull pass's
 // sorted list when there is one. Chosen on the NVIDIA H200 (results/perf/h200-2026-12-19/):

@@ -23,8 +23,7 @@
 #include "shared/raster_math.h"
 #include "shared/raster_rule32.h"
 #include "shared/atlas.glsl"
-// A workgroup draws 64 segments with 64 x SPLIT lanes (constant 8 = 64 x SPLIT, set with 7).
-layout(local_size_x_id = 8) in;
+layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint FROM_LIST = 0;  // 1: segments from `raster_list`, count in cull_state
 layout(constant_id = 1) const uint MORTON = 0;     // 1: Morton sort inside the workgroup (needs FROM_LIST)
 layout(constant_id = 2) const uint NAIVE = 0;      // 1: the 2D loop of the talk's first version
@@ -33,8 +32,6 @@ layout(constant_id = 4) const uint RULE32 = 0;     // 1: the 32-bit incremental 
 layout(constant_id = 5) const uint STACK = 0;      // pixel-request stacks (flattened loop; NAIVE ignored):
                                                    // 1: one per workgroup, 2: one per subgroup (the talk's)
 layout(constant_id = 6) const uint PIPELINE = 1;   // the loops' hits in flight at each stage: 1 (shipped) or 2
-layout(constant_id = 7) const uint SPLIT = 1;      // lanes a segment (naive loop, no stack): its box's columns, or
-                                                   // rows where it is taller than wide, dealt out among them
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -50,7 +47,6 @@ layout(push_constant) uniform Push { RasterPush pc; };
 
 const uint NO_SEGMENT = 0xFFFFFFFFu;
 const uint GROUP = gl_WorkGroupSize.x;
-const uint SEGMENTS = 64u;  // a workgroup's segments (the cull pass's indirect groups are of 64)
 shared uint s_key[64];
 shared uint s_seg[64];
 
@@ -237,29 +233,15 @@ void cursor_advance() {
 // The talk's first version: two nested loops, column by column.
 // (Ending a column at its first miss after a hit, as the 32-bit rule's one run of hits a column
 // allows, was slower on an H100: hero 0.830 against 0.787 ms, results/perf/h100-2026-12-24b/.)
-// With SPLIT lanes a segment, lane `part` takes every SPLIT-th column (or row, where the box is
-// taller than wide) from its own: the same pixels, stepped to as the single lane does, so the
-// same samples.
-uint g_part;  // this lane's share of its segment, 0..SPLIT-1
 void naive_loop() {
-    bool rows = SPLIT > 1u && g_h > g_w;
-    int i0 = SPLIT > 1u && !rows ? int(g_part) : 0, di = SPLIT > 1u && !rows ? int(SPLIT) : 1;
-    int j0 = rows ? int(g_part) : 0, dj = rows ? int(SPLIT) : 1;
-    if (RULE32 == 1u)
-        for (int s = 0; s < i0; ++s) g_col = rule32_step_x(g_rule, g_col);
-    for (int i = i0; i < g_w; i += di) {
-        if (RULE32 == 1u) {
-            g_cur = g_col;
-            for (int s = 0; s < j0; ++s) g_cur = rule32_step_y(g_rule, g_cur);
-        }
-        for (int j = j0; j < g_h; j += dj) {
+    for (int i = 0; i < g_w; ++i) {
+        if (RULE32 == 1u) g_cur = g_col;
+        for (int j = 0; j < g_h; ++j) {
             ivec2 pix = g_lo + ivec2(i, j);
             fragment(pix, cursor_sample(pix));
-            if (RULE32 == 1u)
-                for (int s = 0; s < dj; ++s) g_cur = rule32_step_y(g_rule, g_cur);
+            if (RULE32 == 1u) g_cur = rule32_step_y(g_rule, g_cur);
         }
-        if (RULE32 == 1u)
-            for (int s = 0; s < di; ++s) g_col = rule32_step_x(g_rule, g_col);
+        if (RULE32 == 1u) g_col = rule32_step_x(g_rule, g_col);
     }
 }
 
@@ -384,9 +366,7 @@ void main() {
     g_m = models[pc.model];
     g_place = model_atlas[pc.model];
     if (g_place.atlas.z == 0u) return;  // uniform over the dispatch
-    // With SPLIT > 1, lanes lane, lane + 64, ... share segment slot `lane % 64`.
-    uint lane = gl_LocalInvocationID.x % SEGMENTS, gid = gl_WorkGroupID.x * SEGMENTS + lane;
-    g_part = gl_LocalInvocationID.x / SEGMENTS;
+    uint lane = gl_LocalInvocationID.x, gid = gl_GlobalInvocationID.x;
     uint seg = NO_SEGMENT;
     if (FROM_LIST == 1u) {
         if (gid < cull[pc.model].args.w) seg = raster_list[g_m.render.x + gid];
@@ -402,16 +382,14 @@ void main() {
                               ivec2(0xFFFF));
             key = spread_bits(uint(mid.x)) | (spread_bits(uint(mid.y)) << 1);
         }
-        if (g_part == 0u) {
-            s_key[lane] = key;
-            s_seg[lane] = seg;
-        }
+        s_key[lane] = key;
+        s_seg[lane] = seg;
         // Bitonic sort of the 64 (key, segment) pairs.
         for (uint k = 2u; k <= 64u; k <<= 1)
             for (uint j = k >> 1; j > 0u; j >>= 1) {
                 barrier();
                 uint o = lane ^ j;
-                if (g_part == 0u && o > lane) {
+                if (o > lane) {
                     uint ka = s_key[lane], kb = s_key[o], sa = s_seg[lane], sb = s_seg[o];
                     bool greater = ka > kb || (ka == kb && sa > sb);
                     if (greater == ((lane & k) == 0u)) {
@@ -422,8 +400,8 @@ void main() {
             }
         barrier();
         seg = s_seg[lane];
-        if (CAPTURE == 2u && g_part == 0u && gid < capture_header.y) capture[gid] = uvec2(s_key[lane], seg);
-    } else if (CAPTURE == 2u && g_part == 0u && gid < capture_header.y) {
+        if (CAPTURE == 2u && gid < capture_header.y) capture[gid] = uvec2(s_key[lane], seg);
+    } else if (CAPTURE == 2u && gid < capture_header.y) {
         capture[gid] = uvec2(0u, seg);
     }
     g_n = 0;

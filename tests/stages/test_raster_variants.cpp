@@ -67,11 +67,6 @@ std::vector<Named> variants(bool from_list, bool morton) {
                        {from_list, morton, true, 0, rule32, 0, 2}});
         out.push_back({rule32 ? "rule32 flattened, 2-hit pipeline" : "rule64 flattened, 2-hit pipeline",
                        {from_list, morton, false, 0, rule32, 0, 2}});
-        // Lanes sharing a segment's columns or rows (both occur: the small groom has tall and wide boxes).
-        out.push_back({rule32 ? "rule32 naive, 2 lanes a segment" : "rule64 naive, 2 lanes a segment",
-                       {from_list, morton, true, 0, rule32, 0, 1, 2}});
-        out.push_back({rule32 ? "rule32 naive, 4 lanes a segment" : "rule64 naive, 4 lanes a segment",
-                       {from_list, morton, true, 0, rule32, 0, 1, 4}});
     }
     return out;
 }
@@ -108,14 +103,10 @@ TEST(RasterVariants, BadVariantsAreRefusedByName) {
     gpu::Context ctx({"", true});
     RasterVariant stack;
     stack.stack = 3;
-    RasterVariant none, three, split3, split_flat;
+    RasterVariant none, three;
     none.pipeline = 0;
     three.pipeline = 3;
-    split3.naive = true;
-    split3.split = 3;
-    split_flat.split = 2;  // the flattened loop
-    for (const auto& [v, what] : {std::pair{stack, "stack must be"}, {none, "pipeline must be 1 or 2"}, {three, "pipeline must be 1 or 2"},
-                                  {split3, "split must be 1, 2 or 4"}, {split_flat, "split needs the naive loop"}}) {
+    for (const auto& [v, what] : {std::pair{stack, "stack must be"}, {none, "pipeline must be 1 or 2"}, {three, "pipeline must be 1 or 2"}}) {
         try {
             create_raster_program(ctx, v);
             ADD_FAILURE() << "accepted: " << what;
