@@ -36,13 +36,10 @@ CpuAtlas cpu_raster(const CpuRasterInput& in) {
             glm::ivec2 a(c0.x >> shift, c0.y >> shift), b(c1.x >> shift, c1.y >> shift);
             int r = segment_half_width(c0.w, c1.w, shift);
             uint32_t da = uint32_t(c0.z) & 0xFFFFu, db = uint32_t(c1.z) & 0xFFFFu;
-            // Every pixel of the model's rectangle near the segment: a plain double loop.
-            const int one = 1 << SUBPIXEL_BITS;
-            int pad = (r >> (8 - SUBPIXEL_BITS)) + one;
-            glm::ivec2 lo = glm::max(glm::ivec2((std::min(a.x, b.x) - pad) >> SUBPIXEL_BITS,
-                                                (std::min(a.y, b.y) - pad) >> SUBPIXEL_BITS), rect_lo);
-            glm::ivec2 hi = glm::min(glm::ivec2((std::max(a.x, b.x) + pad) >> SUBPIXEL_BITS,
-                                                (std::max(a.y, b.y) + pad) >> SUBPIXEL_BITS), rect_hi);
+            // Every pixel of the model's rectangle the segment can hit (raster_box): a plain double loop.
+            const int rule_shift = in.rule32 ? rule32_shift(a, b, r) : 0;  // not the atlas's `shift`
+            const PixelBox box = raster_box(a, b, r, rule_shift > 0);
+            glm::ivec2 lo = glm::max(box.lo, rect_lo), hi = glm::min(box.hi, rect_hi);
             auto emit = [&](int x, int y, const PixelSample& s) {
                 if (!s.hit) return;
                 int fx = x << shift, fy = y << shift;
@@ -61,7 +58,7 @@ CpuAtlas cpu_raster(const CpuRasterInput& in) {
             if (hi.x < lo.x || hi.y < lo.y) continue;
             if (in.rule32) {
                 // The edge values are stepped from the box's first pixel, column by column.
-                Rule32 rule = rule32_setup(a, b, da, db, r);
+                Rule32 rule = rule32_setup(a, b, da, db, r, rule_shift);
                 Edge32 col = rule32_at(rule, a, lo.x, lo.y);
                 for (int x = lo.x; x <= hi.x; ++x, col = rule32_step_x(rule, col)) {
                     Edge32 cur = col;

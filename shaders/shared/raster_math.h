@@ -81,6 +81,32 @@ SL_FN uint segment_span(uint stride, uint flags0, uint flags1) {
     return (flags1 & VERTEX_HAS_NEXT) != 0u ? 2u : 1u;
 }
 
+// The pixels a segment's rule can hit, clipped by the caller. A hit's centre lies within
+// (r / 256 + 1/2) px of a point of the segment (tn in [0, l2) puts the foot on it; 16 cr <
+// (r + 128) len with len <= |e| bounds the distance), so along each axis, in subpixels, within
+// r / 16 + 8 < r_sub + 9 of [min, max] (r_sub = r >> 4), and being integers within r_sub + 8:
+// pixel i (centre 16 i + 8) from ceil((min - r_sub - 16) / 16) to floor((max + r_sub) / 16).
+// The box grown by a whole pixel each way, as before this bound (one column and row more on
+// each side, about 40 % of hero's pixel tests), stays for rule32's shifted segments (`wide`:
+// their far end moves by up to 2^(s-1) subpixels). tests/stages/test_raster_rule32.cpp checks
+// that no hit of either rule falls outside.
+struct PixelBox {
+    ivec2 lo, hi;  // inclusive; empty when hi < lo on an axis
+};
+SL_FN PixelBox raster_box(ivec2 a, ivec2 b, int r, bool wide) {
+    const int one = 1 << SUBPIXEL_BITS;
+    const int r_sub = r >> (8 - SUBPIXEL_BITS), bits = int(SUBPIXEL_BITS);
+    PixelBox box;
+    if (wide) {
+        box.lo = (min(a, b) - (r_sub + one)) >> bits;
+        box.hi = (max(a, b) + (r_sub + one)) >> bits;
+    } else {
+        box.lo = (min(a, b) - (r_sub + 1)) >> bits;  // ceil((x - r_sub - 16) / 16)
+        box.hi = (max(a, b) + r_sub) >> bits;
+    }
+    return box;
+}
+
 SL_FN uint make_payload(uint depth16, uint segment) {
     return ((depth16 >> (16u - DEPTH_BITS)) << SEGMENT_BITS) | (segment & SEGMENT_MASK);
 }

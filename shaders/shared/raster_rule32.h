@@ -54,12 +54,14 @@ SL_FN int64_t rule32_floor_div(int64_t n, int64_t d) {
     return n >= 0 ? q : -1 - q;
 }
 
-// a, b: fixed-point endpoints; da, db: their 16-bit depths; r: half width in 1/256 pixel.
-SL_FN Rule32 rule32_setup(ivec2 a, ivec2 b, uint da, uint db, int r) {
+// The shift s of the segment (a, b) of half width r: the smallest that keeps every value the
+// loop meets over raster_box's wide box below 2^30 (0 for all but very long or thick segments,
+// whose box is then the wide one: raster_box).
+SL_FN int rule32_shift(ivec2 a, ivec2 b, int r) {
     const int one = 1 << SUBPIXEL_BITS;
     int64_t ex = int64_t(b.x) - int64_t(a.x), ey = int64_t(b.y) - int64_t(a.y);
-    // |q| along each axis over the rasterizer's pixel box, one step past it included (the
-    // box is the segment's bounds grown by `pad` and rounded out to pixel centres).
+    // |q| along each axis over the wide box, one step past it included (the segment's bounds
+    // grown by `pad` and rounded out to pixel centres).
     int pad = (r >> (8 - SUBPIXEL_BITS)) + one;
     int64_t qmax = max(abs(ex), abs(ey)) + int64_t(pad) + int64_t(one / 2 + one);
     const int64_t limit = int64_t(1) << 30;
@@ -67,6 +69,21 @@ SL_FN Rule32 rule32_setup(ivec2 a, ivec2 b, uint da, uint db, int r) {
     int64_t sx = ex, sy = ey;
     while (qmax * (abs(sx) + abs(sy)) >= limit || ((sx * sx + sy * sy) << s) >= limit) {
         s += 1;
+        int64_t rnd = int64_t(1) << (s - 1);
+        sx = (ex + rnd) >> s;
+        sy = (ey + rnd) >> s;
+    }
+    return s;
+}
+
+// a, b: fixed-point endpoints; da, db: their 16-bit depths; r: half width in 1/256 pixel;
+// s: rule32_shift(a, b, r).
+SL_FN Rule32 rule32_setup(ivec2 a, ivec2 b, uint da, uint db, int r, int s) {
+    const int one = 1 << SUBPIXEL_BITS;
+    int64_t ex = int64_t(b.x) - int64_t(a.x), ey = int64_t(b.y) - int64_t(a.y);
+    const int64_t limit = int64_t(1) << 30;
+    int64_t sx = ex, sy = ey;
+    if (s > 0) {
         int64_t rnd = int64_t(1) << (s - 1);
         sx = (ex + rnd) >> s;
         sy = (ey + rnd) >> s;
@@ -96,6 +113,9 @@ SL_FN Rule32 rule32_setup(ivec2 a, ivec2 b, uint da, uint db, int r) {
     R.cov_pow = float(1 << s);
     R.cov_den = float(len) * float(one);
     return R;
+}
+SL_FN Rule32 rule32_setup(ivec2 a, ivec2 b, uint da, uint db, int r) {
+    return rule32_setup(a, b, da, db, r, rule32_shift(a, b, r));
 }
 
 // The edge functions at pixel (px, py), which must lie in the rasterizer's box of the segment.

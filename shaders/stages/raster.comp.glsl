@@ -185,13 +185,13 @@ void setup_segment(uint seg) {
     g_r = segment_half_width(c0.w, c1.w, g_shift);
     g_da = uint(c0.z) & 0xFFFFu;
     g_db = uint(c1.z) & 0xFFFFu;
-    const int one = 1 << SUBPIXEL_BITS;
-    // The trapezoid's pixel bounds, clipped to the model's tiles and to the screen.
+    // The trapezoid's pixel bounds (raster_box), clipped to the model's tiles and to the screen.
     ivec2 rect_lo = ivec2(g_place.tile_rect.xy * ATLAS_TILE), rect_hi = ivec2((g_place.tile_rect.xy + g_place.tile_rect.zw) * ATLAS_TILE) - 1;
     rect_hi = min(rect_hi, (ivec2(frame.screen.xy) - 1) >> g_shift);
-    int pad = (g_r >> (8 - SUBPIXEL_BITS)) + one;
-    ivec2 lo = max((min(g_a, g_b) - pad) >> SUBPIXEL_BITS, rect_lo);
-    ivec2 hi = min((max(g_a, g_b) + pad) >> SUBPIXEL_BITS, rect_hi);
+    int rule_shift = RULE32 == 1u ? rule32_shift(g_a, g_b, g_r) : 0;  // not the atlas's g_shift
+    PixelBox box = raster_box(g_a, g_b, g_r, rule_shift > 0);
+    ivec2 lo = max(box.lo, rect_lo);
+    ivec2 hi = min(box.hi, rect_hi);
     if (hi.x < lo.x || hi.y < lo.y) return;
     g_lo = lo;
     g_w = hi.x - lo.x + 1;
@@ -199,7 +199,7 @@ void setup_segment(uint seg) {
     g_n = g_w * g_h;
     g_k = 0;
     if (RULE32 == 1u) {
-        g_rule = rule32_setup(g_a, g_b, g_da, g_db, g_r);
+        g_rule = rule32_setup(g_a, g_b, g_da, g_db, g_r, rule_shift);
         g_col = rule32_at(g_rule, g_a, lo.x, lo.y);
         g_cur = g_col;
         g_i = 0;

@@ -4,6 +4,7 @@
 // about 1,700 px) that is segment_pixel itself, so swapping the rules changes no atlas bit.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <random>
 
@@ -93,4 +94,61 @@ TEST(RasterRule32, EqualsTheSnappedSegmentWhenLongOrThick) {
     EXPECT_EQ(st.mismatches, 0u);
     EXPECT_GT(st.shifted, 200u);
     EXPECT_GT(st.hits, 10000u);
+}
+
+// raster_box, the pixels the rasterizer tests, holds every hit of the rule: segment_pixel's
+// hits over a box 3 px wider than the old one (the bounds grown by r + 1 px) all lie in the
+// tight box (and, for shifted segments, the snapped segment's in the wide one), the tight box
+// is attained (hits on its edges) and it tests far fewer pixels than the old.
+TEST(RasterRule32, RasterBoxHoldsEveryHit) {
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<int> pos(-64 * 16, 600 * 16), dir(-40 * 16, 40 * 16), width(0, 600), depth(0, 65535);
+    const int one = 1 << SUBPIXEL_BITS;
+    size_t hits = 0, outside = 0, on_edge = 0, tight_area = 0, old_area = 0, shifted = 0;
+    for (int i = 0; i < 3000; ++i) {
+        glm::ivec2 a(pos(rng), pos(rng));
+        glm::ivec2 b = a + glm::ivec2(dir(rng), dir(rng)) / (1 + i % 7);
+        int r = width(rng) / (1 + i % 5);
+        if (i % 100 == 0) {  // long and thick: shifted (s > 0), the wide box
+            b = a + glm::ivec2(dir(rng), dir(rng)) * 90;
+            r = width(rng) * 600;
+        }
+        const int s = rule32_shift(a, b, r);
+        shifted += s > 0;
+        const PixelBox box = raster_box(a, b, r, s > 0);
+        if (s == 0 && i % 100 != 0) {  // the hair-like ones
+            const PixelBox old = raster_box(a, b, r, true);
+            tight_area += size_t(std::max(box.hi.x - box.lo.x + 1, 0)) * std::max(box.hi.y - box.lo.y + 1, 0);
+            old_area += size_t(old.hi.x - old.lo.x + 1) * (old.hi.y - old.lo.y + 1);
+        }
+        Rule32 rule = rule32_setup(a, b, uint32_t(depth(rng)), uint32_t(depth(rng)), r, s);
+        glm::ivec2 bs = a + glm::ivec2(rule.e.x << rule.shift, rule.e.y << rule.shift);  // b itself when s = 0
+        int64_t len = isqrt64(int64_t(bs.x - a.x) * (bs.x - a.x) + int64_t(bs.y - a.y) * (bs.y - a.y));
+        const int pad = (r >> (8 - SUBPIXEL_BITS)) + one + 3 * one;
+        glm::ivec2 lo = (glm::min(a, bs) - pad) >> int(SUBPIXEL_BITS), hi = (glm::max(a, bs) + pad) >> int(SUBPIXEL_BITS);
+        if (s > 0) {  // far too many pixels: the part around the far end, where the snapping moves it
+            lo = glm::max(lo, (bs >> int(SUBPIXEL_BITS)) - 40);
+            hi = glm::min(hi, (bs >> int(SUBPIXEL_BITS)) + 40);
+        }
+        bool edge = false;
+        for (int x = lo.x; x <= hi.x; ++x)
+            for (int y = lo.y; y <= hi.y; ++y) {
+                if (!segment_pixel(a, bs, 0, 0, r, len, x, y).hit) continue;
+                ++hits;
+                bool in = x >= box.lo.x && x <= box.hi.x && y >= box.lo.y && y <= box.hi.y;
+                if (!in && ++outside <= 5)
+                    ADD_FAILURE() << "a " << a.x << "," << a.y << " b " << b.x << "," << b.y << " r " << r << " s " << s
+                                  << ": hit " << x << "," << y << " outside " << box.lo.x << ".." << box.hi.x << ", "
+                                  << box.lo.y << ".." << box.hi.y;
+                edge |= s == 0 && (x == box.lo.x || x == box.hi.x || y == box.lo.y || y == box.hi.y);
+            }
+        on_edge += edge;
+    }
+    EXPECT_EQ(outside, 0u);
+    EXPECT_GT(hits, 20000u);
+    EXPECT_GT(shifted, 10u);
+    EXPECT_GT(on_edge, 1000u) << "the tight box must be attained";
+    EXPECT_LT(double(tight_area), 0.8 * double(old_area)) << "the tight box must test fewer pixels";
+    std::printf("tight box: %.3f of the old box's pixels, %zu of 3000 segments hit its edge\n",
+                double(tight_area) / double(old_area), on_edge);
 }
