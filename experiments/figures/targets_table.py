@@ -100,6 +100,12 @@ def bench(d: Path, scene: str):
     return head, rows
 
 
+# The raster pass's own variant (kRasterRule32, kRasterNaive in pipeline/stages/raster.h): the
+# 32-bit rule in the flattened loop since 2026-12-25 (the naive loop before: summaries of runs
+# before then were tabled with that label).
+DEFAULT_RASTER = "rule32, flattened, sorted + Morton"
+
+
 def main(d: Path):
     out = []
     gpu = (d / "gpu.txt").read_text().strip().splitlines() if (d / "gpu.txt").exists() else []
@@ -127,19 +133,23 @@ def main(d: Path):
             j["gpu_frame_ms"] <= 1.0)
     for scene in ["hero", "crowd"]:
         head, rows = bench(d, scene)
-        # The talk's pass is bench raster's first row; the raster pass's default is the 32-bit
-        # rule with the naive loop in sorted + Morton order (kRasterRule32, kRasterNaive in
-        # pipeline/stages/raster.h).
+        # The talk's pass is bench raster's first row; the raster pass's default is DEFAULT_RASTER.
         talk = next((v for k, v in rows.items() if k.startswith("rule64, flattened, sorted")), None)
-        default = rows.get("rule32, naive 2D loop, sorted + Morton")
+        default = rows.get(DEFAULT_RASTER)
         variants = {k: v for k, v in rows.items() if not k.startswith("speed of light")}
         best = min(variants.items(), key=lambda kv: kv[1][0]) if variants else None
         if talk and best:
             text = f"the talk's pass {talk[1]:.3f}x; "
             if default:
-                text += f"the default (rule32, naive, sorted + Morton) {default[1]:.3f}x ({default[0]:.3f} ms); "
+                text += f"the default ({DEFAULT_RASTER}) {default[1]:.3f}x ({default[0]:.3f} ms); "
             text += f"fastest variant '{best[0]}' {best[1][1]:.3f}x ({best[1][0]:.3f} ms)"
-            row(f"raster <= 1.5x speed of light ({scene})", text, best[1][1] <= 1.5)
+            # Judged on the raster pass the frame runs (the default), against the replay of its
+            # own order, as every bench row is; the replay of the faster order (the same
+            # fragments, fewer collisions between neighbouring lanes) is the stricter bound.
+            fastest_sol = min((v[0] for k, v in rows.items() if k.startswith("speed of light")), default=None)
+            if default and fastest_sol:
+                text += f"; the default against the faster order's replay ({fastest_sol:.3f} ms) {default[0] / fastest_sol:.3f}x"
+            row(f"raster <= 1.5x speed of light ({scene})", text, (default or best[1])[1] <= 1.5)
         if scene == "hero":
             for rule in ["rule64", "rule32"]:
                 naive = rows.get(f"{rule}, naive 2D loop, sorted + Morton")

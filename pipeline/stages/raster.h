@@ -19,14 +19,18 @@ struct RasterVariant {
     uint32_t pipeline = 1;   // the naive / flattened loops' hits in flight at each stage (1 or 2)
 };
 
-// The raster pass's own variant: the 32-bit rule in the naive 2D loop, over the cull pass's
-// sorted list when there is one. Chosen on the NVIDIA H200 (results/perf/h200-2026-12-19/):
-// 0.46x the talk's 64-bit flattened loop on hero, 0.49x on sintel, 0.76x on the crowd, with
-// the same atlas bit for bit; the talk's flattening and pixel-request stacks were slower there.
-// The compositor recomputes a fragment's coverage with the 64-bit rule, which the 32-bit one
-// equals below ~1,700 px of segment length (tests/stages/test_raster_rule32.cpp).
+// The raster pass's own variant: the 32-bit rule in the talk's flattened loop, over the cull
+// pass's sorted list when there is one. The 32-bit rule was chosen on the NVIDIA H200
+// (results/perf/h200-2026-12-19/: 0.46x the talk's 64-bit flattened loop on hero, 0.49x on
+// sintel, 0.76x on the crowd, the same atlas bit for bit), in the naive loop, which was faster
+// while every box had a pixel row and column to spare on each side. With the tight box
+// (raster_box) the flattened loop is faster on an H100: hero 0.737 / 0.730 against the naive
+// loop's 0.764 / 0.749 ms, the crowd 0.095 / 0.095 against 0.100 / 0.100 (two processes,
+// results/perf/h100-2026-12-25b/). The compositor recomputes a fragment's coverage with the
+// 64-bit rule, which the 32-bit one equals below ~1,700 px of segment length
+// (tests/stages/test_raster_rule32.cpp).
 constexpr bool kRasterRule32 = true;
-constexpr bool kRasterNaive = true;
+constexpr bool kRasterNaive = false;
 inline RasterVariant shipped_raster_variant(bool from_list) {
     RasterVariant v;
     v.from_list = from_list;
