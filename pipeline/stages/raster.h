@@ -26,7 +26,8 @@ struct RasterVariant {
 // while every box had a pixel row and column to spare on each side. With the tight box
 // (raster_box) the flattened loop is faster on an H100: hero 0.737 / 0.730 against the naive
 // loop's 0.764 / 0.749 ms, the crowd 0.095 / 0.095 against 0.100 / 0.100 (two processes,
-// results/perf/h100-2026-12-25b/). The compositor recomputes a fragment's coverage with the
+// results/perf/h100-2026-12-25b/; again in h100-2026-12-25c/, where sintel's is 1.08x the
+// naive loop's, 0.158 against 0.147 ms). The compositor recomputes a fragment's coverage with the
 // 64-bit rule, which the 32-bit one equals below ~1,700 px of segment length
 // (tests/stages/test_raster_rule32.cpp).
 constexpr bool kRasterRule32 = true;
