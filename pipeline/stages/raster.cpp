@@ -14,11 +14,14 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
     // The 64-lane workgroup's stacks are split evenly between its subgroups.
     if (v.stack == kStackSubgroup && (ctx.subgroup_size == 0 || 64 % ctx.subgroup_size != 0))
         fail("raster variant: per-subgroup stacks need a subgroup size dividing 64 (this device: {})", ctx.subgroup_size);
+    if (v.column_exit && (!v.rule32 || v.naive || v.stack))
+        fail("raster variant: column_exit needs the 32-bit rule in the flattened loop without stacks");
     std::vector<std::string> unused;
     if (!v.from_list) unused.insert(unused.end(), {"cull_state", "raster_list"});
     if (!v.capture) unused.push_back("raster_capture");
     return gpu::create_program(ctx, "raster", {v.from_list ? 1u : 0u, v.morton ? 1u : 0u, v.naive ? 1u : 0u, v.capture,
-                                               v.rule32 ? 1u : 0u, v.stack, v.pipeline},
+                                               v.rule32 ? 1u : 0u, v.stack, v.pipeline,
+                                               v.column_exit ? 1u : 0u},
                                unused);
 }
 

@@ -17,6 +17,7 @@ struct RasterVariant {
     uint32_t stack = 0;      // pixel-request stacks in shared memory (flattened loop; `naive` ignored):
                              // kStackWorkgroup or kStackSubgroup (the talk's: one per wave)
     uint32_t pipeline = 1;   // the naive / flattened loops' hits in flight at each stage (1 or 2)
+    bool column_exit = false;  // the flattened loop with rule32 leaves a column at its first miss after a hit
 };
 
 // The raster pass's own variant: the 32-bit rule in the talk's flattened loop, over the cull

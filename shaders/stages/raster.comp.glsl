@@ -32,6 +32,8 @@ layout(constant_id = 4) const uint RULE32 = 0;     // 1: the 32-bit incremental 
 layout(constant_id = 5) const uint STACK = 0;      // pixel-request stacks (flattened loop; NAIVE ignored):
                                                    // 1: one per workgroup, 2: one per subgroup (the talk's)
 layout(constant_id = 6) const uint PIPELINE = 1;   // the loops' hits in flight at each stage: 1 (shipped) or 2
+layout(constant_id = 7) const uint COLUMN_EXIT = 0;  // 1: the flattened loop (RULE32) leaves a column at its
+                                                    // first miss after a hit
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -217,6 +219,7 @@ PixelSample cursor_sample(ivec2 pix) {
     return segment_pixel(g_a, g_b, g_da, g_db, g_r, g_len, pix.x, pix.y);
 }
 
+bool g_col_hit;  // COLUMN_EXIT: the current column has had a hit
 void cursor_advance() {
     ++g_k;
     if (RULE32 == 0u) return;
@@ -227,6 +230,7 @@ void cursor_advance() {
         ++g_i;
         g_col = rule32_step_x(g_rule, g_col);
         g_cur = g_col;
+        g_col_hit = false;
     }
 }
 
@@ -245,10 +249,24 @@ void naive_loop() {
     }
 }
 
+// With COLUMN_EXIT a lane leaves a column at its first miss after a hit: a column's hits are
+// one run (rule32_sample's two conditions are intervals of the row), so the rest are misses.
+// Unlike the naive loop's exit (slower: a warp waits for its longest column anyway), a lane of
+// the flattened loop goes on to its next column at once.
 void flattened_loop() {
+    g_col_hit = false;
     for (; g_k < g_n; cursor_advance()) {
         ivec2 pix = cursor_pixel();
-        fragment(pix, cursor_sample(pix));
+        PixelSample s = cursor_sample(pix);
+        if (COLUMN_EXIT == 1u) {
+            if (!s.hit && g_col_hit) {  // to the column's last row: cursor_advance starts the next
+                g_k += g_h - 1 - g_j;
+                g_j = g_h - 1;
+                continue;
+            }
+            g_col_hit = g_col_hit || s.hit;
+        }
+        fragment(pix, s);
     }
 }
 

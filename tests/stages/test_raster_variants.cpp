@@ -67,6 +67,7 @@ std::vector<Named> variants(bool from_list, bool morton) {
                        {from_list, morton, true, 0, rule32, 0, 2}});
         out.push_back({rule32 ? "rule32 flattened, 2-hit pipeline" : "rule64 flattened, 2-hit pipeline",
                        {from_list, morton, false, 0, rule32, 0, 2}});
+        if (rule32) out.push_back({"rule32 flattened, column exit", {from_list, morton, false, 0, true, 0, 1, true}});
     }
     return out;
 }
@@ -103,10 +104,12 @@ TEST(RasterVariants, BadVariantsAreRefusedByName) {
     gpu::Context ctx({"", true});
     RasterVariant stack;
     stack.stack = 3;
-    RasterVariant none, three;
+    RasterVariant none, three, exit64;
     none.pipeline = 0;
     three.pipeline = 3;
-    for (const auto& [v, what] : {std::pair{stack, "stack must be"}, {none, "pipeline must be 1 or 2"}, {three, "pipeline must be 1 or 2"}}) {
+    exit64.column_exit = true;  // the 64-bit rule
+    for (const auto& [v, what] : {std::pair{stack, "stack must be"}, {none, "pipeline must be 1 or 2"}, {three, "pipeline must be 1 or 2"},
+                                  {exit64, "column_exit needs the 32-bit rule"}}) {
         try {
             create_raster_program(ctx, v);
             ADD_FAILURE() << "accepted: " << what;
