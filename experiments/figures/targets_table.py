@@ -100,10 +100,10 @@ def bench(d: Path, scene: str):
     return head, rows
 
 
-# The raster pass's own variant (kRasterRule32, kRasterNaive in pipeline/stages/raster.h): the
-# 32-bit rule in the flattened loop since 2026-12-25 (the naive loop before: summaries of runs
-# before then were tabled with that label).
-DEFAULT_RASTER = "rule32, flattened, sorted + Morton"
+# The raster pass's own variant (kRasterRule32, kRasterNaive, kRasterColumnExit in
+# pipeline/stages/raster.h): the 32-bit rule in the flattened loop with the column exit since
+# 2026-12-25 (the naive loop before: summaries of runs before then were tabled with that label).
+DEFAULT_RASTER = "rule32, flattened, column exit, sorted + Morton"
 
 
 def main(d: Path):

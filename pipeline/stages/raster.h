@@ -31,14 +31,19 @@ struct RasterVariant {
 // naive loop's, 0.158 against 0.147 ms). The compositor recomputes a fragment's coverage with the
 // 64-bit rule, which the 32-bit one equals below ~1,700 px of segment length
 // (tests/stages/test_raster_rule32.cpp).
+// A lane leaves a column at its first miss after a hit (`column_exit`): on an NVIDIA H200 hero's
+// raster 0.727 -> 0.637 ms, the crowd's 0.090 -> 0.086, sintel's 0.150 -> 0.148 (two processes,
+// results/perf/h200-2026-12-25b/), the same atlas bits.
 constexpr bool kRasterRule32 = true;
 constexpr bool kRasterNaive = false;
+constexpr bool kRasterColumnExit = true;
 inline RasterVariant shipped_raster_variant(bool from_list) {
     RasterVariant v;
     v.from_list = from_list;
     v.morton = from_list;
     v.naive = kRasterNaive;
     v.rule32 = kRasterRule32;
+    v.column_exit = kRasterColumnExit;
     return v;
 }
 
