@@ -177,14 +177,17 @@ void run_raster_bench(const BenchRequest& req) {
         v.label = fmt::format("rule32, naive, 2-hit pipeline, {}", sorted ? "sorted + Morton" : "unsorted (cull order)");
         variants.push_back(v);
     }
-    // The flattened loop leaving a column at its first miss after a hit.
-    for (bool sorted : {true, false}) {
-        Variant v;
-        v.v = {true, sorted, false, 0, true, 0, 1, true};
-        v.list = sorted ? "raster_list" : "cull_list";
-        v.label = fmt::format("rule32, flattened, column exit, {}", sorted ? "sorted + Morton" : "unsorted (cull order)");
-        variants.push_back(v);
-    }
+    // The flattened loop leaving a column at its first miss after a hit (and starting each column
+    // below the rows it cannot hit).
+    for (uint32_t exit : {1u, 2u})
+        for (bool sorted : {true, false}) {
+            Variant v;
+            v.v = {true, sorted, false, 0, true, 0, 1, exit};
+            v.list = sorted ? "raster_list" : "cull_list";
+            v.label = fmt::format("rule32, flattened, column exit{}, {}", exit == 2 ? " + lead skip" : "",
+                                  sorted ? "sorted + Morton" : "unsorted (cull order)");
+            variants.push_back(v);
+        }
     variants.push_back({"rule64, flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"});
     variants.push_back({"rule64, flattened, no culling (all segments)", {false, false, false, 0}, nullptr});
     if (!req.only.empty()) {

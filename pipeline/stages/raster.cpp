@@ -14,6 +14,7 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
     // The 64-lane workgroup's stacks are split evenly between its subgroups.
     if (v.stack == kStackSubgroup && (ctx.subgroup_size == 0 || 64 % ctx.subgroup_size != 0))
         fail("raster variant: per-subgroup stacks need a subgroup size dividing 64 (this device: {})", ctx.subgroup_size);
+    if (v.column_exit > 2) fail("raster variant: column_exit must be 0, 1 or 2, not {}", v.column_exit);
     if (v.column_exit && (!v.rule32 || v.naive || v.stack))
         fail("raster variant: column_exit needs the 32-bit rule in the flattened loop without stacks");
     std::vector<std::string> unused;
@@ -21,7 +22,7 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
     if (!v.capture) unused.push_back("raster_capture");
     return gpu::create_program(ctx, "raster", {v.from_list ? 1u : 0u, v.morton ? 1u : 0u, v.naive ? 1u : 0u, v.capture,
                                                v.rule32 ? 1u : 0u, v.stack, v.pipeline,
-                                               v.column_exit ? 1u : 0u},
+                                               v.column_exit},
                                unused);
 }
 

@@ -17,7 +17,8 @@ struct RasterVariant {
     uint32_t stack = 0;      // pixel-request stacks in shared memory (flattened loop; `naive` ignored):
                              // kStackWorkgroup or kStackSubgroup (the talk's: one per wave)
     uint32_t pipeline = 1;   // the naive / flattened loops' hits in flight at each stage (1 or 2)
-    bool column_exit = false;  // the flattened loop with rule32 leaves a column at its first miss after a hit
+    uint32_t column_exit = 0;  // the flattened loop with rule32: 1 leaves a column at its first miss after
+                               // a hit, 2 also starts each column below the rows it cannot hit
 };
 
 // The raster pass's own variant: the 32-bit rule in the talk's flattened loop, over the cull
@@ -36,7 +37,7 @@ struct RasterVariant {
 // results/perf/h200-2026-12-25b/), the same atlas bits.
 constexpr bool kRasterRule32 = true;
 constexpr bool kRasterNaive = false;
-constexpr bool kRasterColumnExit = true;
+constexpr uint32_t kRasterColumnExit = 1;
 inline RasterVariant shipped_raster_variant(bool from_list) {
     RasterVariant v;
     v.from_list = from_list;

@@ -67,7 +67,10 @@ std::vector<Named> variants(bool from_list, bool morton) {
                        {from_list, morton, true, 0, rule32, 0, 2}});
         out.push_back({rule32 ? "rule32 flattened, 2-hit pipeline" : "rule64 flattened, 2-hit pipeline",
                        {from_list, morton, false, 0, rule32, 0, 2}});
-        if (rule32) out.push_back({"rule32 flattened, column exit", {from_list, morton, false, 0, true, 0, 1, true}});
+        if (rule32) {
+            out.push_back({"rule32 flattened, column exit", {from_list, morton, false, 0, true, 0, 1, 1}});
+            out.push_back({"rule32 flattened, column exit + lead skip", {from_list, morton, false, 0, true, 0, 1, 2}});
+        }
     }
     return out;
 }
@@ -107,7 +110,7 @@ TEST(RasterVariants, BadVariantsAreRefusedByName) {
     RasterVariant none, three, exit64;
     none.pipeline = 0;
     three.pipeline = 3;
-    exit64.column_exit = true;  // the 64-bit rule
+    exit64.column_exit = 1;  // the 64-bit rule
     for (const auto& [v, what] : {std::pair{stack, "stack must be"}, {none, "pipeline must be 1 or 2"}, {three, "pipeline must be 1 or 2"},
                                   {exit64, "column_exit needs the 32-bit rule"}}) {
         try {
