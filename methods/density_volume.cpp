@@ -37,12 +37,13 @@ DensityGridGpu density_grid_layout(const Bounds& bounds, uint32_t resolution, ui
     return g;
 }
 
-void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, float cone, bool moments) {
+void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, float cone, uint32_t cone_model) {
     grids_.clear();
     groom_names_.clear();
     voxels_ = 0;
     cone_ = cone;
-    moments_ = moments && cone > 0.f;  // the variance is read at a cone's mip levels only
+    cone_model_ = cone_model;
+    moments_ = cone_model != shader::DENSITY_CONE_MEAN && cone > 0.f;  // read at a cone's mip levels only
     const uint32_t mip_levels = mip_levels_ = cone > 0.f ? kConeMipLevels : 1u;
     // Every side and every grid's z origin a multiple of the coarsest level's texel.
     const uint32_t align = 1u << (mip_levels - 1);

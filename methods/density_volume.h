@@ -37,10 +37,10 @@ public:
     // With a `cone` (a method's cone parameter, > 0) the atlas (create_atlas) gets
     // kConeMipLevels levels, which a cone reads down to 1/16 of the grid's resolution: its
     // grids sit at z origins that are multiples of 16, a coarsest texel of zeros apart, so no
-    // level mixes two grooms. With `moments` (a cone_model that reads the variance) the atlas
-    // holds a second channel, density squared, whose levels give the density's variance
-    // across a cone.
-    void prepare(MethodSetup& s, uint32_t resolution, float cone = 0.f, bool moments = false);
+    // level mixes two grooms. With a `cone_model` that reads the variance (DENSITY_CONE_GAMMA,
+    // DENSITY_CONE_TWO_POINT) the atlas holds a second channel, density squared, whose levels
+    // give the density's variance across a cone.
+    void prepare(MethodSetup& s, uint32_t resolution, float cone = 0.f, uint32_t cone_model = shader::DENSITY_CONE_MEAN);
     static constexpr uint32_t kConeMipLevels = 5;
     // The per-frame pass `density`: clear, splat every segment, resolve to float. With
     // merge_splat the overlapping deposits of a segment's steps, and of a strand's consecutive
@@ -63,12 +63,14 @@ public:
     // prepare): that cone, or 0 with a warning naming `method` where it reads the buffer,
     // which has no mip levels.
     float cone_read(bool atlas, const std::string& method, const std::string& param) const;
+    // The cone model a march uses with cone_read's cone: prepare's, or DENSITY_CONE_MEAN where
+    // there is no cone (no mip levels, no variance channel).
+    uint32_t cone_model_read(bool atlas) const { return cone_ > 0.f && atlas ? cone_model_ : shader::DENSITY_CONE_MEAN; }
     // The per-frame pass `density_atlas`: stores each grid of `density` into the atlas, then
     // averages its mip levels (gpu::generate_mips).
     PassPtr make_atlas_pass(gpu::Context& ctx) const;
     VkExtent3D atlas_extent() const { return atlas_extent_; }
     uint32_t atlas_texel_bytes() const { return (atlas_half_ ? 2 : 4) * (moments_ ? 2 : 1); }
-    bool atlas_moments() const { return moments_; }
     uint32_t atlas_mip_levels() const { return mip_levels_; }
     uint64_t atlas_bytes() const {
         uint64_t texels = 0;
@@ -98,7 +100,8 @@ private:
     bool atlas_half_ = false;
     uint32_t mip_levels_ = 1;
     float cone_ = 0.f;  // prepare's
-    bool moments_ = false;  // prepare's (with a cone)
+    uint32_t cone_model_ = shader::DENSITY_CONE_MEAN;  // prepare's
+    bool moments_ = false;  // the atlas's second channel: a cone and a cone model that reads it
 };
 
 // A method's `cone_model` parameter: how a cone's samples become transmittance

@@ -124,11 +124,11 @@ void ProbesMethod::prepare(MethodSetup& s) {
     const double sharpness = params_["sharpness"].get<double>();
     basis_ = probes_basis_from_name(params_["basis"].get<std::string>());
 
-    cone_model_ = cone_model_from_name(params_["cone_model"].get<std::string>(), "probes");
-    volume_.prepare(s, uint32_t(res), params_["cone"].get<float>(), cone_model_ != shader::DENSITY_CONE_MEAN);
+    volume_.prepare(s, uint32_t(res), params_["cone"].get<float>(),
+                    cone_model_from_name(params_["cone_model"].get<std::string>(), "probes"));
     atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "probes", params_["density_half"].get<bool>());
     cone_ = volume_.cone_read(atlas_, "probes", "cone");
-    if (cone_ <= 0.f) cone_model_ = shader::DENSITY_CONE_MEAN;  // no cone, no variance channel
+    cone_model_ = volume_.cone_model_read(atlas_);
     std::vector<const Groom*> grooms;
     std::vector<uint32_t> first;
     vertex_count_ = 0;

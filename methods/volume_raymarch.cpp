@@ -52,11 +52,11 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     std::string vdb = params_["dump_vdb"].get<std::string>();
     if (!vdb.empty() && !offline_services().vdb_writer) fail("method 'volume-raymarch': dump_vdb={}: {}", vdb, kVdbNeedsFullBinary);
 
-    cone_model_ = cone_model_from_name(params_["cone_model"].get<std::string>(), "volume-raymarch");
-    volume_.prepare(s, uint32_t(res), params_["environment_cone"].get<float>(), cone_model_ != shader::DENSITY_CONE_MEAN);
+    volume_.prepare(s, uint32_t(res), params_["environment_cone"].get<float>(),
+                    cone_model_from_name(params_["cone_model"].get<std::string>(), "volume-raymarch"));
     atlas_ = volume_.use_atlas(s, params_["density_image"].get<bool>(), "volume-raymarch", params_["density_half"].get<bool>());
     cone_ = volume_.cone_read(atlas_, "volume-raymarch", "environment_cone");
-    if (cone_ <= 0.f) cone_model_ = shader::DENSITY_CONE_MEAN;  // no cone, no variance channel
+    cone_model_ = volume_.cone_model_read(atlas_);
     uint64_t vertices = 0;
     for (auto& m : s.setup.models) vertices += m.vertex_count;
     visibility_bytes_ = std::max<uint64_t>(vertices * s.setup.visibility_stride * 4, 4);

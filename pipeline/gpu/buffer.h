@@ -48,7 +48,7 @@ void destroy_buffer(Context& ctx, Buffer& b);  // also destroys an image
 // side beyond maxImageDimension3D, no linear filtering of the format, or with mip levels no
 // linear blits of it); empty when it can.
 std::string image3d_unsupported(const Context& ctx, VkExtent3D extent, VkFormat format, uint32_t mip_levels = 1);
-// A device-local 3D image of one-channel `format` (sampled, transfer source and destination),
+// A device-local 3D image of `format` (one or two channels; sampled, transfer source and destination),
 // cleared to 0, with a sampler that filters linearly (between mip levels too) and reads
 // transparent black outside it. Throws, naming the image, where image3d_unsupported gives a
 // reason. With mip_levels > 1 every side must be a multiple of 2^(mip_levels - 1), so that each
