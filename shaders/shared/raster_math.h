@@ -87,7 +87,8 @@ SL_FN uint segment_span(uint stride, uint flags0, uint flags1) {
 // r / 16 + 8 < r_sub + 9 of [min, max] (r_sub = r >> 4), and being integers within r_sub + 8:
 // pixel i (centre 16 i + 8) from ceil((min - r_sub - 16) / 16) to floor((max + r_sub) / 16).
 // The box grown by a whole pixel each way, as before this bound (one column and row more on
-// each side, about 40 % of hero's pixel tests), stays for rule32's shifted segments (`wide`:
+// each side: 1.32x the pixels tested on the rule test's hair-like segments), stays for
+// rule32's shifted segments (`wide`:
 // their far end moves by up to 2^(s-1) subpixels). tests/stages/test_raster_rule32.cpp checks
 // that no hit of either rule falls outside.
 struct PixelBox {

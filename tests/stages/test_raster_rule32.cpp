@@ -104,7 +104,7 @@ TEST(RasterRule32, RasterBoxHoldsEveryHit) {
     std::mt19937 rng(5);
     std::uniform_int_distribution<int> pos(-64 * 16, 600 * 16), dir(-40 * 16, 40 * 16), width(0, 600), depth(0, 65535);
     const int one = 1 << SUBPIXEL_BITS;
-    size_t hits = 0, outside = 0, on_edge = 0, tight_area = 0, old_area = 0, shifted = 0;
+    size_t hits = 0, outside = 0, on_edge = 0, tight_area = 0, old_area = 0, shifted = 0, hair_hits = 0;
     for (int i = 0; i < 3000; ++i) {
         glm::ivec2 a(pos(rng), pos(rng));
         glm::ivec2 b = a + glm::ivec2(dir(rng), dir(rng)) / (1 + i % 7);
@@ -130,11 +130,13 @@ TEST(RasterRule32, RasterBoxHoldsEveryHit) {
             lo = glm::max(lo, (bs >> int(SUBPIXEL_BITS)) - 40);
             hi = glm::min(hi, (bs >> int(SUBPIXEL_BITS)) + 40);
         }
+        const bool hair = s == 0 && i % 100 != 0;  // the segments whose areas are compared
         bool edge = false;
         for (int x = lo.x; x <= hi.x; ++x)
             for (int y = lo.y; y <= hi.y; ++y) {
                 if (!segment_pixel(a, bs, 0, 0, r, len, x, y).hit) continue;
                 ++hits;
+                hair_hits += hair;
                 bool in = x >= box.lo.x && x <= box.hi.x && y >= box.lo.y && y <= box.hi.y;
                 if (!in && ++outside <= 5)
                     ADD_FAILURE() << "a " << a.x << "," << a.y << " b " << b.x << "," << b.y << " r " << r << " s " << s
@@ -149,6 +151,8 @@ TEST(RasterRule32, RasterBoxHoldsEveryHit) {
     EXPECT_GT(shifted, 10u);
     EXPECT_GT(on_edge, 1000u) << "the tight box must be attained";
     EXPECT_LT(double(tight_area), 0.8 * double(old_area)) << "the tight box must test fewer pixels";
-    std::printf("tight box: %.3f of the old box's pixels, %zu of 3000 segments hit its edge\n",
-                double(tight_area) / double(old_area), on_edge);
+    std::printf("tight box: %.3f of the old box's pixels (%.2f against %.2f pixels tested a hit), %zu of 3000 "
+                "segments hit its edge\n",
+                double(tight_area) / double(old_area), double(tight_area) / double(hair_hits),
+                double(old_area) / double(hair_hits), on_edge);
 }
