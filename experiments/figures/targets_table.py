@@ -136,7 +136,8 @@ def main(d: Path):
         # The talk's pass is bench raster's first row; the raster pass's default is DEFAULT_RASTER.
         talk = next((v for k, v in rows.items() if k.startswith("rule64, flattened, sorted")), None)
         default = rows.get(DEFAULT_RASTER)
-        variants = {k: v for k, v in rows.items() if not k.startswith("speed of light")}
+        # Diagnostic rows (bench raster's "diagnostic: ...") write no atlas: not variants.
+        variants = {k: v for k, v in rows.items() if not k.startswith(("speed of light", "diagnostic"))}
         best = min(variants.items(), key=lambda kv: kv[1][0]) if variants else None
         if talk and best:
             text = f"the talk's pass {talk[1]:.3f}x; "

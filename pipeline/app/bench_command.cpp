@@ -188,7 +188,28 @@ void run_raster_bench(const BenchRequest& req) {
                                   sorted ? "sorted + Morton" : "unsorted (cull order)");
             variants.push_back(v);
         }
+    // The default over the sorted list with the Morton sort inside each subgroup (shuffles) or
+    // none: what the workgroup sort's barriers cost and what its order earns.
+    for (uint32_t morton : {kMortonSubgroup, 0u}) {
+        Variant v;
+        v.v = {true, morton, false, 0, true, 0, 1, 1};
+        v.list = "raster_list";
+        v.label = morton ? "rule32, flattened, column exit, sorted + subgroup Morton"
+                         : "rule32, flattened, column exit, bucket-sorted only";
+        variants.push_back(v);
+    }
     variants.push_back({"rule64, flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"});
+    // Where the default's time goes: the same program without the fragments' loads and atomics
+    // (every pixel test still made), and with the segments' setup alone (list, sort, setup).
+    for (uint32_t diag : {kDiagnosticTests, kDiagnosticSetup}) {
+        Variant v;
+        v.v = shipped_raster_variant(true);
+        v.v.capture = diag;
+        v.list = "raster_list";
+        v.label = diag == kDiagnosticTests ? "diagnostic: the default's pixel tests, no fragment traffic"
+                                           : "diagnostic: the default's setup alone";
+        variants.push_back(v);
+    }
     variants.push_back({"rule64, flattened, no culling (all segments)", {false, false, false, 0}, nullptr});
     if (!req.only.empty()) {
         // The first two rows stay: the reference atlas and both speed-of-light orders.
@@ -228,7 +249,8 @@ void run_raster_bench(const BenchRequest& req) {
     do time_it([&](VkCommandBuffer cmd) { run_raster(variants[0], cmd, progs[0], nullptr); });
     while (std::chrono::steady_clock::now() - warm_start < std::chrono::milliseconds(500));
     for (size_t i = 0; i < variants.size(); ++i) {
-        ms.push_back(time_it([&](VkCommandBuffer cmd) { run_raster(variants[i], cmd, progs[i], nullptr); }));
+        gpu::Buffer* diag = variants[i].v.capture ? captures[0] : nullptr;  // a diagnostic's checksum word
+        ms.push_back(time_it([&](VkCommandBuffer cmd) { run_raster(variants[i], cmd, progs[i], diag); }));
         gpu::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {  // the atlas holds the last timed run's fragments
             VkBufferCopy c{0, 0, atlas_bytes};
             vkCmdCopyBuffer(cmd, res.get("atlas").buffer, kept[i].buffer, 1, &c);
@@ -263,7 +285,9 @@ void run_raster_bench(const BenchRequest& req) {
                              "atlas vs first row");
     for (size_t i = 0; i < variants.size(); ++i) {
         auto [dl, dc] = mismatches[i];
-        std::string same = dl + dc == 0 ? "identical" : fmt::format("differs: {} layer, {} coverage words", dl, dc);
+        std::string same = variants[i].v.capture ? "none (a diagnostic)"
+                           : dl + dc == 0    ? "identical"
+                                             : fmt::format("differs: {} layer, {} coverage words", dl, dc);
         std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x  {}  (speed of light {:.4f} ms)\n",
                                  variants[i].label, ms[i], ms[i] / ms[0], ms[i] / sol_ms[i], same, sol_ms[i]);
     }

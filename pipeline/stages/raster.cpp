@@ -14,13 +14,16 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
     // The 64-lane workgroup's stacks are split evenly between its subgroups.
     if (v.stack == kStackSubgroup && (ctx.subgroup_size == 0 || 64 % ctx.subgroup_size != 0))
         fail("raster variant: per-subgroup stacks need a subgroup size dividing 64 (this device: {})", ctx.subgroup_size);
+    if (v.capture > kDiagnosticSetup) fail("raster variant: capture must be 0..{}, not {}", kDiagnosticSetup, v.capture);
+    if (v.capture >= kDiagnosticTests && !v.rule32) fail("raster variant: the diagnostics need the 32-bit rule");
+    if (v.morton > kMortonSubgroup) fail("raster variant: morton must be 0, 1 (workgroup) or 2 (subgroup), not {}", v.morton);
     if (v.column_exit > 2) fail("raster variant: column_exit must be 0, 1 or 2, not {}", v.column_exit);
     if (v.column_exit && (!v.rule32 || v.naive || v.stack))
         fail("raster variant: column_exit needs the 32-bit rule in the flattened loop without stacks");
     std::vector<std::string> unused;
     if (!v.from_list) unused.insert(unused.end(), {"cull_state", "raster_list"});
     if (!v.capture) unused.push_back("raster_capture");
-    return gpu::create_program(ctx, "raster", {v.from_list ? 1u : 0u, v.morton ? 1u : 0u, v.naive ? 1u : 0u, v.capture,
+    return gpu::create_program(ctx, "raster", {v.from_list ? 1u : 0u, v.morton, v.naive ? 1u : 0u, v.capture,
                                                v.rule32 ? 1u : 0u, v.stack, v.pipeline,
                                                v.column_exit},
                                unused);

@@ -7,12 +7,17 @@
 namespace strandlab {
 
 constexpr uint32_t kStackWorkgroup = 1, kStackSubgroup = 2;
+constexpr uint32_t kMortonWorkgroup = 1, kMortonSubgroup = 2;
+constexpr uint32_t kDiagnosticTests = 3, kDiagnosticSetup = 4;
 
 struct RasterVariant {
     bool from_list = false;  // segments from the cull pass's `raster_list` (indirect dispatch)
-    bool morton = false;     // Morton sort inside each workgroup (needs from_list)
+    uint32_t morton = 0;     // Morton sort (needs from_list): kMortonWorkgroup inside each workgroup,
+                             // kMortonSubgroup inside each subgroup (shuffles, no barrier)
     bool naive = false;      // the 2D loop instead of the flattened one
-    uint32_t capture = 0;    // 1: record each fragment's atomic target, 2: the lanes' order
+    uint32_t capture = 0;    // 1: record each fragment's atomic target, 2: the lanes' order; the bench's
+                             // diagnostics, which write no atlas: kDiagnosticTests every pixel test without
+                             // the fragments' memory traffic, kDiagnosticSetup the segments' setup alone
     bool rule32 = false;     // the 32-bit incremental per-fragment rule (shaders/shared/raster_rule32.h)
     uint32_t stack = 0;      // pixel-request stacks in shared memory (flattened loop; `naive` ignored):
                              // kStackWorkgroup or kStackSubgroup (the talk's: one per wave)
@@ -41,7 +46,7 @@ constexpr uint32_t kRasterColumnExit = 1;
 inline RasterVariant shipped_raster_variant(bool from_list) {
     RasterVariant v;
     v.from_list = from_list;
-    v.morton = from_list;
+    v.morton = from_list ? kMortonWorkgroup : 0;
     v.naive = kRasterNaive;
     v.rule32 = kRasterRule32;
     v.column_exit = kRasterColumnExit;

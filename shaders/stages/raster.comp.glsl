@@ -18,6 +18,7 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_vote : require
+#extension GL_KHR_shader_subgroup_shuffle : require
 #include "shared/common.glsl"
 #include "shared/push_constants.h"
 #include "shared/raster_math.h"
@@ -25,9 +26,12 @@
 #include "shared/atlas.glsl"
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint FROM_LIST = 0;  // 1: segments from `raster_list`, count in cull_state
-layout(constant_id = 1) const uint MORTON = 0;     // 1: Morton sort inside the workgroup (needs FROM_LIST)
+layout(constant_id = 1) const uint MORTON = 0;     // Morton sort (needs FROM_LIST): 1 inside the workgroup,
+                                                   // 2 inside each subgroup (shuffles, no barrier)
 layout(constant_id = 2) const uint NAIVE = 0;      // 1: the 2D loop of the talk's first version
-layout(constant_id = 3) const uint CAPTURE = 0;    // 1: record each fragment's atomic target; 2: record the lane order
+layout(constant_id = 3) const uint CAPTURE = 0;    // 1: record each fragment's atomic target; 2: record the lane order;
+                                                   // the benchmark's diagnostics, writing no atlas: 3 every pixel
+                                                   // test without the fragments' loads and atomics, 4 the setup alone
 layout(constant_id = 4) const uint RULE32 = 0;     // 1: the 32-bit incremental rule (0: segment_pixel per fragment)
 layout(constant_id = 5) const uint STACK = 0;      // pixel-request stacks (flattened loop; NAIVE ignored):
                                                    // 1: one per workgroup, 2: one per subgroup (the talk's)
@@ -161,8 +165,14 @@ void advance_fragments(Pending next) {
     g_pend = next;
 }
 
+uint g_dry;  // CAPTURE 3 and 4: a checksum of the work done, which keeps the compiler from dropping it
+
 void fragment(ivec2 pix, PixelSample s) {
     if (!s.hit) return;
+    if (CAPTURE == 3u) {
+        g_dry += make_payload(s.depth16, g_seg) ^ coverage_fixed(s.coverage) ^ uint(pix.x + (pix.y << 16));
+        return;
+    }
     uint p = atlas_pixel(g_place, uvec2(pix));
     advance_fragments(Pending(true, p, make_payload(s.depth16, g_seg), coverage_fixed(s.coverage), s.depth16,
                               mesh_depth[mesh_index(pix)], atlas[2u * pc.atlas_pixels + p]));
@@ -422,15 +432,32 @@ void main() {
     } else if (gid < g_m.vertices.y) {
         seg = gid;
     }
-    if (MORTON == 1u) {
-        // Key: the Morton code of the segment's midpoint pixel; empty lanes sort last.
-        uint key = 0xFFFFFFFFu;
-        if (seg != NO_SEGMENT) {
-            uint v = g_m.vertices.x + seg, span = span_of(g_m, v), r = g_m.render.x + seg;
-            ivec2 mid = clamp((clip_data(clip[r]).xy + clip_data(clip[r + max(span, 1u)]).xy) >> (SUBPIXEL_BITS + 1), ivec2(0),
-                              ivec2(0xFFFF));
-            key = spread_bits(uint(mid.x)) | (spread_bits(uint(mid.y)) << 1);
-        }
+    // Key: the Morton code of the segment's midpoint pixel; empty lanes sort last.
+    uint key = 0xFFFFFFFFu;
+    if (MORTON != 0u && seg != NO_SEGMENT) {
+        uint v = g_m.vertices.x + seg, span = span_of(g_m, v), r = g_m.render.x + seg;
+        ivec2 mid = clamp((clip_data(clip[r]).xy + clip_data(clip[r + max(span, 1u)]).xy) >> (SUBPIXEL_BITS + 1), ivec2(0),
+                          ivec2(0xFFFF));
+        key = spread_bits(uint(mid.x)) | (spread_bits(uint(mid.y)) << 1);
+    }
+    if (MORTON == 2u) {
+        // Bitonic sort of the subgroup's (key, segment) pairs through shuffles: log2(n) (log2(n) + 1) / 2
+        // exchanges (15 for 32 lanes), no shared memory and no barrier, against the workgroup
+        // sort's 21 barriers; neighbours in a subgroup, the lanes that run together, still
+        // draw neighbouring pixels.
+        uint sl = gl_SubgroupInvocationID;
+        for (uint k = 2u; k <= gl_SubgroupSize; k <<= 1)
+            for (uint j = k >> 1; j > 0u; j >>= 1) {
+                uint ko = subgroupShuffleXor(key, j), so = subgroupShuffleXor(seg, j);
+                bool other_less = ko < key || (ko == key && so < seg);
+                bool keep_min = ((sl & j) == 0u) == ((sl & k) == 0u);  // the pair's lower lane of an ascending run
+                if (keep_min == other_less && (ko != key || so != seg)) {
+                    key = ko;
+                    seg = so;
+                }
+            }
+        if (CAPTURE == 2u && gid < capture_header.y) capture[gid] = uvec2(key, seg);
+    } else if (MORTON == 1u) {
         s_key[lane] = key;
         s_seg[lane] = seg;
         // Bitonic sort of the 64 (key, segment) pairs.
@@ -455,7 +482,12 @@ void main() {
     }
     g_n = 0;
     g_k = 0;
+    g_dry = 0u;
     if (seg != NO_SEGMENT) setup_segment(seg);
+    if (CAPTURE == 4u) {
+        if (g_n > 0) g_dry = uint(g_n) ^ uint(g_rule.tn_end) ^ uint(g_rule.cr_max) ^ g_col.zq ^ uint(g_rule.zq_x + g_rule.zr_y);
+        g_n = 0;
+    }
     if (STACK == 1u) {
         stack_loop();  // every lane takes part, with or without a segment
     } else if (STACK == 2u) {
@@ -469,4 +501,5 @@ void main() {
         else flattened_loop();
         drain_fragments();
     }
+    if (CAPTURE >= 3u && g_dry == 0x9E3779B9u) atomicAdd(capture_header.z, 1u);  // all but never
 }

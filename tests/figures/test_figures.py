@@ -721,11 +721,13 @@ class TargetsTable(unittest.TestCase):
             "variant                                    ms   vs first row  vs speed of light  atlas vs first row\n"
             "rule64, flattened, sorted + Morton      0.602        1.00x              1.50x  identical\n"
             "rule64, flattened, unsorted (cull order)  0.450        0.75x              1.50x  identical\n"
+            "diagnostic: the default's setup alone   0.100        0.17x              0.25x  none (a diagnostic)\n"
             "speed of light (sorted order)           0.400        0.66x              1.00x\n"
             "speed of light (cull order)             0.300        0.50x              1.00x\n")
         out = self.run_table().stdout
         # 0.602 / 0.400 = 1.505 (printed 1.50x by bench raster): missed; the unsorted row is
-        # judged against the cull order's kernel (0.450 / 0.300 = 1.5).
+        # judged against the cull order's kernel (0.450 / 0.300 = 1.5). A diagnostic row (no
+        # atlas) is never the fastest variant.
         self.assertIn("fastest variant 'rule64, flattened, unsorted (cull order)' 1.500x (0.450 ms) | yes |", out)
         (self.tmp / "bench-hero.txt").write_text(
             (self.tmp / "bench-hero.txt").read_text().replace("unsorted (cull order)  0.450", "unsorted (cull order)  0.460"))

@@ -54,7 +54,7 @@ struct Named {
 };
 
 // rule x loop for a given list mode.
-std::vector<Named> variants(bool from_list, bool morton) {
+std::vector<Named> variants(bool from_list, uint32_t morton) {
     std::vector<Named> out;
     for (bool rule32 : {false, true}) {
         out.push_back({rule32 ? "rule32 flattened" : "rule64 flattened", {from_list, morton, false, 0, rule32, 0}});
@@ -80,11 +80,12 @@ void expect_all_identical(FrameRun& run, bool from_list, const char* list, size_
     auto reference = run.get<uint32_t>("atlas");
     reference.resize(size_t(run.renderer->setup().atlas_pixels) * (shader::ATLAS_LAYERS + 1));
     EXPECT_GT(filled(reference, run.renderer->setup().atlas_pixels), min_filled);
-    for (bool morton : {false, true}) {
+    for (uint32_t morton : {0u, kMortonWorkgroup, kMortonSubgroup}) {
         if (morton && !from_list) continue;
         for (const Named& n : variants(from_list, morton)) {
             auto atlas = raster_with(run, n.v, list);
-            EXPECT_EQ(differing(atlas, reference), 0u) << n.name << (morton ? " (Morton)" : "");
+            EXPECT_EQ(differing(atlas, reference), 0u)
+                << n.name << (morton == kMortonWorkgroup ? " (Morton)" : morton ? " (subgroup Morton)" : "");
         }
     }
 }
@@ -107,12 +108,13 @@ TEST(RasterVariants, BadVariantsAreRefusedByName) {
     gpu::Context ctx({"", true});
     RasterVariant stack;
     stack.stack = 3;
-    RasterVariant none, three, exit64;
+    RasterVariant none, three, exit64, morton3;
+    morton3.morton = 3;
     none.pipeline = 0;
     three.pipeline = 3;
     exit64.column_exit = 1;  // the 64-bit rule
     for (const auto& [v, what] : {std::pair{stack, "stack must be"}, {none, "pipeline must be 1 or 2"}, {three, "pipeline must be 1 or 2"},
-                                  {exit64, "column_exit needs the 32-bit rule"}}) {
+                                  {exit64, "column_exit needs the 32-bit rule"}, {morton3, "morton must be"}}) {
         try {
             create_raster_program(ctx, v);
             ADD_FAILURE() << "accepted: " << what;

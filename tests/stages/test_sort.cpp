@@ -66,14 +66,18 @@ TEST(Sort, CountingSortOrdersBucketsAndKeepsEverySegment) {
     EXPECT_TRUE(std::adjacent_find(a.begin(), a.end()) == a.end());
 }
 
-TEST(Sort, WorkgroupsRasterizeInMortonOrder) {
+namespace {
+// `morton_mode`: kMortonWorkgroup sorts each workgroup of 64 lanes, kMortonSubgroup each subgroup.
+void expect_morton_order(uint32_t morton_mode) {
     FrameRun run(scene_path("small.json"), {"resolution=200,160", "effects=[\"occlusion-culling\"]"}, lists_kept());
     auto& res = run.renderer->resources();
     uint32_t n = visible_count(run, 0);
+    const uint32_t run_lanes = morton_mode == kMortonWorkgroup ? 64 : run.ctx->subgroup_size;
+    ASSERT_GT(run_lanes, 1u);
     gpu::Buffer& cap = res.create("test_order", 16 + size_t(n + 64) * 8);
     std::vector<uint32_t> header{0, n + 64, 0, 0};
     gpu::upload(*run.ctx, cap, header.data(), 16);
-    gpu::Program prog = create_raster_program(*run.ctx, {true, true, false, 2});
+    gpu::Program prog = create_raster_program(*run.ctx, {true, morton_mode, false, 2});
     VkCommandBuffer cmd = gpu::begin_commands(*run.ctx);
     PassContext pc{*run.ctx, cmd, res, run.renderer->setup()};
     record_raster(pc, prog, &res.get("raster_list"), &cap);
@@ -83,11 +87,11 @@ TEST(Sort, WorkgroupsRasterizeInMortonOrder) {
     auto sorted = run.get<uint32_t>("raster_list");
     auto clip = run.get<shader::ClipVertex>("clip_vertices");
     const auto& m = run.renderer->setup().models[0];
-    uint32_t groups = (n + 63) / 64, reordered = 0;
+    uint32_t groups = (n + run_lanes - 1) / run_lanes, reordered = 0;
     for (uint32_t g = 0; g < groups; ++g) {
         std::vector<uint32_t> in, out;
-        for (uint32_t l = 0; l < 64 && g * 64 + l < n; ++l) {
-            uint32_t i = g * 64 + l;
+        for (uint32_t l = 0; l < run_lanes && g * run_lanes + l < n; ++l) {
+            uint32_t i = g * run_lanes + l;
             uint32_t key = words[4 + 2 * i], seg = words[4 + 2 * i + 1];
             uint32_t v = m.first_vertex + seg;
             glm::ivec2 mid = glm::clamp((glm::ivec2(shader::clip_data(clip[v])) + glm::ivec2(shader::clip_data(clip[v + 1]))) >> 5, glm::ivec2(0),
@@ -104,3 +108,7 @@ TEST(Sort, WorkgroupsRasterizeInMortonOrder) {
     }
     EXPECT_GT(reordered, n / 4);
 }
+}  // namespace
+
+TEST(Sort, WorkgroupsRasterizeInMortonOrder) { expect_morton_order(kMortonWorkgroup); }
+TEST(Sort, SubgroupsRasterizeInMortonOrder) { expect_morton_order(kMortonSubgroup); }
