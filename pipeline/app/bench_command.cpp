@@ -86,7 +86,20 @@ void run_raster_bench(const BenchRequest& req) {
     uint64_t cap_bytes = std::min<uint64_t>(ctx.props.limits.maxStorageBufferRange, 1ull << 30);
     cap_bytes = std::min<uint64_t>(cap_bytes, 16 + (uint64_t(64) << 20) * 8) & ~uint64_t(15);
     uint32_t capacity = uint32_t((cap_bytes - 16) / 8);
-    gpu::Buffer* captures[2] = {&res.create("bench_capture_sorted", cap_bytes), &res.create("bench_capture_cull", cap_bytes)};
+    // The lane orders a row can draw in, each replayed in its own order: the list, and the
+    // workgroups' Morton sort of it. A capture buffer is made for each order a row uses.
+    struct Order {
+        const char* name;
+        const char* list;
+        uint32_t morton;
+    };
+    const Order orders[] = {{"sorted order", "raster_list", kMortonWorkgroup},
+                            {"cull order", "cull_list", 0},
+                            {"bucket order", "raster_list", 0},
+                            {"subgroup Morton order", "raster_list", kMortonSubgroup},
+                            {"segment order", nullptr, 0}};
+    constexpr size_t kOrders = std::size(orders);
+    std::vector<gpu::Buffer*> captures(kOrders, nullptr);
     gpu::Program sol = gpu::create_program(ctx, "raster_sol");
 
     // Every run of a variant goes into one submission, back to back (at most kRunsPerSubmit a
@@ -138,7 +151,7 @@ void run_raster_bench(const BenchRequest& req) {
             spdlog::warn("{} fragments, the capture holds {}: speed of light covers that share", header[0], capacity);
         return header[0];
     };
-    uint32_t captured[2] = {0, 0};
+    std::vector<uint32_t> captured(kOrders, 0);
     // Times the same atomics as a capture without geometry, after every row: a process can run
     // at a low SM clock or drop to one part-way (a fresh H100's first: results/perf/h100-2026-12-24g/),
     // where the raster and the replay slow down unalike, so a spread of the replays marks a run
@@ -190,14 +203,15 @@ void run_raster_bench(const BenchRequest& req) {
         }
     // The default over the sorted list with the Morton sort inside each subgroup (shuffles) or
     // none: what the workgroup sort's barriers cost and what its order earns.
-    for (uint32_t morton : {kMortonSubgroup, 0u}) {
-        Variant v;
-        v.v = {true, morton, false, 0, true, 0, 1, 1};
-        v.list = "raster_list";
-        v.label = morton ? "rule32, flattened, column exit, sorted + subgroup Morton"
-                         : "rule32, flattened, column exit, bucket-sorted only";
-        variants.push_back(v);
-    }
+    for (uint32_t exit : {1u, 2u})
+        for (uint32_t morton : {kMortonSubgroup, 0u}) {
+            Variant v;
+            v.v = {true, morton, false, 0, true, 0, 1, exit};
+            v.list = "raster_list";
+            v.label = fmt::format("rule32, flattened, column exit{}, {}", exit == 2 ? " + lead skip" : "",
+                                  morton ? "sorted + subgroup Morton" : "bucket-sorted only");
+            variants.push_back(v);
+        }
     variants.push_back({"rule64, flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"});
     // Where the default's time goes: the same program without the fragments' loads and atomics
     // (every pixel test still made), and with the segments' setup alone (list, sort, setup).
@@ -224,10 +238,21 @@ void run_raster_bench(const BenchRequest& req) {
         variants.erase(std::remove_if(variants.begin() + 2, variants.end(), [&](const Variant& v) { return !keep(v); }),
                        variants.end());
     }
-    // The first two rows draw the sorted and the cull order; an unsorted row replays the latter.
-    captured[0] = capture_fragments(variants[0], *captures[0]);
-    captured[1] = capture_fragments(variants[1], *captures[1]);
-    auto order_of = [](const Variant& v) { return v.list && std::string(v.list) == "cull_list" ? 1 : 0; };
+    // Each row replays its own lane order, captured from the first row that draws it (the first
+    // two rows draw the sorted and the cull order).
+    auto order_of = [&](const Variant& v) {
+        for (size_t o = 0; o < kOrders; ++o)
+            if ((v.list == nullptr) == (orders[o].list == nullptr) && (!v.list || std::string(v.list) == orders[o].list) &&
+                (v.list ? v.v.morton : 0u) == orders[o].morton)
+                return o;
+        fail("internal: bench raster: row '{}' draws in no known order", v.label);
+    };
+    for (const Variant& v : variants) {
+        size_t o = order_of(v);
+        if (captures[o]) continue;
+        captures[o] = &res.create(fmt::format("bench_capture_{}", o), cap_bytes);
+        captured[o] = capture_fragments(v, *captures[o]);
+    }
     std::vector<double> ms, sol_ms;
     // Every variant's program is made, and every atlas's copy allocated, before the first is
     // timed, and the atlases are compared after the last: the timed rows then follow each other
@@ -269,9 +294,9 @@ void run_raster_bench(const BenchRequest& req) {
         gpu::destroy_buffer(ctx, kept[v]);
     }
     // The kernel's rows: the fastest replay of each order.
-    double sol_best[2] = {1e30, 1e30}, sol_worst[2] = {0, 0};
+    std::vector<double> sol_best(kOrders, 1e30), sol_worst(kOrders, 0.0);
     for (size_t i = 0; i < variants.size(); ++i) {
-        int o = order_of(variants[i]);
+        size_t o = order_of(variants[i]);
         sol_best[o] = std::min(sol_best[o], sol_ms[i]);
         sol_worst[o] = std::max(sol_worst[o], sol_ms[i]);
     }
@@ -291,15 +316,18 @@ void run_raster_bench(const BenchRequest& req) {
         std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x  {}  (speed of light {:.4f} ms)\n",
                                  variants[i].label, ms[i], ms[i] / ms[0], ms[i] / sol_ms[i], same, sol_ms[i]);
     }
-    const char* order_names[2] = {"speed of light (sorted order)", "speed of light (cull order)"};
-    for (int o = 0; o < 2; ++o)
-        std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", order_names[o], sol_best[o],
-                                 sol_best[o] / ms[0], 1.0);
+    std::vector<std::string> spans;
+    for (size_t o = 0; o < kOrders; ++o) {
+        if (!captures[o]) continue;
+        std::cout << fmt::format("{:<58} {:>10.3f} {:>11.2f}x {:>17.2f}x\n", fmt::format("speed of light ({})", orders[o].name),
+                                 sol_best[o], sol_best[o] / ms[0], 1.0);
+        spans.push_back(fmt::format("{:.3f}-{:.3f} ms ({})", sol_best[o], sol_worst[o], orders[o].name));
+    }
     std::cout << fmt::format("speed of light: replayed after every row, each row's ratio against its own replay; the "
-                             "replays took {:.3f}-{:.3f} ms (sorted order), {:.3f}-{:.3f} ms (cull order)\n",
-                             sol_best[0], sol_worst[0], sol_best[1], sol_worst[1]);
-    for (int o = 0; o < 2; ++o)
-        if (sol_worst[o] > 1.25 * sol_best[o])
+                             "replays took {}\n",
+                             fmt::join(spans, ", "));
+    for (size_t o = 0; o < kOrders; ++o)
+        if (captures[o] && sol_worst[o] > 1.25 * sol_best[o])
             spdlog::warn("bench raster: the speed-of-light replays of one order spread {:.2f}x: the GPU's speed changed during "
                          "the run (a low clock?), so its ratios are not the GPU's: run it again",
                          sol_worst[o] / sol_best[o]);

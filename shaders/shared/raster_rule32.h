@@ -174,6 +174,30 @@ SL_FN PixelSample rule32_sample(Rule32 R, Edge32 v) {
     return s;
 }
 
+// floor(n / d) for any d != 0 in 32 bits (rule32_floor_div wants d > 0).
+SL_FN int rule32_floor_div_signed(int n, int d) {
+    int q = n / d;  // truncated
+    return (q * d != n && (n < 0) != (d < 0)) ? q - 1 : q;
+}
+
+// The column exit's lead bound (the raster's COLUMN_EXIT 2). A column's hits are the rows in
+// [lo(x), hi(x)], lo(x) the largest of the conditions' lower edges, each linear in the column
+// x: tn's with slope -e.x / e.y rows a column, cr's with e.y / e.x (a condition that does not
+// depend on the row bounds none). So lo(x + 1) >= lo(x) + the smaller slope, and the first
+// hit row f(x + 1) >= f(x) + floor(that slope) when f(x) is lo(x)'s first row, i.e. when the
+// row above f(x) was tested and missed (f(x) below the box's top row).
+SL_FN int rule32_lead_rows(Rule32 R) {
+    int s = 1 << 30;
+    if (R.e.y != 0) s = min(s, rule32_floor_div_signed(-R.e.x, R.e.y));
+    if (R.e.x != 0) s = min(s, rule32_floor_div_signed(R.e.y, R.e.x));
+    return s;
+}
+
+// The row (of the box's h) where the next column's tests start: below the rows the bound
+// rules out, given this column's first hit row `first` (-1: none, 0: the top row, where the
+// bound says nothing).
+SL_FN int rule32_lead_start(int first, int lead, int h) { return first > 0 ? clamp(first + lead, 0, h - 1) : 0; }
+
 #ifdef __cplusplus
 SL_NAMESPACE_END
 #undef precise

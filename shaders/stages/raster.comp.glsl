@@ -233,23 +233,7 @@ PixelSample cursor_sample(ivec2 pix) {
 bool g_col_hit;  // COLUMN_EXIT: the current column has had a hit
 int g_first;     // COLUMN_EXIT 2: the current column's first hit row (-1 before it)
 int g_lead;      // COLUMN_EXIT 2: the least the first hit row can change from a column to the next
-
-int floor_div(int n, int d) {
-    int q = n / d;
-    return (n % d != 0 && (n < 0) != (d < 0)) ? q - 1 : q;
-}
-
-// COLUMN_EXIT 2's bound. A column's hits are the rows in [lo(x), hi(x)], lo(x) the larger of the
-// two conditions' lower edges, each linear in x: tn's with slope -e.x / e.y rows a column, cr's
-// with e.y / e.x (a condition that does not depend on the row bounds none). So lo(x + 1) >=
-// lo(x) + the smaller slope, and the first hit row f(x + 1) >= f(x) + floor(that slope) when
-// f(x) = ceil(lo(x)), i.e. when the row above f(x) was in the box and missed (f(x) > 0).
-int lead_rows(ivec2 e) {
-    int s = 1 << 30;
-    if (e.y != 0) s = min(s, floor_div(-e.x, e.y));
-    if (e.x != 0) s = min(s, floor_div(e.y, e.x));
-    return s;
-}
+                 // (rule32_lead_rows: shared/raster_rule32.h, checked by RasterRule32.LeadRowsNeverSkipAHit)
 
 void cursor_advance() {
     ++g_k;
@@ -263,7 +247,7 @@ void cursor_advance() {
         g_cur = g_col;
         g_col_hit = false;
         if (COLUMN_EXIT == 2u) {  // the rows above the next column's first possible hit, stepped over untested
-            int j0 = g_first > 0 ? clamp(g_first + g_lead, 0, g_h - 1) : 0;
+            int j0 = rule32_lead_start(g_first, g_lead, g_h);
             for (int r = 0; r < j0; ++r) g_cur = rule32_step_y(g_rule, g_cur);
             g_j = j0;
             g_k += j0;
@@ -294,7 +278,7 @@ void naive_loop() {
 void flattened_loop() {
     g_col_hit = false;
     g_first = -1;
-    if (COLUMN_EXIT == 2u) g_lead = lead_rows(g_rule.e);
+    if (COLUMN_EXIT == 2u) g_lead = rule32_lead_rows(g_rule);
     for (; g_k < g_n; cursor_advance()) {
         ivec2 pix = cursor_pixel();
         PixelSample s = cursor_sample(pix);

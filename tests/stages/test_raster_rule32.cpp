@@ -156,3 +156,51 @@ TEST(RasterRule32, RasterBoxHoldsEveryHit) {
                 double(tight_area) / double(old_area), double(tight_area) / double(hair_hits),
                 double(old_area) / double(hair_hits), on_edge);
 }
+
+// Column exit 2's bound (rule32_lead_rows): a column's first hit row is at least the previous
+// column's first hit row plus the bound, when that hit was below the box's top row. Checked
+// against every pixel of the box of random segments, the raster's box clipped by random
+// windows as the screen and the tiles clip it.
+TEST(RasterRule32, LeadRowsNeverSkipAHit) {
+    std::mt19937 rng(13);
+    std::uniform_int_distribution<int> pos(-64 * 16, 600 * 16), dir(-40 * 16, 40 * 16), width(0, 600), win(-8, 8);
+    size_t columns = 0, bounded = 0, skipped_rows = 0, violations = 0;
+    for (int i = 0; i < 20000; ++i) {
+        glm::ivec2 a(pos(rng), pos(rng));
+        glm::ivec2 b = a + glm::ivec2(dir(rng), dir(rng)) / (1 + i % 7);
+        int r = width(rng) / (1 + i % 5);
+        if (i % 100 == 0) {  // long and thick
+            b = a + glm::ivec2(dir(rng), dir(rng)) * 90;
+            r = width(rng) * 600;
+        }
+        const int s = rule32_shift(a, b, r);
+        PixelBox box = raster_box(a, b, r, s > 0);
+        if (i % 3 == 0) box.lo += glm::ivec2(std::max(win(rng), 0), std::max(win(rng), 0));  // clipped
+        if (s > 0) box.hi = glm::min(box.hi, box.lo + 200);
+        const int w = box.hi.x - box.lo.x + 1, h = box.hi.y - box.lo.y + 1;
+        if (w <= 0 || h <= 0) continue;
+        Rule32 rule = rule32_setup(a, b, 0u, 0u, r, s);
+        const int lead = rule32_lead_rows(rule);
+        std::vector<int> first(size_t(w), -1);
+        Edge32 col = rule32_at(rule, a, box.lo.x, box.lo.y);
+        for (int x = 0; x < w; ++x, col = rule32_step_x(rule, col)) {
+            Edge32 cur = col;
+            for (int y = 0; y < h; ++y, cur = rule32_step_y(rule, cur))
+                if (first[size_t(x)] < 0 && rule32_sample(rule, cur).hit) first[size_t(x)] = y;
+        }
+        for (int x = 0; x + 1 < w; ++x) {
+            ++columns;
+            const int j0 = rule32_lead_start(first[size_t(x)], lead, h);
+            bounded += j0 > 0;
+            skipped_rows += size_t(j0);
+            if (first[size_t(x) + 1] >= 0 && first[size_t(x) + 1] < j0 && ++violations <= 5)
+                ADD_FAILURE() << "a " << a.x << "," << a.y << " b " << b.x << "," << b.y << " r " << r << " column " << x
+                              << ": first hit " << first[size_t(x)] << ", next column's " << first[size_t(x) + 1]
+                              << ", its start " << j0 << " (lead " << lead << ", e " << rule.e.x << "," << rule.e.y << ")";
+        }
+    }
+    EXPECT_EQ(violations, 0u);
+    EXPECT_GT(bounded, columns / 10) << "the bound must skip rows";
+    std::printf("lead rows: %zu of %zu columns start below the box's top, %.2f rows skipped a column\n", bounded, columns,
+                double(skipped_rows) / double(columns));
+}
