@@ -37,16 +37,21 @@ struct RasterVariant {
 // naive loop's, 0.158 against 0.147 ms). The compositor recomputes a fragment's coverage with the
 // 64-bit rule, which the 32-bit one equals below ~1,700 px of segment length
 // (tests/stages/test_raster_rule32.cpp).
-// A lane leaves a column at its first miss after a hit (`column_exit`): on an NVIDIA H200 hero's
+// A lane leaves a column at its first miss after a hit (`column_exit` 1): on an NVIDIA H200 hero's
 // raster 0.727 -> 0.637 ms, the crowd's 0.090 -> 0.086, sintel's 0.150 -> 0.148 (two processes,
-// results/perf/h200-2026-12-25b/), the same atlas bits.
+// results/perf/h200-2026-12-25b/), the same atlas bits. And starts each column below the rows
+// it cannot hit (2, rule32_lead_rows), over the cull pass's bucket order without the
+// workgroups' Morton sort, whose barriers cost more than its order gains: on an H200 hero
+// 0.638 -> 0.580 ms, the crowd 0.087 -> 0.079 / 0.080, sintel 0.148 / 0.149 -> 0.138 / 0.139
+// (two processes, results/perf/h200-2026-12-25d/).
 constexpr bool kRasterRule32 = true;
 constexpr bool kRasterNaive = false;
-constexpr uint32_t kRasterColumnExit = 1;
+constexpr uint32_t kRasterColumnExit = 2;
+constexpr uint32_t kRasterMorton = 0;
 inline RasterVariant shipped_raster_variant(bool from_list) {
     RasterVariant v;
     v.from_list = from_list;
-    v.morton = from_list ? kMortonWorkgroup : 0;
+    v.morton = from_list ? kRasterMorton : 0;
     v.naive = kRasterNaive;
     v.rule32 = kRasterRule32;
     v.column_exit = kRasterColumnExit;

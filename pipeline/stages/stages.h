@@ -18,7 +18,7 @@ PassPtr make_mesh_shade_pass(gpu::Context& ctx, bool skin_shadows = false, bool 
 // `from_cull`, from the visible segments' (cull_state).
 PassPtr make_atlas_alloc_pass(gpu::Context& ctx, bool from_cull);
 // Segments into the visibility atlas: all of each model's, or (from_list) the visible ones
-// the cull pass listed, Morton-sorted per workgroup.
+// the cull pass listed, in its bucket order (pipeline/stages/raster.h).
 PassPtr make_raster_pass(gpu::Context& ctx, bool from_list = false);
 PassPtr make_shade_pass(gpu::Context& ctx, bool use_visibility);  // per-vertex Marschner
 PassPtr make_compose_pass(gpu::Context& ctx, uint32_t alpha_degree);  // hair over meshes

@@ -6,8 +6,9 @@
 // payload layers with 32-bit atomics; fragments behind the last layer skip the insertion
 // (early reject with a plain load, as shipped).
 // With culling on, the segments come from the cull pass's compacted (and bucket-sorted)
-// list through an indirect dispatch, and each workgroup sorts its segments along a Morton
-// curve in shared memory first, so that neighbouring lanes write neighbouring pixels.
+// list through an indirect dispatch; the MORTON variants sort each workgroup's or subgroup's
+// segments along a Morton curve first, so that neighbouring lanes write neighbouring pixels
+// (slower than the bucket order alone on an H200: pipeline/stages/raster.h).
 // The benchmark's variants (`strandlab bench raster`), all writing the same atlas bits:
 // NAIVE (the talk's first 2D loop), CAPTURE (fragment capture for the speed of light),
 // RULE32 (the per-fragment rule in 32-bit incremental arithmetic, shared/raster_rule32.h)
