@@ -22,6 +22,7 @@
 #include "pipeline/gpu/timer.h"
 #include "pipeline/renderer.h"
 #include "pipeline/stages/raster.h"
+#include "pipeline/stages/raster_work.h"
 #include "shared/push_constants.h"
 
 namespace strandlab {
@@ -212,6 +213,15 @@ void run_raster_bench(const BenchRequest& req) {
                                   morton ? "sorted + subgroup Morton" : "bucket-sorted only");
             variants.push_back(v);
         }
+    // Each column's exact run of hits (rule32_span_rows): a lane steps its hits only.
+    for (const char* list : {"raster_list", "cull_list"}) {
+        Variant v;
+        v.v = {true, 0, false, 0, true, 0, 1, 3};
+        v.list = list;
+        v.label = fmt::format("rule32, flattened, exact column spans, {}",
+                              std::string(list) == "cull_list" ? "unsorted (cull order)" : "bucket-sorted only");
+        variants.push_back(v);
+    }
     variants.push_back({"rule64, flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"});
     // Where the default's time goes: the same program without the fragments' loads and atomics
     // (every pixel test still made), and with the segments' setup alone (list, sort, setup).
@@ -331,6 +341,40 @@ void run_raster_bench(const BenchRequest& req) {
             spdlog::warn("bench raster: the speed-of-light replays of one order spread {:.2f}x: the GPU's speed changed during "
                          "the run (a low clock?), so its ratios are not the GPU's: run it again",
                          sol_worst[o] / sol_best[o]);
+    // The pixel tests behind the times, counted on the CPU (pipeline/stages/raster_work.h) for
+    // the default's loop in the bucket and cull orders: how much of a warp's steps its lanes
+    // spend testing (a warp steps until its busiest lane is done).
+    {
+        auto models = gpu::download<shader::ModelGpu>(ctx, res.get("models"));
+        models.resize(setup.models.size());
+        auto placement = gpu::download<shader::ModelAtlasGpu>(ctx, res.get("model_atlas"));
+        placement.resize(models.size());
+        auto clip = gpu::download<shader::ClipVertex>(ctx, res.get("clip_vertices"));
+        auto flags = gpu::download<uint32_t>(ctx, res.get("vertex_flags"));
+        auto state = gpu::download<uint32_t>(ctx, res.get("cull_state"));
+        CpuRasterInput in{setup.resolution, setup.atlas_pixels, &models, &placement, &clip, &flags, nullptr, true};
+        const RasterVariant def = shipped_raster_variant(true);
+        for (uint32_t warp : {std::max(ctx.subgroup_size, 1u), 32u})
+        for (const char* list : {"raster_list", "cull_list"}) {
+            if (warp == 32 && ctx.subgroup_size == 32) break;
+            auto all = gpu::download<uint32_t>(ctx, res.get(list));
+            std::vector<std::vector<uint32_t>> lists(models.size());
+            for (size_t m = 0; m < models.size(); ++m) {
+                const uint32_t n = state[shader::CULL_HEADER_UINTS + m * 8 + 3], first = models[m].render.x;
+                if (size_t(first) + n > all.size()) fail("internal: bench raster: {} is shorter than its lists", list);
+                lists[m].assign(all.begin() + first, all.begin() + first + n);
+            }
+            const RasterWork w = raster_work(in, lists, def.column_exit, warp);
+            const double segs = double(std::max<uint64_t>(w.segments, 1));
+            std::cout << fmt::format(
+                "pixel tests of the default's loop in {} order (CPU count): {:.2f} a segment ({:.2f} hits), {:.0f}% of "
+                "the lanes' steps in warps of {} (the busiest lane {} tests); {:.2f} steps a segment, warps' lanes "
+                "{:.0f}% busy, with each column's run of hits known\n",
+                std::string(list) == "cull_list" ? "cull" : "bucket", double(w.tests) / segs, double(w.hits) / segs,
+                100.0 * w.busy(), warp, w.max_tests, double(w.span_steps) / segs,
+                w.span_lane_steps ? 100.0 * double(w.span_steps) / double(w.span_lane_steps) : 0.0);
+        }
+    }
     if (req.pipeline_stats) std::cout << pipeline_statistics_text(ctx);
 }
 

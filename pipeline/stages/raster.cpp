@@ -17,7 +17,7 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
     if (v.capture > kDiagnosticSetup) fail("raster variant: capture must be 0..{}, not {}", kDiagnosticSetup, v.capture);
     if (v.capture >= kDiagnosticTests && !v.rule32) fail("raster variant: the diagnostics need the 32-bit rule");
     if (v.morton > kMortonSubgroup) fail("raster variant: morton must be 0, 1 (workgroup) or 2 (subgroup), not {}", v.morton);
-    if (v.column_exit > 2) fail("raster variant: column_exit must be 0, 1 or 2, not {}", v.column_exit);
+    if (v.column_exit > 3) fail("raster variant: column_exit must be 0..3, not {}", v.column_exit);
     if (v.column_exit && (!v.rule32 || v.naive || v.stack))
         fail("raster variant: column_exit needs the 32-bit rule in the flattened loop without stacks");
     std::vector<std::string> unused;

@@ -198,6 +198,88 @@ SL_FN int rule32_lead_rows(Rule32 R) {
 // bound says nothing).
 SL_FN int rule32_lead_start(int first, int lead, int h) { return first > 0 ? clamp(first + lead, 0, h - 1) : 0; }
 
+// The column exit's exact spans (the raster's COLUMN_EXIT 3): each of the rule's two
+// conditions, lo <= E + j * Ey <= hi over a column's rows j (E: the edge value at the
+// column's top row, stepped by Ex a column), holds on the rows floor(nf / d) .. floor(nl / d)
+// (d = |Ey| > 0; nf, nl affine in the column), stepped column by column as quotient and
+// remainder in [0, d), with no division after the setup. d = 0: the condition does not
+// depend on the row (all rows or none, from E). Every value stays below 2^31: the edge values
+// below 2^30 (rule32_shift), d >= 16 when non-zero.
+struct RowBounds {
+    int qf, rf;  // the first row: quotient and remainder of nf / d
+    int ql, rl;  // the last row: of nl / d
+    int dq, dr;  // the numerators' step a column, divided by d
+    int d;
+};
+
+SL_FN RowBounds rule32_row_bounds(int e0, int ex, int ey, int lo, int hi) {
+    RowBounds b;
+    b.d = ey > 0 ? ey : -ey;
+    b.qf = 0; b.rf = 0; b.ql = 0; b.rl = 0; b.dq = 0; b.dr = 0;
+    if (ey == 0) return b;
+    // ey > 0: j >= ceil((lo - e) / ey), j <= floor((hi - e) / ey); ey < 0: the same of (e - hi) / d
+    // and (e - lo) / d. ceil(n / d) = floor((n + d - 1) / d).
+    int64_t d = b.d, e = e0;
+    int64_t nf = ey > 0 ? int64_t(lo) - e + d - 1 : e - int64_t(hi) + d - 1;
+    int64_t nl = ey > 0 ? int64_t(hi) - e : e - int64_t(lo);
+    int64_t step = ey > 0 ? -int64_t(ex) : int64_t(ex);
+    int64_t q = rule32_floor_div(nf, d);
+    b.qf = int(q); b.rf = int(nf - q * d);
+    q = rule32_floor_div(nl, d);
+    b.ql = int(q); b.rl = int(nl - q * d);
+    q = rule32_floor_div(step, d);
+    b.dq = int(q); b.dr = int(step - q * d);
+    return b;
+}
+
+SL_FN RowBounds rule32_row_bounds_step(RowBounds b) {
+    b.qf += b.dq;
+    b.rf += b.dr;
+    if (b.rf >= b.d) { b.rf -= b.d; b.qf += 1; }
+    b.ql += b.dq;
+    b.rl += b.dr;
+    if (b.rl >= b.d) { b.rl -= b.d; b.ql += 1; }
+    return b;
+}
+
+// Both conditions' bounds of a segment: tn's (0 <= tn <= L - 1) and cr's (|cr| <= cr_max), from
+// the edge values `top` at a column's top row.
+struct Spans32 {
+    RowBounds tn, cr;
+};
+SL_FN Spans32 rule32_spans(Rule32 R, Edge32 top) {
+    const int one = 1 << SUBPIXEL_BITS;
+    Spans32 s;
+    // rule32_step_x / _y: tn += e.x * 16 a column, e.y * 16 a row; cr += e.y * 16, -e.x * 16.
+    s.tn = rule32_row_bounds(top.tn, R.e.x * one, R.e.y * one, 0, R.tn_end - 1);
+    s.cr = rule32_row_bounds(top.cr, R.e.y * one, -R.e.x * one, -R.cr_max, R.cr_max);
+    return s;
+}
+SL_FN Spans32 rule32_spans_step(Spans32 s) {
+    s.tn = rule32_row_bounds_step(s.tn);
+    s.cr = rule32_row_bounds_step(s.cr);
+    return s;
+}
+
+// The rows [x, y] of a column of h rows whose pixels the rule hits (x > y: none); `top`: the
+// edge values at its top row.
+SL_FN ivec2 rule32_span_rows(Spans32 s, Rule32 R, Edge32 top, int h) {
+    int first = 0, last = h - 1;
+    if (s.tn.d == 0) {
+        if (top.tn < 0 || top.tn > R.tn_end - 1) return ivec2(1, 0);
+    } else {
+        first = max(first, s.tn.qf);
+        last = min(last, s.tn.ql);
+    }
+    if (s.cr.d == 0) {
+        if (abs(top.cr) > R.cr_max) return ivec2(1, 0);
+    } else {
+        first = max(first, s.cr.qf);
+        last = min(last, s.cr.ql);
+    }
+    return ivec2(first, last);
+}
+
 #ifdef __cplusplus
 SL_NAMESPACE_END
 #undef precise

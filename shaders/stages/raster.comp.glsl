@@ -39,7 +39,8 @@ layout(constant_id = 5) const uint STACK = 0;      // pixel-request stacks (flat
 layout(constant_id = 6) const uint PIPELINE = 1;   // the loops' hits in flight at each stage: 1 (shipped) or 2
 layout(constant_id = 7) const uint COLUMN_EXIT = 0;  // 1: the flattened loop (RULE32) leaves a column at its
                                                     // first miss after a hit; 2: and starts the next column
-                                                    // below the rows it cannot hit
+                                                    // below the rows it cannot hit; 3: steps each column's
+                                                    // exact run of hits only (span_loop)
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -296,6 +297,35 @@ void flattened_loop() {
     }
 }
 
+// COLUMN_EXIT 3: each column's hits are the rows [first, last] that rule32_span_rows gives
+// (shared/raster_rule32.h, exact: RasterRule32.SpanRowsAreExactlyEachColumnsHits), stepped by
+// division-free quotient-remainder bounds from column to column; a lane steps its hits only,
+// one step for a column without, the rows above a column's first hit stepped over untested.
+void span_loop() {
+    Spans32 sp = rule32_spans(g_rule, g_col);
+    ivec2 rows = rule32_span_rows(sp, g_rule, g_col, g_h);
+    g_cur = g_col;
+    if (rows.x <= rows.y)  // else rows.x may lie far below the box
+        for (int r = 0; r < rows.x; ++r) g_cur = rule32_step_y(g_rule, g_cur);
+    int i = 0, j = rows.x;
+    while (i < g_w) {
+        if (j <= rows.y) fragment(g_lo + ivec2(i, j), rule32_sample(g_rule, g_cur));
+        if (j < rows.y) {
+            ++j;
+            g_cur = rule32_step_y(g_rule, g_cur);
+        } else {
+            ++i;
+            g_col = rule32_step_x(g_rule, g_col);
+            sp = rule32_spans_step(sp);
+            rows = rule32_span_rows(sp, g_rule, g_col, g_h);
+            g_cur = g_col;
+            if (rows.x <= rows.y)
+                for (int r = 0; r < rows.x; ++r) g_cur = rule32_step_y(g_rule, g_cur);
+            j = rows.x;
+        }
+    }
+}
+
 // Pixel-request stacks. Each round, every lane with pixels left rasterizes until it has one
 // hit and pushes it (cheap, divergent work); then, when a full workgroup of requests is there
 // (or every lane is done), all lanes pop one each for the depth test (the passing ones are
@@ -483,6 +513,7 @@ void main() {
         g_ins = NO_INSERTION;
         g_ins2 = NO_INSERTION;
         if (NAIVE == 1u) naive_loop();
+        else if (COLUMN_EXIT == 3u) span_loop();
         else flattened_loop();
         drain_fragments();
     }

@@ -204,3 +204,53 @@ TEST(RasterRule32, LeadRowsNeverSkipAHit) {
     std::printf("lead rows: %zu of %zu columns start below the box's top, %.2f rows skipped a column\n", bounded, columns,
                 double(skipped_rows) / double(columns));
 }
+
+// Column exit 3's exact spans (rule32_spans, rule32_span_rows): stepped from column to column
+// without a division, each column's rows [first, last] are exactly the rows the rule hits,
+// on hair-like, long and thick random segments in clipped boxes.
+TEST(RasterRule32, SpanRowsAreExactlyEachColumnsHits) {
+    std::mt19937 rng(17);
+    std::uniform_int_distribution<int> pos(-64 * 16, 600 * 16), dir(-40 * 16, 40 * 16), width(0, 600), win(-8, 8);
+    size_t columns = 0, hit_columns = 0, hits = 0, wrong = 0;
+    for (int i = 0; i < 20000; ++i) {
+        glm::ivec2 a(pos(rng), pos(rng));
+        glm::ivec2 b = a + glm::ivec2(dir(rng), dir(rng)) / (1 + i % 7);
+        int r = width(rng) / (1 + i % 5);
+        if (i % 50 == 0) b = a;  // zero length
+        if (i % 100 == 1) {      // long and thick
+            b = a + glm::ivec2(dir(rng), dir(rng)) * 90;
+            r = width(rng) * 600;
+        }
+        if (i % 37 == 2) b.y = a.y;  // horizontal and vertical: a condition flat over the rows
+        if (i % 37 == 3) b.x = a.x;
+        const int s = rule32_shift(a, b, r);
+        PixelBox box = raster_box(a, b, r, s > 0);
+        if (i % 3 == 0) box.lo += glm::ivec2(std::max(win(rng), 0), std::max(win(rng), 0));  // clipped
+        if (s > 0) box.hi = glm::min(box.hi, box.lo + 200);
+        const int w = box.hi.x - box.lo.x + 1, h = box.hi.y - box.lo.y + 1;
+        if (w <= 0 || h <= 0) continue;
+        Rule32 rule = rule32_setup(a, b, 0u, 0u, r, s);
+        Edge32 col = rule32_at(rule, a, box.lo.x, box.lo.y);
+        Spans32 spans = rule32_spans(rule, col);
+        for (int x = 0; x < w; ++x, col = rule32_step_x(rule, col), spans = rule32_spans_step(spans)) {
+            ++columns;
+            const glm::ivec2 rows = rule32_span_rows(spans, rule, col, h);
+            Edge32 cur = col;
+            size_t in_column = 0;
+            for (int y = 0; y < h; ++y, cur = rule32_step_y(rule, cur)) {
+                const bool hit = rule32_sample(rule, cur).hit;
+                in_column += hit;
+                if (hit != (y >= rows.x && y <= rows.y) && ++wrong <= 5)
+                    ADD_FAILURE() << "a " << a.x << "," << a.y << " b " << b.x << "," << b.y << " r " << r << " s " << s
+                                  << " column " << x << " row " << y << ": hit " << hit << ", span " << rows.x << ".."
+                                  << rows.y;
+            }
+            hits += in_column;
+            hit_columns += in_column > 0;
+        }
+    }
+    EXPECT_EQ(wrong, 0u);
+    EXPECT_GT(hits, 100000u);
+    EXPECT_GT(hit_columns, columns / 3);
+    EXPECT_LT(hit_columns, columns) << "columns without hits must occur";
+}

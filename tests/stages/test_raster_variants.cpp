@@ -70,6 +70,7 @@ std::vector<Named> variants(bool from_list, uint32_t morton) {
         if (rule32) {
             out.push_back({"rule32 flattened, column exit", {from_list, morton, false, 0, true, 0, 1, 1}});
             out.push_back({"rule32 flattened, column exit + lead skip", {from_list, morton, false, 0, true, 0, 1, 2}});
+            out.push_back({"rule32 flattened, exact column spans", {from_list, morton, false, 0, true, 0, 1, 3}});
         }
     }
     return out;
