@@ -103,8 +103,9 @@ def bench(d: Path, scene: str):
 # The raster pass's own variant (kRasterRule32, kRasterNaive, kRasterColumnExit in
 # pipeline/stages/raster.h): the 32-bit rule in the flattened loop with the column exit since
 # 2026-12-25 (the naive loop before: summaries of runs before then were tabled with that label),
-# with the lead skip over the bucket order since 2026-12-25d.
-DEFAULT_RASTER = "rule32, flattened, column exit + lead skip, bucket-sorted only"
+# with the lead skip over the bucket order since 2026-12-25d, with exact column spans since
+# h100-2026-12-25d.
+DEFAULT_RASTER = "rule32, flattened, exact column spans, bucket-sorted only"
 
 
 def main(d: Path):

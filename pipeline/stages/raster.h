@@ -44,10 +44,13 @@ struct RasterVariant {
 // it cannot hit (2, rule32_lead_rows), over the cull pass's bucket order without the
 // workgroups' Morton sort, whose barriers cost more than its order gains: on an H200 hero
 // 0.638 -> 0.580 ms, the crowd 0.087 -> 0.079 / 0.080, sintel 0.148 / 0.149 -> 0.138 / 0.139
-// (two processes, results/perf/h200-2026-12-25d/).
+// (two processes, results/perf/h200-2026-12-25d/). And steps each column's exact run of hits
+// only (3, rule32_span_rows): on an NVIDIA H100 hero 0.601 -> 0.541 ms, the crowd 0.085 / 0.083
+// -> 0.064 / 0.065, sintel 0.145 / 0.147 -> 0.132 / 0.131 (two processes,
+// results/perf/h100-2026-12-25d/), the same atlas bits.
 constexpr bool kRasterRule32 = true;
 constexpr bool kRasterNaive = false;
-constexpr uint32_t kRasterColumnExit = 2;
+constexpr uint32_t kRasterColumnExit = 3;
 constexpr uint32_t kRasterMorton = 0;
 inline RasterVariant shipped_raster_variant(bool from_list) {
     RasterVariant v;

@@ -742,13 +742,13 @@ class TargetsTable(unittest.TestCase):
             "raster benchmark: hero on Synthetic GPU 9000\n"
             "variant                                    ms   vs first row  vs speed of light  atlas vs first row\n"
             "rule64, flattened, sorted + Morton      0.602        1.00x              1.50x  identical  (speed of light 0.4010 ms)\n"
-            "rule32, flattened, column exit + lead skip, bucket-sorted only  1.200  1.99x  1.40x  identical  (speed of light 0.8571 ms)\n"
+            "rule32, flattened, exact column spans, bucket-sorted only  1.200  1.99x  1.40x  identical  (speed of light 0.8571 ms)\n"
             "speed of light (sorted order)           0.400        0.66x              1.00x\n"
             "speed of light (cull order)             0.300        0.50x              1.00x\n"
             "speed of light: replayed after every row, each row's ratio against its own replay; the replays took "
             "0.401-0.857 ms (sorted order), 0.300-0.300 ms (cull order)\n")
         out = self.run_table().stdout
-        self.assertIn("the default (rule32, flattened, column exit + lead skip, bucket-sorted only) 1.400x (1.200 ms)", out)
+        self.assertIn("the default (rule32, flattened, exact column spans, bucket-sorted only) 1.400x (1.200 ms)", out)
         # Judged on the default against its own replay; the faster order's replay is reported.
         self.assertIn("the default against the faster order's replay (0.300 ms) 4.000x | yes |", out)
         self.assertIn("the talk's pass 1.501x", out)
