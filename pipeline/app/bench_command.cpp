@@ -341,9 +341,10 @@ void run_raster_bench(const BenchRequest& req) {
             spdlog::warn("bench raster: the speed-of-light replays of one order spread {:.2f}x: the GPU's speed changed during "
                          "the run (a low clock?), so its ratios are not the GPU's: run it again",
                          sol_worst[o] / sol_best[o]);
-    // The pixel tests behind the times, counted on the CPU (pipeline/stages/raster_work.h) for
-    // the default's loop in the bucket and cull orders: how much of a warp's steps its lanes
-    // spend testing (a warp steps until its busiest lane is done).
+    // The loops' steps behind the times, counted on the CPU (pipeline/stages/raster_work.h) in
+    // the bucket and cull orders: the default's and the column exit's, and how busy a warp's
+    // lanes are (a warp steps until its busiest lane is done), in the device's subgroups and
+    // in warps of 32.
     {
         auto models = gpu::download<shader::ModelGpu>(ctx, res.get("models"));
         models.resize(setup.models.size());
@@ -353,10 +354,10 @@ void run_raster_bench(const BenchRequest& req) {
         auto flags = gpu::download<uint32_t>(ctx, res.get("vertex_flags"));
         auto state = gpu::download<uint32_t>(ctx, res.get("cull_state"));
         CpuRasterInput in{setup.resolution, setup.atlas_pixels, &models, &placement, &clip, &flags, nullptr, true};
-        const RasterVariant def = shipped_raster_variant(true);
-        for (uint32_t warp : {std::max(ctx.subgroup_size, 1u), 32u})
+        const uint32_t def_exit = shipped_raster_variant(true).column_exit;
+        std::vector<uint32_t> warps{std::max(ctx.subgroup_size, 1u)};
+        if (warps[0] != 32) warps.push_back(32);
         for (const char* list : {"raster_list", "cull_list"}) {
-            if (warp == 32 && ctx.subgroup_size == 32) break;
             auto all = gpu::download<uint32_t>(ctx, res.get(list));
             std::vector<std::vector<uint32_t>> lists(models.size());
             for (size_t m = 0; m < models.size(); ++m) {
@@ -364,15 +365,15 @@ void run_raster_bench(const BenchRequest& req) {
                 if (size_t(first) + n > all.size()) fail("internal: bench raster: {} is shorter than its lists", list);
                 lists[m].assign(all.begin() + first, all.begin() + first + n);
             }
-            const RasterWork w = raster_work(in, lists, def.column_exit, warp);
-            const double segs = double(std::max<uint64_t>(w.segments, 1));
-            std::cout << fmt::format(
-                "pixel tests of the default's loop in {} order (CPU count): {:.2f} a segment ({:.2f} hits), {:.0f}% of "
-                "the lanes' steps in warps of {} (the busiest lane {} tests); {:.2f} steps a segment, warps' lanes "
-                "{:.0f}% busy, with each column's run of hits known\n",
-                std::string(list) == "cull_list" ? "cull" : "bucket", double(w.tests) / segs, double(w.hits) / segs,
-                100.0 * w.busy(), warp, w.max_tests, double(w.span_steps) / segs,
-                w.span_lane_steps ? 100.0 * double(w.span_steps) / double(w.span_lane_steps) : 0.0);
+            for (uint32_t warp : warps) {
+                const RasterWork d = raster_work(in, lists, def_exit, warp), e = raster_work(in, lists, 1, warp);
+                const double segs = double(std::max<uint64_t>(d.segments, 1));
+                std::cout << fmt::format(
+                    "loop steps (CPU count), {} order, warps of {}: the default's {:.2f} a segment, lanes {:.0f}% busy; "
+                    "the column exit's {:.2f}, {:.0f}%; {:.2f} hits a segment\n",
+                    std::string(list) == "cull_list" ? "cull" : "bucket", warp, double(d.tests) / segs, 100.0 * d.busy(),
+                    double(e.tests) / segs, 100.0 * e.busy(), double(d.hits) / segs);
+            }
         }
     }
     if (req.pipeline_stats) std::cout << pipeline_statistics_text(ctx);

@@ -77,7 +77,7 @@ RasterWork raster_work(const CpuRasterInput& in, const std::vector<std::vector<u
         rect_hi = glm::min(rect_hi, glm::ivec2((int(in.resolution.x) - 1) >> shift, (int(in.resolution.y) - 1) >> shift));
         const std::vector<uint32_t>& list = lists[slot];
         for (size_t w0 = 0; w0 < list.size(); w0 += warp) {
-            uint64_t busiest = 0, busiest_span = 0;
+            uint64_t busiest = 0;
             for (size_t i = w0; i < std::min(list.size(), w0 + warp); ++i) {
                 const uint32_t seg = list[i];
                 if (seg >= m.vertices.y) fail("internal: raster_work: segment {} of model {} beyond its {}", seg, slot, m.vertices.y);
@@ -99,12 +99,9 @@ RasterWork raster_work(const CpuRasterInput& in, const std::vector<std::vector<u
                 ++out.segments;
                 out.tests += lw.tests;
                 out.hits += lw.hits;
-                out.span_steps += lw.span_steps;
                 busiest = std::max(busiest, lw.tests);
-                busiest_span = std::max(busiest_span, lw.span_steps);
             }
             out.lane_steps += uint64_t(warp) * busiest;
-            out.span_lane_steps += uint64_t(warp) * busiest_span;
             out.max_tests = std::max(out.max_tests, busiest);
         }
     }

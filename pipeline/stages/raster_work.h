@@ -15,9 +15,6 @@ struct RasterWork {
     uint64_t hits = 0;         // of which hits (before the depth test)
     uint64_t lane_steps = 0;   // warps x lanes x their busiest lane's tests: the steps the lanes take
     uint64_t max_tests = 0;    // the busiest lane's
-    // A loop that knew each column's run of hits (one step a hit, one for a column without):
-    // its steps, summed over the lanes, and warps x lanes x their busiest lane's.
-    uint64_t span_steps = 0, span_lane_steps = 0;
     double busy() const { return lane_steps ? double(tests) / double(lane_steps) : 0.0; }
 };
 

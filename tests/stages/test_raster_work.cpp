@@ -39,9 +39,9 @@ TEST(RasterWork, ColumnExitsTestFewerPixelsAndFindTheSameHits) {
     EXPECT_GE(exit2.tests, exit2.hits);
     // The exact spans step the hits and the columns without.
     EXPECT_EQ(spans.hits, all.hits);
-    EXPECT_EQ(spans.tests, exit2.span_steps);
     EXPECT_GE(spans.tests, spans.hits);
     EXPECT_LT(spans.tests, exit2.tests);
+    EXPECT_LT(spans.tests - spans.hits, exit2.tests - exit2.hits) << "fewer steps without a hit";
     // The 64-bit rule tests the same boxes as the 32-bit one without an exit.
     CpuRasterInput in64 = in;
     in64.rule32 = false;
@@ -54,9 +54,10 @@ TEST(RasterWork, ColumnExitsTestFewerPixelsAndFindTheSameHits) {
     EXPECT_GE(exit2.lane_steps, exit2.tests);
     EXPECT_LT(exit2.busy(), 1.0);
     EXPECT_GT(exit2.busy(), 0.0);
-    std::printf("small.json at 192x160: %.2f pixel tests a segment (%.2f with the column exit, %.2f with the lead skip), "
-                "%.2f hits; warps of 32 busy %.0f%% of their steps\n",
+    std::printf("small.json at 192x160: %.2f pixel tests a segment (%.2f with the column exit, %.2f with the lead skip, "
+                "%.2f steps with exact spans), %.2f hits; warps of 32 busy %.0f%% of their steps (%.0f%% with exact spans)\n",
                 double(all.tests) / double(all.segments), double(exit1.tests) / double(all.segments),
-                double(exit2.tests) / double(all.segments), double(all.hits) / double(all.segments), 100.0 * exit2.busy());
+                double(exit2.tests) / double(all.segments), double(spans.tests) / double(all.segments),
+                double(all.hits) / double(all.segments), 100.0 * exit2.busy(), 100.0 * spans.busy());
     EXPECT_THROW(raster_work(in64, lists, 1, 32), Error);  // the exits need the 32-bit rule
 }
