@@ -44,9 +44,6 @@ ParamTable VolumeRaymarchMethod::parameters() const {
                                       "strand's segments before their atomic (fewer atomics; the same density to the bit)"),
             flag("early_stop", true, "stop a march once its transmittance rounds to 0 in 8 bits"),
             flag("share_directions", true, "lights whose shadow rays coincide (one direction, or one position) march once"),
-            flag("flatten_lights", false, "every light's march of a vertex in one loop of sample batches, so a lane whose ray "
-                                          "ends starts its next at once instead of waiting for its warp's longest ray of "
-                                          "that light (the same bytes)"),
             text("dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)")};
 }
 
@@ -73,14 +70,14 @@ class RaymarchPass : public Pass {
 public:
     RaymarchPass(gpu::Context& ctx, uint32_t steps, uint32_t environment_steps, float growth,
                  float environment_growth, float environment_cone, bool cone_blend, uint32_t cone_model, float start_offset, bool atlas,
-                 bool early_stop, bool share, bool flatten)
+                 bool early_stop, bool share)
         : Pass(ctx),
           offset_(start_offset),
           // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
           prog_(program(atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
                         {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps,
                          std::bit_cast<uint32_t>(growth), std::bit_cast<uint32_t>(environment_growth),
-                         std::bit_cast<uint32_t>(environment_cone), uint32_t(cone_blend), cone_model, uint32_t(flatten)})) {}
+                         std::bit_cast<uint32_t>(environment_cone), uint32_t(cone_blend), cone_model})) {}
     std::string name() const override { return "volume_raymarch"; }
     void record(PassContext& pc) override {
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m) dispatch_listed(pc, prog_, shader::RaymarchPush{m, offset_}, m);
@@ -102,7 +99,7 @@ std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
                                                params_["cone_blend"].get<bool>(), cone_model_,
                                                params_["start_offset"].get<float>(),
                                                atlas_, params_["early_stop"].get<bool>(),
-                                               params_["share_directions"].get<bool>(), params_["flatten_lights"].get<bool>()));
+                                               params_["share_directions"].get<bool>()));
     return p;
 }
 

@@ -22,8 +22,6 @@
 //   early_stop    bool   true  stop a march once its result rounds to 0 in 8 bits
 //   share_directions bool true lights with the same shadow rays (one direction, or one
 //                             position) march once
-//   flatten_lights bool false  a vertex's marches of every light in one loop of sample batches
-//                             (a lane starts its next ray when one ends; the same bytes)
 //   dump_vdb      string ""   write the density grids of the last frame to this OpenVDB file
 //                             (full `strandlab` binary only)
 #pragma once

@@ -123,72 +123,6 @@ float density_march_sample(DensityGridGpu g, vec3 c, bool cone, float lod, bool 
 #ifndef MARCH_BATCH
 #define MARCH_BATCH 4
 #endif
-// One grid's march of a ray (density_transmittance's loop body, also stepped one batch at a
-// time by volume-raymarch's flattened loop): sample k of n at c0 + s_k dc, summed in order.
-struct GridMarch {
-    DensityGridGpu g;
-    uint k, n;
-    float sum, sum_cut, crossings_per_sum, t_fibre;
-    float a, b, offset, t0, dt, lod_bias, k_unit, cone;
-    vec3 c0, dc;
-};
-
-// Grid s's march of the ray p + t w up to t_max, whose product over the grids before is T;
-// false where the ray misses the grid's samples.
-bool grid_march_begin(out GridMarch gm, uint s, vec3 p, vec3 w, float t_max, uint steps, float offset, bool early_stop,
-                      float start_offset, float growth, float cone, uint cone_model, float T) {
-    gm.g = grids[models[s].vertices.w];
-    vec2 t = density_ray_interval(gm.g, p, w);
-    float t0 = max(t.x, start_offset * gm.g.origin_voxel.w), t1 = min(t.y, t_max);
-    gm.k = 0u;
-    gm.n = steps;
-    gm.sum = 0.0;
-    if (!(t1 > t0)) return false;
-    gm.t0 = t0;
-    gm.dt = (t1 - t0) / float(steps);
-    gm.t_fibre = models[s].shadow.x;
-    gm.crossings_per_sum = gm.dt * density_unit(gm.g);
-    gm.sum_cut = early_stop && gm.t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(gm.t_fibre) * gm.crossings_per_sum) : 1e30;
-    // Sample k at c0 + s_k dc: the coordinate is affine in p.
-    gm.c0 = density_coord(gm.g, p + w * t0);
-    gm.dc = density_coord(gm.g, p + w * (t0 + gm.dt)) - gm.c0;
-    // growth 0 gives x and 1 exactly: the even march's bits.
-    gm.a = 1.0 - growth;
-    gm.b = growth / float(steps);
-    gm.offset = offset;
-    gm.cone = cone;
-    // Sample x's level: log2(cone (t0 + s dt) / voxel), s = x (a + b x) its steps from t0.
-    gm.lod_bias = cone > 0.0 ? log2(cone / gm.g.origin_voxel.w) : 0.0;
-    // cone_sample_density's k per unit of a sample's weight.
-    gm.k_unit = cone_model != DENSITY_CONE_MEAN && gm.t_fibre < 1.0 ? -log(gm.t_fibre) * gm.crossings_per_sum : 0.0;
-    return true;
-}
-
-// Sample k's weighted density.
-float grid_march_sample(GridMarch gm, uint k, bool cone_blend, uint cone_model) {
-    float x = float(k) + gm.offset, s = x * (gm.a + gm.b * x), wt = gm.a + 2.0 * gm.b * x;
-    return wt * density_march_sample(gm.g, gm.c0 + s * gm.dc, gm.cone > 0.0, log2(gm.t0 + s * gm.dt) + gm.lod_bias, cone_blend,
-                                     cone_model, gm.k_unit * wt);
-}
-
-// The next MARCH_BATCH samples (or, at the tail, one), as density_transmittance's two loops
-// take them; false once the march has ended (every sample, or past the cut).
-bool grid_march_step(inout GridMarch gm, bool cone_blend, uint cone_model) {
-    if (gm.k >= gm.n || !(gm.sum <= gm.sum_cut)) return false;
-    if (gm.k + MARCH_BATCH <= gm.n) {
-        for (uint i = 0u; i < MARCH_BATCH; ++i) gm.sum += grid_march_sample(gm, gm.k + i, cone_blend, cone_model);
-        gm.k += MARCH_BATCH;
-    } else {
-        gm.sum += grid_march_sample(gm, gm.k, cone_blend, cone_model);
-        gm.k += 1u;
-    }
-    return true;
-}
-
-float grid_march_transmittance(GridMarch gm) {
-    return crossings_to_transmittance(gm.sum * gm.crossings_per_sum, gm.t_fibre);
-}
-
 // Transmittance from p along w up to t_max through every groom's grid: prod_g t_g^tau_g
 // (tau_g: expected fibre crossings, `steps` samples from start_offset voxels off p to where
 // the ray leaves the grid). Steps grow linearly away from p by `growth` in [0, 1]: sample k
@@ -208,16 +142,36 @@ float density_transmittance(vec3 p, vec3 w, float t_max, uint steps, float offse
                             float growth, float cone, bool cone_blend, uint cone_model) {
     float T = 1.0;
     for (uint s = 0u; s < frame.screen.w; ++s) {
-        GridMarch gm;
-        if (!grid_march_begin(gm, s, p, w, t_max, steps, offset, early_stop, start_offset, growth, cone, cone_model, T))
-            continue;
+        DensityGridGpu g = grids[models[s].vertices.w];
+        vec2 t = density_ray_interval(g, p, w);
+        float t0 = max(t.x, start_offset * g.origin_voxel.w), t1 = min(t.y, t_max);
+        if (!(t1 > t0)) continue;
+        float dt = (t1 - t0) / float(steps), sum = 0.0, t_fibre = models[s].shadow.x;
+        float crossings_per_sum = dt * density_unit(g);
+        float sum_cut = early_stop && t_fibre < 1.0 ? log(0.5 / 255.0 / T) / (log(t_fibre) * crossings_per_sum) : 1e30;
+        // Sample k at c0 + s_k dc: the coordinate is affine in p.
+        vec3 c0 = density_coord(g, p + w * t0), dc = density_coord(g, p + w * (t0 + dt)) - c0;
+        uint k = 0u;
         // MARCH_BATCH samples between tests keep that many fetches in flight; samples past
         // the cut only darken a result that already rounds to 0, so every byte is as with 1.
-        uint k = 0u;
-        for (; k + MARCH_BATCH <= steps && gm.sum <= gm.sum_cut; k += MARCH_BATCH)
-            for (uint i = 0u; i < MARCH_BATCH; ++i) gm.sum += grid_march_sample(gm, k + i, cone_blend, cone_model);
-        for (; k < steps && gm.sum <= gm.sum_cut; ++k) gm.sum += grid_march_sample(gm, k, cone_blend, cone_model);
-        T *= grid_march_transmittance(gm);
+        // growth 0 gives x and 1 exactly: the even march's bits.
+        float a = 1.0 - growth, b = growth / float(steps);
+        // Sample x's level: log2(cone (t0 + s dt) / voxel), s = x (a + b x) its steps from t0.
+        float lod_bias = cone > 0.0 ? log2(cone / g.origin_voxel.w) : 0.0;
+        // cone_sample_density's k per unit of a sample's weight.
+        float k_unit = cone_model != DENSITY_CONE_MEAN && t_fibre < 1.0 ? -log(t_fibre) * crossings_per_sum : 0.0;
+        for (; k + MARCH_BATCH <= steps && sum <= sum_cut; k += MARCH_BATCH)
+            for (uint i = 0u; i < MARCH_BATCH; ++i) {
+                float x = float(k + i) + offset, s = x * (a + b * x), wt = a + 2.0 * b * x;
+                sum += wt * density_march_sample(g, c0 + s * dc, cone > 0.0, log2(t0 + s * dt) + lod_bias, cone_blend,
+                                                 cone_model, k_unit * wt);
+            }
+        for (; k < steps && sum <= sum_cut; ++k) {
+            float x = float(k) + offset, s = x * (a + b * x), wt = a + 2.0 * b * x;
+            sum += wt * density_march_sample(g, c0 + s * dc, cone > 0.0, log2(t0 + s * dt) + lod_bias, cone_blend,
+                                             cone_model, k_unit * wt);
+        }
+        T *= crossings_to_transmittance(sum * crossings_per_sum, t_fibre);
         if (early_stop && T < 0.5 / 255.0) return 0.0;
     }
     return T;

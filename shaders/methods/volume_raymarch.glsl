@@ -9,10 +9,6 @@
 // EARLY_STOP a march stops once its result rounds to 0 in 8 bits. With SHARE_DIRECTIONS a
 // light whose rays are another's (directional lights of one direction, point and spot lights
 // at one position, marched alike) takes that light's result unmarched.
-// With FLATTEN a lane's marches (one a light and grid) run in one loop of march batches: a lane
-// whose ray ends (its last sample, or early stop) starts its next ray at once instead of
-// waiting for the warp's longest ray of that light (the talk's flattening of divergent loops,
-// applied to the march); every byte the same.
 // Output: light_visibility, 4 x unorm8 per uint.
 // Included by volume_raymarch_lights.comp.glsl (density from the buffer) and
 // volume_raymarch_atlas.comp.glsl (DENSITY_ATLAS: from the 3D image, hardware trilinear).
@@ -33,7 +29,6 @@ layout(constant_id = 5) const float ENVIRONMENT_STEP_GROWTH = 0.0;  // towards t
 layout(constant_id = 6) const float ENVIRONMENT_CONE = 0.0;
 layout(constant_id = 7) const bool CONE_BLEND = false;  // blend the two nearest mip levels (else the nearest)
 layout(constant_id = 8) const uint CONE_MODEL = DENSITY_CONE_MEAN;  // the cone's transmittance (methods/density_grid.h)
-layout(constant_id = 9) const bool FLATTEN = false;  // every ray of a lane in one loop of march batches
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -68,70 +63,6 @@ uint shared_with(uint j) {
 
 shared uint share_source[MAX_LIGHTS];  // shared_with(l) of every light l
 
-// Light j's byte of vertex v's visibility words.
-void write_visibility(uint word, uint j, float vis) {
-    // A non-finite vertex gives NaN, which would pack to an undefined byte: keep it lit.
-    if (!(vis >= 0.0)) vis = 1.0;
-    uint shift = 8u * (j % 4u), b = packUnorm4x8(vec4(clamp(vis, 0.0, 1.0))) & 0xFFu;
-    light_visibility[word] = (light_visibility[word] & ~(0xFFu << shift)) | (b << shift);
-}
-
-// FLATTEN: every light this lane marches, one march batch (grid_march_step) an iteration; a
-// ray's setup and end are the iterations' divergent part. Lights whose rays are another's
-// copy its byte after.
-void march_flattened(uint v, vec3 p, uint stride) {
-    uint lights = frame.lights.x, base = v * stride;
-    for (uint w = 0u; w < (lights + 3u) / 4u; ++w) light_visibility[base + w] = 0xFFFFFFFFu;  // lit: 255 each
-    uint j = 0u, s = 0u;
-    bool ray = false, grid = false;
-    float T = 1.0;
-    LightSample ls;
-    GridMarch gm;
-    for (;;) {
-        if (!ray) {  // to the next light this lane marches
-            for (; j < lights; ++j) {
-                ls = sample_light(frame.light[j], p);
-                if (ls.shadows && (!SHARE_DIRECTIONS || share_source[j] == j)) break;
-            }
-            if (j >= lights) break;
-            ray = true;
-            T = 1.0;
-            s = 0u;
-        }
-        if (!grid) {  // the ray's next grid with samples, or its end
-            bool env = ls.is_environment;
-            for (; s < frame.screen.w; ++s)
-                if (grid_march_begin(gm, s, p, ls.wi, ls.distance, env ? ENVIRONMENT_STEPS : STEPS, 0.5, EARLY_STOP,
-                                     pc.start_offset, env ? ENVIRONMENT_STEP_GROWTH : STEP_GROWTH,
-                                     env ? ENVIRONMENT_CONE : 0.0, CONE_MODEL, T))
-                    break;
-            if (s >= frame.screen.w) {
-                write_visibility(base + j / 4u, j, T);
-                ray = false;
-                ++j;
-                continue;
-            }
-            grid = true;
-        }
-        if (grid_march_step(gm, CONE_BLEND, CONE_MODEL)) continue;
-        T *= grid_march_transmittance(gm);
-        grid = false;
-        ++s;
-        if (EARLY_STOP && T < 0.5 / 255.0) {
-            write_visibility(base + j / 4u, j, 0.0);
-            ray = false;
-            ++j;
-        }
-    }
-    if (!SHARE_DIRECTIONS) return;
-    for (uint l = 0u; l < lights; ++l) {
-        uint k = share_source[l];
-        if (k == l || !sample_light(frame.light[l], p).shadows) continue;
-        float src = unpackUnorm4x8(light_visibility[base + k / 4u])[k % 4u];
-        write_visibility(base + l / 4u, l, src);
-    }
-}
-
 void main() {
     if (SHARE_DIRECTIONS) {  // before any lane returns: the barrier needs them all
         uint l = gl_LocalInvocationID.x;
@@ -144,10 +75,6 @@ void main() {
     uint v = m.vertices.x + i;
     vec3 p = positions[v].xyz;
     uint stride = m.vertices.z;
-    if (FLATTEN) {
-        march_flattened(v, p, stride);
-        return;
-    }
     for (uint l0 = 0u; l0 < frame.lights.x; l0 += 4u) {
         vec4 vis = vec4(1.0);
         for (uint j = 0u; j < 4u && l0 + j < frame.lights.x; ++j) {

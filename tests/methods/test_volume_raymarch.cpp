@@ -373,35 +373,6 @@ TEST(VolumeRaymarch, GrowingStepsConvergeFasterInsideTheHair) {
     EXPECT_LT(err_grown, 0.8 * err_even);
 }
 
-// flatten_lights runs a vertex's marches of every light in one loop of sample batches: the
-// same bytes for every light, with the environment's directions, a point light, two
-// directional lights of one direction (the second copies the first) and one without shadows,
-// with early stop and without.
-TEST(VolumeRaymarch, FlattenedLightsWriteTheSameBytes) {
-    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64"});
-    SceneAssets assets = load_assets(scene);
-    Light env;
-    env.type = LightType::Environment;
-    env.shadows = true;
-    scene.lights = {directional({0.3f, -1, 0.2f}), point({0.2f, 1.9f, 0.4f}), directional({0.3f, -1, 0.2f}),
-                    directional({0, 0, -1}, false), env};
-    scene.lights[1].shadows = true;
-    size_t compared = 0, dark = 0;
-    for (bool early : {true, false}) {
-        MethodRun plain(scene, assets, "volume-raymarch", {{"flatten_lights", false}, {"early_stop", early}});
-        MethodRun flat(scene, assets, "volume-raymarch", {{"flatten_lights", true}, {"early_stop", early}});
-        const auto a = plain.get<uint32_t>("light_visibility"), b = flat.get<uint32_t>("light_visibility");
-        ASSERT_EQ(a.size(), b.size());
-        for (size_t i = 0; i < a.size(); ++i) {
-            ASSERT_EQ(a[i], b[i]) << "word " << i << (early ? " with" : " without") << " early stop";
-            for (int k = 0; k < 4; ++k) dark += ((a[i] >> (8 * k)) & 255u) < 200u;
-        }
-        compared += a.size();
-    }
-    EXPECT_GT(compared, 10000u);
-    EXPECT_GT(dark, 1000u) << "the test needs shadowed bytes";
-}
-
 TEST(VolumeRaymarch, StartOffsetReducesSelfOcclusion) {
     Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=256"});
     SceneAssets assets = load_assets(scene);
