@@ -157,26 +157,46 @@ TEST(RasterRule32, RasterBoxHoldsEveryHit) {
                 double(old_area) / double(hair_hits), on_edge);
 }
 
+// A random segment and the raster's box of it for the column-exit tests: hair-like (up to
+// 40 px, many below a pixel), every 50th of zero length, every 100th long and thick (shifted
+// edge functions; its box cut to 200 px), every 37th horizontal or vertical (a condition flat
+// over the rows), and every third box clipped at its top left as the screen and tiles clip it.
+namespace {
+struct BoxedSegment {
+    glm::ivec2 a, b;
+    int r, s;
+    PixelBox box;
+};
+BoxedSegment random_boxed_segment(std::mt19937& rng, int i) {
+    std::uniform_int_distribution<int> pos(-64 * 16, 600 * 16), dir(-40 * 16, 40 * 16), width(0, 600), win(-8, 8);
+    BoxedSegment g;
+    g.a = glm::ivec2(pos(rng), pos(rng));
+    g.b = g.a + glm::ivec2(dir(rng), dir(rng)) / (1 + i % 7);
+    g.r = width(rng) / (1 + i % 5);
+    if (i % 50 == 0) g.b = g.a;
+    if (i % 100 == 1) {
+        g.b = g.a + glm::ivec2(dir(rng), dir(rng)) * 90;
+        g.r = width(rng) * 600;
+    }
+    if (i % 37 == 2) g.b.y = g.a.y;
+    if (i % 37 == 3) g.b.x = g.a.x;
+    g.s = rule32_shift(g.a, g.b, g.r);
+    g.box = raster_box(g.a, g.b, g.r, g.s > 0);
+    if (i % 3 == 0) g.box.lo += glm::ivec2(std::max(win(rng), 0), std::max(win(rng), 0));
+    if (g.s > 0) g.box.hi = glm::min(g.box.hi, g.box.lo + 200);
+    return g;
+}
+}  // namespace
+
 // Column exit 2's bound (rule32_lead_rows): a column's first hit row is at least the previous
 // column's first hit row plus the bound, when that hit was below the box's top row. Checked
 // against every pixel of the box of random segments, the raster's box clipped by random
 // windows as the screen and the tiles clip it.
 TEST(RasterRule32, LeadRowsNeverSkipAHit) {
     std::mt19937 rng(13);
-    std::uniform_int_distribution<int> pos(-64 * 16, 600 * 16), dir(-40 * 16, 40 * 16), width(0, 600), win(-8, 8);
     size_t columns = 0, bounded = 0, skipped_rows = 0, violations = 0;
     for (int i = 0; i < 20000; ++i) {
-        glm::ivec2 a(pos(rng), pos(rng));
-        glm::ivec2 b = a + glm::ivec2(dir(rng), dir(rng)) / (1 + i % 7);
-        int r = width(rng) / (1 + i % 5);
-        if (i % 100 == 0) {  // long and thick
-            b = a + glm::ivec2(dir(rng), dir(rng)) * 90;
-            r = width(rng) * 600;
-        }
-        const int s = rule32_shift(a, b, r);
-        PixelBox box = raster_box(a, b, r, s > 0);
-        if (i % 3 == 0) box.lo += glm::ivec2(std::max(win(rng), 0), std::max(win(rng), 0));  // clipped
-        if (s > 0) box.hi = glm::min(box.hi, box.lo + 200);
+        const auto [a, b, r, s, box] = random_boxed_segment(rng, i);
         const int w = box.hi.x - box.lo.x + 1, h = box.hi.y - box.lo.y + 1;
         if (w <= 0 || h <= 0) continue;
         Rule32 rule = rule32_setup(a, b, 0u, 0u, r, s);
@@ -210,23 +230,9 @@ TEST(RasterRule32, LeadRowsNeverSkipAHit) {
 // on hair-like, long and thick random segments in clipped boxes.
 TEST(RasterRule32, SpanRowsAreExactlyEachColumnsHits) {
     std::mt19937 rng(17);
-    std::uniform_int_distribution<int> pos(-64 * 16, 600 * 16), dir(-40 * 16, 40 * 16), width(0, 600), win(-8, 8);
     size_t columns = 0, hit_columns = 0, hits = 0, wrong = 0;
     for (int i = 0; i < 20000; ++i) {
-        glm::ivec2 a(pos(rng), pos(rng));
-        glm::ivec2 b = a + glm::ivec2(dir(rng), dir(rng)) / (1 + i % 7);
-        int r = width(rng) / (1 + i % 5);
-        if (i % 50 == 0) b = a;  // zero length
-        if (i % 100 == 1) {      // long and thick
-            b = a + glm::ivec2(dir(rng), dir(rng)) * 90;
-            r = width(rng) * 600;
-        }
-        if (i % 37 == 2) b.y = a.y;  // horizontal and vertical: a condition flat over the rows
-        if (i % 37 == 3) b.x = a.x;
-        const int s = rule32_shift(a, b, r);
-        PixelBox box = raster_box(a, b, r, s > 0);
-        if (i % 3 == 0) box.lo += glm::ivec2(std::max(win(rng), 0), std::max(win(rng), 0));  // clipped
-        if (s > 0) box.hi = glm::min(box.hi, box.lo + 200);
+        const auto [a, b, r, s, box] = random_boxed_segment(rng, i);
         const int w = box.hi.x - box.lo.x + 1, h = box.hi.y - box.lo.y + 1;
         if (w <= 0 || h <= 0) continue;
         Rule32 rule = rule32_setup(a, b, 0u, 0u, r, s);

@@ -13,14 +13,9 @@ using strandlab::test::scene_path;
 
 TEST(RasterWork, ColumnExitsTestFewerPixelsAndFindTheSameHits) {
     FrameRun run(scene_path("small.json"), {"resolution=192,160"});
-    auto models = run.get<shader::ModelGpu>("models");
-    models.resize(run.renderer->setup().models.size());
-    auto placement = run.get<shader::ModelAtlasGpu>("model_atlas");
-    placement.resize(models.size());
-    auto clip = run.get<shader::ClipVertex>("clip_vertices");
-    auto flags = run.get<uint32_t>("vertex_flags");
-    const auto& setup = run.renderer->setup();
-    CpuRasterInput in{setup.resolution, setup.atlas_pixels, &models, &placement, &clip, &flags, nullptr, true};
+    const test::RasterInputs inputs = test::read_raster_inputs(run);
+    const auto& models = inputs.models;
+    CpuRasterInput in = inputs.input(run.renderer->setup(), true);
     std::vector<std::vector<uint32_t>> lists(models.size());
     for (size_t m = 0; m < models.size(); ++m)
         for (uint32_t s = 0; s < models[m].vertices.y; ++s) lists[m].push_back(s);  // every segment, in order
