@@ -44,10 +44,6 @@ ParamTable VolumeRaymarchMethod::parameters() const {
                                       "strand's segments before their atomic (fewer atomics; the same density to the bit)"),
             flag("early_stop", true, "stop a march once its transmittance rounds to 0 in 8 bits"),
             flag("share_directions", true, "lights whose shadow rays coincide (one direction, or one position) march once"),
-            choice("march_order", "list", {"list", "across_strands"},
-                   "the vertices a warp marches together: consecutive entries of the vertex list (a strand from root to "
-                   "tip), or the same vertex of 32 neighbouring strands (entries a strand's vertex count apart); the "
-                   "same bytes"),
             text("dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)")};
 }
 
@@ -77,7 +73,6 @@ public:
                  bool early_stop, bool share)
         : Pass(ctx),
           offset_(start_offset),
-          across_(false),
           // The atlas variant samples the image `density_atlas`, the other reads the buffer `density`.
           prog_(program(atlas ? "volume_raymarch_atlas" : "volume_raymarch_lights",
                         {steps, uint32_t(early_stop), uint32_t(share), environment_steps ? environment_steps : steps,
@@ -85,19 +80,11 @@ public:
                          std::bit_cast<uint32_t>(environment_cone), uint32_t(cone_blend), cone_model})) {}
     std::string name() const override { return "volume_raymarch"; }
     void record(PassContext& pc) override {
-        for (uint32_t m = 0; m < pc.setup.models.size(); ++m) {
-            // A groom's mean vertices a strand (a strand of n vertices has n - 1 segments).
-            const ModelInfo& mi = pc.setup.models[m];
-            uint32_t strands = mi.vertex_count - std::min(mi.segment_count, mi.vertex_count);
-            uint32_t order = across_ && strands ? (mi.vertex_count + strands / 2) / strands : 0;
-            dispatch_listed(pc, prog_, shader::RaymarchPush{m, offset_, order}, m);
-        }
+        for (uint32_t m = 0; m < pc.setup.models.size(); ++m) dispatch_listed(pc, prog_, shader::RaymarchPush{m, offset_}, m);
     }
-    void set_across(bool across) { across_ = across; }
 
 private:
     float offset_;
-    bool across_;
     const gpu::Program& prog_;
 };
 }  // namespace
@@ -106,15 +93,13 @@ std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     std::vector<PassPtr> p;
     p.push_back(volume_.make_pass(ctx, params_["merge_splat"].get<bool>()));
     if (atlas_) p.push_back(volume_.make_atlas_pass(ctx));
-    auto march = std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
+    p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
                                                params_["environment_steps"].get<uint32_t>(), params_["step_growth"].get<float>(),
                                                params_["environment_step_growth"].get<float>(), cone_,
                                                params_["cone_blend"].get<bool>(), cone_model_,
                                                params_["start_offset"].get<float>(),
                                                atlas_, params_["early_stop"].get<bool>(),
-                                               params_["share_directions"].get<bool>());
-    march->set_across(params_["march_order"].get<std::string>() == "across_strands");
-    p.push_back(std::move(march));
+                                               params_["share_directions"].get<bool>()));
     return p;
 }
 

@@ -9,10 +9,6 @@
 // EARLY_STOP a march stops once its result rounds to 0 in 8 bits. With SHARE_DIRECTIONS a
 // light whose rays are another's (directional lights of one direction, point and spot lights
 // at one position, marched alike) takes that light's result unmarched.
-// With pc.order = n > 1 (march_order across_strands, n the groom's vertices a strand) the 32
-// lanes of a warp take list entries n apart, the same vertex of 32 neighbouring strands, whose
-// rays cross alike (a strand's root and tip march unalike), blocks of 32 n entries transposed;
-// every byte the same.
 // Output: light_visibility, 4 x unorm8 per uint.
 // Included by volume_raymarch_lights.comp.glsl (density from the buffer) and
 // volume_raymarch_atlas.comp.glsl (DENSITY_ATLAS: from the 3D image, hardware trilinear).
@@ -74,13 +70,8 @@ void main() {
         barrier();
     }
     ModelGpu m = models[pc.model];
-    uint k = gl_GlobalInvocationID.x;
-    if (pc.order > 1u) {
-        uint block = 32u * pc.order, base = k - k % block;
-        if (base + block <= vertex_list_args[pc.model].w) k = base + (k - base) % 32u * pc.order + (k - base) / 32u;
-    }
     uint i;
-    if (!listed_vertex_at(pc.model, m.render.x, k, i)) return;
+    if (!listed_vertex(pc.model, m.render.x, i)) return;
     uint v = m.vertices.x + i;
     vec3 p = positions[v].xyz;
     uint stride = m.vertices.z;

@@ -64,7 +64,6 @@ struct DensityResolvePush {
 struct RaymarchPush {
     uint model;
     float start_offset;
-    uint order;  // > 1: a warp's lanes take list entries `order` apart (volume_raymarch.glsl)
 };
 
 // probes_trace.comp.glsl.

@@ -16,14 +16,12 @@ layout(std430, binding = VERTEX_LIST_BINDING + 1) readonly buffer VertexListArgs
 
 // This invocation's listed vertex of `model` (model-local index), false past the list's end;
 // `first_slot` is the model's ModelGpu.render.x (the list is a drawn-vertex buffer).
-bool listed_vertex_at(uint model, uint first_slot, uint k, out uint i) {
+bool listed_vertex(uint model, uint first_slot, out uint i) {
+    uint k = gl_GlobalInvocationID.x;
     i = 0u;
     if (k >= vertex_list_args[model].w) return false;
     i = vertex_list[first_slot + k];
     return true;
-}
-bool listed_vertex(uint model, uint first_slot, out uint i) {
-    return listed_vertex_at(model, first_slot, gl_GlobalInvocationID.x, i);
 }
 #endif
 #endif

@@ -373,24 +373,6 @@ TEST(VolumeRaymarch, GrowingStepsConvergeFasterInsideTheHair) {
     EXPECT_LT(err_grown, 0.8 * err_even);
 }
 
-// march_order across_strands hands a warp the same vertex of 32 neighbouring strands instead
-// of a strand's consecutive vertices: a permutation of the lanes, so every byte is the same
-// (blocks of 32 strands transposed, the last partial block in list order).
-TEST(VolumeRaymarch, MarchOrderAcrossStrandsWritesTheSameBytes) {
-    Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=1000"});
-    SceneAssets assets = load_assets(scene);
-    MethodRun list(scene, assets, "volume-raymarch", {{"march_order", "list"}});
-    MethodRun across(scene, assets, "volume-raymarch", {{"march_order", "across_strands"}});
-    const auto a = list.get<uint32_t>("light_visibility"), b = across.get<uint32_t>("light_visibility");
-    ASSERT_EQ(a.size(), b.size());
-    size_t shadowed = 0;
-    for (size_t i = 0; i < a.size(); ++i) {
-        ASSERT_EQ(a[i], b[i]) << "word " << i;
-        shadowed += (a[i] & 255u) < 200u;
-    }
-    EXPECT_GT(shadowed, 500u) << "the test needs shadowed vertices";
-}
-
 TEST(VolumeRaymarch, StartOffsetReducesSelfOcclusion) {
     Scene scene = load_scene(scene_path("small.json"), {"resolution=64,64", "grooms[0].procedural.strands=256"});
     SceneAssets assets = load_assets(scene);

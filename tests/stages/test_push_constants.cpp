@@ -115,7 +115,7 @@ TEST(Descriptors, ReflectedTypesAndABufferForASamplerIsRefused) {
     gpu::Buffer img = gpu::create_image3d(ctx, {4, 4, 4}, VK_FORMAT_R32_SFLOAT, 4, "img");
     EXPECT_EQ(img.size, 256u);
     VkCommandBuffer cmd = gpu::begin_commands(ctx);
-    const shader::RaymarchPush push{0, 0.f, 0u};
+    const shader::RaymarchPush push{0, 0.f};
     EXPECT_NO_THROW(gpu::dispatch_push(ctx, cmd, atlas, {&buf, &buf, &buf, &buf, &img, &buf, &buf, &buf}, push, 0));
     std::string what;
     try {
