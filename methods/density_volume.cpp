@@ -80,8 +80,8 @@ void DensityVolume::prepare(MethodSetup& s, uint32_t resolution, float cone, uin
 namespace {
 class DensityPass : public Pass {
 public:
-    DensityPass(gpu::Context& ctx, std::vector<DensityGridGpu> grids, bool merge, bool shared)
-        : Pass(ctx), grids_(std::move(grids)), splat_(program("density_splat", {uint32_t(merge), uint32_t(merge && shared)})),
+    DensityPass(gpu::Context& ctx, std::vector<DensityGridGpu> grids, bool merge)
+        : Pass(ctx), grids_(std::move(grids)), splat_(program("density_splat", {uint32_t(merge)})),
           resolve_(program("density_resolve")) {
         touches({}, {"density"});  // cleared here
     }
@@ -130,8 +130,8 @@ private:
 };
 }  // namespace
 
-PassPtr DensityVolume::make_pass(gpu::Context& ctx, bool merge_splat, bool shared_sums) const {
-    return std::make_unique<DensityPass>(ctx, grids_, merge_splat, shared_sums);
+PassPtr DensityVolume::make_pass(gpu::Context& ctx, bool merge_splat) const {
+    return std::make_unique<DensityPass>(ctx, grids_, merge_splat);
 }
 
 namespace {

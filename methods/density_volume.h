@@ -46,8 +46,7 @@ public:
     // merge_splat the overlapping deposits of a segment's steps, and of a strand's consecutive
     // segments, are added before their atomic (the same bits, fewer atomics:
     // shaders/methods/density_splat.comp.glsl).
-    // shared_sums (with merge_splat): each workgroup adds its deposits in shared memory first.
-    PassPtr make_pass(gpu::Context& ctx, bool merge_splat = true, bool shared_sums = false) const;
+    PassPtr make_pass(gpu::Context& ctx, bool merge_splat = true) const;
     // The 3D image `density_atlas` that holds every grid at its atlas_origin (density x voxel
     // size, crossings per voxel length: in range at any scene scale), for the texture unit's
     // trilinear filter: R32_SFLOAT, or R16_SFLOAT with `half` (clamped to its largest, 65504);

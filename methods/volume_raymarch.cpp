@@ -42,8 +42,6 @@ ParamTable VolumeRaymarchMethod::parameters() const {
                                       "training scenes: the same error, 0.80x the march on an H200)"),
             flag("merge_splat", true, "the density splat adds the overlapping deposits of a segment's steps and of a "
                                       "strand's segments before their atomic (fewer atomics; the same density to the bit)"),
-            flag("splat_shared", false, "with merge_splat: each workgroup adds its deposits in a hash table in shared memory "
-                                        "before one atomic a voxel (the same density to the bit)"),
             flag("early_stop", true, "stop a march once its transmittance rounds to 0 in 8 bits"),
             flag("share_directions", true, "lights whose shadow rays coincide (one direction, or one position) march once"),
             text("dump_vdb", "", "write the density grids to this OpenVDB file after the frames (full binary only)")};
@@ -93,7 +91,7 @@ private:
 
 std::vector<PassPtr> VolumeRaymarchMethod::passes(gpu::Context& ctx) {
     std::vector<PassPtr> p;
-    p.push_back(volume_.make_pass(ctx, params_["merge_splat"].get<bool>(), params_["splat_shared"].get<bool>()));
+    p.push_back(volume_.make_pass(ctx, params_["merge_splat"].get<bool>()));
     if (atlas_) p.push_back(volume_.make_atlas_pass(ctx));
     p.push_back(std::make_unique<RaymarchPass>(ctx, params_["steps"].get<uint32_t>(),
                                                params_["environment_steps"].get<uint32_t>(), params_["step_growth"].get<float>(),

@@ -9,10 +9,6 @@
 // that lane holds the strand's next segment, whose first step adds the overlapping ones. Each
 // deposit is rounded to fixed point as before and integer sums do not depend on their order,
 // so every voxel's value is the same to the bit, with fewer atomics.
-// With SHARED_SUM (and MERGE) a workgroup adds its deposits in a hash table in shared memory
-// first (neighbouring strands' segments share voxels) and adds each voxel's sum to the grid
-// with one atomic; a deposit that finds no slot in SHARED_PROBES tries goes to the grid
-// directly. Integer sums: the same bits again.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_shuffle : require
@@ -21,11 +17,6 @@
 #include "methods/density_grid.h"
 layout(local_size_x = 128) in;
 layout(constant_id = 0) const bool MERGE = true;
-layout(constant_id = 1) const bool SHARED_SUM = false;
-const uint SHARED_SLOTS = 1024u;  // 8 KiB of keys and sums, 8 a lane
-const uint SHARED_PROBES = 8u;
-shared uint s_key[SHARED_SLOTS];  // density index + 1, 0: free
-shared uint s_sum[SHARED_SLOTS];
 
 layout(std430, binding = 0) readonly buffer Models { ModelGpu models[]; };
 layout(std430, binding = 1) readonly buffer Positions { vec4 positions[]; };
@@ -40,18 +31,7 @@ void deposit_fixed(DensityGridGpu g, ivec3 c, uint q) {
     if (q == 0u) return;
     if (any(lessThan(c, ivec3(0))) || any(greaterThanEqual(c, ivec3(g.dims_offset.xyz)))) return;  // outside: dropped
     uvec3 u = uvec3(c);
-    uint idx = g.dims_offset.w + u.x + g.dims_offset.x * (u.y + g.dims_offset.y * u.z);
-    if (SHARED_SUM) {
-        uint h = (idx * 2654435761u) >> 22;  // Knuth's multiplicative hash, 10 bits: SHARED_SLOTS
-        for (uint t = 0u; t < SHARED_PROBES; ++t, h = (h + 1u) & (SHARED_SLOTS - 1u)) {
-            uint k = atomicCompSwap(s_key[h], 0u, idx + 1u);
-            if (k == 0u || k == idx + 1u) {
-                atomicAdd(s_sum[h], q);
-                return;
-            }
-        }
-    }
-    atomicAdd(density[idx], q);
+    atomicAdd(density[g.dims_offset.w + u.x + g.dims_offset.x * (u.y + g.dims_offset.y * u.z)], q);
 }
 
 ivec3 corner(int k) { return ivec3(k & 1, (k >> 1) & 1, k >> 2); }
@@ -113,17 +93,16 @@ void splat_separate(DensityGridGpu g, Segment sg) {
     }
 }
 
-// SHARED_SUM: the workgroup's sums, one atomic a voxel.
-void flush_shared() {
-    barrier();
-    for (uint s = gl_LocalInvocationID.x; s < SHARED_SLOTS; s += gl_WorkGroupSize.x) {
-        uint k = s_key[s];
-        if (k != 0u) atomicAdd(density[k - 1u], s_sum[s]);
+void main() {
+    ModelGpu m = models[pc.model];
+    uint i = gl_GlobalInvocationID.x;
+    DensityGridGpu g = grids[m.vertices.w];
+    uint v = m.vertices.x + i;
+    Segment sg = segment(m, g, v, i < m.vertices.y);
+    if (!MERGE) {
+        if (sg.live) splat_separate(g, sg);
+        return;
     }
-}
-
-// The merged splat of lane's segment sg (every lane of the subgroup calls it: shuffles).
-void splat_merged(DensityGridGpu g, uint v, Segment sg) {
     // Every lane runs to the shuffles below (no early return): front holds what the first
     // step leaves unmerged (at front_at), held the last step's deposits (at held_at).
     uint front[8], held[8];
@@ -173,25 +152,4 @@ void splat_merged(DensityGridGpu g, uint v, Segment sg) {
         }
     }
     for (int k = 0; k < 8; ++k) deposit_fixed(g, front_at + corner(k), front[k]);
-}
-
-void main() {
-    ModelGpu m = models[pc.model];
-    uint i = gl_GlobalInvocationID.x;
-    DensityGridGpu g = grids[m.vertices.w];
-    uint v = m.vertices.x + i;
-    Segment sg = segment(m, g, v, i < m.vertices.y);
-    if (!MERGE) {
-        if (sg.live) splat_separate(g, sg);
-        return;
-    }
-    if (SHARED_SUM) {  // every lane to the barriers
-        for (uint s = gl_LocalInvocationID.x; s < SHARED_SLOTS; s += gl_WorkGroupSize.x) {
-            s_key[s] = 0u;
-            s_sum[s] = 0u;
-        }
-        barrier();
-    }
-    splat_merged(g, v, sg);
-    if (SHARED_SUM) flush_shared();
 }

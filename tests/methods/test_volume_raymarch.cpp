@@ -700,8 +700,7 @@ TEST(VolumeRaymarch, LightsSharingADirectionMarchOnceWithTheSameResult) {
 // is the same integer, so the density is the same to the bit, on segments many voxels long
 // along an axis, diagonal and reaching out of the grid (dropped there in both), and on a real
 // groom with several steps a segment and with one. A merge that lost, doubled or misplaced a
-// held deposit moves whole voxels. The same with splat_shared, the workgroup's sums in shared
-// memory first.
+// held deposit moves whole voxels.
 TEST(DensityVolume, MergedSplatGivesTheSameDensityToTheBit) {
     Custom c;
     c.strand({-0.05f, 1.6f, 0.0f}, {0.05f, 1.6f, 0.0f}, 3, 2e-4f);
@@ -717,20 +716,18 @@ TEST(DensityVolume, MergedSplatGivesTheSameDensityToTheBit) {
     // 0: the custom strands; 1: small.json, a few steps a segment; 2: small.json with voxels
     // longer than its segments (one step each, merged across segments only).
     for (int scene = 0; scene < 3; ++scene) {
-        std::vector<VoxelGrid> g[3];
-        for (int mode = 0; mode < 3; ++mode) {  // separate, merged, merged with shared sums
+        std::vector<VoxelGrid> g[2];
+        for (int merge = 0; merge < 2; ++merge) {
             MethodRun run(scene ? small : c.scene, scene ? small_assets : c.assets, "volume-raymarch",
-                          {{"grid_resolution", scene == 2 ? 12 : 96}, {"merge_splat", mode >= 1}, {"splat_shared", mode == 2}});
-            g[mode] = run.volume().download(context(), run.renderer->resources());
+                          {{"grid_resolution", scene == 2 ? 12 : 96}, {"merge_splat", merge == 1}});
+            g[merge] = run.volume().download(context(), run.renderer->resources());
         }
+        ASSERT_EQ(g[0].size(), g[1].size());
         double total = 0;
-        for (int mode = 1; mode < 3; ++mode) {
-            ASSERT_EQ(g[0].size(), g[mode].size());
-            for (size_t i = 0; i < g[0].size(); ++i)
-                ASSERT_EQ(g[0][i].values, g[mode][i].values) << "scene " << scene << " grid " << i << " mode " << mode;
-        }
-        for (size_t i = 0; i < g[0].size(); ++i)
+        for (size_t i = 0; i < g[0].size(); ++i) {
+            ASSERT_EQ(g[0][i].values, g[1][i].values) << "scene " << scene << " grid " << i;
             for (float v : g[0][i].values) total += v;
+        }
         EXPECT_GT(total, 0.0);
     }
     // The custom strands' segments span many voxels, so their steps do overlap; small.json's
