@@ -79,7 +79,7 @@ void run_raster_bench(const BenchRequest& req) {
     {
         auto state = gpu::download<uint32_t>(ctx, res.get("cull_state"));
         for (size_t m = 0; m < setup.models.size(); ++m) {
-            visible += state[shader::CULL_HEADER_UINTS + m * 8 + 3];
+            visible += state[cull_visible_index(uint32_t(m))];
             total += setup.models[m].segment_count;
         }
     }
@@ -346,14 +346,10 @@ void run_raster_bench(const BenchRequest& req) {
     // lanes are (a warp steps until its busiest lane is done), in the device's subgroups and
     // in warps of 32.
     {
-        auto models = gpu::download<shader::ModelGpu>(ctx, res.get("models"));
-        models.resize(setup.models.size());
-        auto placement = gpu::download<shader::ModelAtlasGpu>(ctx, res.get("model_atlas"));
-        placement.resize(models.size());
-        auto clip = gpu::download<shader::ClipVertex>(ctx, res.get("clip_vertices"));
-        auto flags = gpu::download<uint32_t>(ctx, res.get("vertex_flags"));
+        const CpuRasterFrame frame = read_cpu_raster_frame(ctx, res, setup);
+        const auto& models = frame.models;
         auto state = gpu::download<uint32_t>(ctx, res.get("cull_state"));
-        CpuRasterInput in{setup.resolution, setup.atlas_pixels, &models, &placement, &clip, &flags, nullptr, true};
+        const CpuRasterInput in = frame.input(true);
         const uint32_t def_exit = shipped_raster_variant(true).column_exit;
         std::vector<uint32_t> warps{std::max(ctx.subgroup_size, 1u)};
         if (warps[0] != 32) warps.push_back(32);
@@ -361,7 +357,7 @@ void run_raster_bench(const BenchRequest& req) {
             auto all = gpu::download<uint32_t>(ctx, res.get(list));
             std::vector<std::vector<uint32_t>> lists(models.size());
             for (size_t m = 0; m < models.size(); ++m) {
-                const uint32_t n = state[shader::CULL_HEADER_UINTS + m * 8 + 3], first = models[m].render.x;
+                const uint32_t n = state[cull_visible_index(uint32_t(m))], first = models[m].render.x;
                 if (size_t(first) + n > all.size()) fail("internal: bench raster: {} is shorter than its lists", list);
                 lists[m].assign(all.begin() + first, all.begin() + first + n);
             }

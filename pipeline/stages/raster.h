@@ -78,5 +78,7 @@ void record_raster(PassContext& pc, const gpu::Program& prog, const gpu::Buffer*
 inline VkDeviceSize cull_args_offset(uint32_t m) {
     return VkDeviceSize(shader::CULL_HEADER_UINTS) * 4 + VkDeviceSize(m) * sizeof(shader::CullModelGpu);
 }
+// Index of model m's visible segment count (CullModelGpu.args.w) in `cull_state` read as uints.
+inline size_t cull_visible_index(uint32_t m) { return cull_args_offset(m) / 4 + 3; }
 
 }  // namespace strandlab

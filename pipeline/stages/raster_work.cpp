@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "pipeline/core/error.h"
-#include "shared/atlas_math.h"
 #include "shared/raster_math.h"
 #include "shared/raster_rule32.h"
 
@@ -65,37 +64,16 @@ RasterWork raster_work(const CpuRasterInput& in, const std::vector<std::vector<u
     if (column_exit > 0 && !in.rule32) fail("internal: raster_work: the column exit needs the 32-bit rule");
     if (warp == 0) fail("internal: raster_work: a warp of 0 lanes");
     RasterWork out;
-    const auto& clip = *in.clip;
     for (size_t slot = 0; slot < in.models->size() && slot < lists.size(); ++slot) {
-        const ModelGpu& m = (*in.models)[slot];
-        const ModelAtlasGpu& place = (*in.model_atlas)[slot];
-        if (place.atlas.z == 0) continue;
-        const uint32_t shift = place.atlas.y;
-        const glm::uvec4 tr = place.tile_rect;
-        const glm::ivec2 rect_lo(tr.x * ATLAS_TILE, tr.y * ATLAS_TILE);
-        glm::ivec2 rect_hi(int((tr.x + tr.z) * ATLAS_TILE) - 1, int((tr.y + tr.w) * ATLAS_TILE) - 1);
-        rect_hi = glm::min(rect_hi, glm::ivec2((int(in.resolution.x) - 1) >> shift, (int(in.resolution.y) - 1) >> shift));
         const std::vector<uint32_t>& list = lists[slot];
         for (size_t w0 = 0; w0 < list.size(); w0 += warp) {
             uint64_t busiest = 0;
             for (size_t i = w0; i < std::min(list.size(), w0 + warp); ++i) {
-                const uint32_t seg = list[i];
-                if (seg >= m.vertices.y) fail("internal: raster_work: segment {} of model {} beyond its {}", seg, slot, m.vertices.y);
-                const uint32_t v = m.vertices.x + seg, stride = std::max(m.draw.x, 1u), f0 = (*in.vertex_flags)[v];
-                const uint32_t span =
-                    segment_span(stride, f0, (stride > 1 && (f0 & VERTEX_HAS_NEXT)) ? (*in.vertex_flags)[v + 1] : 0u);
-                if (span == 0) continue;
-                const uint32_t first = m.render.x + seg;
-                const glm::ivec4 c0 = clip_data(clip[first]), c1 = clip_data(clip[first + span]);
-                if (!((c0.z >> 16) & 1) || !((c1.z >> 16) & 1)) continue;
-                const glm::ivec2 a(c0.x >> shift, c0.y >> shift), b(c1.x >> shift, c1.y >> shift);
-                const int r = segment_half_width(c0.w, c1.w, shift);
-                const int rule_shift = in.rule32 ? rule32_shift(a, b, r) : 0;
-                const PixelBox box = raster_box(a, b, r, rule_shift > 0);
-                const glm::ivec2 lo = glm::max(box.lo, rect_lo), hi = glm::min(box.hi, rect_hi);
-                if (hi.x < lo.x || hi.y < lo.y) continue;
-                const LaneWork lw = segment_work(a, b, uint32_t(c0.z) & 0xFFFFu, uint32_t(c1.z) & 0xFFFFu, r, lo, hi,
-                                                 rule_shift, in.rule32, column_exit);
+                if (list[i] >= (*in.models)[slot].vertices.y)
+                    fail("internal: raster_work: segment {} of model {} beyond its {}", list[i], slot, (*in.models)[slot].vertices.y);
+                CpuSegment g;
+                if (!cpu_segment(in, slot, list[i], g)) continue;
+                const LaneWork lw = segment_work(g.a, g.b, g.da, g.db, g.r, g.lo, g.hi, g.rule_shift, in.rule32, column_exit);
                 ++out.segments;
                 out.tests += lw.tests;
                 out.hits += lw.hits;

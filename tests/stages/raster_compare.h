@@ -11,27 +11,8 @@
 
 namespace strandlab::test {
 
-// The CPU rasterizer's inputs as a run's GPU left them, read back after the frame.
-struct RasterInputs {
-    std::vector<shader::ModelGpu> models;
-    std::vector<shader::ModelAtlasGpu> placement;
-    std::vector<shader::ClipVertex> clip;
-    std::vector<uint32_t> flags;
-    std::vector<float> depth;
-    CpuRasterInput input(const FrameSetup& setup, bool rule32) const {
-        return {setup.resolution, setup.atlas_pixels, &models, &placement, &clip, &flags, &depth, rule32};
-    }
-};
-inline RasterInputs read_raster_inputs(FrameRun& run) {
-    RasterInputs r;
-    r.models = run.get<shader::ModelGpu>("models");
-    r.models.resize(run.renderer->setup().models.size());
-    r.placement = run.get<shader::ModelAtlasGpu>("model_atlas");
-    r.placement.resize(r.models.size());
-    r.clip = run.get<shader::ClipVertex>("clip_vertices");
-    r.flags = run.get<uint32_t>("vertex_flags");
-    r.depth = run.get<float>("mesh_depth");
-    return r;
+inline CpuRasterFrame read_raster_inputs(FrameRun& run) {
+    return read_cpu_raster_frame(*run.ctx, run.renderer->resources(), run.renderer->setup());
 }
 
 struct AtlasComparison {
@@ -61,7 +42,7 @@ inline AtlasComparison compare_atlas(const std::vector<uint32_t>& gpu_atlas, con
 }
 
 inline Comparison compare(FrameRun& run, uint32_t alpha_degree) {
-    const RasterInputs in = read_raster_inputs(run);
+    const CpuRasterFrame in = read_raster_inputs(run);
     const auto& models = in.models;
     const auto& placement = in.placement;
     const auto& clip = in.clip;
@@ -69,7 +50,7 @@ inline Comparison compare(FrameRun& run, uint32_t alpha_degree) {
     const auto& depth = in.depth;
     auto gpu_atlas = run.get<uint32_t>("atlas");
     const auto& setup = run.renderer->setup();
-    CpuAtlas cpu = cpu_raster(in.input(setup, kRasterRule32));
+    CpuAtlas cpu = cpu_raster(in.input(kRasterRule32));
     Comparison c;
     static_cast<AtlasComparison&>(c) = compare_atlas(gpu_atlas, cpu);
     auto shaded = run.renderer->read_shaded();

@@ -134,6 +134,8 @@ TEST(RasterVariants, DownscaledAtlasSameAtlasBits) {
 }
 
 // Segments drawn with shifted edge functions (s > 0: longer than about 1,700 px).
+// (Every segment of the frame, whether or not its box reaches the model's rectangle: the
+// case's long segments mostly leave the screen.)
 size_t shifted_segments(const std::vector<shader::ModelGpu>& models, const std::vector<shader::ModelAtlasGpu>& placement,
                         const std::vector<shader::ClipVertex>& clip, const std::vector<uint32_t>& flags) {
     size_t n = 0;
@@ -165,9 +167,8 @@ TEST(RasterVariants, Rule32MatchesItsCpuTwin) {
         sets.insert(sets.end(), view.begin(), view.end());
         FrameRun run(scene_path("small.json"), sets);
         auto gpu_atlas = raster_with(run, {false, false, false, 0, true, 0}, nullptr);
-        const test::RasterInputs in = test::read_raster_inputs(run);
-        const auto& setup = run.renderer->setup();
-        CpuAtlas cpu = cpu_raster(in.input(setup, true));
+        const CpuRasterFrame in = test::read_raster_inputs(run);
+        CpuAtlas cpu = cpu_raster(in.input(true));
         test::AtlasComparison c = test::compare_atlas(gpu_atlas, cpu);
         size_t shifted = shifted_segments(in.models, in.placement, in.clip, in.flags);
         std::printf("%s: %zu layer entries, %zu segments with s > 0\n", view.back().c_str(), c.layer_entries, shifted);

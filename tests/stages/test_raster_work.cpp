@@ -13,9 +13,9 @@ using strandlab::test::scene_path;
 
 TEST(RasterWork, ColumnExitsTestFewerPixelsAndFindTheSameHits) {
     FrameRun run(scene_path("small.json"), {"resolution=192,160"});
-    const test::RasterInputs inputs = test::read_raster_inputs(run);
+    const CpuRasterFrame inputs = test::read_raster_inputs(run);
     const auto& models = inputs.models;
-    CpuRasterInput in = inputs.input(run.renderer->setup(), true);
+    CpuRasterInput in = inputs.input(true);
     std::vector<std::vector<uint32_t>> lists(models.size());
     for (size_t m = 0; m < models.size(); ++m)
         for (uint32_t s = 0; s < models[m].vertices.y; ++s) lists[m].push_back(s);  // every segment, in order

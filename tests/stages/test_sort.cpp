@@ -21,7 +21,7 @@ RenderOptions lists_kept() {
 
 uint32_t visible_count(FrameRun& run, uint32_t model) {
     auto state = run.get<uint32_t>("cull_state");
-    return state[shader::CULL_HEADER_UINTS + model * 8 + 3];
+    return state[cull_visible_index(model)];
 }
 
 uint32_t bucket_of(const std::vector<shader::ClipVertex>& clip, uint32_t v, glm::uvec2 res) {
