@@ -362,13 +362,15 @@ void run_raster_bench(const BenchRequest& req) {
                 lists[m].assign(all.begin() + first, all.begin() + first + n);
             }
             for (uint32_t warp : warps) {
-                const RasterWork d = raster_work(in, lists, def_exit, warp), e = raster_work(in, lists, 1, warp);
+                const RasterWork d = raster_work(in, lists, def_exit, warp), e = raster_work(in, lists, 1, warp),
+                                 l = raster_work(in, lists, 2, warp);
                 const double segs = double(std::max<uint64_t>(d.segments, 1));
                 std::cout << fmt::format(
                     "loop steps (CPU count), {} order, warps of {}: the default's {:.2f} a segment, lanes {:.0f}% busy; "
-                    "the column exit's {:.2f}, {:.0f}%; {:.2f} hits a segment\n",
+                    "the column exit's {:.2f}, {:.0f}%; with the lead skip {:.2f}, {:.0f}%; {:.2f} hits a segment\n",
                     std::string(list) == "cull_list" ? "cull" : "bucket", warp, double(d.tests) / segs, 100.0 * d.busy(),
-                    double(e.tests) / segs, 100.0 * e.busy(), double(d.hits) / segs);
+                    double(e.tests) / segs, 100.0 * e.busy(), double(l.tests) / segs, 100.0 * l.busy(),
+                    double(d.hits) / segs);
             }
         }
     }

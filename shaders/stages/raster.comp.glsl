@@ -301,12 +301,18 @@ void flattened_loop() {
 // (shared/raster_rule32.h, exact: RasterRule32.SpanRowsAreExactlyEachColumnsHits), stepped by
 // division-free quotient-remainder bounds from column to column; a lane steps its hits only,
 // one step for a column without, the rows above a column's first hit stepped over untested.
-void span_loop() {
-    Spans32 sp = rule32_spans(g_rule, g_col);
+// The current column's run of hits, g_cur at its first (or at the top, for a column without).
+ivec2 span_start(Spans32 sp) {
     ivec2 rows = rule32_span_rows(sp, g_rule, g_col, g_h);
     g_cur = g_col;
     if (rows.x <= rows.y)  // else rows.x may lie far below the box
         for (int r = 0; r < rows.x; ++r) g_cur = rule32_step_y(g_rule, g_cur);
+    return rows;
+}
+
+void span_loop() {
+    Spans32 sp = rule32_spans(g_rule, g_col);
+    ivec2 rows = span_start(sp);
     int i = 0, j = rows.x;
     while (i < g_w) {
         if (j <= rows.y) fragment(g_lo + ivec2(i, j), rule32_sample(g_rule, g_cur));
@@ -317,10 +323,7 @@ void span_loop() {
             ++i;
             g_col = rule32_step_x(g_rule, g_col);
             sp = rule32_spans_step(sp);
-            rows = rule32_span_rows(sp, g_rule, g_col, g_h);
-            g_cur = g_col;
-            if (rows.x <= rows.y)
-                for (int r = 0; r < rows.x; ++r) g_cur = rule32_step_y(g_rule, g_cur);
+            rows = span_start(sp);
             j = rows.x;
         }
     }
