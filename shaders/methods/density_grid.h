@@ -35,5 +35,14 @@ struct DensityGridGpu {
     uvec4 atlas_origin;  // xyz: texel of voxel (0,0,0) in the `density_atlas` 3D image; w: unused
 };
 
+// volume-raymarch's far field of the environment (methods/environment_far.glsl): per grid,
+// T towards each of the ENV_DIRECTIONS directions from the centre of every cell (a cube of
+// `environment_far_cell` voxels), four directions a texel in the RGBA 3D image
+// `environment_far`: the grid's first four directions in cells_z.z slices from texel z
+// cells_z.w, then a slice of zeros, then the other four.
+struct EnvironmentFarGridGpu {
+    uvec4 cells_z;  // xyz: cells per axis; w: texel z of the grid's first slice
+};
+
 SL_NAMESPACE_END
 #endif

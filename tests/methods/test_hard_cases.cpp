@@ -55,31 +55,36 @@ namespace {
 // probes' rows were re-measured on 2026-12-25 for its cones (`cone` 0.74, 12 steps; lower on
 // 14 of 17 cases, higher on very_thick_strands, camera_very_close and light_along_strands;
 // groom_4m_segments, re-run with STRANDLAB_HARD_CASES_SLOW=1 the same day: 100 -> 1.46).
+// volume-raymarch's rows were re-measured on 2026-12-25 for its environment far field
+// (`environment_near` 2, cells of 2 voxels: higher on 12 of 17 cases, by at most 18 %:
+// camera_very_far 0.000153 -> 0.000181, very_thick_strands 0.0134 -> 0.0149, atlas_overflow
+// 0.00514 -> 0.00575; lower on very_thin_strands 0.00335 -> 0.00288 and three others, and on
+// groom_4m_segments, with STRANDLAB_HARD_CASES_SLOW=1, 0.0448 -> 0.0103).
 struct Bound {
     double measured, bound;
 };
 const std::map<std::pair<std::string, std::string>, Bound> kMeasured = {
     {{"light_behind_hair", "unshadowed"}, {6.66, 9.9}},
     {{"light_behind_hair", "baked-sh"}, {0.221, 0.33}},
-    {{"light_behind_hair", "volume-raymarch"}, {0.195, 0.29}},
+    {{"light_behind_hair", "volume-raymarch"}, {0.198, 0.29}},
     {{"light_behind_hair", "deep-opacity"}, {0.0182, 0.027}},
     {{"light_behind_hair", "probes"}, {1.28, 1.9}},
 
     {{"grazing_light", "unshadowed"}, {0.0488, 0.073}},
     {{"grazing_light", "baked-sh"}, {0.00446, 0.0066}},
-    {{"grazing_light", "volume-raymarch"}, {0.00417, 0.0062}},
+    {{"grazing_light", "volume-raymarch"}, {0.00432, 0.0064}},
     {{"grazing_light", "deep-opacity"}, {0.00261, 0.0039}},
     {{"grazing_light", "probes"}, {0.00791, 0.011}},
 
     {{"light_inside_groom", "unshadowed"}, {0.0519, 0.077}},
     {{"light_inside_groom", "baked-sh"}, {0.0107, 0.016}},
-    {{"light_inside_groom", "volume-raymarch"}, {0.00524, 0.0078}},
+    {{"light_inside_groom", "volume-raymarch"}, {0.00556, 0.0083}},
     {{"light_inside_groom", "deep-opacity"}, {0.00309, 0.0046}},
     {{"light_inside_groom", "probes"}, {0.0112, 0.016}},
 
     {{"degenerate_strands", "unshadowed"}, {0.0246, 0.036}},
     {{"degenerate_strands", "baked-sh"}, {0.00238, 0.0035}},
-    {{"degenerate_strands", "volume-raymarch"}, {0.0118, 0.017}},
+    {{"degenerate_strands", "volume-raymarch"}, {0.0117, 0.017}},
     {{"degenerate_strands", "deep-opacity"}, {0.00253, 0.0037}},
     {{"degenerate_strands", "probes"}, {0.00423, 0.0063}},
 
@@ -91,55 +96,55 @@ const std::map<std::pair<std::string, std::string>, Bound> kMeasured = {
 
     {{"very_thin_strands", "unshadowed"}, {0.0556, 0.083}},
     {{"very_thin_strands", "baked-sh"}, {0.0135, 0.02}},
-    {{"very_thin_strands", "volume-raymarch"}, {0.00335, 0.005}},
+    {{"very_thin_strands", "volume-raymarch"}, {0.00288, 0.0043}},
     {{"very_thin_strands", "deep-opacity"}, {0.00171, 0.0025}},
     {{"very_thin_strands", "probes"}, {0.00973, 0.014}},
 
     {{"very_thick_strands", "unshadowed"}, {4.08, 6.1}},
     {{"very_thick_strands", "baked-sh"}, {0.018, 0.027}},
-    {{"very_thick_strands", "volume-raymarch"}, {0.0134, 0.02}},
+    {{"very_thick_strands", "volume-raymarch"}, {0.0149, 0.022}},
     {{"very_thick_strands", "deep-opacity"}, {0.11, 0.16}},
     {{"very_thick_strands", "probes"}, {0.0266, 0.039}},
 
     {{"extremely_dense", "unshadowed"}, {1.97, 2.9}},
     {{"extremely_dense", "baked-sh"}, {0.00451, 0.0067}},
-    {{"extremely_dense", "volume-raymarch"}, {0.0016, 0.0024}},
+    {{"extremely_dense", "volume-raymarch"}, {0.00163, 0.0024}},
     {{"extremely_dense", "deep-opacity"}, {0.000948, 0.0014}},
     {{"extremely_dense", "probes"}, {0.0198, 0.029}},
 
     {{"sh_ringing_one_sided_occluder", "unshadowed"}, {0.175, 0.26}},
     {{"sh_ringing_one_sided_occluder", "baked-sh"}, {0.0284, 0.042}},
-    {{"sh_ringing_one_sided_occluder", "volume-raymarch"}, {0.0122, 0.018}},
+    {{"sh_ringing_one_sided_occluder", "volume-raymarch"}, {0.0125, 0.018}},
     {{"sh_ringing_one_sided_occluder", "deep-opacity"}, {0.0071, 0.01}},
     {{"sh_ringing_one_sided_occluder", "probes"}, {0.0164, 0.024}},
 
     {{"camera_very_close", "unshadowed"}, {1.01, 1.5}},
     {{"camera_very_close", "baked-sh"}, {0.0352, 0.052}},
-    {{"camera_very_close", "volume-raymarch"}, {0.0475, 0.071}},
+    {{"camera_very_close", "volume-raymarch"}, {0.0479, 0.071}},
     {{"camera_very_close", "deep-opacity"}, {0.0141, 0.021}},
     {{"camera_very_close", "probes"}, {0.0211, 0.031}},
 
     {{"camera_very_far", "unshadowed"}, {0.00186, 0.0027}},
     {{"camera_very_far", "baked-sh"}, {0.000419, 0.00062}},
-    {{"camera_very_far", "volume-raymarch"}, {0.000153, 0.00022}},
+    {{"camera_very_far", "volume-raymarch"}, {0.000181, 0.00027}},
     {{"camera_very_far", "deep-opacity"}, {0.000144, 0.00021}},
     {{"camera_very_far", "probes"}, {0.000394, 0.00059}},
 
     {{"far_from_origin", "unshadowed"}, {0.0472, 0.07}},
     {{"far_from_origin", "baked-sh"}, {0.00456, 0.0068}},
-    {{"far_from_origin", "volume-raymarch"}, {0.00389, 0.0058}},
+    {{"far_from_origin", "volume-raymarch"}, {0.00398, 0.0059}},
     {{"far_from_origin", "deep-opacity"}, {0.00247, 0.0037}},
     {{"far_from_origin", "probes"}, {0.00782, 0.011}},
 
     {{"strands_crossing_near_plane", "unshadowed"}, {0.703, 1.0}},
     {{"strands_crossing_near_plane", "baked-sh"}, {0.058, 0.087}},
-    {{"strands_crossing_near_plane", "volume-raymarch"}, {0.0339, 0.05}},
+    {{"strands_crossing_near_plane", "volume-raymarch"}, {0.0324, 0.048}},
     {{"strands_crossing_near_plane", "deep-opacity"}, {0.0233, 0.034}},
     {{"strands_crossing_near_plane", "probes"}, {0.0346, 0.051}},
 
     {{"light_along_strands", "unshadowed"}, {0.22, 0.33}},
     {{"light_along_strands", "baked-sh"}, {0.0504, 0.075}},
-    {{"light_along_strands", "volume-raymarch"}, {0.0173, 0.025}},
+    {{"light_along_strands", "volume-raymarch"}, {0.0167, 0.025}},
     {{"light_along_strands", "deep-opacity"}, {0.00184, 0.0027}},
     {{"light_along_strands", "probes"}, {0.0174, 0.026}},
 
@@ -147,24 +152,24 @@ const std::map<std::pair<std::string, std::string>, Bound> kMeasured = {
     // strands that vanished at 4x are drawn, so every method differs more from exact.
     {{"atlas_overflow", "unshadowed"}, {0.0619, 0.092}},
     {{"atlas_overflow", "baked-sh"}, {0.00525, 0.0078}},
-    {{"atlas_overflow", "volume-raymarch"}, {0.00514, 0.0077}},
+    {{"atlas_overflow", "volume-raymarch"}, {0.00575, 0.0086}},
     {{"atlas_overflow", "deep-opacity"}, {0.00279, 0.0041}},
     {{"atlas_overflow", "probes"}, {0.0115, 0.017}},
 
     {{"scene_scale_micrometre", "unshadowed"}, {0.0455, 0.068}},
     {{"scene_scale_micrometre", "baked-sh"}, {0.00436, 0.0065}},
-    {{"scene_scale_micrometre", "volume-raymarch"}, {0.00392, 0.0058}},
+    {{"scene_scale_micrometre", "volume-raymarch"}, {0.00403, 0.006}},
     {{"scene_scale_micrometre", "deep-opacity"}, {0.00216, 0.0032}},
     {{"scene_scale_micrometre", "probes"}, {0.00736, 0.011}},
 
     {{"scene_scale_kilometre", "unshadowed"}, {0.0454, 0.068}},
     {{"scene_scale_kilometre", "baked-sh"}, {0.00432, 0.0064}},
-    {{"scene_scale_kilometre", "volume-raymarch"}, {0.0039, 0.0058}},
+    {{"scene_scale_kilometre", "volume-raymarch"}, {0.00402, 0.006}},
     {{"scene_scale_kilometre", "deep-opacity"}, {0.00251, 0.0037}},
     {{"scene_scale_kilometre", "probes"}, {0.00734, 0.011}},
 
     {{"groom_4m_segments", "unshadowed"}, {4.41e3, 6.6e3}},
-    {{"groom_4m_segments", "volume-raymarch"}, {0.0448, 0.067}},
+    {{"groom_4m_segments", "volume-raymarch"}, {0.0103, 0.015}},
     {{"groom_4m_segments", "deep-opacity"}, {0.00777, 0.011}},
     {{"groom_4m_segments", "probes"}, {1.46, 2.1}},
     // groom_4m_segments, baked-sh: never run (its bake, see slow_cases_enabled).

@@ -474,7 +474,8 @@ TEST(VolumeRaymarch, DensityImageMatchesTheBufferWithinTheFiltersPrecision) {
     ASSERT_EQ(assets.grooms.size(), 2u);
     std::vector<uint32_t> vis[2];
     for (int image = 0; image < 2; ++image) {
-        MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 48}, {"density_image", image == 1}, {"environment_cone", 0.0}});
+        MethodRun run(scene, assets, "volume-raymarch", {{"grid_resolution", 48}, {"density_image", image == 1}, {"environment_cone", 0.0},
+                                                              {"environment_near", 0.0}});  // the buffer has no far field
         vis[image] = run.get<uint32_t>("light_visibility");
         auto report = run.method->report();
         EXPECT_EQ(report["memory_bytes"].contains("density_atlas"), image == 1);
@@ -599,6 +600,85 @@ TEST(VolumeRaymarch, EnvironmentConeCountsTheSlabsFibresAndLeavesTheKeyLight) {
     EXPECT_GT(moved, 0) << "the cone must read other levels than the axis";
     ASSERT_GT(tau[0], 0.5 * s.probe_count) << "the slab must shadow direction 0";
     EXPECT_NEAR(tau[1] / tau[0], 1.0, 0.15) << "a cone through a wide slab counts about the same fibres";
+}
+
+// The environment's far field (environment_near): an environment direction marches its first
+// voxels and reads the rest, T from the ray's point there to the end of every grid, from coarse
+// cells marched once. Through slab layers above a probe strand, alone in the groom's grid or in
+// a grid of its own under another groom's slab (the cells then march the other grid), the far
+// field counts about the fibres of the whole march and moves bytes (it is read); marching "near"
+// past every grid is the whole march to the bit (the far part's fallback beyond the grid then
+// finds nothing), and so is a groom with fewer listed vertices a cell than
+// environment_far_vertices (its far field is not marched); the key light's bytes never move.
+TEST(VolumeRaymarch, EnvironmentFarFieldCountsEveryGroomsFibres) {
+    Light env;
+    env.type = LightType::Environment;
+    const glm::vec3 up = environment_directions()[0];  // its rays climb through the layers
+    const uint32_t key = shader::ENV_DIRECTIONS;
+    for (int grooms = 1; grooms <= 2; ++grooms) {
+        Slab s(8, {env, directional(-up)});
+        uint32_t probe_first = s.probe_first;
+        if (grooms == 2) {  // the probe strand into a groom (and a grid) of its own
+            Groom& slab = s.assets.grooms[0];
+            Groom probe;
+            probe.name = "probe";
+            probe.add_strand(std::vector<glm::vec3>(slab.positions.begin() + s.probe_first, slab.positions.end()));
+            probe.thickness.assign(probe.positions.size(), slab.thickness.back());
+            slab.positions.resize(s.probe_first);
+            slab.thickness.resize(s.probe_first);
+            slab.strand_offsets.pop_back();
+            s.assets.grooms.push_back(probe);
+            GroomDesc d = s.scene.grooms[0];
+            d.name = "probe";
+            s.scene.grooms.push_back(d);
+            probe_first = uint32_t(slab.positions.size());  // the second groom's vertices follow the first's
+        }
+        const float t = fibre_transmittance(s.scene.grooms[0].material);
+        // 0: the whole march; 1: a quarter voxel near, the rest from the cells; 2: near past every
+        // grid; 3: as 1 with a threshold of listed vertices a cell no groom reaches.
+        const nlohmann::json base = {{"grid_resolution", 64}, {"environment_steps", 32}, {"environment_step_growth", 0.0},
+                                     {"environment_near", 0.0}};
+        nlohmann::json params[4] = {base, base, base, base};
+        params[1].update({{"environment_near", 0.25}, {"environment_near_steps", 1}, {"environment_far_vertices", 0.0}});
+        params[2].update({{"environment_near", 1000.0}, {"environment_near_steps", 32}, {"environment_far_vertices", 0.0}});
+        params[3].update({{"environment_near", 0.25}, {"environment_near_steps", 1}, {"environment_far_vertices", 1e9}});
+        std::vector<uint32_t> vis[4];
+        uint32_t stride = 0;
+        for (int r = 0; r < 4; ++r) {
+            MethodRun run(s.scene, s.assets, "volume-raymarch", params[r]);
+            ASSERT_EQ(run.renderer->setup().models.size(), size_t(grooms));
+            vis[r] = run.get<uint32_t>("light_visibility");
+            stride = run.renderer->setup().visibility_stride;
+            const nlohmann::json rep = run.method->report();
+            EXPECT_EQ(rep.contains("environment_far"), r > 0) << rep.dump();
+            if (r > 0) EXPECT_GT(rep["memory_bytes"]["environment_far"].get<uint64_t>(), 0u);
+        }
+        EXPECT_EQ(vis[2], vis[0]) << grooms << " grooms: near past every grid is the whole march";
+        EXPECT_EQ(vis[3], vis[0]) << grooms << " grooms: below the threshold a groom marches the whole ray";
+        EXPECT_NE(vis[1], vis[0]) << grooms << " grooms: the far field must be read";
+        double tau[2] = {0, 0};
+        for (uint32_t v = probe_first; v < probe_first + s.probe_count; ++v) {
+            ASSERT_EQ(visibility(vis[1], stride, v, key), visibility(vis[0], stride, v, key)) << "vertex " << v;
+            for (int r = 0; r < 2; ++r) tau[r] += std::log(std::max(visibility(vis[r], stride, v, 0), 1.f / 255.f)) / std::log(t);
+        }
+        ASSERT_GT(tau[0], 0.5 * s.probe_count) << "the slab must shadow direction 0";
+        EXPECT_NEAR(tau[1] / tau[0], 1.0, 0.1) << grooms << " grooms: the far field counts the slab's fibres";
+    }
+}
+
+// environment_near without the density image warns and marches the whole ray: the same bytes.
+TEST(VolumeRaymarch, EnvironmentFarFieldNeedsTheDensityImage) {
+    Light env;
+    env.type = LightType::Environment;
+    Slab s(4, {env});
+    std::vector<uint32_t> vis[2];
+    for (int r = 0; r < 2; ++r) {
+        MethodRun run(s.scene, s.assets, "volume-raymarch",
+                      {{"grid_resolution", 32}, {"density_image", false}, {"environment_near", r ? 2.0 : 0.0}});
+        vis[r] = run.get<uint32_t>("light_visibility");
+        EXPECT_FALSE(run.method->report().contains("environment_far"));
+    }
+    EXPECT_EQ(vis[0], vis[1]);
 }
 
 // The cone models read the density's variance across a cone from the atlas's second channel:
