@@ -43,10 +43,10 @@ ParamTable VolumeRaymarchMethod::parameters() const {
             integer("environment_far_cell", 2, 1, 16,
                     "with environment_near: voxels per side of the far field's cells (each marched towards the "
                     "environment's directions with environment_steps and environment_step_growth)"),
-            real("environment_far_vertices", 1.0, 0.0, kUnbounded,
+            real("environment_far_vertices", 0.5, 0.0, kUnbounded,
                  "with environment_near: a groom's far field is marched only in frames where it lists more than this "
-                 "many vertices per cell (a cell's march costs about a vertex's; a sparse groom, a crowd's distant "
-                 "character, marches its vertices' whole rays instead); 0: always"),
+                 "many vertices per cell (a sparse groom, a crowd's distant character, marches its vertices' whole rays "
+                 "instead); 0: always. 0.5: on training-long a cell cost 0.44 of the march a vertex is spared"),
             choice("environment_far_interpolation", "transmittance", {"transmittance", "optical-depth"},
                    "with environment_near: what the far field's cells hold and the texture unit interpolates, T or "
                    "-ln T (darker between cells: exp of a mean optical depth is below the mean T; it darkened the "

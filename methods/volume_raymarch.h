@@ -19,7 +19,7 @@
 //                             coarse cells (methods/environment_far.h); 0: the whole ray
 //   environment_near_steps int 2  even samples over the near part
 //   environment_far_cell int 2  voxels per side of the far field's cells
-//   environment_far_vertices float 1.0  a groom's far field is marched only in frames where it
+//   environment_far_vertices float 0.5  a groom's far field is marched only in frames where it
 //                             lists more vertices per cell than this (0: always)
 //   environment_far_interpolation string transmittance  the cells hold T, or -ln T (optical-depth)
 //   start_offset  float  0.0  voxels skipped from the vertex (0 was best on the training scenes)

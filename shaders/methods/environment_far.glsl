@@ -24,9 +24,9 @@ uint environment_slot(uint j) {
 }
 
 // Whether grid `grid`'s far field is marched this frame: where its groom lists more than
-// `per_cell` vertices per cell of the grid (a method's environment_far_vertices; a cell's march
-// costs about what a vertex's whole environment march does, and the far field spares most of
-// the latter), so that a sparse groom (a crowd's distant character under LOD) does not pay for
+// `per_cell` vertices per cell of the grid (a method's environment_far_vertices; on an H200 a
+// cell's march cost 0.44 of what the far field spares a vertex on training-long), so that a
+// sparse groom (a crowd's distant character under LOD) does not pay for
 // cells no vertex reads. The far pass and the vertex pass decide alike, from the same count.
 // Needs `vertex_list_args` (shared/vertex_list.glsl).
 bool environment_far_active(EnvironmentFarGridGpu f, uint grid, float per_cell) {

@@ -38,7 +38,7 @@ layout(constant_id = 8) const uint CONE_MODEL = DENSITY_CONE_MEAN;  // the cone'
 layout(constant_id = 9) const float ENVIRONMENT_NEAR = 0.0;
 layout(constant_id = 10) const uint ENVIRONMENT_NEAR_STEPS = 4;
 layout(constant_id = 11) const uint ENVIRONMENT_FAR_CELL = 2;
-layout(constant_id = 12) const float ENVIRONMENT_FAR_VERTICES = 1.0;  // environment_far_active's per_cell
+layout(constant_id = 12) const float ENVIRONMENT_FAR_VERTICES = 0.5;  // environment_far_active's per_cell
 layout(constant_id = 13) const bool ENVIRONMENT_FAR_DEPTH = false;    // the far field holds -ln T
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };

@@ -21,7 +21,7 @@ layout(constant_id = 0) const uint ENVIRONMENT_STEPS = 16;
 layout(constant_id = 1) const float ENVIRONMENT_STEP_GROWTH = 1.0;
 layout(constant_id = 2) const bool EARLY_STOP = true;
 layout(constant_id = 3) const uint CELL = 2;  // voxels per cell side
-layout(constant_id = 4) const float VERTICES_PER_CELL = 1.0;  // environment_far_active's
+layout(constant_id = 4) const float VERTICES_PER_CELL = 0.5;  // environment_far_active's
 layout(constant_id = 5) const bool OPTICAL_DEPTH = false;  // store -ln T (environment_far_value)
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };

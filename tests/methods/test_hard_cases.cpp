@@ -56,9 +56,9 @@ namespace {
 // 14 of 17 cases, higher on very_thick_strands, camera_very_close and light_along_strands;
 // groom_4m_segments, re-run with STRANDLAB_HARD_CASES_SLOW=1 the same day: 100 -> 1.46).
 // volume-raymarch's rows were re-measured on 2026-12-25 for its environment far field
-// (`environment_near` 2, cells of 2 voxels: higher on 12 of 17 cases, by at most 18 %:
+// (`environment_near` 2, cells of 2 voxels: higher on 11 of 17 cases, by at most 18 %:
 // camera_very_far 0.000153 -> 0.000181, very_thick_strands 0.0134 -> 0.0149, atlas_overflow
-// 0.00514 -> 0.00575; lower on very_thin_strands 0.00335 -> 0.00288 and three others, and on
+// 0.00514 -> 0.00575; lower on very_thin_strands 0.00335 -> 0.00288 and four others, and on
 // groom_4m_segments, with STRANDLAB_HARD_CASES_SLOW=1, 0.0448 -> 0.0103).
 struct Bound {
     double measured, bound;
@@ -108,7 +108,7 @@ const std::map<std::pair<std::string, std::string>, Bound> kMeasured = {
 
     {{"extremely_dense", "unshadowed"}, {1.97, 2.9}},
     {{"extremely_dense", "baked-sh"}, {0.00451, 0.0067}},
-    {{"extremely_dense", "volume-raymarch"}, {0.00163, 0.0024}},
+    {{"extremely_dense", "volume-raymarch"}, {0.00159, 0.0023}},
     {{"extremely_dense", "deep-opacity"}, {0.000948, 0.0014}},
     {{"extremely_dense", "probes"}, {0.0198, 0.029}},
 
