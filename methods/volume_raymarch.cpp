@@ -77,6 +77,11 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     cone_model_ = volume_.cone_model_read(atlas_);
     near_ = params_["environment_near"].get<float>();
     far_cell_ = params_["environment_far_cell"].get<uint32_t>();
+    if (near_ > 0.f && cone_ > 0.f) {  // a cone reads coarser levels along the whole ray; the far field holds axes
+        spdlog::info("volume-raymarch: environment_cone={} marches whole rays (environment_near={} is off with a cone)",
+                     cone_, near_);
+        near_ = 0.f;
+    }
     if (near_ > 0.f && !atlas_) {
         spdlog::warn("volume-raymarch: environment_near={} needs the density image (density_image), from which the far "
                      "field is marched; every vertex marches the whole ray",

@@ -546,9 +546,12 @@ TEST(VolumeRaymarch, EnvironmentStepsAndGrowthChangeOnlyTheEnvironmentsDirection
     const uint32_t key = shader::ENV_DIRECTIONS;  // the directional light follows the 8 directions
     // 0: as the key light; 1: 2 samples; 2: growing steps.
     const nlohmann::json params[3] = {
-        {{"grid_resolution", 64}, {"environment_steps", 0}, {"environment_step_growth", 0.0}, {"environment_cone", 0.0}},
-        {{"grid_resolution", 64}, {"environment_steps", 2}, {"environment_step_growth", 0.0}, {"environment_cone", 0.0}},
-        {{"grid_resolution", 64}, {"environment_steps", 0}, {"environment_step_growth", 1.0}, {"environment_cone", 0.0}}};
+        {{"grid_resolution", 64}, {"environment_steps", 0}, {"environment_step_growth", 0.0}, {"environment_cone", 0.0},
+         {"environment_near", 0.0}},
+        {{"grid_resolution", 64}, {"environment_steps", 2}, {"environment_step_growth", 0.0}, {"environment_cone", 0.0},
+         {"environment_near", 0.0}},
+        {{"grid_resolution", 64}, {"environment_steps", 0}, {"environment_step_growth", 1.0}, {"environment_cone", 0.0},
+         {"environment_near", 0.0}}};
     std::vector<uint32_t> vis[3];
     uint32_t stride = 0;
     for (int r = 0; r < 3; ++r) {
@@ -584,7 +587,8 @@ TEST(VolumeRaymarch, EnvironmentConeCountsTheSlabsFibresAndLeavesTheKeyLight) {
     uint32_t stride = 0;
     for (int r = 0; r < 2; ++r) {
         MethodRun run(s.scene, s.assets, "volume-raymarch",
-                      {{"grid_resolution", 64}, {"environment_steps", 32}, {"environment_cone", r ? 0.5 : 0.0}});
+                      {{"grid_resolution", 64}, {"environment_steps", 32}, {"environment_cone", r ? 0.5 : 0.0},
+                       {"environment_near", 0.0}});  // the cone marches whole rays
         vis[r] = run.get<uint32_t>("light_visibility");
         stride = run.renderer->setup().visibility_stride;
         const std::string read = run.method->report()["density_read"].get<std::string>();
@@ -681,6 +685,23 @@ TEST(VolumeRaymarch, EnvironmentFarFieldNeedsTheDensityImage) {
     EXPECT_EQ(vis[0], vis[1]);
 }
 
+// A cone reads the density's mip levels along the whole ray, which the far field (axes from cell
+// centres) does not hold: with environment_cone the far field is off, the same bytes as without it.
+TEST(VolumeRaymarch, EnvironmentConeTurnsTheFarFieldOff) {
+    Light env;
+    env.type = LightType::Environment;
+    Slab s(8, {env});
+    std::vector<uint32_t> vis[2];
+    for (int r = 0; r < 2; ++r) {
+        MethodRun run(s.scene, s.assets, "volume-raymarch",
+                      {{"grid_resolution", 64}, {"environment_cone", 0.5}, {"environment_near", r ? 2.0 : 0.0},
+                       {"environment_far_vertices", 0.0}});
+        vis[r] = run.get<uint32_t>("light_visibility");
+        EXPECT_FALSE(run.method->report().contains("environment_far"));
+    }
+    EXPECT_EQ(vis[0], vis[1]);
+}
+
 // The cone models read the density's variance across a cone from the atlas's second channel:
 // for one mean and variance the mean's exp is the darkest transmittance (Jensen) and the
 // two-point distribution (gaps and clumps) the brightest a gamma lies between, so for every
@@ -696,7 +717,8 @@ TEST(VolumeRaymarch, ConeModelsOrderTheTransmittanceFromMeanToGammaToTwoPoint) {
     uint32_t stride = 0;
     for (int m = 0; m < 3; ++m) {
         MethodRun run(s.scene, s.assets, "volume-raymarch",
-                      {{"grid_resolution", 64}, {"environment_steps", 8}, {"environment_cone", 0.5}, {"cone_model", models[m]}});
+                      {{"grid_resolution", 64}, {"environment_steps", 8}, {"environment_cone", 0.5}, {"cone_model", models[m]},
+                       {"environment_near", 0.0}});
         vis[m] = run.get<uint32_t>("light_visibility");
         stride = run.renderer->setup().visibility_stride;
         const std::string read = run.method->report()["density_read"].get<std::string>();
@@ -705,7 +727,7 @@ TEST(VolumeRaymarch, ConeModelsOrderTheTransmittanceFromMeanToGammaToTwoPoint) {
     }
     for (int m = 0; m < 2; ++m) {
         MethodRun run(s.scene, s.assets, "volume-raymarch",
-                      {{"grid_resolution", 64}, {"environment_steps", 8}, {"cone_model", models[m]}});
+                      {{"grid_resolution", 64}, {"environment_steps", 8}, {"cone_model", models[m]}, {"environment_near", 0.0}});
         axis[m] = run.get<uint32_t>("light_visibility");
         EXPECT_EQ(run.volume().atlas_texel_bytes(), 2u) << "no cone: one channel";
     }
