@@ -1,5 +1,6 @@
 #include "methods/volume_raymarch.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 
@@ -77,6 +78,10 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     cone_model_ = volume_.cone_model_read(atlas_);
     near_ = params_["environment_near"].get<float>();
     far_cell_ = params_["environment_far_cell"].get<uint32_t>();
+    // Without a shadow-casting environment there is nothing for a far field to hold.
+    const bool environment = std::any_of(s.scene.lights.begin(), s.scene.lights.end(),
+                                         [](const Light& l) { return l.type == LightType::Environment && l.shadows; });
+    if (!environment) near_ = 0.f;
     if (near_ > 0.f && cone_ > 0.f) {  // a cone reads coarser levels along the whole ray; the far field holds axes
         spdlog::info("volume-raymarch: environment_cone={} marches whole rays (environment_near={} is off with a cone)",
                      cone_, near_);

@@ -685,6 +685,19 @@ TEST(VolumeRaymarch, EnvironmentFarFieldNeedsTheDensityImage) {
     EXPECT_EQ(vis[0], vis[1]);
 }
 
+// Without a shadow-casting environment there is no far field to march: no pass, no image.
+TEST(VolumeRaymarch, EnvironmentFarFieldOnlyWithAShadowingEnvironment) {
+    Light env;
+    env.type = LightType::Environment;
+    env.shadows = false;
+    for (int with_env = 0; with_env < 2; ++with_env) {
+        Slab s(4, with_env ? std::vector<Light>{env, directional({0, -1, 0})} : std::vector<Light>{directional({0, -1, 0})});
+        MethodRun run(s.scene, s.assets, "volume-raymarch", {{"grid_resolution", 32}, {"environment_far_vertices", 0.0}});
+        EXPECT_FALSE(run.method->report().contains("environment_far")) << with_env;
+        EXPECT_FALSE(run.renderer->resources().has("environment_far")) << with_env;
+    }
+}
+
 // A cone reads the density's mip levels along the whole ray, which the far field (axes from cell
 // centres) does not hold: with environment_cone the far field is off, the same bytes as without it.
 TEST(VolumeRaymarch, EnvironmentConeTurnsTheFarFieldOff) {
