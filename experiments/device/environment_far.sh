@@ -13,12 +13,7 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/strandlab-out}"
 d="$OUT/environment-far"
-mkdir -p "$d"
-nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$d/gpu.txt" 2>&1
-RT=1 bash experiments/device/run_full.sh info > /dev/null 2>&1  # unpacks the libraries, finds the driver
-export LD_LIBRARY_PATH="/tmp/strandlab-root/usr/lib/x86_64-linux-gnu:/tmp/strandlab-root/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}"
-.device/full/strandlab-rt info 2>/dev/null | grep -qi nvidia ||
-  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+source experiments/device/rt_env.sh .device/full/strandlab-rt "$d"
 for round in $(seq 1 "${ROUNDS:-2}"); do
   for cfg in hero-all hero-lod training-long crowd; do
     scene=hero extra=()

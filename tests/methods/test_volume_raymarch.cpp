@@ -670,49 +670,46 @@ TEST(VolumeRaymarch, EnvironmentFarFieldCountsEveryGroomsFibres) {
     }
 }
 
-// environment_near without the density image warns and marches the whole ray: the same bytes.
-TEST(VolumeRaymarch, EnvironmentFarFieldNeedsTheDensityImage) {
-    Light env;
-    env.type = LightType::Environment;
-    Slab s(4, {env});
+namespace {
+// Where the far field cannot serve (`params` say why), environment_near leaves it off: no pass, no
+// image, no report, and the same bytes as the whole march.
+void expect_no_far_field(const Slab& s, nlohmann::json params) {
     std::vector<uint32_t> vis[2];
     for (int r = 0; r < 2; ++r) {
-        MethodRun run(s.scene, s.assets, "volume-raymarch",
-                      {{"grid_resolution", 32}, {"density_image", false}, {"environment_near", r ? 2.0 : 0.0}});
+        params["environment_near"] = r ? 2.0 : 0.0;
+        params["environment_far_vertices"] = 0.0;
+        MethodRun run(s.scene, s.assets, "volume-raymarch", params);
         vis[r] = run.get<uint32_t>("light_visibility");
-        EXPECT_FALSE(run.method->report().contains("environment_far"));
+        EXPECT_FALSE(run.method->report().contains("environment_far")) << params.dump();
+        EXPECT_FALSE(run.renderer->resources().has("environment_far")) << params.dump();
     }
-    EXPECT_EQ(vis[0], vis[1]);
+    EXPECT_EQ(vis[0], vis[1]) << params.dump();
 }
 
-// Without a shadow-casting environment there is no far field to march: no pass, no image.
-TEST(VolumeRaymarch, EnvironmentFarFieldOnlyWithAShadowingEnvironment) {
+Light environment(bool shadows = true) {
     Light env;
     env.type = LightType::Environment;
-    env.shadows = false;
-    for (int with_env = 0; with_env < 2; ++with_env) {
-        Slab s(4, with_env ? std::vector<Light>{env, directional({0, -1, 0})} : std::vector<Light>{directional({0, -1, 0})});
-        MethodRun run(s.scene, s.assets, "volume-raymarch", {{"grid_resolution", 32}, {"environment_far_vertices", 0.0}});
-        EXPECT_FALSE(run.method->report().contains("environment_far")) << with_env;
-        EXPECT_FALSE(run.renderer->resources().has("environment_far")) << with_env;
-    }
+    env.shadows = shadows;
+    return env;
+}
+}  // namespace
+
+// Without the density image (the far field is marched from it) environment_near warns and
+// marches whole rays.
+TEST(VolumeRaymarch, EnvironmentFarFieldNeedsTheDensityImage) {
+    expect_no_far_field(Slab(4, {environment()}), {{"grid_resolution", 32}, {"density_image", false}});
+}
+
+// Without a shadow-casting environment there is nothing for a far field to hold.
+TEST(VolumeRaymarch, EnvironmentFarFieldOnlyWithAShadowingEnvironment) {
+    expect_no_far_field(Slab(4, {directional({0, -1, 0})}), {{"grid_resolution", 32}});
+    expect_no_far_field(Slab(4, {environment(false), directional({0, -1, 0})}), {{"grid_resolution", 32}});
 }
 
 // A cone reads the density's mip levels along the whole ray, which the far field (axes from cell
-// centres) does not hold: with environment_cone the far field is off, the same bytes as without it.
+// centres) does not hold: with environment_cone the far field is off.
 TEST(VolumeRaymarch, EnvironmentConeTurnsTheFarFieldOff) {
-    Light env;
-    env.type = LightType::Environment;
-    Slab s(8, {env});
-    std::vector<uint32_t> vis[2];
-    for (int r = 0; r < 2; ++r) {
-        MethodRun run(s.scene, s.assets, "volume-raymarch",
-                      {{"grid_resolution", 64}, {"environment_cone", 0.5}, {"environment_near", r ? 2.0 : 0.0},
-                       {"environment_far_vertices", 0.0}});
-        vis[r] = run.get<uint32_t>("light_visibility");
-        EXPECT_FALSE(run.method->report().contains("environment_far"));
-    }
-    EXPECT_EQ(vis[0], vis[1]);
+    expect_no_far_field(Slab(8, {environment()}), {{"grid_resolution", 64}, {"environment_cone", 0.5}});
 }
 
 // The cone models read the density's variance across a cone from the atlas's second channel:
