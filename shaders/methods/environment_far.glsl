@@ -3,8 +3,9 @@
 // T_near x T_far, T_near marched from p over the first `near` of the ray (every grid it
 // crosses), T_far the transmittance from q = p + near w to the end of every grid, marched from
 // the centres of coarse cells by volume_raymarch_environment_far and interpolated at q by the
-// texture unit (T itself, or its optical depth: environment_far_value). The split is exact; what is approximate is T_far between cell centres, read
-// beyond the dense hair right around the vertex, which the near march samples finely. Include
+// texture unit (T itself, or its optical depth: environment_far_value). The split is exact; what
+// is approximate is T_far between cell centres, read beyond the dense hair right around the
+// vertex, which the near march samples finely. Include
 // after `frame` (the lights) and `vertex_list_args` are declared; define
 // ENVIRONMENT_FAR_SAMPLER to have the image and its table declared at bindings
 // ENVIRONMENT_FAR_BINDING and + 1.
@@ -26,9 +27,9 @@ uint environment_slot(uint j) {
 // Whether grid `grid`'s far field is marched this frame: where its groom lists more than
 // `per_cell` vertices per cell of the grid (a method's environment_far_vertices; on an H200 a
 // cell's march cost 0.44 of what the far field spares a vertex on training-long), so that a
-// sparse groom (a crowd's distant character under LOD) does not pay for
-// cells no vertex reads. The far pass and the vertex pass decide alike, from the same count.
-// Needs `vertex_list_args` (shared/vertex_list.glsl).
+// sparse groom (a crowd's distant character under LOD) does not pay for cells few vertices read.
+// The far pass and the vertex pass decide alike, from the same count. Needs `vertex_list_args`
+// (shared/vertex_list.glsl).
 bool environment_far_active(EnvironmentFarGridGpu f, uint grid, float per_cell) {
     return float(vertex_list_args[grid].w) > per_cell * float(f.cells_z.x * f.cells_z.y * f.cells_z.z);
 }
