@@ -95,8 +95,12 @@ void VolumeRaymarchMethod::prepare(MethodSetup& s) {
     }
     if (near_ > 0.f) {
         const std::string why = EnvironmentFar::unsupported(s.gpu, volume_.grids(), far_cell_);
-        if (!why.empty()) fail("method 'volume-raymarch': environment_near={}: {}", near_, why);
-        far_.prepare(s, volume_.grids(), far_cell_);
+        if (!why.empty()) {  // many grooms stack past the device's 3D image limit: march whole rays
+            spdlog::warn("volume-raymarch: environment_near={}: {}; every vertex marches the whole ray", near_, why);
+            near_ = 0.f;
+        } else {
+            far_.prepare(s, volume_.grids(), far_cell_);
+        }
     }
     uint64_t vertices = 0;
     for (auto& m : s.setup.models) vertices += m.vertex_count;

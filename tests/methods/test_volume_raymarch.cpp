@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "methods/density_volume.h"
+#include "methods/environment_far.h"
 #include "methods/offline_services.h"
 #include "methods/volume_raymarch.h"
 #include "pipeline/core/error.h"
@@ -668,6 +669,29 @@ TEST(VolumeRaymarch, EnvironmentFarFieldCountsEveryGroomsFibres) {
         ASSERT_GT(tau[0], 0.5 * s.probe_count) << "the slab must shadow direction 0";
         EXPECT_NEAR(tau[1] / tau[0], 1.0, 0.1) << grooms << " grooms: the far field counts the slab's fibres";
     }
+}
+
+// The far field's image: each grid's cells (its voxels over the cell size, rounded up) as two slabs
+// of four directions, a slice of zeros between slabs and between grids; a stack past the device's
+// 3D image limit is refused with a reason (the method then marches whole rays, with a warning).
+TEST(VolumeRaymarch, EnvironmentFarLayoutStacksSlabsAndRefusesPastTheImageLimit) {
+    auto grid = [](glm::uvec3 dims) {
+        shader::DensityGridGpu g{};
+        g.dims_offset = glm::uvec4(dims, 0);
+        return g;
+    };
+    VkExtent3D e;
+    const auto f = environment_far_layout({grid({10, 12, 7}), grid({5, 3, 9})}, 2, e);
+    ASSERT_EQ(f.size(), 2u);
+    EXPECT_EQ(f[0].cells_z, glm::uvec4(5, 6, 4, 0));
+    EXPECT_EQ(f[1].cells_z, glm::uvec4(3, 2, 5, 2 * (4 + 1) - 1 + 1));  // grid 0's two slabs, then a zero slice
+    EXPECT_EQ(e.width, 5u);
+    EXPECT_EQ(e.height, 6u);
+    EXPECT_EQ(e.depth, f[1].cells_z.w + 2 * (5 + 1) - 1);
+    const uint32_t limit = context().props.limits.maxImageDimension3D;
+    std::vector<shader::DensityGridGpu> many(limit / 256 + 1, grid({256, 256, 256}));
+    EXPECT_NE(EnvironmentFar::unsupported(context(), many, 1).find("maxImageDimension3D"), std::string::npos);
+    EXPECT_EQ(EnvironmentFar::unsupported(context(), {grid({256, 256, 256})}, 1), "");
 }
 
 namespace {
