@@ -632,11 +632,11 @@ TEST(VolumeRaymarch, EnvironmentFarFieldCountsEveryGroomsFibres) {
             slab.positions.resize(s.probe_first);
             slab.thickness.resize(s.probe_first);
             slab.strand_offsets.pop_back();
-            s.assets.grooms.push_back(probe);
+            probe_first = uint32_t(slab.positions.size());  // the second groom's vertices follow the first's
+            s.assets.grooms.push_back(probe);  // (after which `slab` may dangle)
             GroomDesc d = s.scene.grooms[0];
             d.name = "probe";
             s.scene.grooms.push_back(d);
-            probe_first = uint32_t(slab.positions.size());  // the second groom's vertices follow the first's
         }
         const float t = fibre_transmittance(s.scene.grooms[0].material);
         // 0: the whole march; 1: a quarter voxel near, the rest from the cells; 2: near past every
