@@ -186,6 +186,19 @@ BoxedSegment random_boxed_segment(std::mt19937& rng, int i) {
     if (g.s > 0) g.box.hi = glm::min(g.box.hi, g.box.lo + 200);
     return g;
 }
+
+// The rule's verdict at every pixel of the segment's box, stepped pixel by pixel as the naive
+// loop steps it: hits[x][y] for box column x and row y (empty where the box is).
+std::vector<std::vector<char>> pixel_hits(const Rule32& rule, const BoxedSegment& g) {
+    const int w = g.box.hi.x - g.box.lo.x + 1, h = g.box.hi.y - g.box.lo.y + 1;
+    std::vector<std::vector<char>> hits(size_t(std::max(w, 0)), std::vector<char>(size_t(std::max(h, 0)), 0));
+    Edge32 col = rule32_at(rule, g.a, g.box.lo.x, g.box.lo.y);
+    for (int x = 0; x < w; ++x, col = rule32_step_x(rule, col)) {
+        Edge32 cur = col;
+        for (int y = 0; y < h; ++y, cur = rule32_step_y(rule, cur)) hits[size_t(x)][size_t(y)] = rule32_sample(rule, cur).hit;
+    }
+    return hits;
+}
 }  // namespace
 
 // Column exit 2's bound (rule32_lead_rows): a column's first hit row is at least the previous
@@ -196,18 +209,17 @@ TEST(RasterRule32, LeadRowsNeverSkipAHit) {
     std::mt19937 rng(13);
     size_t columns = 0, bounded = 0, skipped_rows = 0, violations = 0;
     for (int i = 0; i < 20000; ++i) {
-        const auto [a, b, r, s, box] = random_boxed_segment(rng, i);
+        const BoxedSegment g = random_boxed_segment(rng, i);
+        const auto& [a, b, r, s, box] = g;
         const int w = box.hi.x - box.lo.x + 1, h = box.hi.y - box.lo.y + 1;
         if (w <= 0 || h <= 0) continue;
         Rule32 rule = rule32_setup(a, b, 0u, 0u, r, s);
         const int lead = rule32_lead_rows(rule);
         std::vector<int> first(size_t(w), -1);
-        Edge32 col = rule32_at(rule, a, box.lo.x, box.lo.y);
-        for (int x = 0; x < w; ++x, col = rule32_step_x(rule, col)) {
-            Edge32 cur = col;
-            for (int y = 0; y < h; ++y, cur = rule32_step_y(rule, cur))
-                if (first[size_t(x)] < 0 && rule32_sample(rule, cur).hit) first[size_t(x)] = y;
-        }
+        const auto hits = pixel_hits(rule, g);
+        for (int x = 0; x < w; ++x)
+            for (int y = h - 1; y >= 0; --y)
+                if (hits[size_t(x)][size_t(y)]) first[size_t(x)] = y;
         for (int x = 0; x + 1 < w; ++x) {
             ++columns;
             const int j0 = rule32_lead_start(first[size_t(x)], lead, h);
@@ -232,19 +244,20 @@ TEST(RasterRule32, SpanRowsAreExactlyEachColumnsHits) {
     std::mt19937 rng(17);
     size_t columns = 0, hit_columns = 0, hits = 0, wrong = 0;
     for (int i = 0; i < 20000; ++i) {
-        const auto [a, b, r, s, box] = random_boxed_segment(rng, i);
+        const BoxedSegment g = random_boxed_segment(rng, i);
+        const auto& [a, b, r, s, box] = g;
         const int w = box.hi.x - box.lo.x + 1, h = box.hi.y - box.lo.y + 1;
         if (w <= 0 || h <= 0) continue;
         Rule32 rule = rule32_setup(a, b, 0u, 0u, r, s);
+        const auto pixels = pixel_hits(rule, g);
         Edge32 col = rule32_at(rule, a, box.lo.x, box.lo.y);
         Spans32 spans = rule32_spans(rule, col);
         for (int x = 0; x < w; ++x, col = rule32_step_x(rule, col), spans = rule32_spans_step(spans)) {
             ++columns;
             const glm::ivec2 rows = rule32_span_rows(spans, rule, col, h);
-            Edge32 cur = col;
             size_t in_column = 0;
-            for (int y = 0; y < h; ++y, cur = rule32_step_y(rule, cur)) {
-                const bool hit = rule32_sample(rule, cur).hit;
+            for (int y = 0; y < h; ++y) {
+                const bool hit = pixels[size_t(x)][size_t(y)];
                 in_column += hit;
                 if (hit != (y >= rows.x && y <= rows.y) && ++wrong <= 5)
                     ADD_FAILURE() << "a " << a.x << "," << a.y << " b " << b.x << "," << b.y << " r " << r << " s " << s
