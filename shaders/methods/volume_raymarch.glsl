@@ -85,14 +85,10 @@ shared uint env_slot[MAX_LIGHTS];      // environment_slot(l) of every light l, 
 // end (methods/environment_far.glsl), or where that end leaves the vertex's grid the march on
 // from there (only other grooms' grids can lie beyond).
 #ifdef ENVIRONMENT_FAR
-// `far_on`: environment_far_active for the vertex's grid, decided once per invocation.
-float environment_near_far(ModelGpu m, vec3 p, vec3 w, uint slot, bool far_on) {
+float environment_near_far(ModelGpu m, vec3 p, vec3 w, uint slot) {
     uint grid = m.vertices.w;
     DensityGridGpu g = grids[grid];
     EnvironmentFarGridGpu f = environment_far_grids[grid];
-    if (!far_on)  // the whole march, as without a far field
-        return density_transmittance(p, w, 1e30, ENVIRONMENT_STEPS, 0.5, EARLY_STOP, pc.start_offset,
-                                     ENVIRONMENT_STEP_GROWTH, ENVIRONMENT_CONE, CONE_BLEND, CONE_MODEL);
     float near = ENVIRONMENT_NEAR * g.origin_voxel.w;
     float T = density_transmittance(p, w, near, ENVIRONMENT_NEAR_STEPS, 0.5, EARLY_STOP, pc.start_offset, 0.0, 0.0,
                                     false, DENSITY_CONE_MEAN);
@@ -108,7 +104,7 @@ bool environment_far_active(uint grid) {
     return environment_far_active(environment_far_grids[grid], grid, ENVIRONMENT_FAR_VERTICES);
 }
 #else
-float environment_near_far(ModelGpu m, vec3 p, vec3 w, uint slot, bool far_on) { return 1.0; }  // never called
+float environment_near_far(ModelGpu m, vec3 p, vec3 w, uint slot) { return 1.0; }  // never called
 bool environment_far_active(uint grid) { return false; }
 #endif
 
@@ -123,6 +119,7 @@ void main() {
     uint v = m.vertices.x + i;
     vec3 p = positions[v].xyz;
     uint stride = m.vertices.z;
+    // Whether this groom's far field was marched this frame (else its vertices march whole rays).
     bool far_active = ENVIRONMENT_NEAR > 0.0 && environment_far_active(m.vertices.w);
     for (uint l0 = 0u; l0 < frame.lights.x; l0 += 4u) {
         vec4 vis = vec4(1.0);
@@ -132,7 +129,7 @@ void main() {
             uint k = SHARE_DIRECTIONS ? share_source[l0 + j] : l0 + j;
             if (k == l0 + j) {
                 bool env = ls.is_environment;
-                if (env && ENVIRONMENT_NEAR > 0.0) vis[j] = environment_near_far(m, p, ls.wi, env_slot[l0 + j], far_active);
+                if (env && far_active) vis[j] = environment_near_far(m, p, ls.wi, env_slot[l0 + j]);
                 else vis[j] = density_transmittance(p, ls.wi, ls.distance, env ? ENVIRONMENT_STEPS : STEPS, 0.5, EARLY_STOP,
                                                pc.start_offset, env ? ENVIRONMENT_STEP_GROWTH : STEP_GROWTH,
                                                env ? ENVIRONMENT_CONE : 0.0, CONE_BLEND, CONE_MODEL);
