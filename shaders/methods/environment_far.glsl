@@ -12,8 +12,7 @@
 #ifndef STRANDLAB_ENVIRONMENT_FAR_GLSL
 #define STRANDLAB_ENVIRONMENT_FAR_GLSL
 #include "methods/density_grid.h"
-
-bool is_environment_light(LightGpu l) { return (uint(l.direction_type.w) & LIGHT_ENV_FLAG) != 0u; }
+#include "shared/lights.glsl"
 
 // Which of the environment's ENV_DIRECTIONS directions light j is: the environment lights are
 // expanded in place in direction order (pipeline/core/frame_lights.cpp), so the count of those

@@ -64,11 +64,11 @@ layout(push_constant) uniform Push { RaymarchPush pc; };
 uint shared_with(uint j) {
     LightGpu a = frame.light[j];
     bool dir_a = (uint(a.direction_type.w) & LIGHT_TYPE_MASK) == LIGHT_DIRECTIONAL;
-    bool env_a = (uint(a.direction_type.w) & LIGHT_ENV_FLAG) != 0u;
+    bool env_a = is_environment_light(a);
     for (uint k = 0u; k < j; ++k) {
         LightGpu b = frame.light[k];
         bool dir_b = (uint(b.direction_type.w) & LIGHT_TYPE_MASK) == LIGHT_DIRECTIONAL;
-        bool env_b = (uint(b.direction_type.w) & LIGHT_ENV_FLAG) != 0u;
+        bool env_b = is_environment_light(b);
         bool alike = ENVIRONMENT_STEPS == STEPS && ENVIRONMENT_STEP_GROWTH == STEP_GROWTH && ENVIRONMENT_CONE == 0.0 &&
                      ENVIRONMENT_NEAR == 0.0;
         if (b.radiance_shadows.w > 0.5 && dir_a == dir_b && (alike || env_a == env_b) &&

@@ -11,10 +11,13 @@ struct LightSample {
     bool shadows;
 };
 
+// One of the uniform environment's directions (pipeline/core/frame_lights.h).
+bool is_environment_light(LightGpu l) { return (uint(l.direction_type.w) & LIGHT_ENV_FLAG) != 0u; }
+
 LightSample sample_light(LightGpu l, vec3 p) {
     LightSample s;
     uint type = uint(l.direction_type.w);
-    s.is_environment = (type & LIGHT_ENV_FLAG) != 0u;
+    s.is_environment = is_environment_light(l);
     s.shadows = l.radiance_shadows.w > 0.5;
     type &= LIGHT_TYPE_MASK;
     if (type == LIGHT_DIRECTIONAL) {
