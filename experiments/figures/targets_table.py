@@ -162,6 +162,19 @@ def main(d: Path):
                     row(f"flattening + request stack >= 1.5x faster than the naive loop (hero, {rule})",
                         f"naive {naive[0]:.3f} ms, fastest stack {fast:.3f} ms: {naive[0] / fast:.2f}x",
                         naive[0] / fast >= 1.5)
+            # The talk's divergence work whole over the exact column spans (the flattened loop
+            # whose lanes step hits only, and the subgroup's request stack), against the naive
+            # loop in the same order of segments (bench raster since 2026-12-25g).
+            for order in ["bucket-sorted only", "unsorted (cull order)"]:
+                naive = rows.get(f"rule32, naive 2D loop, {order}")
+                stack = rows.get(f"rule32, exact column spans + subgroup stack, {order}")
+                spans = rows.get(f"rule32, flattened, exact column spans, {order}")
+                if naive and stack:
+                    text = f"naive {naive[0]:.3f} ms, spans + stack {stack[0]:.3f} ms: {naive[0] / stack[0]:.2f}x"
+                    if spans:
+                        text += f" (the spans without the stack {spans[0]:.3f} ms: {naive[0] / spans[0]:.2f}x)"
+                    row(f"flattening + request stack >= 1.5x faster than the naive loop (hero, rule32, {order})", text,
+                        naive[0] / stack[0] >= 1.5)
     j = load(d, "hero-simulation")
     if j:
         sim = pass_ms(j, "simulate")

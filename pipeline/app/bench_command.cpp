@@ -222,6 +222,24 @@ void run_raster_bench(const BenchRequest& req) {
                               std::string(list) == "cull_list" ? "unsorted (cull order)" : "bucket-sorted only");
         variants.push_back(v);
     }
+    // The talk's divergence work whole: the spans (flattened, lanes step hits only) and the
+    // request stack, the memory traffic drained on full subgroups; and the naive loop in the same
+    // orders, the target's baseline (issue 9: 1.5x faster than it).
+    for (const char* list : {"raster_list", "cull_list"}) {
+        const char* order = std::string(list) == "cull_list" ? "unsorted (cull order)" : "bucket-sorted only";
+        Variant v;
+        v.v = {true, 0, false, 0, true, kStackSubgroup, 1, 3};
+        v.list = list;
+        v.label = fmt::format("rule32, exact column spans + subgroup stack, {}", order);
+        variants.push_back(v);
+        if (std::string(list) == "raster_list") {
+            Variant n;
+            n.v = {true, 0, true, 0, true, 0};
+            n.list = list;
+            n.label = fmt::format("rule32, naive 2D loop, {}", order);
+            variants.push_back(n);
+        }
+    }
     variants.push_back({"rule64, flattened, bucket-sorted only", {true, false, false, 0}, "raster_list"});
     // Where the default's time goes: the same program without the fragments' loads and atomics
     // (every pixel test still made), and with the segments' setup alone (list, sort, setup).

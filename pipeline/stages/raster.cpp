@@ -18,8 +18,11 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
     if (v.capture >= kDiagnosticTests && !v.rule32) fail("raster variant: the diagnostics need the 32-bit rule");
     if (v.morton > kMortonSubgroup) fail("raster variant: morton must be 0, 1 (workgroup) or 2 (subgroup), not {}", v.morton);
     if (v.column_exit > 3) fail("raster variant: column_exit must be 0..3, not {}", v.column_exit);
-    if (v.column_exit && (!v.rule32 || v.naive || v.stack))
-        fail("raster variant: column_exit needs the 32-bit rule in the flattened loop without stacks");
+    if (v.column_exit && (!v.rule32 || v.naive))
+        fail("raster variant: column_exit needs the 32-bit rule in the flattened loop");
+    // The exact column spans have a stack of their own: the subgroup's (span_stack_loop).
+    if (v.column_exit && v.stack && !(v.column_exit == 3 && v.stack == kStackSubgroup))
+        fail("raster variant: of the column exits only the exact column spans (3) take a stack, the subgroup's");
     std::vector<std::string> unused;
     if (!v.from_list) unused.insert(unused.end(), {"cull_state", "raster_list"});
     if (!v.capture) unused.push_back("raster_capture");

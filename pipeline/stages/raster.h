@@ -24,7 +24,8 @@ struct RasterVariant {
     uint32_t pipeline = 1;   // the naive / flattened loops' hits in flight at each stage (1 or 2)
     uint32_t column_exit = 0;  // the flattened loop with rule32: 1 leaves a column at its first miss after
                                // a hit, 2 also starts each column below the rows it cannot hit, 3 steps
-                               // each column's exact run of hits only (rule32_span_rows)
+                               // each column's exact run of hits only (rule32_span_rows); 3 takes
+                               // kStackSubgroup (the talk's stack over the spans), the others no stack
 };
 
 // The raster pass's own variant: the 32-bit rule in the talk's flattened loop, over the cull

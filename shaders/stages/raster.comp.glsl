@@ -61,10 +61,17 @@ shared uint s_seg[64];
 
 // Each round pushes at most one request per lane and drains a full group (workgroup or
 // subgroup) when one is there, so fewer than twice the group's lanes are ever outstanding.
-const uint STACK_CAP = STACK != 0u ? 2u * GROUP : 1u;
+const uint STACK_CAP = STACK != 0u && COLUMN_EXIT != 3u ? 2u * GROUP : 1u;
 shared uvec4 s_depth_req[STACK_CAP];  // x: mesh depth index, y: atlas pixel, z: payload, w: depth16 | coverage << 16
 shared uvec4 s_write_req[STACK_CAP];  // x: atlas pixel, y: payload, z: coverage
 shared uint s_depth_tail, s_write_tail, s_done;
+// STACK 2 over the exact column spans: each subgroup's ring of 2 x its lanes of deferred hits
+// (a power of two, so a position is a mask). Fewer than a subgroup are ever deferred
+// (span_stack_loop), so a round's pushes never reach the slots an earlier round popped.
+const uint SPAN_RING = STACK == 2u && COLUMN_EXIT == 3u ? 2u * GROUP : 1u;
+shared uint s_ring_pix[SPAN_RING];      // x | y << 16
+shared uint s_ring_payload[SPAN_RING];
+shared uint s_ring_dc[SPAN_RING];       // depth16 | coverage << 16
 
 // The lane's segment and where its pixel loop stands.
 ModelGpu g_m;
@@ -439,6 +446,86 @@ void subgroup_stack_loop() {
     }
 }
 
+// The talk's request stack over the exact column spans (STACK 2, COLUMN_EXIT 3). Each round,
+// every lane with hits left takes one step of span_loop. When the round's hits and the deferred
+// ones fill the subgroup, every lane issues a hit's loads, depth test and atomics through the
+// loops' one-hit-deep pipeline (advance_fragments): its own, or one popped from the ring if it has
+// none, so the memory traffic runs on full subgroups. Otherwise the round's hits are pushed and
+// wait. A round where every lane hits touches no shared memory at all; at the end the deferred
+// hits drain. One stack, not the talk's two (depth tests, then writes): about 86 % of hero's hits
+// pass the depth test (12.33M fragments of 14.3M hits, results/perf/h200-2026-12-25f/targets/
+// bench-hero.txt), so a second stack would compact little.
+Pending pending_hit(ivec2 pix, uint payload, uint depth16, uint cov) {
+    uint p = atlas_pixel(g_place, uvec2(pix));
+    return Pending(true, p, payload, cov, depth16, mesh_depth[mesh_index(pix)], atlas[2u * pc.atlas_pixels + p]);
+}
+
+void span_stack_loop() {
+    uint sg = gl_SubgroupSize, lane = gl_SubgroupInvocationID, mask = 2u * sg - 1u, base = gl_SubgroupID * 2u * sg;
+    uint head = 0u, tail = 0u;  // subgroup-uniform positions in the ring; tail - head < sg
+    bool left = g_n > 0;
+    Spans32 sp;
+    ivec2 rows = ivec2(1, 0);
+    int i = 0, j = 0;
+    if (left) {
+        sp = rule32_spans(g_rule, g_col);
+        rows = span_start(sp);
+        j = rows.x;
+    }
+    for (;;) {
+        bool has = false;
+        ivec2 pix = ivec2(0);
+        PixelSample s;
+        if (left) {
+            if (j <= rows.y) {
+                pix = g_lo + ivec2(i, j);
+                s = rule32_sample(g_rule, g_cur);
+                has = s.hit;
+            }
+            if (j < rows.y) {
+                ++j;
+                g_cur = rule32_step_y(g_rule, g_cur);
+            } else {
+                ++i;
+                g_col = rule32_step_x(g_rule, g_col);
+                sp = rule32_spans_step(sp);
+                rows = span_start(sp);
+                j = rows.x;
+            }
+            left = i < g_w;
+        }
+        bool all_done = subgroupAll(!left);  // no hits after this round's
+        uvec4 ballot = subgroupBallot(has);
+        uint c = subgroupBallotBitCount(ballot), n = tail - head;
+        if (c + n >= sg || all_done) {
+            Pending next = NO_PENDING;
+            if (has) {
+                next = pending_hit(pix, make_payload(s.depth16, g_seg), s.depth16, coverage_fixed(s.coverage));
+            } else {
+                uint hole = lane - subgroupBallotExclusiveBitCount(ballot);  // lanes below without a hit
+                if (hole < n) {
+                    uint slot = base + ((head + hole) & mask), pp = s_ring_pix[slot], dc = s_ring_dc[slot];
+                    next = pending_hit(ivec2(pp & 0xFFFFu, pp >> 16), s_ring_payload[slot], dc & 0xFFFFu, dc >> 16);
+                }
+            }
+            head += min(sg - c, n);
+            advance_fragments(next);
+            if (all_done && head == tail) break;
+        } else {
+            if (has) {
+                uint slot = base + ((tail + subgroupBallotExclusiveBitCount(ballot)) & mask);
+                s_ring_pix[slot] = uint(pix.x) | (uint(pix.y) << 16);
+                s_ring_payload[slot] = make_payload(s.depth16, g_seg);
+                s_ring_dc[slot] = s.depth16 | (coverage_fixed(s.coverage) << 16);
+            }
+            tail += c;
+            subgroupMemoryBarrierShared();  // the pushes are seen by the lanes that pop them
+            subgroupBarrier();
+        }
+    }
+    drain_fragments();
+}
+
 void main() {
     g_m = models[pc.model];
     g_place = model_atlas[pc.model];
@@ -501,6 +588,7 @@ void main() {
     g_n = 0;
     g_k = 0;
     g_dry = 0u;
+    g_shift = g_place.atlas.y;  // a stack's lanes pop hits of other lanes' segments
     if (seg != NO_SEGMENT) setup_segment(seg);
     if (CAPTURE == 4u) {
         if (g_n > 0) g_dry = uint(g_n) ^ uint(g_rule.tn_end) ^ uint(g_rule.cr_max) ^ g_col.zq ^ uint(g_rule.zq_x + g_rule.zr_y);
@@ -508,6 +596,12 @@ void main() {
     }
     if (STACK == 1u) {
         stack_loop();  // every lane takes part, with or without a segment
+    } else if (STACK == 2u && COLUMN_EXIT == 3u) {
+        g_pend = NO_PENDING;
+        g_pend2 = NO_PENDING;
+        g_ins = NO_INSERTION;
+        g_ins2 = NO_INSERTION;
+        span_stack_loop();  // every lane of the subgroup takes part
     } else if (STACK == 2u) {
         subgroup_stack_loop();
     } else if (g_n > 0) {

@@ -753,6 +753,24 @@ class TargetsTable(unittest.TestCase):
         self.assertIn("the default against the faster order's replay (0.300 ms) 4.000x | yes |", out)
         self.assertIn("the talk's pass 1.501x", out)
 
+    def test_the_spans_stack_is_judged_against_the_naive_loop_in_its_own_order(self):
+        (self.tmp / "bench-hero.txt").write_text(
+            "raster benchmark: hero on Synthetic GPU 9000\n"
+            "variant                                    ms   vs first row  vs speed of light  atlas vs first row\n"
+            "rule64, flattened, sorted + Morton      0.602        1.00x              1.50x  identical\n"
+            "rule32, naive 2D loop, bucket-sorted only  0.750  1.25x  1.50x  identical\n"
+            "rule32, naive 2D loop, unsorted (cull order)  0.760  1.26x  2.30x  identical\n"
+            "rule32, flattened, exact column spans, unsorted (cull order)  0.440  0.73x  1.33x  identical\n"
+            "rule32, exact column spans + subgroup stack, bucket-sorted only  0.520  0.86x  1.04x  identical\n"
+            "rule32, exact column spans + subgroup stack, unsorted (cull order)  0.500  0.83x  1.51x  identical\n"
+            "speed of light (sorted order)           0.500        0.83x              1.00x\n"
+            "speed of light (cull order)             0.330        0.55x              1.00x\n")
+        out = self.run_table().stdout
+        # 0.750 / 0.520 = 1.44 (missed); 0.760 / 0.500 = 1.52 against the naive loop of the cull order, not the bucket order's.
+        self.assertIn("(hero, rule32, bucket-sorted only) | naive 0.750 ms, spans + stack 0.520 ms: 1.44x | no |", out)
+        self.assertIn("(hero, rule32, unsorted (cull order)) | naive 0.760 ms, spans + stack 0.500 ms: 1.52x "
+                      "(the spans without the stack 0.440 ms: 1.73x) | yes |", out)
+
     def test_bad_json_names_the_file(self):
         (self.tmp / "hero-unshadowed.json").write_text("{not json")
         p = self.run_table()

@@ -71,6 +71,8 @@ std::vector<Named> variants(bool from_list, uint32_t morton) {
             out.push_back({"rule32 flattened, column exit", {from_list, morton, false, 0, true, 0, 1, 1}});
             out.push_back({"rule32 flattened, column exit + lead skip", {from_list, morton, false, 0, true, 0, 1, 2}});
             out.push_back({"rule32 flattened, exact column spans", {from_list, morton, false, 0, true, 0, 1, 3}});
+            out.push_back({"rule32 exact column spans + subgroup stack",
+                           {from_list, morton, false, 0, true, kStackSubgroup, 1, 3}});
         }
     }
     return out;
@@ -109,13 +111,17 @@ TEST(RasterVariants, BadVariantsAreRefusedByName) {
     gpu::Context ctx({"", true});
     RasterVariant stack;
     stack.stack = 3;
-    RasterVariant none, three, exit64, morton3;
+    RasterVariant none, three, exit64, morton3, exit_stack;
     morton3.morton = 3;
+    exit_stack.rule32 = true;
+    exit_stack.column_exit = 2;  // only the exact spans (3) take a stack
+    exit_stack.stack = kStackSubgroup;
     none.pipeline = 0;
     three.pipeline = 3;
     exit64.column_exit = 1;  // the 64-bit rule
     for (const auto& [v, what] : {std::pair{stack, "stack must be"}, {none, "pipeline must be 1 or 2"}, {three, "pipeline must be 1 or 2"},
-                                  {exit64, "column_exit needs the 32-bit rule"}, {morton3, "morton must be"}}) {
+                                  {exit64, "column_exit needs the 32-bit rule"}, {morton3, "morton must be"},
+                                  {exit_stack, "only the exact column spans (3) take a stack"}}) {
         try {
             create_raster_program(ctx, v);
             ADD_FAILURE() << "accepted: " << what;
