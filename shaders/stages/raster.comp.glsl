@@ -317,22 +317,34 @@ ivec2 span_start(Spans32 sp) {
     return rows;
 }
 
+// The span loop's cursor: column g_si, row g_sj of its run g_rows.
+Spans32 g_sp;
+ivec2 g_rows;
+int g_si, g_sj;
+void span_begin() {
+    g_sp = rule32_spans(g_rule, g_col);
+    g_rows = span_start(g_sp);
+    g_si = 0;
+    g_sj = g_rows.x;
+}
+void span_advance() {  // to the run's next row, else the next column's first
+    if (g_sj < g_rows.y) {
+        ++g_sj;
+        g_cur = rule32_step_y(g_rule, g_cur);
+    } else {
+        ++g_si;
+        g_col = rule32_step_x(g_rule, g_col);
+        g_sp = rule32_spans_step(g_sp);
+        g_rows = span_start(g_sp);
+        g_sj = g_rows.x;
+    }
+}
+
 void span_loop() {
-    Spans32 sp = rule32_spans(g_rule, g_col);
-    ivec2 rows = span_start(sp);
-    int i = 0, j = rows.x;
-    while (i < g_w) {
-        if (j <= rows.y) fragment(g_lo + ivec2(i, j), rule32_sample(g_rule, g_cur));
-        if (j < rows.y) {
-            ++j;
-            g_cur = rule32_step_y(g_rule, g_cur);
-        } else {
-            ++i;
-            g_col = rule32_step_x(g_rule, g_col);
-            sp = rule32_spans_step(sp);
-            rows = span_start(sp);
-            j = rows.x;
-        }
+    span_begin();
+    while (g_si < g_w) {
+        if (g_sj <= g_rows.y) fragment(g_lo + ivec2(g_si, g_sj), rule32_sample(g_rule, g_cur));
+        span_advance();
     }
 }
 
@@ -464,35 +476,19 @@ void span_stack_loop() {
     uint sg = gl_SubgroupSize, lane = gl_SubgroupInvocationID, mask = 2u * sg - 1u, base = gl_SubgroupID * 2u * sg;
     uint head = 0u, tail = 0u;  // subgroup-uniform positions in the ring; tail - head < sg
     bool left = g_n > 0;
-    Spans32 sp;
-    ivec2 rows = ivec2(1, 0);
-    int i = 0, j = 0;
-    if (left) {
-        sp = rule32_spans(g_rule, g_col);
-        rows = span_start(sp);
-        j = rows.x;
-    }
+    if (left) span_begin();
     for (;;) {
         bool has = false;
         ivec2 pix = ivec2(0);
         PixelSample s;
         if (left) {
-            if (j <= rows.y) {
-                pix = g_lo + ivec2(i, j);
+            if (g_sj <= g_rows.y) {
+                pix = g_lo + ivec2(g_si, g_sj);
                 s = rule32_sample(g_rule, g_cur);
                 has = s.hit;
             }
-            if (j < rows.y) {
-                ++j;
-                g_cur = rule32_step_y(g_rule, g_cur);
-            } else {
-                ++i;
-                g_col = rule32_step_x(g_rule, g_col);
-                sp = rule32_spans_step(sp);
-                rows = span_start(sp);
-                j = rows.x;
-            }
-            left = i < g_w;
+            span_advance();
+            left = g_si < g_w;
         }
         bool all_done = subgroupAll(!left);  // no hits after this round's
         uvec4 ballot = subgroupBallot(has);
