@@ -20,10 +20,20 @@ dest="results/accuracy-at-scale/$slug"
 echo "GPU: $gpu -> $dest; $(nproc) CPU cores; scenes $SCENES"
 start=$(date +%s)
 set -o pipefail
+# The references and bakes first, in a process of their own (--prepare): a process that spent
+# minutes on the CPU ran its next frames at the GPU's idle clock (results/perf/h200-2026-12-20b/;
+# the first rows of results/accuracy-at-scale/h100/ after each exact trace and bake), so the
+# rows are timed in a second process that finds every cache warm.
 # A limit below the device call's, so that what was measured still gets packed.
 timeout "${SWEEP_TIMEOUT:-3000}" bash experiments/device/run_full.sh experiment experiments/configs/accuracy-at-scale.json --device nvidia \
-  --no-plots --append --out "$dest" --scenes "$SCENES" 2>&1 | grep -v -E '[0-9]+% \(' | tee "$OUT/log.txt"
+  --prepare --scenes "$SCENES" 2>&1 | grep -v -E '[0-9]+% \(' | tee "$OUT/log.txt"
 rc=${PIPESTATUS[0]}
+echo "references and bakes: exit $rc after $(( $(date +%s) - start )) s" | tee -a "$OUT/log.txt"
+if [ "$rc" = 0 ]; then
+  timeout "${SWEEP_TIMEOUT:-3000}" bash experiments/device/run_full.sh experiment experiments/configs/accuracy-at-scale.json --device nvidia \
+    --no-plots --append --out "$dest" --scenes "$SCENES" 2>&1 | grep -v -E '[0-9]+% \(' | tee -a "$OUT/log.txt"
+  rc=${PIPESTATUS[0]}
+fi
 echo "sweep exit $rc after $(( $(date +%s) - start )) s" | tee -a "$OUT/log.txt"
 cp "$dest/results.csv" "$dest/manifest.json" "$OUT/" 2>/dev/null
 (cd "$dest" && tar cf "$OUT/images.tar" images)

@@ -24,6 +24,7 @@ struct ExperimentOptions {
     bool plots = true;               // run the plotting script after the CSV
     std::vector<std::string> scenes; // only these scene labels (empty: all)
     bool append = false;             // add rows to an existing results.csv / manifest.json
+    bool prepare = false;            // make the references and bakes only (into their caches); no rows
 };
 
 // Runs the experiment; returns the number of rows written. Errors name the config file.

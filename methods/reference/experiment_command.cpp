@@ -196,6 +196,54 @@ size_t run_experiment(const ExperimentOptions& opt) {
     };
     if (!opt.scenes.empty()) total_rows = total_rows / cfg["scenes"].size() * opt.scenes.size();
 
+    // The scene's overrides, its path reference's (at the reference's own resolution), and
+    // whether a row reads a bake from the cache (a bake-backed method with no file).
+    auto scene_sets = [&](const json& sc) {
+        std::vector<std::string> sets = global_sets;
+        for (auto& s : sc.value("set", std::vector<std::string>{})) sets.push_back(s);
+        return sets;
+    };
+    auto path_sets = [&](std::vector<std::string> sets) {
+        if (path_resolution) sets.push_back(fmt::format("resolution={},{}", path_resolution->x, path_resolution->y));
+        return sets;
+    };
+    auto cached_bake = [&](VisibilityMethod& method, const Scene& scene, const SceneAssets& assets,
+                           const std::string& label, double* bake_s) {
+        if (!method.params().contains("file") || method.params()["file"] != "" || !method.params().contains("order") ||
+            !method.params().contains("rays"))
+            return false;
+        json p = method.params();
+        p["file"] = cached_baked_sh(scene, assets, baked_sh_settings(p), max_bake_order, cache_dir, label, bake_s).string();
+        method.configure(p);
+        return true;
+    };
+    if (opt.prepare) {
+        // Every reference and bake the rows read, made in this process so that another one times
+        // the rows with warm caches: a process that spent minutes on the CPU can run its next
+        // frames at the GPU's idle clock (results/perf/h200-2026-12-20b/).
+        size_t bakes = 0;
+        for (auto& sc : cfg["scenes"]) {
+            fs::path file = base / sc.at("file").get<std::string>();
+            std::string label = sc.value("label", file.stem().string());
+            if (!selected(label)) continue;
+            const std::vector<std::string> sets = scene_sets(sc);
+            Scene scene = load_scene(file, sets);
+            SceneAssets assets = load_assets(scene);
+            scene_crop(sc, scene, where);  // a bad crop fails here too, not in the timing run
+            visibility_reference_table(scene, assets, cache_dir, label);
+            if (with_path) path_reference(load_scene(file, path_sets(sets)), assets, path_settings, ref_dir, label);
+            for (auto& m : cfg["methods"])
+                for (auto& params : expand_sweep(m.value("sweep", json()), where)) {
+                    auto method = create_method(m["name"].get<std::string>());
+                    method->configure(params);
+                    bakes += cached_bake(*method, scene, assets, label, nullptr) ? 1 : 0;
+                }
+            spdlog::info("{}: references and bakes ready", label);
+        }
+        spdlog::info("--prepare: the references of {} and {} bake-backed rows are in {} and {}; rendered no row",
+                     where, bakes, ref_dir.string(), cache_dir.string());
+        return 0;
+    }
     fs::create_directories(out / "images");
     const bool appending = opt.append && fs::exists(out / "results.csv");
     json old_manifest;
@@ -227,8 +275,7 @@ size_t run_experiment(const ExperimentOptions& opt) {
         fs::path file = base / sc.at("file").get<std::string>();
         std::string label = sc.value("label", file.stem().string());
         if (!selected(label)) continue;
-        std::vector<std::string> sets = global_sets;
-        for (auto& s : sc.value("set", std::vector<std::string>{})) sets.push_back(s);
+        const std::vector<std::string> sets = scene_sets(sc);
         Scene scene = load_scene(file, sets);
         SceneAssets assets = load_assets(scene);
         const auto crop = scene_crop(sc, scene, where);
@@ -272,9 +319,7 @@ size_t run_experiment(const ExperimentOptions& opt) {
         // The path-traced reference, at its own (integer fraction of the frame's) resolution.
         std::optional<PathReference> ref_path;
         if (with_path) {
-            std::vector<std::string> psets = sets;
-            if (path_resolution) psets.push_back(fmt::format("resolution={},{}", path_resolution->x, path_resolution->y));
-            Scene pscene = load_scene(file, psets);
+            Scene pscene = load_scene(file, path_sets(sets));
             ref_path = path_reference(pscene, assets, path_settings, ref_dir, label);
             // Fails early (before any method runs) when the sizes do not divide.
             downsample_box(ref_vis, ref_path->image.width, ref_path->image.height, "the frame");
@@ -302,13 +347,7 @@ size_t run_experiment(const ExperimentOptions& opt) {
                 double bake_s = -1;
                 // A bake-backed method with no file gets its bake from the cache (baked once
                 // per scene and settings, at the sweep's highest order).
-                if (method->params().contains("file") && method->params()["file"] == "" &&
-                    method->params().contains("order") && method->params().contains("rays")) {
-                    json p = method->params();
-                    p["file"] = cached_baked_sh(scene, assets, baked_sh_settings(p), max_bake_order, cache_dir, label,
-                                                &bake_s).string();
-                    method->configure(p);
-                }
+                cached_bake(*method, scene, assets, label, &bake_s);
                 RenderOptions ro;
                 ro.timed_frames = timed;
                 ro.warmup_frames = warmup;
@@ -397,6 +436,10 @@ void add_experiment_command(CLI::App& app) {
     cmd->add_flag("!--no-plots", opt->plots, "Skip the plots");
     cmd->add_option("--scenes", opt->scenes, "Only these scene labels (comma-separated)")->delimiter(',');
     cmd->add_flag("--append", opt->append, "Add to the output folder's results.csv and manifest.json (same device)");
+    cmd->add_flag("--prepare", opt->prepare,
+                  "Make every reference and bake the rows read (into the config's references folder and cache) and "
+                  "render no row; then time the rows in a second run, whose process has done no long CPU work (on an "
+                  "NVIDIA GPU such a process can run its frames at the idle clock)");
     cmd->callback([opt] { run_experiment(*opt); });
 }
 

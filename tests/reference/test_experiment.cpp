@@ -291,5 +291,52 @@ TEST(Experiment, InRunErrorsEqualCompareOnTheWrittenImages) {
     fs::remove_all(dir);
 }
 
+// --prepare makes the exact table, the path reference and the bakes, and renders no row;
+// the timing run after it then finds every one of them: nothing in the cache is added or
+// rewritten, nor the path reference.
+TEST(Experiment, PrepareMakesWhatTheRowsReadAndRendersNone) {
+    install_offline_side();
+    fs::path dir = fresh_dir("experiment-prepare");
+    fs::copy_file(kSmall, dir / "small.json");
+    {
+        std::ofstream c(dir / "config.json");
+        c << R"({
+  "name": "test", "out": "out", "timed_frames": 2, "warmup_frames": 0,
+  "set": ["resolution=32,32", "grooms[0].procedural.strands=128"],
+  "references": { "dir": "refs", "cache": "cache",
+                  "path": { "spp": 2, "batches": 2, "max_depth": 4, "resolution": [16, 16] } },
+  "scenes": [ { "file": "small.json", "label": "small", "crop": [0, 0, 32, 32] } ],
+  "methods": [ { "name": "unshadowed" }, { "name": "baked-sh", "sweep": { "rays": [4], "order": [2] } } ]
+})";
+    }
+    ExperimentOptions o;
+    o.config = dir / "config.json";
+    o.plots = false;
+    o.prepare = true;
+    EXPECT_EQ(run_experiment(o), 0u);
+    EXPECT_FALSE(fs::exists(dir / "out/results.csv"));
+    std::map<fs::path, fs::file_time_type> made;
+    for (const char* d : {"cache", "refs"})
+        for (auto& e : fs::recursive_directory_iterator(dir / d))
+            if (e.is_regular_file()) made[e.path()] = fs::last_write_time(e.path());
+    auto count = [&](const std::string& part) {
+        return std::count_if(made.begin(), made.end(),
+                             [&](auto& kv) { return kv.first.filename().string().find(part) != std::string::npos; });
+    };
+    EXPECT_EQ(count("-visibility-"), 1);  // the exact table (its image needs a render: the timing run's)
+    EXPECT_EQ(count("-path-"), 1);
+    EXPECT_GE(made.size(), 3u);  // and the bake
+    o.prepare = false;
+    ASSERT_EQ(run_experiment(o), 2u);
+    for (auto& [p, t] : made) EXPECT_EQ(fs::last_write_time(p), t) << p;
+    for (auto& e : fs::recursive_directory_iterator(dir / "cache"))
+        EXPECT_TRUE(made.count(e.path())) << "made by the timing run: " << e.path();
+    // A config naming an unknown scene label fails in --prepare as in a run.
+    o.prepare = true;
+    o.scenes = {"nope"};
+    EXPECT_THROW(run_experiment(o), Error);
+    fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace strandlab
