@@ -217,18 +217,32 @@ size_t run_experiment(const ExperimentOptions& opt) {
         method.configure(p);
         return true;
     };
+    // A selected scene of the config, loaded; nullopt for one --scenes leaves out.
+    struct SceneRun {
+        fs::path file;
+        std::string label;
+        std::vector<std::string> sets;
+        Scene scene;
+        SceneAssets assets;
+    };
+    auto open_scene = [&](const json& sc) -> std::optional<SceneRun> {
+        fs::path file = base / sc.at("file").get<std::string>();
+        std::string label = sc.value("label", file.stem().string());
+        if (!selected(label)) return std::nullopt;
+        std::vector<std::string> sets = scene_sets(sc);
+        Scene scene = load_scene(file, sets);
+        SceneAssets assets = load_assets(scene);
+        return SceneRun{file, label, std::move(sets), std::move(scene), std::move(assets)};
+    };
     if (opt.prepare) {
         // Every reference and bake the rows read, made in this process so that another one times
         // the rows with warm caches: a process that spent minutes on the CPU can run its next
         // frames at the GPU's idle clock (results/perf/h200-2026-12-20b/).
         size_t bakes = 0;
         for (auto& sc : cfg["scenes"]) {
-            fs::path file = base / sc.at("file").get<std::string>();
-            std::string label = sc.value("label", file.stem().string());
-            if (!selected(label)) continue;
-            const std::vector<std::string> sets = scene_sets(sc);
-            Scene scene = load_scene(file, sets);
-            SceneAssets assets = load_assets(scene);
+            auto run = open_scene(sc);
+            if (!run) continue;
+            auto& [file, label, sets, scene, assets] = *run;
             scene_crop(sc, scene, where);  // a bad crop fails here too, not in the timing run
             visibility_reference_table(scene, assets, cache_dir, label);
             if (with_path) path_reference(load_scene(file, path_sets(sets)), assets, path_settings, ref_dir, label);
@@ -272,12 +286,9 @@ size_t run_experiment(const ExperimentOptions& opt) {
     size_t rows = 0;
     const auto t_start = std::chrono::steady_clock::now();
     for (auto& sc : cfg["scenes"]) {
-        fs::path file = base / sc.at("file").get<std::string>();
-        std::string label = sc.value("label", file.stem().string());
-        if (!selected(label)) continue;
-        const std::vector<std::string> sets = scene_sets(sc);
-        Scene scene = load_scene(file, sets);
-        SceneAssets assets = load_assets(scene);
+        auto run = open_scene(sc);
+        if (!run) continue;
+        auto& [file, label, sets, scene, assets] = *run;
         const auto crop = scene_crop(sc, scene, where);
         const bool lod = std::find(scene.effects.begin(), scene.effects.end(), "lod") != scene.effects.end();
         uint64_t vertices = 0;
