@@ -244,13 +244,16 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
     // When a pass sorts the visible segments (culling), the rasterizer draws that list, the
     // atlas space follows their bounds, and shading runs on their vertices.
     const bool culled = produced.count("raster_list") > 0;
+    // pipeline.raster_order=cull: the cull pass's own list, so the sort pass, whose output no
+    // pass then reads, drops out of the compiled graph.
+    const std::string raster_list = culled && opt.raster_cull_order ? "cull_list" : "raster_list";
     passes.emplace_back(make_clear_pass(), "pipeline");
     passes.emplace_back(make_transform_pass(ctx), "pipeline");
     passes.emplace_back(make_mesh_raster_pass(ctx), "pipeline");
     passes.emplace_back(make_mesh_shade_pass(ctx, produced.count("skin_shadow") > 0, produced.count("shadow_depth") > 0),
                         "pipeline");
     passes.emplace_back(make_atlas_alloc_pass(ctx, culled), "pipeline");
-    passes.emplace_back(make_raster_pass(ctx, culled), "pipeline");
+    passes.emplace_back(make_raster_pass(ctx, culled, raster_list), "pipeline");
     passes.emplace_back(make_vertex_list_pass(ctx, opt.every_vertex ? shader::VERTEX_LIST_ALL
                                                    : culled         ? shader::VERTEX_LIST_VISIBLE
                                                                     : shader::VERTEX_LIST_DRAWN),

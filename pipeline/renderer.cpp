@@ -30,6 +30,9 @@ const ParamTable& pipeline_params() {
         flag("alias_transients", true,
              "buffers that live between two passes of a frame (the culled and sorted segment lists, the vertex "
              "list, shaded) share memory where their lifetimes do not overlap"),
+        choice("raster_order", "bucket", {"bucket", "cull"},
+               "with a culling effect, the order the raster draws the visible segments in: the sort pass's 32 px "
+               "buckets (the talk's), or the cull pass's own order without the sort (the same atlas)"),
         choice("shaded_format", "rgb9e5", {"float", "rgb9e5"},
                "each drawn vertex's radiance in `shaded`: RGB9E5 (4 B, a 9-bit mantissa per channel and a shared "
                "exponent: lossy, at most 1/255 on 1.3 % of the training scenes' 8-bit pixels) or three floats (12 B, "
@@ -44,6 +47,8 @@ void apply_pipeline_params(RenderOptions& o, const nlohmann::json& overrides) {
     if (overrides.contains("atlas_tiles")) o.atlas_tiles = v["atlas_tiles"].get<uint32_t>();
     if (overrides.contains("every_vertex")) o.every_vertex = v["every_vertex"].get<bool>();
     if (overrides.contains("alias_transients")) o.alias_transients = v["alias_transients"].get<bool>();
+    if (overrides.contains("raster_order"))
+        o.raster_order = v["raster_order"].get<std::string>() == "cull" ? RasterOrder::Cull : RasterOrder::Bucket;
     if (overrides.contains("shaded_format"))
         o.shaded_format = v["shaded_format"].get<std::string>() == "rgb9e5" ? SHADED_RGB9E5 : SHADED_FLOAT;
 }
@@ -105,7 +110,7 @@ Renderer::Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& ass
     method_.prepare(ms);
     res_->set_owner("pipeline");
     if (!res_->has("light_visibility")) res_->create("light_visibility", 16);
-    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree, opt.every_vertex, opt.graph_add_order_seed}, std::move(effects),
+    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree, opt.every_vertex, opt.raster_order == RasterOrder::Cull, opt.graph_add_order_seed}, std::move(effects),
                                *res_);
     // The transients whose lifetimes in the compiled order do not overlap share memory.
     if (opt.alias_transients)

@@ -21,6 +21,8 @@
 
 namespace strandlab {
 
+enum class RasterOrder { Bucket, Cull };
+
 struct RenderOptions {
     uint32_t alpha_degree = 2;   // coverage-to-alpha fit: 2 (shipped) or 5
     uint32_t atlas_tiles = 0;    // atlas capacity in tiles; 0 = enough for the whole screen
@@ -40,6 +42,10 @@ struct RenderOptions {
     // 8-bit pixels, HDR-FLIP <= 6e-4 against float (results/training/shaded-format/), and the
     // render data at the 2M cap 84.5 MB where float's 92.7 MB exceeds the talk's 90.
     uint32_t shaded_format = shader::SHADED_RGB9E5;
+    // With a culling effect, the raster's order of the visible segments: the sort pass's
+    // buckets (the talk's), or the cull pass's own order with no sort pass
+    // (pipeline.raster_order); the atlas is the same.
+    RasterOrder raster_order = RasterOrder::Bucket;
     // Transients (pipeline/stages/transient_alias.h) share memory where their lifetimes in the
     // frame do not overlap (pipeline.alias_transients). Off where a caller reads an
     // intermediate buffer after the frame whose bytes a later pass takes (bench raster re-reads
@@ -50,7 +56,7 @@ struct RenderOptions {
 };
 
 // The pipeline's options a user sets (`--set pipeline.KEY=VALUE`, listed by `strandlab
-// effects`): alpha_degree, atlas_tiles, every_vertex, alias_transients, shaded_format, described once here.
+// effects`): alpha_degree, atlas_tiles, every_vertex, alias_transients, raster_order, shaded_format, described once here.
 const ParamTable& pipeline_params();
 // Applies `overrides` (KEY -> value, checked against pipeline_params()) to `o`.
 void apply_pipeline_params(RenderOptions& o, const nlohmann::json& overrides);

@@ -69,6 +69,7 @@ nlohmann::json run_render(const RenderRequest& req) {
     j["pipeline"] = {{"alpha_degree", options.alpha_degree},
                      {"every_vertex", options.every_vertex},
                      {"shaded_format", options.shaded_format == shader::SHADED_RGB9E5 ? "rgb9e5" : "float"},
+                     {"raster_order", options.raster_order == RasterOrder::Cull ? "cull" : "bucket"},
                      {"atlas_pixels", renderer.setup().atlas_pixels},
                      {"timed_frames", options.timed_frames},
                      {"warmup_frames", options.warmup_frames}, {"warmup_s", options.warmup_s}};
@@ -139,7 +140,7 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--out", req->out_dir, "Output folder")->required();
     cmd->add_option("--device", req->device, "Vulkan device name (substring; default lavapipe)");
     cmd->add_option("--set", req->sets,
-                    "key=value: a method parameter (or method.KEY), pipeline.alpha_degree / pipeline.atlas_tiles / pipeline.every_vertex / pipeline.shaded_format, "
+                    "key=value: a method parameter (or method.KEY), pipeline.alpha_degree / pipeline.atlas_tiles / pipeline.every_vertex / pipeline.raster_order / pipeline.shaded_format, "
                     "or a scene key path (camera.fov_y_deg=20, resolution=256,256)");
     cmd->add_option("--frames-timed", req->timed_frames, "Frames timed (median reported)")->capture_default_str()->check(CLI::Range(1, 1000));
     cmd->add_option("--warmup", req->warmup_frames, "Warm-up frames before timing")->capture_default_str()->check(CLI::Range(0, 1000));

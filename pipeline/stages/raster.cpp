@@ -8,7 +8,7 @@
 
 namespace strandlab {
 
-gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
+gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v, const std::vector<std::string>& also_unused) {
     if (v.stack > kStackSubgroup) fail("raster variant: stack must be 0, 1 (workgroup) or 2 (subgroup), not {}", v.stack);
     if (v.pipeline < 1 || v.pipeline > 2) fail("raster variant: pipeline must be 1 or 2 hits, not {}", v.pipeline);
     // The 64-lane workgroup's stacks are split evenly between its subgroups.
@@ -26,6 +26,7 @@ gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v) {
     std::vector<std::string> unused;
     if (!v.from_list) unused.insert(unused.end(), {"cull_state", "raster_list"});
     if (!v.capture) unused.push_back("raster_capture");
+    unused.insert(unused.end(), also_unused.begin(), also_unused.end());
     return gpu::create_program(ctx, "raster", {v.from_list ? 1u : 0u, v.morton, v.naive ? 1u : 0u, v.capture,
                                                v.rule32 ? 1u : 0u, v.stack, v.pipeline,
                                                v.column_exit},
@@ -48,19 +49,27 @@ void record_raster(PassContext& pc, const gpu::Program& prog, const gpu::Buffer*
 }
 
 namespace {
+// The list is `raster_list` (sorted) or `cull_list` (the cull pass's order), bound to the
+// shader's raster_list binding; the pass declares the one it reads.
 class RasterPass : public Pass {
 public:
-    RasterPass(gpu::Context& ctx, bool from_list)
-        : Pass(ctx), from_list_(from_list), prog_(adopt(create_raster_program(ctx, shipped_raster_variant(from_list)))) {}
-    std::string name() const override { return "raster"; }
-    void record(PassContext& pc) override {
-        record_raster(pc, prog_, from_list_ ? &pc.res.get("raster_list") : nullptr);
+    RasterPass(gpu::Context& ctx, bool from_list, std::string list)
+        : Pass(ctx), from_list_(from_list), list_(std::move(list)),
+          prog_(adopt(create_raster_program(ctx, shipped_raster_variant(from_list),
+                                            from_list && list_ != "raster_list" ? std::vector<std::string>{"raster_list"}
+                                                                                 : std::vector<std::string>{}))) {
+        if (from_list_ && list_ != "raster_list") touches({list_}, {});
     }
+    std::string name() const override { return "raster"; }
+    void record(PassContext& pc) override { record_raster(pc, prog_, from_list_ ? &pc.res.get(list_) : nullptr); }
 
 private:
     bool from_list_;
+    std::string list_;
     const gpu::Program& prog_;
 };
 }  // namespace
-PassPtr make_raster_pass(gpu::Context& ctx, bool from_list) { return std::make_unique<RasterPass>(ctx, from_list); }
+PassPtr make_raster_pass(gpu::Context& ctx, bool from_list, const std::string& list) {
+    return std::make_unique<RasterPass>(ctx, from_list, list);
+}
 }  // namespace strandlab

@@ -63,7 +63,9 @@ inline RasterVariant shipped_raster_variant(bool from_list) {
     return v;
 }
 
-gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v);
+// `also_unused`: bindings the caller binds itself (BindAs) and declares otherwise.
+gpu::Program create_raster_program(gpu::Context& ctx, const RasterVariant& v,
+                                   const std::vector<std::string>& also_unused = {});
 
 // A program of variant v; the bindings its specialization leaves alone are marked unused
 // (the list and cull state without a list, the capture buffer when not capturing).

@@ -19,7 +19,9 @@ PassPtr make_mesh_shade_pass(gpu::Context& ctx, bool skin_shadows = false, bool 
 PassPtr make_atlas_alloc_pass(gpu::Context& ctx, bool from_cull);
 // Segments into the visibility atlas: all of each model's, or (from_list) the visible ones
 // the cull pass listed, in its bucket order (pipeline/stages/raster.h).
-PassPtr make_raster_pass(gpu::Context& ctx, bool from_list = false);
+// With from_list, the segments of `list`: the sort pass's raster_list, or the cull pass's
+// cull_list (pipeline.raster_order=cull).
+PassPtr make_raster_pass(gpu::Context& ctx, bool from_list = false, const std::string& list = "raster_list");
 PassPtr make_shade_pass(gpu::Context& ctx, bool use_visibility);  // per-vertex Marschner
 PassPtr make_compose_pass(gpu::Context& ctx, uint32_t alpha_degree);  // hair over meshes
 

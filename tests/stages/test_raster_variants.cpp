@@ -107,6 +107,26 @@ TEST(RasterVariants, SortedListSameAtlasBits) {
     expect_all_identical(run, true, "raster_list", 3000);
 }
 
+// pipeline.raster_order=cull: the raster draws the cull pass's list, the sort pass leaves the
+// compiled graph, and the atlas and the frame are those of the sorted list, bit for bit.
+TEST(RasterVariants, CullOrderDropsTheSortAndKeepsTheAtlas) {
+    std::vector<uint32_t> atlas[2];
+    std::vector<float> color[2];
+    for (int cull : {0, 1}) {
+        RenderOptions opt;
+        opt.raster_order = cull ? RasterOrder::Cull : RasterOrder::Bucket;
+        FrameRun run(scene_path("small.json"), {"resolution=192,160", "effects=[\"occlusion-culling\"]"}, opt);
+        const auto names = run.renderer->graph().pass_names();
+        EXPECT_EQ(std::count(names.begin(), names.end(), "sort"), cull ? 0 : 1);
+        EXPECT_EQ(std::count(names.begin(), names.end(), "raster"), 1);
+        atlas[cull] = run.get<uint32_t>("atlas");
+        color[cull] = run.get<float>("out_color");
+    }
+    EXPECT_GT(filled(atlas[0], uint32_t(atlas[0].size() / (shader::ATLAS_LAYERS + 1))), 3000u);
+    EXPECT_EQ(differing(atlas[0], atlas[1]), 0u);
+    EXPECT_EQ(color[0], color[1]);
+}
+
 TEST(RasterVariants, BadVariantsAreRefusedByName) {
     gpu::Context ctx({"", true});
     RasterVariant stack;
