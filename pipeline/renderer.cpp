@@ -144,6 +144,7 @@ void Renderer::upload_static() {
                 flags.push_back(f);
             }
         groom_models_.push_back(mi);
+        groom_bounds_.push_back(gr.bounds());
     }
     setup_.models = groom_models_;
     gpu::upload(ctx_, res_->create("positions", BufferSize{SizeUnit::GroomVertex, pos.size(), 16}), pos);
@@ -223,7 +224,7 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
     // bounds for the 10-bit renormalized depth.
     std::vector<HairSortKey> hair_keys;
     for (uint32_t g = 0; g < assets_.grooms.size(); ++g)
-        hair_keys.push_back({glm::length(assets_.grooms[g].bounds().center() - cam.eye), scene_.grooms[g].facial,
+        hair_keys.push_back({glm::length(groom_bounds_[g].center() - cam.eye), scene_.grooms[g].facial,
                              scene_.grooms[g].attach_to});
     FrameTransparents transparents = frame_transparents(scene_, cam, setup_.resolution);
     std::vector<ComposeEntry> order = composition_order(hair_keys, transparents.objects, scene_.composition);
@@ -246,7 +247,7 @@ void Renderer::update_frame(VkCommandBuffer cmd, float frame) {
     for (uint32_t g = 0; g < assets_.grooms.size(); ++g) {
         const uint32_t slot = slot_of[g];
         const ModelInfo& mi = groom_models_[g];
-        Bounds b = assets_.grooms[g].bounds();
+        const Bounds& b = groom_bounds_[g];
         float zmin = 1e30f, zmax = -1e30f;
         for (int c = 0; c < 8; ++c) {
             glm::vec3 p((c & 1) ? b.hi.x : b.lo.x, (c & 2) ? b.hi.y : b.lo.y, (c & 4) ? b.hi.z : b.lo.z);

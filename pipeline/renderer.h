@@ -126,6 +126,9 @@ private:
     std::vector<shader::ModelGpu> models_;  // CPU copy of the per-frame model table
     std::vector<uint32_t> model_groom_;     // groom index of each model slot (far to near)
     std::vector<ModelInfo> groom_models_;   // vertex ranges in groom order
+    // Each groom's bounds, once: a frame read them twice a groom, 4.9 ms of CPU a frame on hero
+    // (2.16M vertices), which left an NVIDIA GPU idle between frames and at a low clock.
+    std::vector<Bounds> groom_bounds_;
     nlohmann::json effect_report_ = nlohmann::json::object();
     std::vector<ComposeEntry> compose_order_;  // the last frame's composition order
 
