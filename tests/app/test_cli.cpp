@@ -168,9 +168,11 @@ TEST(Cli, MethodsAndEffectsListTheirParameterTables) {
         EXPECT_TRUE(names.count(n)) << n;
     EXPECT_EQ(sections, (std::set<std::string>{"hat", "lod", "motion_vectors", "shadow_maps", "simulation",
                                                "skin_shadows", "wind"}));
-    ASSERT_EQ(effects["pipeline"].size(), 5u);  // alpha_degree, atlas_tiles, every_vertex, alias_transients, shaded_format
+    // alpha_degree, atlas_tiles, every_vertex, alias_transients, raster_order, shaded_format
+    ASSERT_EQ(effects["pipeline"].size(), 6u);
     EXPECT_EQ(effects["pipeline"][0]["name"], "alpha_degree");
     EXPECT_EQ(effects["pipeline"][3]["name"], "alias_transients");
+    EXPECT_EQ(effects["pipeline"][4]["name"], "raster_order");
 }
 
 TEST(Cli, BadInputGivesAClearMessageAndNonZeroExit) {
