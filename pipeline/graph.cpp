@@ -243,10 +243,10 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
         for (auto& o : p->outputs()) produced.insert(o);
     // When a pass sorts the visible segments (culling), the rasterizer draws that list, the
     // atlas space follows their bounds, and shading runs on their vertices.
-    const bool culled = produced.count("raster_list") > 0;
-    // pipeline.raster_order=cull: the cull pass's own list, so the sort pass, whose output no
-    // pass then reads, drops out of the compiled graph.
-    const std::string raster_list = culled && opt.raster_cull_order ? "cull_list" : "raster_list";
+    // The list is the sort's raster_list, or without a sort (pipeline.raster_order=cull) the
+    // cull pass's own cull_list.
+    const bool culled = produced.count("raster_list") > 0 || produced.count("cull_list") > 0;
+    const std::string raster_list = produced.count("raster_list") ? "raster_list" : "cull_list";
     passes.emplace_back(make_clear_pass(), "pipeline");
     passes.emplace_back(make_transform_pass(ctx), "pipeline");
     passes.emplace_back(make_mesh_raster_pass(ctx), "pipeline");

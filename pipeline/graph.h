@@ -66,7 +66,6 @@ private:
 struct GraphOptions {
     uint32_t alpha_degree = 2;  // 2 (quadratic, shipped) or 5
     bool every_vertex = false;  // the vertex list holds every vertex (RenderOptions::every_vertex)
-    bool raster_cull_order = false;  // the raster draws the cull pass's list, unsorted (RenderOptions::raster_order)
     // Non-zero: the passes are handed to the graph in an order shuffled with this seed. The
     // frame must not change (tests: the order comes from the resources alone).
     uint32_t add_order_seed = 0;

@@ -100,6 +100,7 @@ Renderer::Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& ass
         if (uint64_t b = e->drawn_vertex_bound(scene, assets)) setup_.drawn_vertex_capacity = std::min(setup_.drawn_vertex_capacity, b);
     upload_static();
 
+    setup_.sort_segments = opt.raster_order == RasterOrder::Bucket;
     EffectSetup es{ctx, *res_, scene, assets, setup_};
     for (auto& e : effects) {
         res_->set_owner("effect:" + e->name());
@@ -110,7 +111,7 @@ Renderer::Renderer(gpu::Context& ctx, const Scene& scene, const SceneAssets& ass
     method_.prepare(ms);
     res_->set_owner("pipeline");
     if (!res_->has("light_visibility")) res_->create("light_visibility", 16);
-    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree, opt.every_vertex, opt.raster_order == RasterOrder::Cull, opt.graph_add_order_seed}, std::move(effects),
+    graph_ = build_frame_graph(ctx, scene, method, GraphOptions{opt.alpha_degree, opt.every_vertex, opt.graph_add_order_seed}, std::move(effects),
                                *res_);
     // The transients whose lifetimes in the compiled order do not overlap share memory.
     if (opt.alias_transients)

@@ -19,6 +19,7 @@ void CullingEffect::prepare(EffectSetup& es) {
     occlusion_ = es.scene.traits().occlusion_culling;
     hat_ = es.scene.traits().hat_culling;
     if (hat_ && !es.scene.hat) fail_file(es.scene.path.string(), "effect 'hat-culling' needs a \"hat\" object");
+    sort_ = es.setup.sort_segments;
     create_cull_buffers(es.res, es.setup);
 }
 
@@ -42,8 +43,8 @@ void CullingEffect::update_frame(FrameUpdate& fu) {
 std::vector<PassPtr> CullingEffect::passes(gpu::Context& ctx) {
     std::vector<PassPtr> out;
     if (occlusion_) out.push_back(make_depth_downsample_pass(ctx));
-    out.push_back(make_cull_pass(ctx, {occlusion_, hat_, false}));
-    out.push_back(make_sort_pass(ctx));
+    out.push_back(make_cull_pass(ctx, {occlusion_, hat_, false, sort_}));
+    if (sort_) out.push_back(make_sort_pass(ctx));
     return out;
 }
 

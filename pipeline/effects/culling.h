@@ -18,6 +18,7 @@ public:
 
 private:
     bool occlusion_ = false, hat_ = false;
+    bool sort_ = true;  // FrameSetup::sort_segments at prepare
 };
 
 class OcclusionCullingEffect : public Effect {

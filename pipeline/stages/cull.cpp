@@ -24,13 +24,16 @@ void create_cull_buffers(Resources& res, const FrameSetup& setup) {
     // One word per 32 segments, each model starting on a word (cull.comp.glsl).
     res.create("segment_visible", (vertices / 32 + models + 2) * 4);
     res.create("cull_list", drawn_vertices(setup, 4));  // drawn-vertex slots (ModelGpu.render)
-    res.create("segment_bucket", drawn_vertices(setup, 4));
-    res.create("raster_list", drawn_vertices(setup, 4));
-    // Made each frame by cull and sort, last read by the rasterizer: their memory is free for
-    // the passes after it (pipeline/stages/transient_alias.h).
-    for (const char* t : {"cull_list", "segment_bucket", "raster_list"}) res.mark_transient(t);
-    res.create("sort_hist", models * sort_buckets(setup.resolution).y * 4);
-    res.create("sort_cursor", models * sort_buckets(setup.resolution).y * 4);
+    res.mark_transient("cull_list");
+    if (setup.sort_segments) {
+        res.create("segment_bucket", drawn_vertices(setup, 4));
+        res.create("raster_list", drawn_vertices(setup, 4));
+        res.create("sort_hist", models * sort_buckets(setup.resolution).y * 4);
+        res.create("sort_cursor", models * sort_buckets(setup.resolution).y * 4);
+        // Made each frame by cull and sort, last read by the rasterizer: their memory is free
+        // for the passes after it (pipeline/stages/transient_alias.h).
+        for (const char* t : {"segment_bucket", "raster_list"}) res.mark_transient(t);
+    }
     res.create("occ_depth", std::max<size_t>(blocks, 1) * 4);
 }
 
@@ -54,17 +57,17 @@ class CullPass : public Pass {
 public:
     CullPass(gpu::Context& ctx, const CullOptions& o)
         : Pass(ctx), setup_(program("cull_setup")),
-          // Without occlusion culling the occlusion depth is specialised away.
-          cull_(program("cull", {o.occlusion ? 1u : 0u, o.hat ? 1u : 0u, o.count_atomics ? 1u : 0u},
-                        o.occlusion ? std::vector<std::string>{} : std::vector<std::string>{"occ_depth"})),
-          finalize_(program("cull_finalize")) {
-        touches({}, {"segment_visible", "sort_hist"});  // cleared here
+          cull_(program("cull", {o.occlusion ? 1u : 0u, o.hat ? 1u : 0u, o.count_atomics ? 1u : 0u, o.sort ? 1u : 0u},
+                        unused_bindings(o))),
+          finalize_(program("cull_finalize")), sort_(o.sort) {
+        touches({}, o.sort ? std::vector<std::string>{"segment_visible", "sort_hist"}
+                           : std::vector<std::string>{"segment_visible"});  // cleared here
     }
     std::string name() const override { return "cull"; }
     void record(PassContext& pc) override {
         auto& r = pc.res;
         vkCmdFillBuffer(pc.cmd, r.get("segment_visible").buffer, 0, VK_WHOLE_SIZE, 0u);
-        vkCmdFillBuffer(pc.cmd, r.get("sort_hist").buffer, 0, VK_WHOLE_SIZE, 0u);
+        if (sort_) vkCmdFillBuffer(pc.cmd, r.get("sort_hist").buffer, 0, VK_WHOLE_SIZE, 0u);
         dispatch_named(pc, setup_, NoPush{}, 1);
         gpu::compute_barrier(pc.cmd);
         for (uint32_t m = 0; m < pc.setup.models.size(); ++m)
@@ -75,7 +78,16 @@ public:
     }
 
 private:
+    // Without occlusion culling the occlusion depth is specialised away, without the sort its
+    // buckets and histogram.
+    static std::vector<std::string> unused_bindings(const CullOptions& o) {
+        std::vector<std::string> u;
+        if (!o.occlusion) u.push_back("occ_depth");
+        if (!o.sort) u.insert(u.end(), {"segment_bucket", "sort_hist"});
+        return u;
+    }
     const gpu::Program &setup_, &cull_, &finalize_;
+    bool sort_;
 };
 
 }  // namespace

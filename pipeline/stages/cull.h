@@ -13,6 +13,7 @@ struct CullOptions {
     bool occlusion = false;
     bool hat = false;
     bool count_atomics = false;  // tests: cull_state's globals.y counts visibility-bit atomics
+    bool sort = true;            // each visible segment's screen bucket for the sort pass (FrameSetup::sort_segments)
 };
 
 // Creates the buffers above for the frame's models (setup.models, resolution).

@@ -36,6 +36,10 @@ struct FrameSetup {
     // grooms', or fewer where an effect bounds them: LOD's global cap).
     uint64_t drawn_vertex_capacity = 0;
     std::vector<ModelInfo> models;
+    // A culling effect sorts the visible segments into screen buckets for the raster (the
+    // talk's order); false (pipeline.raster_order=cull): the raster draws the cull pass's list,
+    // and neither the sort pass nor its buffers exist.
+    bool sort_segments = true;
 };
 
 // What a buffer's size follows, declared where it is created and reported with it (the

@@ -21,6 +21,7 @@ layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint OCCLUSION = 0;
 layout(constant_id = 1) const uint HAT = 0;
 layout(constant_id = 2) const uint COUNT_ATOMICS = 0;  // tests: count the visibility-bit atomics
+layout(constant_id = 3) const uint SORT = 1;  // 0: no screen buckets (the raster draws cull_list unsorted)
 
 layout(std430, binding = 0) readonly buffer Frame { FrameGpu frame; };
 layout(std430, binding = 1) readonly buffer Models { ModelGpu models[]; };
@@ -117,6 +118,8 @@ void main() {
     if (!visible) return;
     uint slot = m.render.x + base + subgroupBallotExclusiveBitCount(ballot);
     cull_list[slot] = seg;
-    segment_bucket[slot] = bucket;
-    atomicAdd(sort_hist[pc.model * frame.cull.z + bucket], 1u);
+    if (SORT == 1u) {
+        segment_bucket[slot] = bucket;
+        atomicAdd(sort_hist[pc.model * frame.cull.z + bucket], 1u);
+    }
 }

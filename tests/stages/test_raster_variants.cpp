@@ -107,8 +107,8 @@ TEST(RasterVariants, SortedListSameAtlasBits) {
     expect_all_identical(run, true, "raster_list", 3000);
 }
 
-// pipeline.raster_order=cull: the raster draws the cull pass's list, the sort pass leaves the
-// compiled graph, and the atlas and the frame are those of the sorted list, bit for bit.
+// pipeline.raster_order=cull: the raster draws the cull pass's list, the sort pass and its
+// buffers are not made, and the atlas and the frame are those of the sorted list, bit for bit.
 TEST(RasterVariants, CullOrderDropsTheSortAndKeepsTheAtlas) {
     std::vector<uint32_t> atlas[2];
     std::vector<float> color[2];
@@ -119,6 +119,8 @@ TEST(RasterVariants, CullOrderDropsTheSortAndKeepsTheAtlas) {
         const auto names = run.renderer->graph().pass_names();
         EXPECT_EQ(std::count(names.begin(), names.end(), "sort"), cull ? 0 : 1);
         EXPECT_EQ(std::count(names.begin(), names.end(), "raster"), 1);
+        for (const char* b : {"raster_list", "segment_bucket", "sort_hist", "sort_cursor"})
+            EXPECT_EQ(run.renderer->resources().has(b), !cull) << b;  // the sort's buffers go with it
         atlas[cull] = run.get<uint32_t>("atlas");
         color[cull] = run.get<float>("out_color");
     }
