@@ -1,7 +1,8 @@
 // volume-raymarch's far field of the uniform environment (shaders/methods/environment_far.glsl):
 // a per-frame pass `environment_far` that marches, from the centre of every cell (a cube of
 // `cell` voxels) of every groom's grid, towards each of the environment's ENV_DIRECTIONS
-// directions, and stores -ln T in the RGBA16F 3D image `environment_far`; the vertex pass then
+// directions, and stores T (or -ln T: environment_far_interpolation) in the RGBA16F 3D image
+// `environment_far`; the vertex pass then
 // marches only the first voxels of an environment ray and reads the rest from there. The
 // grids' cells stack along z, each grid as two slabs of four directions a slice of zeros apart
 // (EnvironmentFarGridGpu, the table `environment_far_grids`).

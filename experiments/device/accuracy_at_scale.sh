@@ -20,10 +20,11 @@ dest="results/accuracy-at-scale/$slug"
 echo "GPU: $gpu -> $dest; $(nproc) CPU cores; scenes $SCENES"
 start=$(date +%s)
 set -o pipefail
-# The references and bakes first, in a process of their own (--prepare): a process that spent
-# minutes on the CPU ran its next frames at the GPU's idle clock (results/perf/h200-2026-12-20b/;
-# the first rows of results/accuracy-at-scale/h100/ after each exact trace and bake), so the
-# rows are timed in a second process that finds every cache warm.
+# The references and bakes first, in a process of their own (--prepare): a process that baked
+# for minutes ran its next frames at the GPU's idle clock (results/perf/h200-2026-12-20b/), so
+# the rows are timed in a second process that finds every cache warm. (That alone did not keep
+# the clock up: results/accuracy-at-scale/h100-2026-12-25/ traced the rest to 4.9 ms of CPU a
+# hero frame, fixed since.)
 # A limit below the device call's, so that what was measured still gets packed.
 timeout "${SWEEP_TIMEOUT:-3000}" bash experiments/device/run_full.sh experiment experiments/configs/accuracy-at-scale.json --device nvidia \
   --prepare --scenes "$SCENES" 2>&1 | grep -v -E '[0-9]+% \(' | tee "$OUT/log.txt"

@@ -236,8 +236,8 @@ size_t run_experiment(const ExperimentOptions& opt) {
     };
     if (opt.prepare) {
         // Every reference and bake the rows read, made in this process so that another one times
-        // the rows with warm caches: a process that spent minutes on the CPU can run its next
-        // frames at the GPU's idle clock (results/perf/h200-2026-12-20b/).
+        // the rows with warm caches: a process that baked for minutes ran its next frames at the
+        // GPU's idle clock (results/perf/h200-2026-12-20b/).
         size_t bakes = 0;
         for (auto& sc : cfg["scenes"]) {
             auto run = open_scene(sc);
