@@ -241,11 +241,10 @@ PassGraph build_frame_graph(gpu::Context& ctx, const Scene&, VisibilityMethod& m
     std::set<std::string> produced;
     for (auto& [p, owner] : passes)
         for (auto& o : p->outputs()) produced.insert(o);
-    // When a pass sorts the visible segments (culling), the rasterizer draws that list, the
-    // atlas space follows their bounds, and shading runs on their vertices.
-    // The list is the sort's raster_list, or without a sort (pipeline.raster_order=cull) the
-    // cull pass's own cull_list.
-    const bool culled = produced.count("raster_list") > 0 || produced.count("cull_list") > 0;
+    // When a pass culls the segments, the rasterizer draws the visible ones, the atlas space
+    // follows their bounds, and shading runs on their vertices. The list is the sort's
+    // raster_list, or without a sort (pipeline.raster_order=cull) the cull pass's own cull_list.
+    const bool culled = produced.count("cull_list") > 0;
     const std::string raster_list = produced.count("raster_list") ? "raster_list" : "cull_list";
     passes.emplace_back(make_clear_pass(), "pipeline");
     passes.emplace_back(make_transform_pass(ctx), "pipeline");
